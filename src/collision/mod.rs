@@ -1,0 +1,15 @@
+//! Collisions: static colliders, the particle broadphase, and contacts.
+//!
+//! Stages (called by the step, in this order, every substep):
+//! 1. [`generate`]: contact constraints for `x → p` against the static
+//!    colliders and between particles, in one canonical order, into a
+//!    fixed-capacity array (overflow is dropped deterministically and counted);
+//! 2. [`project`]: one Gauss-Seidel pass over the contacts (non-penetration
+//!    and static friction), once per solver iteration after the constraints;
+//! 3. [`velocity_pass`]: dynamic friction and restitution after `v = (p − x)/h`.
+
+pub mod collider;
+pub(crate) mod contact;
+
+pub use collider::{Collider, Shape};
+pub(crate) use contact::{generate, project, velocity_pass, Contacts};

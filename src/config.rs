@@ -1,0 +1,140 @@
+//! World configuration: every field with its unit and default.
+
+use crate::constants::{MAX_ITERATIONS, MAX_SUBSTEPS};
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use crate::real::Real;
+
+/// How a world steps. `Default` gives the documented defaults; the fields are
+/// public so a `const` config can be written out for a `static` world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldConfig<R> {
+    /// Gravity acceleration, m/s². Default `(0, -9.81, 0)` (y is up).
+    pub gravity: Vec3<R>,
+    /// Time step of one call to [`crate::World::step`], s. Default `1/60`.
+    /// Must be positive and finite.
+    pub dt: R,
+    /// Substeps per step, `1..=64` [SMALL]. Default `4`. The substep is
+    /// `h = dt / substeps`.
+    pub substeps: u32,
+    /// Gauss-Seidel passes over all constraints per substep, `1..=64`.
+    /// Default `2`.
+    pub iterations: u32,
+    /// Global linear damping: the fraction of velocity removed per step,
+    /// `[0, 1]`. Default `0`. Applied per substep as `1 − (1 − d)^(1/substeps)`
+    /// so that it does not depend on the substep count.
+    pub damping: R,
+    /// Default static friction coefficient μ_s for contacts, `≥ 0`. Default `0.5`.
+    pub static_friction: R,
+    /// Default dynamic (kinetic) friction coefficient μ_d, `≥ 0`. Default `0.4`.
+    pub dynamic_friction: R,
+    /// Default restitution e, `[0, 1]`. Default `0`.
+    pub restitution: R,
+    /// Whether particles collide with each other (self-collision). Default `true`.
+    pub particle_collisions: bool,
+    /// Speeds are clamped to this after every substep, m/s, `> 0`. Default
+    /// `1000`. Keeps a bad input from running away and, for fixed point, keeps
+    /// `h·v` well inside the representable range.
+    pub max_speed: R,
+    /// Positions are clamped to the cube `[-b, b]³`, m, `> 0`. Default `10000`
+    /// (well inside Q16.16's ±32768).
+    pub bounds: R,
+}
+
+impl<R: Real> Default for WorldConfig<R> {
+    fn default() -> Self {
+        Self {
+            gravity: Vec3::new(R::ZERO, R::from_ratio(-981, 100), R::ZERO),
+            dt: R::from_ratio(1, 60),
+            substeps: 4,
+            iterations: 2,
+            damping: R::ZERO,
+            static_friction: R::from_ratio(1, 2),
+            dynamic_friction: R::from_ratio(2, 5),
+            restitution: R::ZERO,
+            particle_collisions: true,
+            max_speed: R::from_int(1000),
+            bounds: R::from_int(10_000),
+        }
+    }
+}
+
+impl<R: Real> WorldConfig<R> {
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<()> {
+        let finite = self.gravity.is_finite()
+            && self.dt.is_finite()
+            && self.damping.is_finite()
+            && self.static_friction.is_finite()
+            && self.dynamic_friction.is_finite()
+            && self.restitution.is_finite()
+            && self.max_speed.is_finite()
+            && self.bounds.is_finite();
+        if !finite {
+            return Err(Error::NonFinite);
+        }
+        let ok = self.dt > R::ZERO
+            && (1..=MAX_SUBSTEPS).contains(&self.substeps)
+            && (1..=MAX_ITERATIONS).contains(&self.iterations)
+            && self.damping >= R::ZERO
+            && self.damping <= R::ONE
+            && self.static_friction >= R::ZERO
+            && self.dynamic_friction >= R::ZERO
+            && self.restitution >= R::ZERO
+            && self.restitution <= R::ONE
+            && self.max_speed > R::ZERO
+            && self.bounds > R::ZERO;
+        if ok {
+            Ok(())
+        } else {
+            Err(Error::InvalidConfig)
+        }
+    }
+    pub(crate) fn write_state<S: crate::state::StateSink>(&self, s: &mut S) {
+        s.put_vec3(self.gravity);
+        s.put_real(self.dt);
+        s.put_u32(self.substeps);
+        s.put_u32(self.iterations);
+        s.put_real(self.damping);
+        s.put_real(self.static_friction);
+        s.put_real(self.dynamic_friction);
+        s.put_real(self.restitution);
+        s.put_u8(self.particle_collisions as u8);
+        s.put_real(self.max_speed);
+        s.put_real(self.bounds);
+    }
+    /// The substep `h = dt / substeps`.
+    #[must_use]
+    pub fn substep(&self) -> R {
+        self.dt / R::from_int(self.substeps as i32)
+    }
+    /// Projection passes per step: `substeps × iterations`, the `n` of the
+    /// per-pass stiffness `k' = 1 − (1 − k)^(1/n)`.
+    #[must_use]
+    pub fn passes(&self) -> u32 {
+        self.substeps * self.iterations
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_config_is_valid_and_bad_fields_are_rejected() {
+        let c = WorldConfig::<f32>::default();
+        assert_eq!(c.validate(), Ok(()));
+        let bad = [
+            WorldConfig { dt: 0.0, ..c },
+            WorldConfig { substeps: 0, ..c },
+            WorldConfig { iterations: 65, ..c },
+            WorldConfig { damping: 1.5, ..c },
+            WorldConfig { restitution: -0.1, ..c },
+            WorldConfig { max_speed: 0.0, ..c },
+        ];
+        for b in bad {
+            assert_eq!(b.validate(), Err(Error::InvalidConfig), "{b:?}");
+        }
+        assert_eq!(WorldConfig { dt: f32::NAN, ..c }.validate(), Err(Error::NonFinite));
+    }
+}

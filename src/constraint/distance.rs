@@ -1,0 +1,109 @@
+//! Distance constraint `C = |p_a − p_b| − d` [PBD07 §3.3], with unilateral
+//! variants: a rope (`C ≤ 0` allowed: only stretching is corrected) and a
+//! strut (only compression is corrected).
+
+use super::{Outcome, Solve, SolveCtx, Stiffness};
+use crate::constants::degenerate_length;
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use crate::real::Real;
+use crate::state::StateSink;
+
+/// Which side of the rest length is enforced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum DistanceKind {
+    /// `|p_a − p_b| = d` (a stick).
+    Equal = 0,
+    /// `|p_a − p_b| ≤ d` (a rope: slack allowed).
+    MaxLength = 1,
+    /// `|p_a − p_b| ≥ d` (a strut: may stretch, not shrink).
+    MinLength = 2,
+}
+
+/// Keeps two particles at a distance (or within / beyond it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Distance<R> {
+    pub(crate) a: u32,
+    pub(crate) b: u32,
+    pub(crate) rest: R,
+    pub(crate) kind: DistanceKind,
+    pub(crate) solve: Solve<R>,
+}
+
+impl<R: Real> Distance<R> {
+    /// A distance constraint between particle slots `a` and `b` with rest
+    /// length `rest ≥ 0`, for a world doing `passes` projection passes per step.
+    pub(crate) fn new(
+        a: u32,
+        b: u32,
+        rest: R,
+        kind: DistanceKind,
+        stiffness: Stiffness<R>,
+        passes: u32,
+    ) -> Result<Self> {
+        if a == b {
+            return Err(Error::DuplicateParticle);
+        }
+        if !rest.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        if rest < R::ZERO {
+            return Err(Error::InvalidSize);
+        }
+        Ok(Self { a, b, rest, kind, solve: Solve::new(stiffness, passes)? })
+    }
+
+    /// The rest length, m.
+    #[must_use]
+    pub fn rest_length(&self) -> R {
+        self.rest
+    }
+    /// Which side is enforced.
+    #[must_use]
+    pub fn kind(&self) -> DistanceKind {
+        self.kind
+    }
+
+    /// `∇_a C = n = (p_a − p_b)/|p_a − p_b|`, `∇_b C = −n`, so
+    /// `Δp_a = −s w_a n`, `Δp_b = +s w_b n` with `s = k' C / (w_a + w_b)`.
+    #[inline]
+    pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
+        let (a, b) = (self.a as usize, self.b as usize);
+        let (wa, wb) = (w[a], w[b]);
+        let wsum = wa + wb;
+        if wsum == R::ZERO {
+            return Outcome::Done;
+        }
+        let d = p[a] - p[b];
+        let len = d.length();
+        let c = len - self.rest;
+        let active = match self.kind {
+            DistanceKind::Equal => true,
+            DistanceKind::MaxLength => c > R::ZERO,
+            DistanceKind::MinLength => c < R::ZERO,
+        };
+        if !active {
+            return Outcome::Done;
+        }
+        if len <= degenerate_length::<R>() {
+            // Coincident particles: no direction to push along.
+            return Outcome::Degenerate;
+        }
+        let Some(s) = self.solve.multiplier(c, wsum, ctx.inv_h2) else {
+            return Outcome::Degenerate;
+        };
+        let n = d * len.recip();
+        p[a] -= n * (s * wa);
+        p[b] += n * (s * wb);
+        Outcome::Done
+    }
+
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        s.put_u32(self.a);
+        s.put_u32(self.b);
+        s.put_real(self.rest);
+        s.put_u8(self.kind as u8);
+        self.solve.write_state(s);
+    }
+}

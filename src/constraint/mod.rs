@@ -1,0 +1,238 @@
+//! Constraint kinds, one file each, and the dispatch over them.
+//!
+//! Every kind has the same shape (after Box2D's joints): a plain data struct,
+//! a constructor `new(...)` that validates, and `project(...)`, which moves
+//! predicted positions once. [`Constraint`] is the enum the world stores; one
+//! `match` dispatches, no trait objects.
+//!
+//! Solve order: the world projects constraints in slot order (see
+//! [`crate::handle`]), then contacts in the order they were generated.
+
+pub mod attachment;
+pub mod bending;
+pub mod distance;
+pub mod volume;
+
+pub use attachment::Attachment;
+pub use bending::Bending;
+pub use distance::{Distance, DistanceKind};
+pub use volume::Volume;
+
+use crate::constants::min_denominator;
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use crate::real::{per_pass_stiffness, Real};
+use crate::state::StateSink;
+
+/// How stiff a constraint is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stiffness<R> {
+    /// PBD stiffness `k ∈ [0, 1]`: the fraction of the error removed per
+    /// *step*. The solver applies `k' = 1 − (1 − k)^(1/n)` per pass, with
+    /// `n = substeps × iterations`, so the result does not depend on `n`
+    /// [PBD07 §3.3]. `1` is rigid.
+    Pbd(R),
+    /// XPBD compliance `α ≥ 0` (inverse stiffness, in units of the
+    /// constraint per newton: m/N for distances) [XPBD]; `0` is rigid.
+    /// Only with the `xpbd` feature.
+    #[cfg(feature = "xpbd")]
+    Compliance(R),
+}
+
+impl<R: Real> Stiffness<R> {
+    /// Rigid PBD (`k = 1`).
+    pub const RIGID: Self = Stiffness::Pbd(R::ONE);
+
+    pub(crate) fn validate(&self) -> Result<()> {
+        match *self {
+            Stiffness::Pbd(k) => {
+                if !k.is_finite() {
+                    Err(Error::NonFinite)
+                } else if k < R::ZERO || k > R::ONE {
+                    Err(Error::InvalidStiffness)
+                } else {
+                    Ok(())
+                }
+            }
+            #[cfg(feature = "xpbd")]
+            Stiffness::Compliance(a) => {
+                if !a.is_finite() {
+                    Err(Error::NonFinite)
+                } else if a < R::ZERO {
+                    Err(Error::InvalidStiffness)
+                } else {
+                    Ok(())
+                }
+            }
+        }
+    }
+}
+
+/// The solver-side stiffness state shared by every constraint kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Solve<R> {
+    /// What the user asked for.
+    pub(crate) model: Stiffness<R>,
+    /// Per-pass PBD stiffness `k'` for the world's current pass count.
+    pub(crate) k_pass: R,
+    /// XPBD Lagrange multiplier, reset to 0 at every substep.
+    #[cfg(feature = "xpbd")]
+    pub(crate) lambda: R,
+}
+
+impl<R: Real> Solve<R> {
+    pub(crate) fn new(model: Stiffness<R>, passes: u32) -> Result<Self> {
+        model.validate()?;
+        let mut s = Self {
+            model,
+            k_pass: R::ONE,
+            #[cfg(feature = "xpbd")]
+            lambda: R::ZERO,
+        };
+        s.refresh(passes);
+        Ok(s)
+    }
+    /// Recomputes `k'` for `passes` projection passes per step.
+    pub(crate) fn refresh(&mut self, passes: u32) {
+        self.k_pass = match self.model {
+            Stiffness::Pbd(k) => per_pass_stiffness(k, passes),
+            #[cfg(feature = "xpbd")]
+            Stiffness::Compliance(_) => R::ONE,
+        };
+    }
+    /// The scalar `s` of one projection, `Δxᵢ = −s wᵢ ∇ᵢC`, for a constraint
+    /// value `c` and `denom = Σ wⱼ |∇ⱼC|²`; `None` when `denom` is ~0.
+    ///
+    /// PBD: `s = k' c / denom`. XPBD: `Δλ = (−c − α̃λ)/(denom + α̃)`,
+    /// `λ += Δλ`, `s = −Δλ` with `α̃ = α / h²`.
+    #[inline]
+    pub(crate) fn multiplier(&mut self, c: R, denom: R, _inv_h2: R) -> Option<R> {
+        match self.model {
+            Stiffness::Pbd(_) => {
+                if denom <= min_denominator::<R>() {
+                    return None;
+                }
+                let s = self.k_pass * c / denom;
+                if s.is_finite() {
+                    Some(s)
+                } else {
+                    None
+                }
+            }
+            #[cfg(feature = "xpbd")]
+            Stiffness::Compliance(alpha) => {
+                let at = alpha * _inv_h2;
+                let d = denom + at;
+                if d <= min_denominator::<R>() {
+                    return None;
+                }
+                let dl = (-c - at * self.lambda) / d;
+                if !dl.is_finite() {
+                    return None;
+                }
+                self.lambda += dl;
+                Some(-dl)
+            }
+        }
+    }
+    #[cfg_attr(not(feature = "xpbd"), allow(dead_code))]
+    pub(crate) fn reset_lambda(&mut self) {
+        #[cfg(feature = "xpbd")]
+        {
+            self.lambda = R::ZERO;
+        }
+    }
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        match self.model {
+            Stiffness::Pbd(k) => {
+                s.put_u8(0);
+                s.put_real(k);
+            }
+            #[cfg(feature = "xpbd")]
+            Stiffness::Compliance(a) => {
+                s.put_u8(1);
+                s.put_real(a);
+            }
+        }
+    }
+}
+
+/// What a projection reports back to the step statistics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Outcome {
+    /// Applied (or nothing to do).
+    Done,
+    /// Skipped: the gradient was degenerate (coincident or collapsed particles).
+    Degenerate,
+}
+
+/// Per-substep values every projection needs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SolveCtx<R> {
+    /// `1 / h²` (XPBD's `α̃ = α / h²`).
+    pub(crate) inv_h2: R,
+}
+
+/// A constraint stored in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Constraint<R> {
+    /// See [`Distance`].
+    Distance(Distance<R>),
+    /// See [`Attachment`].
+    Attachment(Attachment<R>),
+    /// See [`Bending`].
+    Bending(Bending<R>),
+    /// See [`Volume`].
+    Volume(Volume<R>),
+}
+
+impl<R: Real> Constraint<R> {
+    /// One projection on the predicted positions `p` with inverse masses `w`.
+    #[inline]
+    pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
+        match self {
+            Constraint::Distance(c) => c.project(p, w, ctx),
+            Constraint::Attachment(c) => c.project(p, w, ctx),
+            Constraint::Bending(c) => c.project(p, w, ctx),
+            Constraint::Volume(c) => c.project(p, w, ctx),
+        }
+    }
+    /// The particle slot indices the constraint reads, and how many.
+    #[must_use]
+    pub fn particle_indices(&self) -> ([u32; 4], usize) {
+        match self {
+            Constraint::Distance(c) => ([c.a, c.b, 0, 0], 2),
+            Constraint::Attachment(c) => ([c.a, 0, 0, 0], 1),
+            Constraint::Bending(c) => (c.idx, 4),
+            Constraint::Volume(c) => (c.idx, 4),
+        }
+    }
+    pub(crate) fn solve_mut(&mut self) -> &mut Solve<R> {
+        match self {
+            Constraint::Distance(c) => &mut c.solve,
+            Constraint::Attachment(c) => &mut c.solve,
+            Constraint::Bending(c) => &mut c.solve,
+            Constraint::Volume(c) => &mut c.solve,
+        }
+    }
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        match self {
+            Constraint::Distance(c) => {
+                s.put_u8(1);
+                c.write_state(s);
+            }
+            Constraint::Attachment(c) => {
+                s.put_u8(2);
+                c.write_state(s);
+            }
+            Constraint::Bending(c) => {
+                s.put_u8(3);
+                c.write_state(s);
+            }
+            Constraint::Volume(c) => {
+                s.put_u8(4);
+                c.write_state(s);
+            }
+        }
+    }
+}

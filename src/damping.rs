@@ -1,0 +1,83 @@
+//! Damping: global linear damping, and the rigid-mode-preserving damping of
+//! [PBD07 §3.5] for groups of particles.
+
+use crate::constants::DAMPING_GROUPS;
+use crate::math::{Mat3, Vec3};
+use crate::particle::{Particles, ALIVE};
+use crate::real::Real;
+
+/// `v ← v (1 − k)` for every particle with finite mass.
+pub(crate) fn global<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: R) {
+    if k == R::ZERO {
+        return;
+    }
+    let s = R::ONE - k;
+    for i in 0..ps.len() {
+        if ps.w[i] != R::ZERO {
+            ps.v[i] *= s;
+        }
+    }
+}
+
+/// For every group `g` with `k_g > 0`: removes the fraction `k_g` of each
+/// particle's velocity relative to the group's rigid motion
+/// `v_cm + ω × rᵢ`, where `ω = I⁻¹ L` from the group's angular momentum
+/// `L = Σ rᵢ × mᵢ vᵢ` and inertia `I = Σ mᵢ [rᵢ]× [rᵢ]×ᵀ`. Rigid motion
+/// (translation and rotation) is untouched; only deformation is damped.
+/// Infinite-mass particles neither contribute nor are changed.
+pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: &[R; DAMPING_GROUPS]) {
+    for (gi, &kg) in k.iter().enumerate() {
+        if kg == R::ZERO {
+            continue;
+        }
+        let g = gi as u8 + 1;
+        let member =
+            |ps: &Particles<R, P>, i: usize| ps.flags[i] & ALIVE != 0 && ps.group[i] == g && ps.w[i] != R::ZERO;
+        // Centre of mass and its velocity.
+        let mut m_sum = R::ZERO;
+        let mut x_cm = Vec3::ZERO;
+        let mut v_cm = Vec3::ZERO;
+        for i in 0..ps.len() {
+            if member(ps, i) {
+                let m = ps.w[i].recip();
+                m_sum += m;
+                x_cm += ps.x[i] * m;
+                v_cm += ps.v[i] * m;
+            }
+        }
+        if m_sum <= R::ZERO {
+            continue;
+        }
+        let inv_m = m_sum.recip();
+        x_cm = x_cm * inv_m;
+        v_cm = v_cm * inv_m;
+        // Angular momentum and inertia about the centre of mass.
+        let mut l = Vec3::ZERO;
+        let mut inertia = Mat3::ZERO;
+        for i in 0..ps.len() {
+            if member(ps, i) {
+                let m = ps.w[i].recip();
+                let r = ps.x[i] - x_cm;
+                l += r.cross(ps.v[i] * m);
+                let rt = Mat3::skew(r);
+                inertia = inertia + rt.mul_mat3(&rt.transpose()).mul_scalar(m);
+            }
+        }
+        // A collinear (or single-particle) group has a singular inertia:
+        // then only the translation is preserved.
+        let omega = match inertia.inverse_checked(R::TINY) {
+            Some(inv) => inv.mul_vec3(l),
+            None => Vec3::ZERO,
+        };
+        if !omega.is_finite() {
+            continue;
+        }
+        for i in 0..ps.len() {
+            if member(ps, i) {
+                let r = ps.x[i] - x_cm;
+                let dv = v_cm + omega.cross(r) - ps.v[i];
+                ps.v[i] += dv * kg;
+            }
+        }
+    }
+}

@@ -1,0 +1,174 @@
+//! Generational handles and the slot storage behind them.
+//!
+//! A handle is `Copy`: an index plus the generation of the slot when the item
+//! was inserted. Removing an item bumps its slot's generation, so an old
+//! handle is rejected with [`Error::StaleHandle`] instead of reaching a new
+//! item that reused the slot.
+//!
+//! Order: items live in slots `0..high_water`. Every solver loop visits them
+//! in slot order, skipping empty slots. A new item takes the lowest free slot
+//! (or the next new slot at the end), so the solve order after any sequence of
+//! insertions and removals is fully determined by that sequence.
+
+use crate::error::{Error, Result};
+use heapless::Vec;
+
+macro_rules! handle_type {
+    ($(#[$m:meta])* $name:ident) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub struct $name {
+            pub(crate) index: u32,
+            pub(crate) generation: u32,
+        }
+        impl $name {
+            /// The slot index (also the position in solve order).
+            #[must_use]
+            pub const fn index(self) -> u32 {
+                self.index
+            }
+            /// The slot generation this handle was issued for.
+            #[must_use]
+            pub const fn generation(self) -> u32 {
+                self.generation
+            }
+        }
+    };
+}
+
+handle_type!(
+    /// A particle in a [`crate::World`].
+    ParticleHandle
+);
+handle_type!(
+    /// A constraint in a [`crate::World`].
+    ConstraintHandle
+);
+handle_type!(
+    /// A static collider in a [`crate::World`].
+    ColliderHandle
+);
+
+/// One slot: the item (if alive) and its generation.
+#[derive(Clone, Debug)]
+pub(crate) struct Slot<T> {
+    pub(crate) generation: u32,
+    pub(crate) item: Option<T>,
+}
+
+/// Fixed-capacity generational storage, iterated in slot order.
+#[derive(Clone, Debug)]
+pub(crate) struct Slots<T, const N: usize> {
+    slots: Vec<Slot<T>, N>,
+    live: u32,
+}
+
+impl<T, const N: usize> Slots<T, N> {
+    pub(crate) const fn new() -> Self {
+        Self { slots: Vec::new(), live: 0 }
+    }
+    /// Number of live items.
+    pub(crate) fn len(&self) -> usize {
+        self.live as usize
+    }
+    /// The slot index the next insertion would use, if any.
+    pub(crate) fn next_free(&self) -> Option<usize> {
+        if let Some(i) = self.slots.iter().position(|s| s.item.is_none()) {
+            return Some(i);
+        }
+        if self.slots.len() < N {
+            Some(self.slots.len())
+        } else {
+            None
+        }
+    }
+    /// Inserts into the lowest free slot; returns (index, generation).
+    pub(crate) fn insert(&mut self, item: T) -> Result<(u32, u32)> {
+        let i = self.next_free().ok_or(Error::CapacityFull)?;
+        if i == self.slots.len() {
+            self.slots.push(Slot { generation: 0, item: Some(item) }).map_err(|_| Error::CapacityFull)?;
+        } else {
+            self.slots[i].item = Some(item);
+        }
+        self.live += 1;
+        Ok((i as u32, self.slots[i].generation))
+    }
+    /// Checks that (index, generation) names a live item.
+    pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
+        let s = self.slots.get(index as usize).ok_or(Error::InvalidHandle)?;
+        if s.generation != generation || s.item.is_none() {
+            return Err(Error::StaleHandle);
+        }
+        Ok(index as usize)
+    }
+    pub(crate) fn get(&self, index: u32, generation: u32) -> Result<&T> {
+        let i = self.check(index, generation)?;
+        self.slots[i].item.as_ref().ok_or(Error::StaleHandle)
+    }
+    pub(crate) fn get_mut(&mut self, index: u32, generation: u32) -> Result<&mut T> {
+        let i = self.check(index, generation)?;
+        self.slots[i].item.as_mut().ok_or(Error::StaleHandle)
+    }
+    /// Removes the item; its slot's generation is bumped (wrapping).
+    pub(crate) fn remove(&mut self, index: u32, generation: u32) -> Result<T> {
+        let i = self.check(index, generation)?;
+        let s = &mut self.slots[i];
+        let item = s.item.take().ok_or(Error::StaleHandle)?;
+        s.generation = s.generation.wrapping_add(1);
+        self.live -= 1;
+        Ok(item)
+    }
+    /// Removes by slot index only (internal cascades).
+    pub(crate) fn remove_at(&mut self, i: usize) -> Option<T> {
+        let s = self.slots.get_mut(i)?;
+        let item = s.item.take()?;
+        s.generation = s.generation.wrapping_add(1);
+        self.live -= 1;
+        Some(item)
+    }
+    /// All slots (live and empty) in slot order.
+    pub(crate) fn slots(&self) -> &[Slot<T>] {
+        &self.slots
+    }
+    /// All slots, mutable, in slot order.
+    pub(crate) fn slots_mut(&mut self) -> &mut [Slot<T>] {
+        &mut self.slots
+    }
+    /// Live items with their slot index and generation, in slot order.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = (u32, u32, &T)> {
+        self.slots.iter().enumerate().filter_map(|(i, s)| s.item.as_ref().map(|t| (i as u32, s.generation, t)))
+    }
+    /// Live items, mutable, in slot order.
+    pub(crate) fn iter_mut(&mut self) -> impl Iterator<Item = &mut T> {
+        self.slots.iter_mut().filter_map(|s| s.item.as_mut())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stale_handle_is_rejected_after_slot_reuse() {
+        let mut s: Slots<u8, 4> = Slots::new();
+        let (a, ga) = s.insert(1).unwrap();
+        let (b, _) = s.insert(2).unwrap();
+        assert_eq!((a, b), (0, 1));
+        s.remove(a, ga).unwrap();
+        assert_eq!(s.get(a, ga), Err(Error::StaleHandle));
+        let (c, gc) = s.insert(3).unwrap();
+        assert_eq!(c, 0, "the lowest free slot is reused");
+        assert_ne!(gc, ga);
+        assert_eq!(s.get(c, gc), Ok(&3));
+        assert_eq!(s.get(9, 0), Err(Error::InvalidHandle));
+    }
+
+    #[test]
+    fn insert_into_full_storage_is_an_error() {
+        let mut s: Slots<u8, 2> = Slots::new();
+        s.insert(1).unwrap();
+        s.insert(2).unwrap();
+        assert_eq!(s.insert(3), Err(Error::CapacityFull));
+        assert_eq!(s.len(), 2);
+    }
+}

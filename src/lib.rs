@@ -1,0 +1,72 @@
+//! # smolpbd
+//!
+//! Allocation-free, deterministic Position-Based Dynamics [PBD07] for
+//! `no_std` targets: particles, distance / attachment / bending / volume
+//! constraints, static colliders and particle self-collision, with
+//! fixed-capacity storage and the same bits on every target.
+//!
+//! ```
+//! use smolpbd::{World, WorldConfig, ParticleDesc, Stiffness, DistanceKind, Vec3};
+//!
+//! // 8 particles, 8 constraints, 16 contacts per substep, 8 colliders.
+//! let mut world: World<f32, 8, 8, 16> = World::new(WorldConfig::default());
+//! let pin = world.add_particle(ParticleDesc::new(Vec3::new(0.0, 2.0, 0.0)).fixed()).unwrap();
+//! let bob = world.add_particle(ParticleDesc::new(Vec3::new(1.0, 2.0, 0.0)).with_mass(0.5)).unwrap();
+//! world.add_distance(pin, bob, DistanceKind::Equal, Stiffness::RIGID).unwrap();
+//! for _ in 0..60 {
+//!     world.step().unwrap();
+//! }
+//! // The pendulum swung down and kept its length.
+//! let p = world.position(bob).unwrap();
+//! assert!(p.y < 2.0);
+//! assert!(((p - Vec3::new(0.0, 2.0, 0.0)).length() - 1.0).abs() < 1e-3);
+//! // The state hash is the same on every target for the same calls.
+//! let _h: u64 = world.state_hash();
+//! ```
+//!
+//! ## The determinism contract
+//! The same crate version, given the same sequence of API calls with the same
+//! arguments, produces bit-identical state (and [`World::state_hash`]) on
+//! every supported target, in debug and release: all loops run in slot
+//! order, the broadphase emits pairs in one canonical order, no fused
+//! multiply-add, no FPU mode changes, sqrt and trigonometry come from the
+//! pinned `libm`, −0 is canonicalised before hashing, and NaN never enters
+//! the state (non-finite input is rejected; degenerate corrections are
+//! skipped and counted in [`StepStats`]).
+//!
+//! ## References
+//! [PBD07] Müller et al., *Position Based Dynamics*, 2007.
+//! [SMALL] Macklin et al., *Small Steps in Physics Simulation*, 2019.
+//! [XPBD] Macklin et al., *XPBD*, 2016.
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+#![allow(clippy::too_many_arguments)]
+
+pub mod collision;
+pub mod config;
+pub mod constants;
+pub mod constraint;
+mod damping;
+pub mod error;
+pub mod handle;
+pub mod math;
+pub mod particle;
+pub mod real;
+pub mod scenes;
+pub(crate) mod state;
+pub mod stats;
+mod step;
+pub mod world;
+
+pub use collision::{Collider, Shape};
+pub use config::WorldConfig;
+pub use constraint::{Constraint, DistanceKind, Stiffness};
+pub use error::{Error, Result};
+pub use handle::{ColliderHandle, ConstraintHandle, ParticleHandle};
+pub use math::{Mat3, Quat, Vec3};
+pub use particle::ParticleDesc;
+pub use real::{Real, ScalarKind};
+pub use stats::StepStats;
+pub use world::World;

@@ -1,0 +1,194 @@
+//! A quaternion generic over the scalar, with glam's names.
+//!
+//! Convention: `(x, y, z, w)` with `w` the scalar part; a unit quaternion `q`
+//! rotates `v` as `q v q*`. Products compose right to left like matrices:
+//! `(a * b).mul_vec3(v) == a.mul_vec3(b.mul_vec3(v))`.
+
+use super::{Mat3, Vec3};
+use crate::real::Real;
+use core::ops::Mul;
+
+/// A quaternion `x i + y j + z k + w`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quat<R> {
+    /// i component.
+    pub x: R,
+    /// j component.
+    pub y: R,
+    /// k component.
+    pub z: R,
+    /// Scalar component.
+    pub w: R,
+}
+
+impl<R: Real> Default for Quat<R> {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl<R: Real> Quat<R> {
+    /// The identity rotation.
+    pub const IDENTITY: Self = Self { x: R::ZERO, y: R::ZERO, z: R::ZERO, w: R::ONE };
+
+    /// A quaternion from its components (not normalised).
+    #[inline]
+    #[must_use]
+    pub const fn from_xyzw(x: R, y: R, z: R, w: R) -> Self {
+        Self { x, y, z, w }
+    }
+    /// The rotation by `angle` radians about the unit vector `axis`.
+    /// A zero axis gives the identity.
+    #[must_use]
+    pub fn from_axis_angle(axis: Vec3<R>, angle: R) -> Self {
+        let a = axis.normalize_or_zero();
+        if a == Vec3::ZERO {
+            return Self::IDENTITY;
+        }
+        let (s, c) = (angle * R::HALF).sin_cos();
+        Self::from_xyzw(a.x * s, a.y * s, a.z * s, c)
+    }
+    /// The vector part `(x, y, z)`.
+    #[inline]
+    #[must_use]
+    pub fn xyz(self) -> Vec3<R> {
+        Vec3::new(self.x, self.y, self.z)
+    }
+    /// The conjugate `(-x, -y, -z, w)`: the inverse of a unit quaternion.
+    #[inline]
+    #[must_use]
+    pub fn conjugate(self) -> Self {
+        Self::from_xyzw(-self.x, -self.y, -self.z, self.w)
+    }
+    /// Four-component dot product.
+    #[inline]
+    #[must_use]
+    pub fn dot(self, o: Self) -> R {
+        self.x * o.x + self.y * o.y + self.z * o.z + self.w * o.w
+    }
+    /// |q|².
+    #[inline]
+    #[must_use]
+    pub fn length_squared(self) -> R {
+        self.dot(self)
+    }
+    /// |q|.
+    #[inline]
+    #[must_use]
+    pub fn length(self) -> R {
+        self.length_squared().sqrt()
+    }
+    /// The unit quaternion along `self`, or the identity if `self` is
+    /// (nearly) zero, so it never produces NaN.
+    #[must_use]
+    pub fn normalize(self) -> Self {
+        let l = self.length();
+        if l > R::EPSILON {
+            let s = l.recip();
+            Self::from_xyzw(self.x * s, self.y * s, self.z * s, self.w * s)
+        } else {
+            Self::IDENTITY
+        }
+    }
+    /// Component-wise sum (used by the integrator `q += h/2 [ω,0] q`).
+    #[inline]
+    #[must_use]
+    pub fn add(self, o: Self) -> Self {
+        Self::from_xyzw(self.x + o.x, self.y + o.y, self.z + o.z, self.w + o.w)
+    }
+    /// Every component scaled by `s`.
+    #[inline]
+    #[must_use]
+    pub fn scale(self, s: R) -> Self {
+        Self::from_xyzw(self.x * s, self.y * s, self.z * s, self.w * s)
+    }
+    /// Rotates `v` by this (unit) quaternion: `v + 2w (u×v) + 2 u×(u×v)`.
+    #[inline]
+    #[must_use]
+    pub fn mul_vec3(self, v: Vec3<R>) -> Vec3<R> {
+        let u = self.xyz();
+        let t = u.cross(v) * R::TWO;
+        v + t * self.w + u.cross(t)
+    }
+    /// The rotation matrix of this (unit) quaternion.
+    #[must_use]
+    pub fn to_mat3(self) -> Mat3<R> {
+        let (x, y, z, w) = (self.x, self.y, self.z, self.w);
+        let two = R::TWO;
+        let (xx, yy, zz) = (x * x, y * y, z * z);
+        let (xy, xz, yz) = (x * y, x * z, y * z);
+        let (wx, wy, wz) = (w * x, w * y, w * z);
+        Mat3::from_cols(
+            Vec3::new(R::ONE - two * (yy + zz), two * (xy + wz), two * (xz - wy)),
+            Vec3::new(two * (xy - wz), R::ONE - two * (xx + zz), two * (yz + wx)),
+            Vec3::new(two * (xz + wy), two * (yz - wx), R::ONE - two * (xx + yy)),
+        )
+    }
+    /// Whether every component is finite.
+    #[inline]
+    #[must_use]
+    pub fn is_finite(self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.z.is_finite() && self.w.is_finite()
+    }
+}
+
+impl<R: Real> Mul for Quat<R> {
+    type Output = Self;
+    /// Hamilton product.
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Self::from_xyzw(
+            self.w * o.x + self.x * o.w + self.y * o.z - self.z * o.y,
+            self.w * o.y - self.x * o.z + self.y * o.w + self.z * o.x,
+            self.w * o.z + self.x * o.y - self.y * o.x + self.z * o.w,
+            self.w * o.w - self.x * o.x - self.y * o.y - self.z * o.z,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    type Q = Quat<f32>;
+    type V = Vec3<f32>;
+
+    fn close(a: V, b: V, tol: f32) -> bool {
+        (a - b).length() <= tol
+    }
+
+    #[test]
+    fn axis_angle_rotations_match_hand_computed_table() {
+        let h = core::f32::consts::FRAC_PI_2;
+        // (axis, angle, v, R v)
+        let table = [
+            (V::Z, h, V::X, V::Y),
+            (V::X, h, V::Y, V::Z),
+            (V::Y, h, V::Z, V::X),
+            (V::Z, 2.0 * h, V::X, -V::X),
+            (V::new(1.0, 1.0, 1.0), 2.0 * core::f32::consts::FRAC_PI_3, V::X, V::Y),
+        ];
+        for (axis, angle, v, want) in table {
+            let q = Q::from_axis_angle(axis, angle);
+            assert!(close(q.mul_vec3(v), want, 1e-6), "{axis:?} {angle}");
+            assert!(close(q.to_mat3().mul_vec3(v), want, 1e-6));
+        }
+    }
+
+    #[test]
+    fn product_composes_like_matrices_and_conjugate_inverts() {
+        let a = Q::from_axis_angle(V::new(0.3, -1.0, 0.2), 0.7);
+        let b = Q::from_axis_angle(V::new(1.0, 0.5, 0.0), -1.3);
+        let v = V::new(0.2, -0.4, 1.1);
+        assert!(close((a * b).mul_vec3(v), a.mul_vec3(b.mul_vec3(v)), 1e-6));
+        assert!(close((a * a.conjugate()).xyz(), V::ZERO, 1e-6));
+        assert!(((a * a.conjugate()).w - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn normalize_of_zero_is_identity() {
+        assert_eq!(Q::from_xyzw(0.0, 0.0, 0.0, 0.0).normalize(), Q::IDENTITY);
+        let q = Q::from_xyzw(1.0, 2.0, 2.0, 4.0).normalize();
+        assert!((q.length() - 1.0).abs() < 1e-6);
+        assert_eq!(Q::from_axis_angle(V::ZERO, 1.0), Q::IDENTITY);
+    }
+}

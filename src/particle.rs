@@ -1,0 +1,251 @@
+//! Particles: the description users pass in, and the solver's storage.
+//!
+//! Storage is structure-of-arrays: the hot arrays the solver sweeps
+//! (predicted position `p`, velocity `v`, inverse mass `w`) are compact and
+//! separate from the cold ones (generation, group, kinematic target).
+
+use crate::constants::DAMPING_GROUPS;
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use crate::real::Real;
+use crate::state::StateSink;
+use heapless::Vec;
+
+/// Flag: the slot holds a live particle.
+pub(crate) const ALIVE: u8 = 1;
+/// Flag: a kinematic target was set for the coming step.
+pub(crate) const HAS_TARGET: u8 = 2;
+
+/// What a new particle looks like. Build with [`ParticleDesc::new`] and the
+/// `with_*` methods; [`crate::World::add_particle`] validates it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleDesc<R> {
+    /// Initial position, m.
+    pub position: Vec3<R>,
+    /// Initial velocity, m/s.
+    pub velocity: Vec3<R>,
+    /// Inverse mass, 1/kg; `0` = infinite mass (static, or kinematic when
+    /// moved by [`crate::World::set_kinematic_target`]). Default `1`.
+    pub inv_mass: R,
+    /// Collision radius, m, `≥ 0`. Default `0` (a point).
+    pub radius: R,
+    /// Rigid-mode damping group, `0..=16`; `0` = none. Default `0`.
+    pub group: u8,
+}
+
+impl<R: Real> ParticleDesc<R> {
+    /// A particle of mass 1 kg and radius 0 at rest at `position`.
+    #[must_use]
+    pub fn new(position: Vec3<R>) -> Self {
+        Self { position, velocity: Vec3::ZERO, inv_mass: R::ONE, radius: R::ZERO, group: 0 }
+    }
+    /// Sets the mass, kg. It must be positive and finite; anything else is
+    /// rejected by `add_particle` with [`Error::InvalidMass`] (a zero mass is
+    /// not "static": use [`ParticleDesc::fixed`] for that).
+    #[must_use]
+    pub fn with_mass(mut self, mass: R) -> Self {
+        self.inv_mass = if mass > R::ZERO && mass.is_finite() { mass.recip() } else { -R::ONE };
+        self
+    }
+    /// Sets the inverse mass, 1/kg (`0` = infinite mass).
+    #[must_use]
+    pub fn with_inv_mass(mut self, inv_mass: R) -> Self {
+        self.inv_mass = inv_mass;
+        self
+    }
+    /// Infinite mass: not moved by the solver, only by the user.
+    #[must_use]
+    pub fn fixed(mut self) -> Self {
+        self.inv_mass = R::ZERO;
+        self
+    }
+    /// Sets the initial velocity, m/s.
+    #[must_use]
+    pub fn with_velocity(mut self, velocity: Vec3<R>) -> Self {
+        self.velocity = velocity;
+        self
+    }
+    /// Sets the collision radius, m.
+    #[must_use]
+    pub fn with_radius(mut self, radius: R) -> Self {
+        self.radius = radius;
+        self
+    }
+    /// Puts the particle in rigid-mode damping group `group` (`1..=16`).
+    #[must_use]
+    pub fn with_group(mut self, group: u8) -> Self {
+        self.group = group;
+        self
+    }
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.position.is_finite()
+            && self.velocity.is_finite()
+            && self.inv_mass.is_finite()
+            && self.radius.is_finite())
+        {
+            return Err(Error::NonFinite);
+        }
+        if self.inv_mass < R::ZERO {
+            return Err(Error::InvalidMass);
+        }
+        if self.radius < R::ZERO {
+            return Err(Error::InvalidSize);
+        }
+        if self.group as usize > DAMPING_GROUPS {
+            return Err(Error::InvalidConfig);
+        }
+        Ok(())
+    }
+}
+
+/// Structure-of-arrays particle storage; slots `0..len()` (live or dead).
+#[derive(Clone, Debug)]
+pub(crate) struct Particles<R, const P: usize> {
+    /// Position at the start of the substep (after the step: the state).
+    pub(crate) x: Vec<Vec3<R>, P>,
+    /// Predicted position during a substep (scratch between substeps).
+    pub(crate) p: Vec<Vec3<R>, P>,
+    /// Velocity.
+    pub(crate) v: Vec<Vec3<R>, P>,
+    /// Inverse mass (0 for static, kinematic and dead slots).
+    pub(crate) w: Vec<R, P>,
+    /// Collision radius.
+    pub(crate) radius: Vec<R, P>,
+    /// External force accumulated for the coming step (cleared by `step`).
+    pub(crate) force: Vec<Vec3<R>, P>,
+    /// Kinematic target for the coming step (valid when `HAS_TARGET`).
+    pub(crate) target: Vec<Vec3<R>, P>,
+    /// Generation of the slot.
+    pub(crate) generation: Vec<u32, P>,
+    /// `ALIVE | HAS_TARGET` bits.
+    pub(crate) flags: Vec<u8, P>,
+    /// Rigid-mode damping group (0 = none).
+    pub(crate) group: Vec<u8, P>,
+    /// Number of live particles.
+    pub(crate) live: u32,
+}
+
+impl<R: Real, const P: usize> Particles<R, P> {
+    pub(crate) const fn new() -> Self {
+        Self {
+            x: Vec::new(),
+            p: Vec::new(),
+            v: Vec::new(),
+            w: Vec::new(),
+            radius: Vec::new(),
+            force: Vec::new(),
+            target: Vec::new(),
+            generation: Vec::new(),
+            flags: Vec::new(),
+            group: Vec::new(),
+            live: 0,
+        }
+    }
+    /// Number of slots in use (live and dead): the loop bound of the solver.
+    #[inline]
+    pub(crate) fn len(&self) -> usize {
+        self.x.len()
+    }
+    #[inline]
+    pub(crate) fn is_alive(&self, i: usize) -> bool {
+        self.flags[i] & ALIVE != 0
+    }
+    /// The slot (index) for a new particle: the lowest dead slot, else a new one.
+    pub(crate) fn next_free(&self) -> Option<usize> {
+        if let Some(i) = self.flags.iter().position(|f| f & ALIVE == 0) {
+            Some(i)
+        } else if self.len() < P {
+            Some(self.len())
+        } else {
+            None
+        }
+    }
+    /// Inserts a validated description; returns (index, generation).
+    pub(crate) fn insert(&mut self, d: &ParticleDesc<R>) -> Result<(u32, u32)> {
+        let i = self.next_free().ok_or(Error::CapacityFull)?;
+        if i == self.len() {
+            // All arrays have the same length and capacity, so if the first
+            // push succeeds they all do; `map_err` keeps this panic-free anyway.
+            self.x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.p.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.v.push(d.velocity).map_err(|_| Error::CapacityFull)?;
+            self.w.push(d.inv_mass).map_err(|_| Error::CapacityFull)?;
+            self.radius.push(d.radius).map_err(|_| Error::CapacityFull)?;
+            self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.target.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.generation.push(0).map_err(|_| Error::CapacityFull)?;
+            self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
+            self.group.push(d.group).map_err(|_| Error::CapacityFull)?;
+        } else {
+            self.x[i] = d.position;
+            self.p[i] = d.position;
+            self.v[i] = d.velocity;
+            self.w[i] = d.inv_mass;
+            self.radius[i] = d.radius;
+            self.force[i] = Vec3::ZERO;
+            self.target[i] = Vec3::ZERO;
+            self.flags[i] = ALIVE;
+            self.group[i] = d.group;
+        }
+        self.live += 1;
+        Ok((i as u32, self.generation[i]))
+    }
+    /// Checks a handle's (index, generation).
+    pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
+        let i = index as usize;
+        if i >= self.len() {
+            return Err(Error::InvalidHandle);
+        }
+        if self.generation[i] != generation || !self.is_alive(i) {
+            return Err(Error::StaleHandle);
+        }
+        Ok(i)
+    }
+    /// Kills slot `i`: zeroes its state so dead slots hash canonically.
+    pub(crate) fn kill(&mut self, i: usize) {
+        self.x[i] = Vec3::ZERO;
+        self.p[i] = Vec3::ZERO;
+        self.v[i] = Vec3::ZERO;
+        self.w[i] = R::ZERO;
+        self.radius[i] = R::ZERO;
+        self.force[i] = Vec3::ZERO;
+        self.target[i] = Vec3::ZERO;
+        self.flags[i] = 0;
+        self.group[i] = 0;
+        self.generation[i] = self.generation[i].wrapping_add(1);
+        self.live -= 1;
+    }
+    /// Writes the state of every slot, in slot order.
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        s.put_u32(self.len() as u32);
+        for i in 0..self.len() {
+            s.put_u32(self.generation[i]);
+            s.put_u8(self.flags[i]);
+            s.put_u8(self.group[i]);
+            s.put_vec3(self.x[i]);
+            s.put_vec3(self.v[i]);
+            s.put_real(self.w[i]);
+            s.put_real(self.radius[i]);
+            s.put_vec3(self.force[i]);
+            s.put_vec3(self.target[i]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn with_mass_rejects_zero_negative_and_nan_mass() {
+        let p = ParticleDesc::new(Vec3::<f32>::ZERO);
+        for m in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert_eq!(p.with_mass(m).validate(), Err(Error::InvalidMass), "mass {m}");
+        }
+        assert_eq!(p.with_mass(2.0).inv_mass, 0.5);
+        assert_eq!(p.fixed().validate(), Ok(()));
+        assert_eq!(p.with_radius(-1.0).validate(), Err(Error::InvalidSize));
+        assert_eq!(p.with_velocity(Vec3::new(f32::NAN, 0.0, 0.0)).validate(), Err(Error::NonFinite));
+    }
+}

@@ -1,0 +1,316 @@
+//! The scalar the whole solver is generic over.
+//!
+//! Every number the solver touches is an `R: Real`. The solver never writes
+//! `as f32`, never calls a platform math function and never compares with a
+//! partial order that could see a NaN: constants are built through the trait
+//! ([`Real::from_int`], [`Real::from_ratio`]), and `sqrt`, `recip`, `abs`,
+//! `min`, `max`, `clamp` go through it too. That is what lets the fixed-point
+//! scalar drop in with the same solver code.
+//!
+//! The `f32` implementation uses the pinned `libm` crate for everything that is
+//! not a correctly rounded IEEE-754 operation, so every target gets the same bits.
+
+use core::fmt::Debug;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// Which scalar a world runs on: part of the snapshot layout fingerprint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum ScalarKind {
+    /// IEEE-754 binary32 with `libm` for sqrt and transcendentals.
+    F32 = 1,
+    /// Signed Q16.16 fixed point on `i32`, saturating.
+    Q16_16 = 2,
+    /// Signed Q32.32 fixed point on `i64`, saturating.
+    Q32_32 = 3,
+}
+
+/// A deterministic real-number type: `f32` through `libm`, or fixed point.
+///
+/// Implementations must give the same bits for the same inputs on every
+/// target, never panic, and never produce NaN from the operations below when
+/// their documented preconditions hold (`sqrt` of a negative number returns
+/// zero; `recip` of zero returns [`Real::MAX`]).
+pub trait Real:
+    Copy
+    + Debug
+    + Default
+    + PartialEq
+    + PartialOrd
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+    + Send
+    + Sync
+    + 'static
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// 2.
+    const TWO: Self;
+    /// 1/2.
+    const HALF: Self;
+    /// The largest finite value.
+    const MAX: Self;
+    /// The smallest positive value that is not lost when added to 1
+    /// (machine epsilon for floats, one least significant bit for fixed point).
+    const EPSILON: Self;
+    /// The smallest magnitude a divisor may have: dividing a value of
+    /// ordinary size by anything larger stays finite (`1e-30` for `f32`, one
+    /// least significant bit for fixed point).
+    const TINY: Self;
+    /// Which scalar this is (snapshot fingerprint).
+    const KIND: ScalarKind;
+    /// Size of the bit pattern in bytes (4 or 8), for hashing and snapshots.
+    const BYTES: usize;
+
+    /// The integer `i`, saturated to the representable range.
+    fn from_int(i: i32) -> Self;
+    /// `num / den`, correctly rounded for floats, nearest for fixed point.
+    /// `den == 0` gives zero.
+    fn from_ratio(num: i32, den: i32) -> Self;
+    /// Conversion for presentation and tests only (rendering, reports).
+    /// The solver never converts through floats.
+    fn to_f64(self) -> f64;
+    /// Conversion from `f64` for set-up code on the host and tests; rounds to
+    /// nearest and saturates. Non-finite input gives zero.
+    fn from_f64(x: f64) -> Self;
+
+    /// Square root; a negative (or NaN) argument gives zero.
+    fn sqrt(self) -> Self;
+    /// `1 / self`; zero gives [`Real::MAX`].
+    fn recip(self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// Sine and cosine (set-up only: axis-angle, initial rotations).
+    fn sin_cos(self) -> (Self, Self);
+    /// Whether the value is finite (always true for fixed point).
+    fn is_finite(self) -> bool;
+
+    /// The canonical bit pattern, zero-extended to 64 bits: `-0.0` is
+    /// mapped to `+0.0` so that equal states hash equally.
+    fn to_bits(self) -> u64;
+    /// The value with this bit pattern (the low [`Real::BYTES`] bytes), or
+    /// `None` if it is not a finite value of this scalar.
+    fn from_bits(bits: u64) -> Option<Self>;
+
+    /// The smaller of two values (total: the first if equal).
+    #[inline]
+    #[must_use]
+    fn min(self, other: Self) -> Self {
+        if other < self {
+            other
+        } else {
+            self
+        }
+    }
+    /// The larger of two values (total: the first if equal).
+    #[inline]
+    #[must_use]
+    fn max(self, other: Self) -> Self {
+        if other > self {
+            other
+        } else {
+            self
+        }
+    }
+    /// `self` limited to `[lo, hi]` (`lo` wins if `lo > hi`).
+    #[inline]
+    #[must_use]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        self.min(hi).max(lo)
+    }
+    /// `sqrt(x² + y² + z²)`. Fixed-point scalars override this with wide
+    /// intermediates so that the squares cannot saturate.
+    #[inline]
+    #[must_use]
+    fn length3(x: Self, y: Self, z: Self) -> Self {
+        (x * x + y * y + z * z).sqrt()
+    }
+    /// `x^n` for a small non-negative integer `n` by repeated multiplication.
+    #[inline]
+    #[must_use]
+    fn powi(self, n: u32) -> Self {
+        let mut acc = Self::ONE;
+        let mut i = 0;
+        while i < n {
+            acc *= self;
+            i += 1;
+        }
+        acc
+    }
+}
+
+/// `1 − (1 − k)^(1/n)` for `k ∈ [0, 1]`: the per-pass stiffness that gives an
+/// overall stiffness `k` after `n` Gauss-Seidel passes [PBD07 §3.3].
+///
+/// Computed by bisection with only `*` and comparisons, so it is the same
+/// code (and, per scalar, the same bits) on every target. Set-up cost only.
+#[must_use]
+pub fn per_pass_stiffness<R: Real>(k: R, n: u32) -> R {
+    if n <= 1 || k >= R::ONE || k <= R::ZERO {
+        return k.clamp(R::ZERO, R::ONE);
+    }
+    let target = R::ONE - k; // find y in [0,1] with y^n = target
+    let mut lo = R::ZERO;
+    let mut hi = R::ONE;
+    // 40 halvings reach below the resolution of every supported scalar.
+    for _ in 0..40 {
+        let mid = (lo + hi) * R::HALF;
+        if mid.powi(n) > target {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    (R::ONE - (lo + hi) * R::HALF).clamp(R::ZERO, R::ONE)
+}
+
+impl Real for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const TWO: Self = 2.0;
+    const HALF: Self = 0.5;
+    const MAX: Self = f32::MAX;
+    const EPSILON: Self = f32::EPSILON;
+    const TINY: Self = 1e-30;
+    const KIND: ScalarKind = ScalarKind::F32;
+    const BYTES: usize = 4;
+
+    #[inline]
+    fn from_int(i: i32) -> Self {
+        i as f32
+    }
+    #[inline]
+    fn from_ratio(num: i32, den: i32) -> Self {
+        if den == 0 {
+            return 0.0;
+        }
+        // f64 division of two i32 is exact enough that the final rounding to
+        // f32 is correctly rounded in all but astronomically rare double-rounding
+        // cases, and it is the same IEEE operation on every target.
+        (num as f64 / den as f64) as f32
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+    #[inline]
+    fn from_f64(x: f64) -> Self {
+        if x.is_finite() {
+            let y = x as f32;
+            if y.is_finite() {
+                y
+            } else if x > 0.0 {
+                f32::MAX
+            } else {
+                f32::MIN
+            }
+        } else {
+            0.0
+        }
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        if self > 0.0 {
+            libm::sqrtf(self)
+        } else {
+            0.0
+        }
+    }
+    #[inline]
+    fn recip(self) -> Self {
+        if self == 0.0 {
+            f32::MAX
+        } else {
+            1.0 / self
+        }
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        libm::fabsf(self)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        libm::sincosf(self)
+    }
+    #[inline]
+    fn is_finite(self) -> bool {
+        f32::is_finite(self)
+    }
+    #[inline]
+    fn to_bits(self) -> u64 {
+        // `+ 0.0` maps -0.0 to +0.0 and leaves every other value unchanged.
+        (self + 0.0).to_bits() as u64
+    }
+    #[inline]
+    fn from_bits(bits: u64) -> Option<Self> {
+        let x = f32::from_bits(bits as u32);
+        if x.is_finite() {
+            Some(x)
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sqrt_of_negative_is_zero_and_exact_squares_are_exact() {
+        let table: [(f32, f32); 4] = [(4.0, 2.0), (0.0, 0.0), (-1.0, 0.0), (2.25, 1.5)];
+        for (x, want) in table {
+            assert_eq!(Real::sqrt(x), want, "sqrt({x})");
+        }
+        // A subnormal input (created on purpose: subnormals must not be flushed).
+        let tiny = 1e-40f32;
+        assert!(tiny > 0.0 && tiny < f32::MIN_POSITIVE);
+        let want = (tiny as f64).sqrt();
+        assert!(((Real::sqrt(tiny) as f64) - want).abs() <= want * 1e-7);
+    }
+
+    #[test]
+    fn signed_zero_is_canonical_in_bits() {
+        assert_eq!(Real::to_bits(-0.0f32), Real::to_bits(0.0f32));
+        assert_ne!(Real::to_bits(1.0f32), Real::to_bits(-1.0f32));
+    }
+
+    #[test]
+    fn from_bits_rejects_non_finite() {
+        assert_eq!(<f32 as Real>::from_bits(f32::NAN.to_bits() as u64), None);
+        assert_eq!(<f32 as Real>::from_bits(f32::INFINITY.to_bits() as u64), None);
+        assert_eq!(<f32 as Real>::from_bits(1.5f32.to_bits() as u64), Some(1.5));
+    }
+
+    #[test]
+    fn per_pass_stiffness_compounds_to_the_requested_stiffness() {
+        // (k, n): after n passes the remaining error is (1-k')^n = 1-k.
+        let table: [(f32, u32); 5] = [(0.5, 4), (0.1, 10), (0.9, 3), (0.01, 20), (0.999, 8)];
+        for (k, n) in table {
+            let kp = per_pass_stiffness(k, n);
+            let remaining = (1.0 - kp).powi(n as i32);
+            assert!((remaining - (1.0 - k)).abs() < 1e-5, "k={k} n={n} k'={kp}");
+        }
+        assert_eq!(per_pass_stiffness(1.0f32, 7), 1.0);
+        assert_eq!(per_pass_stiffness(0.0f32, 7), 0.0);
+        assert_eq!(per_pass_stiffness(0.3f32, 1), 0.3);
+    }
+
+    #[test]
+    fn from_ratio_and_division_by_zero() {
+        assert_eq!(<f32 as Real>::from_ratio(1, 4), 0.25);
+        assert_eq!(<f32 as Real>::from_ratio(-3, 2), -1.5);
+        assert_eq!(<f32 as Real>::from_ratio(1, 0), 0.0);
+        assert_eq!(Real::recip(0.0f32), f32::MAX);
+    }
+}

@@ -1,0 +1,80 @@
+//! The canonical scenes, built only through the public API.
+//!
+//! They are `no_std` like the rest of the crate, so the host harness, the
+//! tests, the WASM module and the firmware run exactly the same scenes. Each
+//! has a fixed frame count and a golden final hash per scalar.
+
+mod chain;
+
+use crate::error::Result;
+use crate::real::{Real, ScalarKind};
+
+pub use chain::ChainWorld;
+
+/// A canonical scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scene {
+    /// (a) A hanging chain of 32 particles pinned at one end, released at 45°.
+    Chain,
+}
+
+impl Scene {
+    /// Every scene, in harness order.
+    pub const ALL: &'static [Scene] = &[Scene::Chain];
+
+    /// Short name used by the harness and the firmware output.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Scene::Chain => "chain",
+        }
+    }
+    /// The scene with this name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|s| s.name() == name)
+    }
+    /// The canonical frame count (at 60 Hz).
+    #[must_use]
+    pub fn frames(self) -> u32 {
+        match self {
+            Scene::Chain => 300,
+        }
+    }
+}
+
+/// The golden final hash of `scene` after `scene.frames()` frames with
+/// `scalar`, if one is recorded.
+///
+/// Regenerate with `cargo run --release -- hashes` after an *intended*
+/// behaviour change, and say why in the commit message.
+#[must_use]
+pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
+    match (scene, scalar) {
+        _ => None,
+    }
+}
+
+/// Builds `scene` (on the stack), steps it `frames` times, calls
+/// `on_frame(frame, state_hash)` after every frame (1-based), and returns
+/// the final hash.
+pub fn run<R: Real>(scene: Scene, frames: u32, on_frame: &mut dyn FnMut(u32, u64)) -> Result<u64> {
+    match scene {
+        Scene::Chain => {
+            let mut w = chain::build::<R>()?;
+            drive(frames, on_frame, || {
+                w.step()?;
+                Ok(w.state_hash())
+            })
+        }
+    }
+}
+
+fn drive(frames: u32, on_frame: &mut dyn FnMut(u32, u64), mut step: impl FnMut() -> Result<u64>) -> Result<u64> {
+    let mut h = 0;
+    for f in 1..=frames {
+        h = step()?;
+        on_frame(f, h);
+    }
+    Ok(h)
+}

@@ -1,0 +1,154 @@
+//! The step: Algorithm 1 of [PBD07] with substeps [SMALL].
+
+use crate::collision;
+use crate::constraint::{Outcome, SolveCtx};
+use crate::damping;
+use crate::error::Result;
+use crate::math::Vec3;
+use crate::particle::{ALIVE, HAS_TARGET};
+use crate::real::{per_pass_stiffness, Real};
+use crate::stats::StepStats;
+use crate::world::World;
+
+impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> World<R, P, C, K, S> {
+    /// Advances the world by `config.dt`.
+    ///
+    /// With `h = dt / substeps`, every substep runs these stages in order:
+    /// 1. external forces and gravity into velocity: `v += h (g + w f)`;
+    /// 2. damping: global, then rigid-mode per group [PBD07 §3.5];
+    /// 3. prediction `p = x + h v` (kinematic particles move toward their target);
+    /// 4. collision constraint generation for `x → p`;
+    /// 5. `iterations` Gauss-Seidel passes: every constraint in slot order,
+    ///    then every contact in generation order;
+    /// 6. `v = (p − x)/h`, speed clamp; `x = p`, bounds clamp;
+    /// 7. velocity pass over the contacts found: dynamic friction, restitution.
+    ///
+    /// Afterwards pending forces and kinematic targets are cleared.
+    ///
+    /// Never panics and never produces NaN or infinity for a world built
+    /// through the API. Returns [`crate::Error::InvalidConfig`] (or
+    /// `NonFinite`) and changes nothing if the configuration is out of range.
+    pub fn step(&mut self) -> Result<StepStats> {
+        self.config.validate()?;
+        self.refresh_stiffness();
+        let mut stats = StepStats::default();
+        let n = self.config.substeps;
+        let h = self.config.substep();
+        let ctx = SolveCtx { inv_h2: (h * h).recip() };
+        let inv_h = h.recip();
+        let damp = per_pass_stiffness(self.config.damping, n);
+        let mut group_damp = self.group_damping;
+        for g in group_damp.iter_mut() {
+            *g = per_pass_stiffness(*g, n);
+        }
+        for sub in 0..n {
+            // 1. External forces and gravity.
+            self.apply_forces(h);
+            // 2. Damping.
+            damping::global(&mut self.particles, damp);
+            damping::rigid_modes(&mut self.particles, &group_damp);
+            // 3. Prediction.
+            self.predict(h, n - sub);
+            // 4. Collision constraints for x → p.
+            collision::generate(&self.particles, &self.colliders, &self.config, &mut self.contacts, &mut stats);
+            // 5. Gauss-Seidel passes.
+            self.reset_multipliers();
+            for _ in 0..self.config.iterations {
+                self.project_constraints(&ctx, &mut stats);
+                collision::project(&mut self.contacts, &mut self.particles, &mut stats);
+            }
+            // 6. Velocity and position update.
+            self.update_velocities(inv_h, &mut stats);
+            // 7. Friction and restitution.
+            collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
+        }
+        self.clear_inputs();
+        self.frame = self.frame.wrapping_add(1);
+        self.last_stats = stats;
+        Ok(stats)
+    }
+
+    /// `v += h (g + w f)` for particles with finite mass.
+    fn apply_forces(&mut self, h: R) {
+        let g = self.config.gravity;
+        let ps = &mut self.particles;
+        for i in 0..ps.len() {
+            let w = ps.w[i];
+            if w != R::ZERO {
+                ps.v[i] += (g + ps.force[i] * w) * h;
+            }
+        }
+    }
+
+    /// `p = x + h v`; a kinematic particle with a target covers `1/remaining`
+    /// of the way there, so it lands on the target exactly at the last substep.
+    fn predict(&mut self, h: R, remaining: u32) {
+        let ps = &mut self.particles;
+        for i in 0..ps.len() {
+            if ps.flags[i] & HAS_TARGET != 0 {
+                let frac = R::from_int(remaining as i32).recip();
+                let t = ps.target[i];
+                ps.p[i] = if remaining == 1 { t } else { ps.x[i] + (t - ps.x[i]) * frac };
+            } else {
+                ps.p[i] = ps.x[i] + ps.v[i] * h;
+            }
+        }
+    }
+
+    fn reset_multipliers(&mut self) {
+        #[cfg(feature = "xpbd")]
+        for c in self.constraints.iter_mut() {
+            c.solve_mut().reset_lambda();
+        }
+    }
+
+    /// One Gauss-Seidel pass over all constraints in slot order.
+    fn project_constraints(&mut self, ctx: &SolveCtx<R>, stats: &mut StepStats) {
+        let p = &mut self.particles.p[..];
+        let w = &self.particles.w[..];
+        for slot in self.constraints.slots_mut() {
+            if let Some(c) = slot.item.as_mut() {
+                if c.project(p, w, ctx) == Outcome::Degenerate {
+                    stats.degenerate_skipped += 1;
+                }
+            }
+        }
+    }
+
+    /// `v = (p − x)/h` with the speed clamp, then `x = p` with the bounds clamp.
+    fn update_velocities(&mut self, inv_h: R, stats: &mut StepStats) {
+        let max_speed = self.config.max_speed;
+        let b = self.config.bounds;
+        let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
+        let ps = &mut self.particles;
+        for i in 0..ps.len() {
+            if ps.flags[i] & ALIVE == 0 {
+                continue;
+            }
+            let mut p = ps.p[i];
+            let clamped = p.clamp(lo, hi);
+            if clamped != p {
+                p = clamped;
+                stats.bounds_clamped += 1;
+            }
+            let mut v = (p - ps.x[i]) * inv_h;
+            if v.length_squared() > max_speed * max_speed {
+                v = v.clamp_length_max(max_speed);
+                stats.speed_clamped += 1;
+            }
+            ps.v[i] = v;
+            ps.x[i] = p;
+            ps.p[i] = p;
+        }
+    }
+
+    /// Pending forces and targets apply to one step only.
+    fn clear_inputs(&mut self) {
+        let ps = &mut self.particles;
+        for i in 0..ps.len() {
+            ps.force[i] = Vec3::ZERO;
+            ps.target[i] = Vec3::ZERO;
+            ps.flags[i] &= !HAS_TARGET;
+        }
+    }
+}
