@@ -49,8 +49,8 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
             continue;
         }
         let inv_m = m_sum.recip();
-        x_cm = x_cm * inv_m;
-        v_cm = v_cm * inv_m;
+        x_cm *= inv_m;
+        v_cm *= inv_m;
         // Angular momentum and inertia about the centre of mass.
         let mut l = Vec3::ZERO;
         let mut inertia = Mat3::ZERO;

@@ -90,12 +90,6 @@ impl<R: Real> Quat<R> {
             Self::IDENTITY
         }
     }
-    /// Component-wise sum (used by the integrator `q += h/2 [ω,0] q`).
-    #[inline]
-    #[must_use]
-    pub fn add(self, o: Self) -> Self {
-        Self::from_xyzw(self.x + o.x, self.y + o.y, self.z + o.z, self.w + o.w)
-    }
     /// Every component scaled by `s`.
     #[inline]
     #[must_use]
@@ -129,6 +123,15 @@ impl<R: Real> Quat<R> {
     #[must_use]
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite() && self.w.is_finite()
+    }
+}
+
+impl<R: Real> core::ops::Add for Quat<R> {
+    type Output = Self;
+    /// Component-wise sum (used by the integrator `q += h/2 [ω,0] q`).
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self::from_xyzw(self.x + o.x, self.y + o.y, self.z + o.z, self.w + o.w)
     }
 }
 

@@ -50,9 +50,8 @@ impl Scene {
 /// behaviour change, and say why in the commit message.
 #[must_use]
 pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
-    match (scene, scalar) {
-        _ => None,
-    }
+    let _ = (scene, scalar);
+    None
 }
 
 /// Builds `scene` (on the stack), steps it `frames` times, calls
