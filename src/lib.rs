@@ -70,3 +70,8 @@ pub use particle::ParticleDesc;
 pub use real::{Real, ScalarKind};
 pub use stats::StepStats;
 pub use world::World;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
