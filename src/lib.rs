@@ -44,6 +44,7 @@
 #![deny(missing_docs)]
 #![allow(clippy::too_many_arguments)]
 
+pub mod body;
 pub mod collision;
 pub mod config;
 pub mod constants;
@@ -60,6 +61,7 @@ pub mod stats;
 mod step;
 pub mod world;
 
+pub use body::{BodyDesc, MassProperties};
 pub use collision::{Collider, Shape};
 pub use config::WorldConfig;
 pub use constraint::{Constraint, DistanceKind, Stiffness};

@@ -48,6 +48,38 @@ impl<R: Real> Quat<R> {
         let (s, c) = (angle * R::HALF).sin_cos();
         Self::from_xyzw(a.x * s, a.y * s, a.z * s, c)
     }
+    /// The unit quaternion of a rotation matrix (Shepperd's method: the
+    /// largest of `w, x, y, z` is computed from the trace, the others from
+    /// off-diagonal sums, so it stays accurate for every rotation).
+    #[must_use]
+    pub fn from_mat3(m: &Mat3<R>) -> Self {
+        let (m00, m11, m22) = (m.x_axis.x, m.y_axis.y, m.z_axis.z);
+        // m_rc: row r, column c.
+        let (m01, m02) = (m.y_axis.x, m.z_axis.x);
+        let (m10, m12) = (m.x_axis.y, m.z_axis.y);
+        let (m20, m21) = (m.x_axis.z, m.y_axis.z);
+        let one = R::ONE;
+        let quarter = R::from_ratio(1, 4);
+        let tr = m00 + m11 + m22;
+        let q = if tr > R::ZERO {
+            let s = (tr + one).sqrt() * R::TWO; // 4w
+            let inv = s.recip();
+            Self::from_xyzw((m21 - m12) * inv, (m02 - m20) * inv, (m10 - m01) * inv, quarter * s)
+        } else if m00 > m11 && m00 > m22 {
+            let s = (one + m00 - m11 - m22).sqrt() * R::TWO; // 4x
+            let inv = s.recip();
+            Self::from_xyzw(quarter * s, (m01 + m10) * inv, (m02 + m20) * inv, (m21 - m12) * inv)
+        } else if m11 > m22 {
+            let s = (one + m11 - m00 - m22).sqrt() * R::TWO; // 4y
+            let inv = s.recip();
+            Self::from_xyzw((m01 + m10) * inv, quarter * s, (m12 + m21) * inv, (m02 - m20) * inv)
+        } else {
+            let s = (one + m22 - m00 - m11).sqrt() * R::TWO; // 4z
+            let inv = s.recip();
+            Self::from_xyzw((m02 + m20) * inv, (m12 + m21) * inv, quarter * s, (m10 - m01) * inv)
+        };
+        q.normalize()
+    }
     /// The vector part `(x, y, z)`.
     #[inline]
     #[must_use]
@@ -185,6 +217,21 @@ mod tests {
         assert!(close((a * b).mul_vec3(v), a.mul_vec3(b.mul_vec3(v)), 1e-6));
         assert!(close((a * a.conjugate()).xyz(), V::ZERO, 1e-6));
         assert!(((a * a.conjugate()).w - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn from_mat3_inverts_to_mat3_for_every_branch() {
+        // Angles near 0, π/2 and π about each axis exercise all four branches.
+        let axes = [V::X, V::Y, V::Z, V::new(1.0, -2.0, 0.5)];
+        for axis in axes {
+            for angle in [0.1f32, 1.5, 3.1, -2.9] {
+                let q = Q::from_axis_angle(axis, angle);
+                let back = Q::from_mat3(&q.to_mat3());
+                // q and −q are the same rotation.
+                let d = (back.dot(q)).abs();
+                assert!((d - 1.0).abs() < 1e-5, "{axis:?} {angle}: {back:?} vs {q:?}");
+            }
+        }
     }
 
     #[test]

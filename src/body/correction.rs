@@ -1,0 +1,117 @@
+//! The two corrections every rigid joint and contact is built from
+//! [RIGID §3.3] (PHYSICS.md §6).
+//!
+//! A positional correction moves attachment points `r₁`, `r₂` (world-frame
+//! offsets from the centres of mass) along `n` by a constraint value `c`; an
+//! angular correction rotates the bodies about `n` by `c` radians. Body `None`
+//! stands for the static world (infinite mass).
+
+use super::Bodies;
+use crate::constraint::Solve;
+use crate::math::{Quat, Vec3};
+use crate::real::Real;
+
+/// One side of a correction: a body slot, or the static world.
+pub(crate) type Side = Option<usize>;
+
+/// Generalised inverse mass of a point correction along `n` at offset `r`:
+/// `w = 1/m + (r × n)ᵀ I⁻¹ (r × n)`.
+#[inline]
+pub(crate) fn positional_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, r: Vec3<R>, n: Vec3<R>) -> R {
+    match side {
+        None => R::ZERO,
+        Some(i) => b.inv_mass[i] + b.inv_inertia_quadratic(i, r.cross(n)),
+    }
+}
+
+/// Generalised inverse mass of a rotation about `n`: `w = nᵀ I⁻¹ n`.
+#[inline]
+pub(crate) fn angular_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, n: Vec3<R>) -> R {
+    match side {
+        None => R::ZERO,
+        Some(i) => b.inv_inertia_quadratic(i, n),
+    }
+}
+
+/// `q += ½ [a, 0] ⊗ q`, normalised: the first-order rotation by the vector `a`.
+#[inline]
+fn rotate_by<R: Real>(q: Quat<R>, a: Vec3<R>) -> Quat<R> {
+    let dq = Quat::from_xyzw(a.x, a.y, a.z, R::ZERO) * q;
+    (q + dq.scale(R::HALF)).normalize()
+}
+
+/// Applies the impulse `p` at offsets `r₁` (body 1, `+p`) and `r₂` (body 2,
+/// `−p`): `x₁ += p/m₁`, `q₁ += ½[I₁⁻¹(r₁ × p), 0] q₁`, and the opposite on 2.
+#[inline]
+pub(crate) fn apply_positional_impulse<R: Real, const B: usize>(
+    b: &mut Bodies<R, B>,
+    s1: Side,
+    s2: Side,
+    r1: Vec3<R>,
+    r2: Vec3<R>,
+    p: Vec3<R>,
+) {
+    if let Some(i) = s1 {
+        b.x[i] += p * b.inv_mass[i];
+        let a = b.inv_inertia_mul(i, r1.cross(p));
+        b.q[i] = rotate_by(b.q[i], a);
+    }
+    if let Some(j) = s2 {
+        b.x[j] -= p * b.inv_mass[j];
+        let a = b.inv_inertia_mul(j, r2.cross(p));
+        b.q[j] = rotate_by(b.q[j], -a);
+    }
+}
+
+/// Reduces the constraint value `c ≥ 0` along the unit direction `n`,
+/// where `n c` is the vector from attachment point 2 to attachment point 1
+/// (`c = |p₁ − p₂|` for a point joint). Returns the applied multiplier
+/// `Δλ` (so contacts can accumulate the normal force), or `None` if both
+/// sides are static or the weights are degenerate.
+///
+/// `Δλ = −k'c / (w₁ + w₂)` (PBD) or `(−c − α̃λ)/(w₁ + w₂ + α̃)` (XPBD);
+/// impulse `p = Δλ n`, applied `+p` to body 1 and `−p` to body 2.
+pub(crate) fn positional<R: Real, const B: usize>(
+    b: &mut Bodies<R, B>,
+    solve: &mut Solve<R>,
+    inv_h2: R,
+    s1: Side,
+    s2: Side,
+    r1: Vec3<R>,
+    r2: Vec3<R>,
+    n: Vec3<R>,
+    c: R,
+) -> Option<R> {
+    let w = positional_weight(b, s1, r1, n) + positional_weight(b, s2, r2, n);
+    let s = solve.multiplier(c, w, inv_h2)?;
+    let dl = -s;
+    apply_positional_impulse(b, s1, s2, r1, r2, n * dl);
+    Some(dl)
+}
+
+/// Rotates the two bodies to reduce an angular error of `c` radians about the
+/// unit axis `n` (body 1 rotated by `−θ n`-ward, body 2 the opposite):
+/// `w = nᵀI₁⁻¹n + nᵀI₂⁻¹n`, `p = Δλ n`, `q₁ += ½[I₁⁻¹p, 0]q₁`,
+/// `q₂ −= ½[I₂⁻¹p, 0]q₂`.
+pub(crate) fn angular<R: Real, const B: usize>(
+    b: &mut Bodies<R, B>,
+    solve: &mut Solve<R>,
+    inv_h2: R,
+    s1: Side,
+    s2: Side,
+    n: Vec3<R>,
+    c: R,
+) -> Option<R> {
+    let w = angular_weight(b, s1, n) + angular_weight(b, s2, n);
+    let s = solve.multiplier(c, w, inv_h2)?;
+    let p = n * -s;
+    if let Some(i) = s1 {
+        let a = b.inv_inertia_mul(i, p);
+        b.q[i] = rotate_by(b.q[i], a);
+    }
+    if let Some(j) = s2 {
+        let a = b.inv_inertia_mul(j, p);
+        b.q[j] = rotate_by(b.q[j], -a);
+    }
+    Some(-s)
+}

@@ -1,0 +1,319 @@
+//! Rigid bodies: state, integration, and the positional / angular
+//! corrections that joints and contacts apply [RIGID] (PHYSICS.md §1, §2, §6).
+//!
+//! A body's origin is its centre of mass and its axes are its principal axes,
+//! so its body-frame inertia is diagonal and stored as the inverse moments.
+//! Orientation is a unit quaternion `q` (body → world).
+
+// The storage and corrections are exercised by unit tests now; the world wires
+// them into its step with the rigid-body joints (issue 3).
+#[allow(dead_code)]
+pub mod correction;
+pub mod mass;
+
+pub use mass::{principal_axes, MassProperties};
+
+use crate::error::{Error, Result};
+use crate::math::{Quat, Vec3};
+use crate::real::Real;
+use crate::state::StateSink;
+use heapless::Vec;
+
+/// Flag: the slot holds a live body.
+pub(crate) const ALIVE: u8 = 1;
+
+/// What a new body looks like; validated on insertion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyDesc<R> {
+    /// Position of the centre of mass, m.
+    pub position: Vec3<R>,
+    /// Orientation (body → world). Must be finite and non-zero; it is
+    /// normalised on insertion (a quaternion whose norm is off by more than
+    /// 1e-3 relative is rejected as [`Error::InvalidSize`], so a typo is not
+    /// silently turned into some rotation).
+    pub orientation: Quat<R>,
+    /// Linear velocity, m/s.
+    pub velocity: Vec3<R>,
+    /// Angular velocity in world axes, rad/s.
+    pub angular_velocity: Vec3<R>,
+    /// Inverse mass, 1/kg (`0`: static or kinematic).
+    pub inv_mass: R,
+    /// Inverse principal moments of inertia, 1/(kg·m²) (`0` on all three
+    /// axes for a body that must not rotate under forces).
+    pub inv_inertia: Vec3<R>,
+}
+
+impl<R: Real> BodyDesc<R> {
+    /// A static body at `position` with the identity orientation.
+    #[must_use]
+    pub fn fixed(position: Vec3<R>) -> Self {
+        Self {
+            position,
+            orientation: Quat::IDENTITY,
+            velocity: Vec3::ZERO,
+            angular_velocity: Vec3::ZERO,
+            inv_mass: R::ZERO,
+            inv_inertia: Vec3::ZERO,
+        }
+    }
+    /// A dynamic body with the given mass properties.
+    #[must_use]
+    pub fn dynamic(position: Vec3<R>, props: MassProperties<R>) -> Self {
+        Self {
+            inv_mass: props.mass.recip(),
+            inv_inertia: Vec3::new(props.inertia.x.recip(), props.inertia.y.recip(), props.inertia.z.recip()),
+            ..Self::fixed(position)
+        }
+    }
+    /// Sets the orientation.
+    #[must_use]
+    pub fn with_orientation(mut self, q: Quat<R>) -> Self {
+        self.orientation = q;
+        self
+    }
+    /// Sets the linear velocity, m/s.
+    #[must_use]
+    pub fn with_velocity(mut self, v: Vec3<R>) -> Self {
+        self.velocity = v;
+        self
+    }
+    /// Sets the angular velocity (world axes), rad/s.
+    #[must_use]
+    pub fn with_angular_velocity(mut self, w: Vec3<R>) -> Self {
+        self.angular_velocity = w;
+        self
+    }
+    /// Validates and returns the description with a normalised orientation.
+    pub fn validated(mut self) -> Result<Self> {
+        let finite = self.position.is_finite()
+            && self.orientation.is_finite()
+            && self.velocity.is_finite()
+            && self.angular_velocity.is_finite()
+            && self.inv_mass.is_finite()
+            && self.inv_inertia.is_finite();
+        if !finite {
+            return Err(Error::NonFinite);
+        }
+        if self.inv_mass < R::ZERO
+            || self.inv_inertia.x < R::ZERO
+            || self.inv_inertia.y < R::ZERO
+            || self.inv_inertia.z < R::ZERO
+        {
+            return Err(Error::InvalidMass);
+        }
+        let n2 = self.orientation.length_squared();
+        let tol = R::from_ratio(1, 500); // |q|² within ±2e-3 ⇔ |q| within ±1e-3
+        if (n2 - R::ONE).abs() > tol {
+            return Err(Error::InvalidSize);
+        }
+        self.orientation = self.orientation.normalize();
+        Ok(self)
+    }
+}
+
+/// Structure-of-arrays body storage; slots `0..len()` (live or dead).
+#[derive(Clone, Debug)]
+pub(crate) struct Bodies<R, const B: usize> {
+    pub(crate) x: Vec<Vec3<R>, B>,
+    pub(crate) q: Vec<Quat<R>, B>,
+    pub(crate) v: Vec<Vec3<R>, B>,
+    pub(crate) omega: Vec<Vec3<R>, B>,
+    /// Position and orientation at the start of the substep.
+    pub(crate) x_prev: Vec<Vec3<R>, B>,
+    pub(crate) q_prev: Vec<Quat<R>, B>,
+    pub(crate) inv_mass: Vec<R, B>,
+    /// Inverse principal moments (body frame).
+    pub(crate) inv_inertia: Vec<Vec3<R>, B>,
+    pub(crate) force: Vec<Vec3<R>, B>,
+    pub(crate) torque: Vec<Vec3<R>, B>,
+    pub(crate) generation: Vec<u32, B>,
+    pub(crate) flags: Vec<u8, B>,
+    pub(crate) live: u32,
+}
+
+#[allow(dead_code)] // see the note on `correction`
+impl<R: Real, const B: usize> Bodies<R, B> {
+    pub(crate) const fn new() -> Self {
+        Self {
+            x: Vec::new(),
+            q: Vec::new(),
+            v: Vec::new(),
+            omega: Vec::new(),
+            x_prev: Vec::new(),
+            q_prev: Vec::new(),
+            inv_mass: Vec::new(),
+            inv_inertia: Vec::new(),
+            force: Vec::new(),
+            torque: Vec::new(),
+            generation: Vec::new(),
+            flags: Vec::new(),
+            live: 0,
+        }
+    }
+    #[inline]
+    pub(crate) fn len(&self) -> usize {
+        self.x.len()
+    }
+    pub(crate) fn is_alive(&self, i: usize) -> bool {
+        self.flags[i] & ALIVE != 0
+    }
+    /// Inserts a validated description into the lowest free slot.
+    pub(crate) fn insert(&mut self, d: &BodyDesc<R>) -> Result<(u32, u32)> {
+        let free = self.flags.iter().position(|f| f & ALIVE == 0);
+        let i = match free {
+            Some(i) => i,
+            None if self.len() < B => self.len(),
+            None => return Err(Error::CapacityFull),
+        };
+        if i == self.len() {
+            self.x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.v.push(d.velocity).map_err(|_| Error::CapacityFull)?;
+            self.omega.push(d.angular_velocity).map_err(|_| Error::CapacityFull)?;
+            self.x_prev.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.q_prev.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.inv_mass.push(d.inv_mass).map_err(|_| Error::CapacityFull)?;
+            self.inv_inertia.push(d.inv_inertia).map_err(|_| Error::CapacityFull)?;
+            self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.generation.push(0).map_err(|_| Error::CapacityFull)?;
+            self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
+        } else {
+            self.x[i] = d.position;
+            self.q[i] = d.orientation;
+            self.v[i] = d.velocity;
+            self.omega[i] = d.angular_velocity;
+            self.x_prev[i] = d.position;
+            self.q_prev[i] = d.orientation;
+            self.inv_mass[i] = d.inv_mass;
+            self.inv_inertia[i] = d.inv_inertia;
+            self.force[i] = Vec3::ZERO;
+            self.torque[i] = Vec3::ZERO;
+            self.flags[i] = ALIVE;
+        }
+        self.live += 1;
+        Ok((i as u32, self.generation[i]))
+    }
+    /// Checks a handle's (index, generation).
+    pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
+        let i = index as usize;
+        if i >= self.len() {
+            return Err(Error::InvalidHandle);
+        }
+        if self.generation[i] != generation || !self.is_alive(i) {
+            return Err(Error::StaleHandle);
+        }
+        Ok(i)
+    }
+
+    /// World-frame `I⁻¹ a` for body `i`: `R (I_b⁻¹ ⊙ (Rᵀ a))`.
+    #[inline]
+    pub(crate) fn inv_inertia_mul(&self, i: usize, a: Vec3<R>) -> Vec3<R> {
+        let q = self.q[i];
+        let local = q.conjugate().mul_vec3(a);
+        q.mul_vec3(local.mul_elem(self.inv_inertia[i]))
+    }
+    /// `aᵀ I⁻¹ a` (world frame) for body `i`.
+    #[inline]
+    pub(crate) fn inv_inertia_quadratic(&self, i: usize, a: Vec3<R>) -> R {
+        let local = self.q[i].conjugate().mul_vec3(a);
+        local.mul_elem(local).dot(self.inv_inertia[i])
+    }
+
+    /// Symplectic Euler over one substep `h` (PHYSICS.md §2):
+    /// `v += h (g + f/m)`, `x += h v`,
+    /// `ω += h I⁻¹(τ − ω × (I ω))` with the world inertia `I = R I_b Rᵀ`
+    /// (evaluated in body axes: `ω_b = Rᵀω`, `ω̇_b = I_b⁻¹(τ_b − ω_b × I_b ω_b)`),
+    /// `q += h/2 [ω, 0] ⊗ q`, normalise. Stores `x_prev`, `q_prev`.
+    pub(crate) fn integrate(&mut self, h: R, gravity: Vec3<R>) {
+        let half_h = h * R::HALF;
+        for i in 0..self.len() {
+            self.x_prev[i] = self.x[i];
+            self.q_prev[i] = self.q[i];
+            if self.flags[i] & ALIVE == 0 {
+                continue;
+            }
+            let w = self.inv_mass[i];
+            if w != R::ZERO {
+                self.v[i] += (gravity + self.force[i] * w) * h;
+            }
+            self.x[i] += self.v[i] * h;
+            let inv_i = self.inv_inertia[i];
+            if inv_i != Vec3::ZERO {
+                let q = self.q[i];
+                let qc = q.conjugate();
+                let wb = qc.mul_vec3(self.omega[i]);
+                let tb = qc.mul_vec3(self.torque[i]);
+                let inertia = Vec3::new(safe_recip(inv_i.x), safe_recip(inv_i.y), safe_recip(inv_i.z));
+                let gyro = wb.cross(wb.mul_elem(inertia));
+                let dwb = (tb - gyro).mul_elem(inv_i);
+                self.omega[i] += q.mul_vec3(dwb) * h;
+            }
+            let o = self.omega[i];
+            let dq = Quat::from_xyzw(o.x, o.y, o.z, R::ZERO) * self.q[i];
+            self.q[i] = (self.q[i] + dq.scale(half_h)).normalize();
+        }
+    }
+
+    /// After the position solve: `v = (x − x_prev)/h`, and `ω` from
+    /// `Δq = q q_prev⁻¹`.
+    ///
+    /// The notes' `ω = 2 Δq_xyz / h` (negated if `Δq_w < 0`) is first-order:
+    /// the integrator's normalised update `q ← (q + h/2 [ω,0] q)/|…|` gives
+    /// `Δq = (hω/2, 1)/√(1 + h²|ω|²/4)`, so that formula returns `ω` shrunk by
+    /// `1/√(1 + h²|ω|²/4)` every substep — a spinning body would lose ~40% of
+    /// its angular momentum in 10 s at 10 rad/s. We use the exact inverse of
+    /// the integrator, `ω = 2 Δq_xyz / (h Δq_w)`, which is also sign-free
+    /// (`Δq` and `−Δq` give the same `ω`). For rotations of more than 120°
+    /// in one substep (`|Δq_w| < 1/2`) we fall back to the notes' formula,
+    /// which stays bounded.
+    pub(crate) fn update_velocities(&mut self, inv_h: R) {
+        for i in 0..self.len() {
+            if self.flags[i] & ALIVE == 0 {
+                continue;
+            }
+            self.v[i] = (self.x[i] - self.x_prev[i]) * inv_h;
+            let dq = self.q[i] * self.q_prev[i].conjugate();
+            let two_inv_h = R::TWO * inv_h;
+            self.omega[i] = if dq.w.abs() >= R::HALF {
+                dq.xyz() * (two_inv_h / dq.w)
+            } else if dq.w < R::ZERO {
+                -(dq.xyz() * two_inv_h)
+            } else {
+                dq.xyz() * two_inv_h
+            };
+        }
+    }
+
+    /// Writes the state of every slot, in slot order.
+    #[allow(dead_code)] // wired into the world's state stream with the world's body storage
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        s.put_u32(self.len() as u32);
+        for i in 0..self.len() {
+            s.put_u32(self.generation[i]);
+            s.put_u8(self.flags[i]);
+            s.put_vec3(self.x[i]);
+            s.put_quat(self.q[i]);
+            s.put_vec3(self.v[i]);
+            s.put_vec3(self.omega[i]);
+            s.put_real(self.inv_mass[i]);
+            s.put_vec3(self.inv_inertia[i]);
+            s.put_vec3(self.force[i]);
+            s.put_vec3(self.torque[i]);
+        }
+    }
+}
+
+/// `1/x`, or 0 for `x = 0` (an axis with infinite inertia has no gyroscopic
+/// contribution worth computing: its `I⁻¹` row is zero anyway).
+#[inline]
+fn safe_recip<R: Real>(x: R) -> R {
+    if x == R::ZERO {
+        R::ZERO
+    } else {
+        x.recip()
+    }
+}
+
+#[cfg(test)]
+mod tests;
