@@ -4,6 +4,7 @@ use crate::constants::{MAX_ITERATIONS, MAX_SUBSTEPS};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
+use crate::snapshot::RestoreError;
 
 /// How a world steps. `Default` gives the documented defaults; the fields are
 /// public so a `const` config can be written out for a `static` world.
@@ -102,6 +103,27 @@ impl<R: Real> WorldConfig<R> {
         s.put_u8(self.particle_collisions as u8);
         s.put_real(self.max_speed);
         s.put_real(self.bounds);
+    }
+    /// Bytes [`WorldConfig::write_state`] writes (keep in sync with it).
+    pub(crate) const STATE_BYTES: usize = 10 * R::BYTES + 9;
+    /// Reads what [`WorldConfig::write_state`] wrote; the config must pass
+    /// [`WorldConfig::validate`].
+    pub(crate) fn read_state(r: &mut crate::state::StateReader<'_>) -> core::result::Result<Self, RestoreError> {
+        let c = Self {
+            gravity: r.get_vec3()?,
+            dt: r.get_real()?,
+            substeps: r.get_u32()?,
+            iterations: r.get_u32()?,
+            damping: r.get_real()?,
+            static_friction: r.get_real()?,
+            dynamic_friction: r.get_real()?,
+            restitution: r.get_real()?,
+            particle_collisions: r.get_bool()?,
+            max_speed: r.get_real()?,
+            bounds: r.get_real()?,
+        };
+        c.validate().map_err(RestoreError::Invalid)?;
+        Ok(c)
     }
     /// The substep `h = dt / substeps`.
     #[must_use]

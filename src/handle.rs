@@ -126,6 +126,19 @@ impl<T, const N: usize> Slots<T, N> {
         self.live -= 1;
         Some(item)
     }
+    /// Empties the storage (restore).
+    pub(crate) fn clear(&mut self) {
+        self.slots.clear();
+        self.live = 0;
+    }
+    /// Appends a slot exactly as given (restore: generations and empty slots
+    /// come from the snapshot).
+    pub(crate) fn push_slot(&mut self, generation: u32, item: Option<T>) -> Result<()> {
+        let live = item.is_some() as u32;
+        self.slots.push(Slot { generation, item }).map_err(|_| Error::CapacityFull)?;
+        self.live += live;
+        Ok(())
+    }
     /// All slots (live and empty) in slot order.
     pub(crate) fn slots(&self) -> &[Slot<T>] {
         &self.slots

@@ -8,7 +8,8 @@ use crate::constants::DAMPING_GROUPS;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 use heapless::Vec;
 
 /// Flag: the slot holds a live particle.
@@ -230,6 +231,102 @@ impl<R: Real, const P: usize> Particles<R, P> {
             s.put_vec3(self.force[i]);
             s.put_vec3(self.target[i]);
         }
+    }
+    /// Bytes [`Particles::write_state`] writes per slot (keep in sync with it).
+    pub(crate) const SLOT_BYTES: usize = 6 + 14 * R::BYTES;
+    /// Offset of the flags byte inside a slot record.
+    const FLAGS_OFFSET: usize = 4;
+    /// Bytes of the whole section at full capacity.
+    pub(crate) const MAX_STATE_BYTES: usize = 4 + P * Self::SLOT_BYTES;
+
+    /// Reads what [`Particles::write_state`] wrote, validating every slot:
+    /// at most `P` slots; flags only `ALIVE | HAS_TARGET`; a live slot has
+    /// finite values, inverse mass and radius `≥ 0` and a group in `0..=16`;
+    /// a dead slot is all zero, as [`Particles::kill`] leaves it (only its
+    /// generation survives). With `out`, the validated slots replace its
+    /// contents (the predicted positions `p`, scratch between substeps, are
+    /// set to `x`, which is what they equal between steps).
+    ///
+    /// Returns the number of slots.
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        mut out: Option<&mut Self>,
+    ) -> core::result::Result<u32, RestoreError> {
+        let n = r.get_u32()?;
+        if n as usize > P {
+            return Err(RestoreError::CapacityExceeded);
+        }
+        if let Some(ps) = out.as_deref_mut() {
+            // Cleared in place, not `*ps = Self::new()`: no world-sized temporary.
+            ps.x.clear();
+            ps.p.clear();
+            ps.v.clear();
+            ps.w.clear();
+            ps.radius.clear();
+            ps.force.clear();
+            ps.target.clear();
+            ps.generation.clear();
+            ps.flags.clear();
+            ps.group.clear();
+            ps.live = 0;
+        }
+        for _ in 0..n {
+            let generation = r.get_u32()?;
+            let flags = r.get_u8()?;
+            let group = r.get_u8()?;
+            let (x, v) = (r.get_vec3::<R>()?, r.get_vec3::<R>()?);
+            let (w, radius) = (r.get_real::<R>()?, r.get_real::<R>()?);
+            let (force, target) = (r.get_vec3::<R>()?, r.get_vec3::<R>()?);
+            if flags & !(ALIVE | HAS_TARGET) != 0 {
+                return Err(RestoreError::InvalidTag);
+            }
+            let alive = flags & ALIVE != 0;
+            if alive {
+                if w < R::ZERO {
+                    return Err(RestoreError::Invalid(Error::InvalidMass));
+                }
+                if radius < R::ZERO {
+                    return Err(RestoreError::Invalid(Error::InvalidSize));
+                }
+                if group as usize > DAMPING_GROUPS {
+                    return Err(RestoreError::Invalid(Error::InvalidConfig));
+                }
+            } else {
+                let z = Vec3::ZERO;
+                if flags != 0 || group != 0 || w != R::ZERO || radius != R::ZERO || [x, v, force, target] != [z; 4] {
+                    return Err(RestoreError::DeadSlotNotEmpty);
+                }
+            }
+            if let Some(ps) = out.as_deref_mut() {
+                // Cannot fail: n <= P was checked above.
+                let full = ps.x.push(x).is_err()
+                    | ps.p.push(x).is_err()
+                    | ps.v.push(v).is_err()
+                    | ps.w.push(w).is_err()
+                    | ps.radius.push(radius).is_err()
+                    | ps.force.push(force).is_err()
+                    | ps.target.push(target).is_err()
+                    | ps.generation.push(generation).is_err()
+                    | ps.flags.push(flags).is_err()
+                    | ps.group.push(group).is_err();
+                if full {
+                    return Err(RestoreError::CapacityExceeded);
+                }
+                ps.live += alive as u32;
+            }
+        }
+        Ok(n)
+    }
+    /// Whether slot `i` of a particle section that starts at `section` in
+    /// `stream` (already validated by [`Particles::read_state`], `n` slots)
+    /// is alive. Random access into the fixed-size records, so restoring
+    /// needs no per-particle scratch memory.
+    pub(crate) fn alive_in_stream(stream: &[u8], section: usize, n: u32, i: u32) -> bool {
+        if i >= n {
+            return false;
+        }
+        let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
+        stream.get(at).is_some_and(|f| f & ALIVE != 0)
     }
 }
 

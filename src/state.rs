@@ -4,9 +4,15 @@
 //! a [`StateSink`]. [`crate::World::state_hash`] feeds it to FNV-1a; the
 //! snapshot writer feeds it to a byte buffer. Because both use the same
 //! traversal, the hash covers exactly what a snapshot saves.
+//!
+//! [`StateReader`] is the other direction: every `write_state` has a
+//! `read_state` next to it that reads the same fields in the same order and
+//! validates them (the round-trip tests in `tests/snapshot.rs` keep each pair
+//! in sync).
 
 use crate::math::{Quat, Vec3};
 use crate::real::Real;
+use crate::snapshot::RestoreError;
 
 /// A consumer of the canonical state stream (little-endian, fixed width).
 pub(crate) trait StateSink {
@@ -43,6 +49,83 @@ pub(crate) trait StateSink {
         self.put_real(q.y);
         self.put_real(q.z);
         self.put_real(q.w);
+    }
+}
+
+/// A cursor over a canonical state stream: the reader-side counterpart of
+/// [`StateSink`]. Running out of bytes is [`RestoreError::Truncated`]; a
+/// real whose bit pattern is not a finite value is [`RestoreError::NonFinite`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StateReader<'a> {
+    buf: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> StateReader<'a> {
+    pub(crate) const fn new(buf: &'a [u8]) -> Self {
+        Self { buf, pos: 0 }
+    }
+    /// Bytes consumed so far.
+    pub(crate) fn pos(&self) -> usize {
+        self.pos
+    }
+    /// Bytes not yet consumed.
+    pub(crate) fn remaining(&self) -> usize {
+        self.buf.len() - self.pos
+    }
+    /// The whole stream (for random access to fixed-size records).
+    pub(crate) fn stream(&self) -> &'a [u8] {
+        self.buf
+    }
+    pub(crate) fn get_bytes(&mut self, n: usize) -> Result<&'a [u8], RestoreError> {
+        if self.remaining() < n {
+            return Err(RestoreError::Truncated);
+        }
+        let b = &self.buf[self.pos..self.pos + n];
+        self.pos += n;
+        Ok(b)
+    }
+    /// The next byte, not consumed.
+    pub(crate) fn peek_u8(&self) -> Result<u8, RestoreError> {
+        self.buf.get(self.pos).copied().ok_or(RestoreError::Truncated)
+    }
+    pub(crate) fn get_u8(&mut self) -> Result<u8, RestoreError> {
+        Ok(self.get_bytes(1)?[0])
+    }
+    pub(crate) fn get_u32(&mut self) -> Result<u32, RestoreError> {
+        let b = self.get_bytes(4)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+    pub(crate) fn get_u64(&mut self) -> Result<u64, RestoreError> {
+        let b = self.get_bytes(8)?;
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        Ok(u64::from_le_bytes(a))
+    }
+    /// A `0`/`1` byte; anything else is [`RestoreError::InvalidTag`].
+    pub(crate) fn get_bool(&mut self) -> Result<bool, RestoreError> {
+        match self.get_u8()? {
+            0 => Ok(false),
+            1 => Ok(true),
+            _ => Err(RestoreError::InvalidTag),
+        }
+    }
+    /// `R::BYTES` bytes little-endian; must be a finite value. `−0` is read
+    /// as `+0` (the writer never emits `−0`, so this only matters for
+    /// hand-made streams, which then still re-serialise canonically).
+    pub(crate) fn get_real<R: Real>(&mut self) -> Result<R, RestoreError> {
+        let b = self.get_bytes(R::BYTES)?;
+        let mut a = [0u8; 8];
+        a[..R::BYTES].copy_from_slice(b);
+        let x = R::from_bits(u64::from_le_bytes(a)).ok_or(RestoreError::NonFinite)?;
+        Ok(x + R::ZERO)
+    }
+    pub(crate) fn get_vec3<R: Real>(&mut self) -> Result<Vec3<R>, RestoreError> {
+        Ok(Vec3::new(self.get_real()?, self.get_real()?, self.get_real()?))
+    }
+    #[allow(dead_code)] // rigid bodies
+    pub(crate) fn get_quat<R: Real>(&mut self) -> Result<Quat<R>, RestoreError> {
+        Ok(Quat { x: self.get_real()?, y: self.get_real()?, z: self.get_real()?, w: self.get_real()? })
     }
 }
 

@@ -13,7 +13,8 @@ use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, Slots};
 use crate::math::Vec3;
 use crate::particle::{ParticleDesc, Particles, ALIVE, HAS_TARGET};
 use crate::real::Real;
-use crate::state::{Fnv1a, StateSink};
+use crate::snapshot::RestoreError;
+use crate::state::{Fnv1a, StateReader, StateSink};
 use crate::stats::StepStats;
 
 /// A simulation world with fixed capacities:
@@ -431,6 +432,106 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         for k in self.group_damping {
             s.put_real(k);
         }
+    }
+    /// Bytes [`World::write_state`] writes at most (keep in sync with it).
+    pub(crate) const STATE_MAX_BYTES: usize = 8
+        + WorldConfig::<R>::STATE_BYTES
+        + Particles::<R, P>::MAX_STATE_BYTES
+        + 4
+        + C * (4 + Constraint::<R>::MAX_STATE_BYTES)
+        + 4
+        + S * (4 + Collider::<R>::MAX_STATE_BYTES)
+        + DAMPING_GROUPS * R::BYTES;
+
+    /// Reads what [`World::write_state`] wrote, in the same order, and
+    /// validates all of it; with `out`, also stores it there.
+    ///
+    /// Restore runs this twice over the same bytes: first with `None`
+    /// (validate only: nothing is touched, so an error leaves the world
+    /// unchanged), then with `Some(world)`, which cannot fail because every
+    /// check is a pure function of the bytes already accepted. No temporary
+    /// world is built, so restoring needs no stack beyond a few scalars.
+    /// Liveness of the particles a constraint names is read straight from
+    /// the particle records in the stream (they have a fixed size).
+    ///
+    /// Derived data is recomputed, not read: each constraint's per-pass
+    /// stiffness `k'` and the pass count. Scratch (predicted positions,
+    /// contacts of the last substep, last step's statistics) is reset.
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        mut out: Option<&mut Self>,
+    ) -> core::result::Result<(), RestoreError> {
+        let frame = r.get_u64()?;
+        let config = WorldConfig::read_state(r)?;
+        let passes = config.passes();
+        if let Some(w) = out.as_deref_mut() {
+            w.frame = frame;
+            w.config = config;
+            w.passes = passes;
+            w.contacts.list.clear();
+            w.last_stats = StepStats::default();
+        }
+        let section = r.pos();
+        let n = Particles::read_state(r, out.as_deref_mut().map(|w| &mut w.particles))?;
+        let stream = r.stream();
+        let slots = r.get_u32()?;
+        if slots as usize > C {
+            return Err(RestoreError::CapacityExceeded);
+        }
+        if let Some(w) = out.as_deref_mut() {
+            w.constraints.clear();
+        }
+        for _ in 0..slots {
+            let generation = r.get_u32()?;
+            let item = if r.peek_u8()? == 0 {
+                r.get_u8()?;
+                None
+            } else {
+                let c = Constraint::read_state(r, passes)?;
+                let (idx, k) = c.particle_indices();
+                for &i in &idx[..k] {
+                    if i >= n {
+                        return Err(RestoreError::IndexOutOfRange);
+                    }
+                    if !Particles::<R, P>::alive_in_stream(stream, section, n, i) {
+                        return Err(RestoreError::DeadParticle);
+                    }
+                }
+                Some(c)
+            };
+            if let Some(w) = out.as_deref_mut() {
+                w.constraints.push_slot(generation, item).map_err(|_| RestoreError::CapacityExceeded)?;
+            }
+        }
+        let slots = r.get_u32()?;
+        if slots as usize > S {
+            return Err(RestoreError::CapacityExceeded);
+        }
+        if let Some(w) = out.as_deref_mut() {
+            w.colliders.clear();
+        }
+        for _ in 0..slots {
+            let generation = r.get_u32()?;
+            let item = if r.peek_u8()? == 0 {
+                r.get_u8()?;
+                None
+            } else {
+                Some(Collider::read_state(r)?)
+            };
+            if let Some(w) = out.as_deref_mut() {
+                w.colliders.push_slot(generation, item).map_err(|_| RestoreError::CapacityExceeded)?;
+            }
+        }
+        for g in 0..DAMPING_GROUPS {
+            let k = r.get_real::<R>()?;
+            if k < R::ZERO || k > R::ONE {
+                return Err(RestoreError::Invalid(Error::InvalidStiffness));
+            }
+            if let Some(w) = out.as_deref_mut() {
+                w.group_damping[g] = k;
+            }
+        }
+        Ok(())
     }
     /// A 64-bit FNV-1a hash of every value that influences the future
     /// (the configuration, positions, velocities, masses, radii, pending

@@ -3,7 +3,8 @@
 use crate::error::{Error, Result};
 use crate::math::{Quat, Vec3};
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 
 /// The geometry of a static collider.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,6 +67,29 @@ impl<R: Real> Collider<R> {
                 Ok(self)
             }
         }
+    }
+    /// The most bytes [`Collider::write_state`] writes for any shape (keep in
+    /// sync with it): tag, the largest shape, three optional materials.
+    pub(crate) const MAX_STATE_BYTES: usize = 1 + 4 * R::BYTES + 3 * (1 + R::BYTES);
+    /// Reads what [`Collider::write_state`] wrote. It must pass the same
+    /// checks as [`crate::World::add_collider`]; the stored values are kept
+    /// bit for bit (a plane's normal is not re-normalised, which could round
+    /// differently and break the byte-exact round trip).
+    pub(crate) fn read_state(r: &mut StateReader<'_>) -> core::result::Result<Self, RestoreError> {
+        let shape = match r.get_u8()? {
+            1 => Shape::Plane { normal: r.get_vec3()?, offset: r.get_real()? },
+            2 => Shape::Sphere { center: r.get_vec3()?, radius: r.get_real()? },
+            _ => return Err(RestoreError::InvalidTag),
+        };
+        let mut m = [None; 3];
+        for slot in m.iter_mut() {
+            if r.get_bool()? {
+                *slot = Some(r.get_real()?);
+            }
+        }
+        let c = Self { shape, static_friction: m[0], dynamic_friction: m[1], restitution: m[2] };
+        c.validated().map_err(RestoreError::Invalid)?;
+        Ok(c)
     }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         match self.shape {

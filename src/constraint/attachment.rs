@@ -6,7 +6,8 @@ use super::{Outcome, Solve, SolveCtx, Stiffness};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 
 /// Pins a particle to a moving world point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +63,14 @@ impl<R: Real> Attachment<R> {
         }
     }
 
+    /// Bytes [`Attachment::write_state`] writes (keep in sync with it).
+    pub(crate) const STATE_BYTES: usize = 4 + 3 * R::BYTES + Solve::<R>::STATE_BYTES;
+    /// Reads what [`Attachment::write_state`] wrote.
+    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+        let (a, target) = (r.get_u32()?, r.get_vec3()?);
+        let solve = Solve::read_state(r, passes)?;
+        Ok(Self { a, target, solve })
+    }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         s.put_u32(self.a);
         s.put_vec3(self.target);

@@ -25,7 +25,8 @@ use crate::constants::degenerate_length;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 
 /// Resists bending across the edge shared by two triangles.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -111,6 +112,18 @@ impl<R: Real> Bending<R> {
         Outcome::Done
     }
 
+    /// Bytes [`Bending::write_state`] writes (keep in sync with it).
+    pub(crate) const STATE_BYTES: usize = 16 + 4 * R::BYTES + Solve::<R>::STATE_BYTES;
+    /// Reads what [`Bending::write_state`] wrote. The rest shape is not
+    /// stored, only its weights `Kᵢ`, so the check is: four distinct
+    /// particles and finite weights.
+    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+        let idx = [r.get_u32()?, r.get_u32()?, r.get_u32()?, r.get_u32()?];
+        let k = [r.get_real()?, r.get_real()?, r.get_real()?, r.get_real()?];
+        let solve = Solve::read_state(r, passes)?;
+        super::no_duplicates(&idx)?;
+        Ok(Self { idx, k, solve })
+    }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         for i in 0..4 {
             s.put_u32(self.idx[i]);

@@ -7,7 +7,8 @@ use crate::constants::degenerate_length;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 
 /// Which side of the rest length is enforced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,6 +100,22 @@ impl<R: Real> Distance<R> {
         Outcome::Done
     }
 
+    /// Bytes [`Distance::write_state`] writes (keep in sync with it).
+    pub(crate) const STATE_BYTES: usize = 9 + R::BYTES + Solve::<R>::STATE_BYTES;
+    /// Reads what [`Distance::write_state`] wrote, validated by [`Distance::new`].
+    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+        let (a, b, rest) = (r.get_u32()?, r.get_u32()?, r.get_real()?);
+        let kind = match r.get_u8()? {
+            0 => DistanceKind::Equal,
+            1 => DistanceKind::MaxLength,
+            2 => DistanceKind::MinLength,
+            _ => return Err(RestoreError::InvalidTag),
+        };
+        let solve = Solve::read_state(r, passes)?;
+        let mut c = Self::new(a, b, rest, kind, solve.model, passes).map_err(RestoreError::Invalid)?;
+        c.solve = solve;
+        Ok(c)
+    }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         s.put_u32(self.a);
         s.put_u32(self.b);

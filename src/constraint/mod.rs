@@ -22,7 +22,8 @@ use crate::constants::min_denominator;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::{per_pass_stiffness, Real};
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 
 /// How stiff a constraint is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -157,6 +158,22 @@ impl<R: Real> Solve<R> {
     }
 }
 
+impl<R: Real> Solve<R> {
+    /// Bytes [`Solve::write_state`] writes (keep in sync with it).
+    pub(crate) const STATE_BYTES: usize = 1 + R::BYTES;
+    /// Reads what [`Solve::write_state`] wrote; the model is validated and
+    /// `k'` recomputed for `passes` (derived data is not stored).
+    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+        let model = match r.get_u8()? {
+            0 => Stiffness::Pbd(r.get_real()?),
+            #[cfg(feature = "xpbd")]
+            1 => Stiffness::Compliance(r.get_real()?),
+            _ => return Err(RestoreError::InvalidTag),
+        };
+        Self::new(model, passes).map_err(RestoreError::Invalid)
+    }
+}
+
 /// What a projection reports back to the step statistics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Outcome {
@@ -215,6 +232,24 @@ impl<R: Real> Constraint<R> {
             Constraint::Volume(c) => &mut c.solve,
         }
     }
+    /// The most bytes [`Constraint::write_state`] writes for any kind (keep
+    /// in sync with it).
+    pub(crate) const MAX_STATE_BYTES: usize = 1 + max(
+        max(Distance::<R>::STATE_BYTES, Attachment::<R>::STATE_BYTES),
+        max(Bending::<R>::STATE_BYTES, Volume::<R>::STATE_BYTES),
+    );
+    /// Reads what [`Constraint::write_state`] wrote (tag, then the kind's
+    /// fields), validated like the kind's constructor. Particle indices are
+    /// checked against the particles by the caller.
+    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+        Ok(match r.get_u8()? {
+            1 => Constraint::Distance(Distance::read_state(r, passes)?),
+            2 => Constraint::Attachment(Attachment::read_state(r, passes)?),
+            3 => Constraint::Bending(Bending::read_state(r, passes)?),
+            4 => Constraint::Volume(Volume::read_state(r, passes)?),
+            _ => return Err(RestoreError::InvalidTag),
+        })
+    }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         match self {
             Constraint::Distance(c) => {
@@ -235,4 +270,24 @@ impl<R: Real> Constraint<R> {
             }
         }
     }
+}
+
+const fn max(a: usize, b: usize) -> usize {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// Snapshot validation: the four particles of a bending or volume constraint are distinct.
+fn no_duplicates(idx: &[u32; 4]) -> core::result::Result<(), RestoreError> {
+    for i in 0..4 {
+        for j in i + 1..4 {
+            if idx[i] == idx[j] {
+                return Err(RestoreError::Invalid(Error::DuplicateParticle));
+            }
+        }
+    }
+    Ok(())
 }

@@ -10,7 +10,8 @@ use crate::constants::min_denominator;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 
 /// Keeps the signed volume of a tetrahedron at its rest value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,6 +76,20 @@ impl<R: Real> Volume<R> {
         Outcome::Done
     }
 
+    /// Bytes [`Volume::write_state`] writes (keep in sync with it).
+    pub(crate) const STATE_BYTES: usize = 16 + R::BYTES + Solve::<R>::STATE_BYTES;
+    /// Reads what [`Volume::write_state`] wrote: four distinct particles and
+    /// a rest volume that [`Volume::new`] would have accepted.
+    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+        let idx = [r.get_u32()?, r.get_u32()?, r.get_u32()?, r.get_u32()?];
+        let rest: R = r.get_real()?;
+        let solve = Solve::read_state(r, passes)?;
+        super::no_duplicates(&idx)?;
+        if rest.abs() <= min_denominator::<R>() {
+            return Err(RestoreError::Invalid(Error::DegenerateRestShape));
+        }
+        Ok(Self { idx, rest, solve })
+    }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         for k in 0..4 {
             s.put_u32(self.idx[k]);

@@ -8,6 +8,7 @@ mod chain;
 
 use crate::error::Result;
 use crate::real::{Real, ScalarKind};
+use crate::world::World;
 
 pub use chain::ChainWorld;
 
@@ -66,6 +67,26 @@ pub fn run<R: Real>(scene: Scene, frames: u32, on_frame: &mut dyn FnMut(u32, u64
                 Ok(w.state_hash())
             })
         }
+    }
+}
+
+/// Receives a freshly built scene world, whatever its capacities (see
+/// [`visit`]): lets tests and benches work on every scene's world without
+/// naming its type.
+pub trait SceneVisitor<R: Real> {
+    /// What the visit returns.
+    type Output;
+    /// Called once with the scene's world, as built (frame 0).
+    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+        self,
+        world: &mut World<R, P, C, K, S>,
+    ) -> Self::Output;
+}
+
+/// Builds `scene` (on the stack) and hands it to `visitor`.
+pub fn visit<R: Real, V: SceneVisitor<R>>(scene: Scene, visitor: V) -> Result<V::Output> {
+    match scene {
+        Scene::Chain => Ok(visitor.visit(&mut chain::build::<R>()?)),
     }
 }
 

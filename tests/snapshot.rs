@@ -1,0 +1,388 @@
+//! Snapshot and restore: byte-exact round trips, identical continuation,
+//! and rejection of every damaged or hostile snapshot with the world left
+//! unchanged.
+
+use smolpbd::scenes::{self, Scene, SceneVisitor};
+use smolpbd::snapshot::{crc32, HEADER_BYTES, TRAILER_BYTES};
+use smolpbd::{
+    Collider, DistanceKind, Error, ParticleDesc, RestoreError, Shape, SnapshotError, Stiffness, Vec3, World,
+    WorldConfig,
+};
+
+/// Steps compared after a restore (the 600).
+const STEPS: usize = 600;
+
+fn snap<const P: usize, const C: usize, const K: usize, const S: usize>(w: &World<f32, P, C, K, S>) -> Vec<u8> {
+    let mut buf = vec![0u8; World::<f32, P, C, K, S>::SNAPSHOT_MAX_BYTES];
+    let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
+    buf.truncate(n);
+    buf
+}
+
+/// Restores `bytes` into a fresh empty world, checks the restored world
+/// re-serialises to the same bytes, then steps the original and the copy
+/// side by side and checks the hash after every step.
+fn check_round_trip_and_continuation<const P: usize, const C: usize, const K: usize, const S: usize>(
+    original: &mut World<f32, P, C, K, S>,
+    what: &str,
+) {
+    let bytes = snap(original);
+    assert!(bytes.len() <= World::<f32, P, C, K, S>::SNAPSHOT_MAX_BYTES, "{what}: size bound");
+    let mut copy = World::<f32, P, C, K, S>::new(WorldConfig::default());
+    copy.restore(&bytes).unwrap_or_else(|e| panic!("{what}: restore failed: {e}"));
+    assert_eq!(snap(&copy), bytes, "{what}: restored world re-serialises to different bytes");
+    assert_eq!(copy.state_hash(), original.state_hash(), "{what}: hash after restore");
+    for step in 1..=STEPS {
+        original.step().unwrap();
+        copy.step().unwrap();
+        assert_eq!(copy.state_hash(), original.state_hash(), "{what}: restored run diverged at step {step}");
+    }
+    assert_eq!(snap(&copy), snap(original), "{what}: final snapshots differ");
+}
+
+struct RoundTrip(Scene);
+
+impl SceneVisitor<f32> for RoundTrip {
+    type Output = ();
+    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(self, w: &mut World<f32, P, C, K, S>) {
+        let name = self.0.name();
+        // Saved at the start, and again mid-motion (velocities non-zero).
+        check_round_trip_and_continuation(w, &format!("{name} @0"));
+        check_round_trip_and_continuation(w, &format!("{name} @{STEPS}"));
+    }
+}
+
+#[test]
+fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes() {
+    for &scene in Scene::ALL {
+        scenes::visit::<f32, _>(scene, RoundTrip(scene)).unwrap();
+    }
+}
+
+type Kitchen = World<f32, 12, 12, 32, 4>;
+
+/// A world with every kind of state: each constraint kind and distance
+/// kind, both collider shapes with and without materials, damping groups,
+/// a dead particle slot, an empty constraint slot and an empty collider
+/// slot, a pending force and a pending kinematic target.
+fn kitchen_sink() -> Kitchen {
+    let config = WorldConfig { substeps: 3, iterations: 2, damping: 0.01, restitution: 0.2, ..WorldConfig::default() };
+    let mut w = Kitchen::try_new(config).unwrap();
+    let d = |x: f32, y: f32, z: f32| ParticleDesc::new(Vec3::new(x, y, z)).with_radius(0.05);
+    let pin = w.add_particle(d(0.0, 3.0, 0.0).fixed()).unwrap();
+    let a = w.add_particle(d(1.0, 3.0, 0.0).with_mass(0.5).with_group(1)).unwrap();
+    let b = w.add_particle(d(0.5, 4.0, 0.0).with_group(1)).unwrap();
+    let c = w.add_particle(d(0.5, 2.0, 0.1).with_group(1).with_velocity(Vec3::new(0.3, 0.0, -0.2))).unwrap();
+    let doomed = w.add_particle(d(3.0, 3.0, 0.0)).unwrap();
+    let t = w.add_particle(d(-1.0, 1.0, 0.0)).unwrap();
+    let t1 = w.add_particle(d(-0.5, 1.0, 0.0)).unwrap();
+    let t2 = w.add_particle(d(-1.0, 1.5, 0.0)).unwrap();
+    let t3 = w.add_particle(d(-1.0, 1.0, 0.5)).unwrap();
+    let kin = w.add_particle(d(2.0, 0.5, 0.0).fixed()).unwrap();
+    w.add_distance(pin, a, DistanceKind::Equal, Stiffness::RIGID).unwrap();
+    w.add_distance(a, b, DistanceKind::MaxLength, Stiffness::Pbd(0.8)).unwrap();
+    let gone = w.add_distance(a, c, DistanceKind::Equal, Stiffness::RIGID).unwrap();
+    w.add_distance_with_rest(b, c, 1.5, DistanceKind::MinLength, Stiffness::Pbd(0.5)).unwrap();
+    w.add_distance(a, doomed, DistanceKind::Equal, Stiffness::RIGID).unwrap();
+    w.add_bending(a, b, pin, c, Stiffness::Pbd(0.3)).unwrap();
+    w.add_volume(t, t1, t2, t3, Stiffness::Pbd(0.9)).unwrap();
+    w.add_attachment(t, Vec3::new(-1.0, 2.0, 0.0), Stiffness::Pbd(0.1)).unwrap();
+    w.remove_constraint(gone).unwrap();
+    w.remove_particle(doomed).unwrap();
+    w.add_collider(Collider::new(Shape::Plane { normal: Vec3::new(0.0, 1.0, 0.1), offset: 0.0 })).unwrap();
+    let sphere = Collider {
+        static_friction: Some(0.7),
+        dynamic_friction: Some(0.6),
+        restitution: Some(0.3),
+        ..Collider::new(Shape::Sphere { center: Vec3::new(0.5, 1.0, 0.0), radius: 0.4 })
+    };
+    let gone = w.add_collider(Collider::new(Shape::Sphere { center: Vec3::ZERO, radius: 1.0 })).unwrap();
+    w.add_collider(sphere).unwrap();
+    w.remove_collider(gone).unwrap();
+    w.set_group_damping(1, 0.25).unwrap();
+    w.set_group_damping(16, 1.0).unwrap();
+    for _ in 0..5 {
+        w.step().unwrap();
+    }
+    w.apply_force(a, Vec3::new(0.0, 5.0, 1.0)).unwrap();
+    w.set_kinematic_target(kin, Vec3::new(2.0, 0.7, 0.1)).unwrap();
+    w
+}
+
+#[test]
+fn every_kind_of_state_round_trips_byte_exact_and_continues_with_identical_hashes() {
+    let mut w = kitchen_sink();
+    check_round_trip_and_continuation(&mut w, "kitchen sink");
+}
+
+#[test]
+fn restore_replaces_a_world_that_has_more_slots_in_use() {
+    // The target has more particles, constraints and colliders than the
+    // snapshot: afterwards it must equal the snapshot, not a mixture.
+    let small = {
+        let mut w = Kitchen::new(WorldConfig::default());
+        w.add_particle(ParticleDesc::new(Vec3::new(0.0, 1.0, 0.0))).unwrap();
+        w
+    };
+    let bytes = snap(&small);
+    let mut big = kitchen_sink();
+    big.restore(&bytes).unwrap();
+    assert_eq!(big.state_hash(), small.state_hash());
+    assert_eq!(big.particle_count(), 1);
+    assert_eq!(big.constraint_count(), 0);
+    assert_eq!(big.colliders().count(), 0);
+    assert_eq!(snap(&big), bytes);
+}
+
+#[test]
+fn snapshot_size_bound_is_reached_by_a_world_full_of_the_largest_items() {
+    // Every slot used by the largest kind (bending; a collider with all three
+    // materials). If a writer grows without its size constant, this fails.
+    type W = World<f32, 4, 6, 4, 3>;
+    let mut w = W::new(WorldConfig::default());
+    let ps = [(0.0, 0.0), (1.0, 0.0), (0.5, 1.0), (0.5, -1.0)]
+        .map(|(x, y)| w.add_particle(ParticleDesc::new(Vec3::new(x, y, 0.0))).unwrap());
+    for _ in 0..6 {
+        w.add_bending(ps[0], ps[1], ps[2], ps[3], Stiffness::Pbd(0.5)).unwrap();
+    }
+    for i in 0..3 {
+        let shape = Shape::Sphere { center: Vec3::new(i as f32, 5.0, 0.0), radius: 0.5 };
+        let c = Collider {
+            static_friction: Some(0.5),
+            dynamic_friction: Some(0.4),
+            restitution: Some(0.1),
+            ..Collider::new(shape)
+        };
+        w.add_collider(c).unwrap();
+    }
+    assert_eq!(snap(&w).len(), W::SNAPSHOT_MAX_BYTES);
+}
+
+#[test]
+fn snapshot_into_a_short_buffer_reports_the_needed_size_and_changes_nothing() {
+    let w = kitchen_sink();
+    let full = snap(&w);
+    let before = w.state_hash();
+    for len in [0, 10, HEADER_BYTES, full.len() - 1] {
+        let mut buf = vec![0u8; len];
+        assert_eq!(w.snapshot(&mut buf), Err(SnapshotError::BufferTooSmall { needed: full.len() }), "len {len}");
+    }
+    assert_eq!(w.state_hash(), before);
+}
+
+// ----- damaged and hostile snapshots -------------------------------------------
+
+type Small = World<f32, 4, 4, 4, 2>;
+
+/// A small world with unique values to find in the bytes: position x
+/// 1.25 (slot 0), rest length 0.123, stiffness 0.77, dt 1/61, restitution 0.111, plane
+/// offset 0.321, group damping 0.456; particle slot 3 is dead.
+fn small_world() -> Small {
+    let config = WorldConfig { dt: 1.0 / 61.0, restitution: 0.111, ..WorldConfig::default() };
+    let mut w = Small::try_new(config).unwrap();
+    // Slot 0 is fixed, so its x = 1.25 survives the step.
+    let pin = w.add_particle(ParticleDesc::new(Vec3::new(1.25, 2.0, 0.0)).fixed()).unwrap();
+    let p = [pin]
+        .into_iter()
+        .chain([2.5f32, 3.5, 4.5].map(|x| w.add_particle(ParticleDesc::new(Vec3::new(x, 2.0, 0.0))).unwrap()))
+        .collect::<Vec<_>>();
+    w.add_distance_with_rest(p[0], p[1], 0.123, DistanceKind::Equal, Stiffness::Pbd(0.77)).unwrap();
+    w.add_distance(p[1], p[2], DistanceKind::Equal, Stiffness::RIGID).unwrap();
+    w.add_distance(p[2], p[3], DistanceKind::Equal, Stiffness::RIGID).unwrap();
+    w.remove_particle(p[3]).unwrap();
+    w.add_collider(Collider::new(Shape::Plane { normal: Vec3::Y, offset: 0.321 })).unwrap();
+    w.set_group_damping(2, 0.456).unwrap();
+    w.step().unwrap();
+    w
+}
+
+/// A world of the same type in another state, to restore into.
+fn target() -> Small {
+    let mut w = small_world();
+    for _ in 0..10 {
+        w.step().unwrap();
+    }
+    w
+}
+
+#[test]
+fn every_single_bit_flip_is_rejected_and_leaves_the_world_unchanged() {
+    let bytes = snap(&small_world());
+    let mut w = target();
+    let before = w.state_hash();
+    let mut damaged = bytes.clone();
+    for bit in 0..bytes.len() * 8 {
+        damaged[bit / 8] ^= 1 << (bit % 8);
+        let r = w.restore(&damaged);
+        assert!(r.is_err(), "flip of bit {bit} (byte {}) accepted", bit / 8);
+        assert_eq!(w.state_hash(), before, "flip of bit {bit} changed the world ({r:?})");
+        damaged[bit / 8] ^= 1 << (bit % 8);
+    }
+    // The undamaged bytes are accepted (so the rejections above are about the flips).
+    w.restore(&bytes).unwrap();
+    assert_eq!(w.state_hash(), small_world().state_hash());
+}
+
+#[test]
+fn every_truncation_is_rejected_and_leaves_the_world_unchanged() {
+    let bytes = snap(&small_world());
+    let mut w = target();
+    let before = w.state_hash();
+    for len in 0..bytes.len() {
+        let r = w.restore(&bytes[..len]);
+        assert!(r.is_err(), "truncation to {len} of {} bytes accepted", bytes.len());
+        assert_eq!(w.state_hash(), before, "truncation to {len} changed the world");
+    }
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert_eq!(w.restore(&longer), Err(RestoreError::TrailingBytes));
+    assert_eq!(w.state_hash(), before);
+}
+
+/// Rewrites the body length and the CRC so that only the deliberate change
+/// can be the reason for a rejection.
+fn reseal(b: &mut [u8]) {
+    let n = b.len();
+    let body = (n - HEADER_BYTES - TRAILER_BYTES) as u32;
+    b[36..40].copy_from_slice(&body.to_le_bytes());
+    let crc = crc32(&b[..n - TRAILER_BYTES]);
+    b[n - TRAILER_BYTES..].copy_from_slice(&crc.to_le_bytes());
+}
+
+/// The offset of the only occurrence of `needle`.
+fn find(hay: &[u8], needle: &[u8]) -> usize {
+    let hits: Vec<usize> = (0..=hay.len() - needle.len()).filter(|&i| hay[i..i + needle.len()] == *needle).collect();
+    assert_eq!(hits.len(), 1, "pattern {needle:?} must occur once");
+    hits[0]
+}
+
+fn put_f32(b: &mut [u8], at: usize, v: f32) {
+    b[at..at + 4].copy_from_slice(&v.to_bits().to_le_bytes());
+}
+fn put_u32(b: &mut [u8], at: usize, v: u32) {
+    b[at..at + 4].copy_from_slice(&v.to_le_bytes());
+}
+
+#[test]
+fn header_damage_is_reported_as_magic_version_or_layout_error() {
+    let bytes = snap(&small_world());
+    let mut w = target();
+    let before = w.state_hash();
+    type Edit = fn(&mut Vec<u8>);
+    let table: [(&str, Edit, RestoreError); 6] = [
+        ("magic", |b| b[0] = b'X', RestoreError::BadMagic),
+        ("format version 2", |b| put_u32(b, 4, 2), RestoreError::UnsupportedVersion),
+        ("scalar kind", |b| b[8] = 2, RestoreError::LayoutMismatch),
+        ("feature bits", |b| b[10] ^= 1, RestoreError::LayoutMismatch),
+        ("crate version", |b| b[12] ^= 1, RestoreError::LayoutMismatch),
+        ("capacity", |b| put_u32(b, 20, 5), RestoreError::LayoutMismatch),
+    ];
+    for (what, edit, want) in table {
+        let mut b = bytes.clone();
+        edit(&mut b);
+        reseal(&mut b);
+        assert_eq!(w.restore(&b), Err(want), "{what}");
+        assert_eq!(w.state_hash(), before, "{what}");
+    }
+    // A snapshot of another world type, whole and valid, is still rejected.
+    let other = snap(&World::<f32, 4, 4, 8, 2>::new(WorldConfig::default()));
+    assert_eq!(w.restore(&other), Err(RestoreError::LayoutMismatch));
+    let other = snap(&World::<f32, 5, 4, 4, 2>::new(WorldConfig::default()));
+    assert_eq!(w.restore(&other), Err(RestoreError::LayoutMismatch));
+    assert_eq!(w.state_hash(), before);
+}
+
+#[test]
+fn crafted_snapshots_with_a_valid_checksum_but_invalid_state_are_rejected() {
+    let bytes = snap(&small_world());
+    let f = |v: f32| v.to_bits().to_le_bytes();
+    // Particle records: u32 generation, u8 flags, u8 group, then x, v (3
+    // reals), w, radius, force, target (3 reals): 62 bytes for f32.
+    const SLOT: usize = 62;
+    let x0 = find(&bytes, &f(1.25));
+    let slot0 = x0 - 6;
+    let count = slot0 - 4;
+    let slot = move |i: usize| slot0 + i * SLOT;
+    // Distance record: a, b (u32), rest, kind (u8), stiffness tag (u8), k.
+    let rest = find(&bytes, &f(0.123));
+    let k = find(&bytes, &f(0.77));
+    assert_eq!(k, rest + 6);
+    let dt = find(&bytes, &f(1.0 / 61.0));
+    let restitution = find(&bytes, &f(0.111));
+    let offset = find(&bytes, &f(0.321));
+    let damping = find(&bytes, &f(0.456));
+
+    type Edit = Box<dyn Fn(&mut Vec<u8>)>;
+    let table: Vec<(&str, Edit, RestoreError)> = vec![
+        ("NaN position", Box::new(move |b| put_f32(b, x0, f32::NAN)), RestoreError::NonFinite),
+        ("infinite dt", Box::new(move |b| put_f32(b, dt, f32::INFINITY)), RestoreError::NonFinite),
+        (
+            "constraint index = particle count",
+            Box::new(move |b| put_u32(b, rest - 4, 4)),
+            RestoreError::IndexOutOfRange,
+        ),
+        ("constraint index u32::MAX", Box::new(move |b| put_u32(b, rest - 8, u32::MAX)), RestoreError::IndexOutOfRange),
+        ("constraint on a dead particle", Box::new(move |b| put_u32(b, rest - 4, 3)), RestoreError::DeadParticle),
+        (
+            "same particle twice",
+            Box::new(move |b| put_u32(b, rest - 4, 0)),
+            RestoreError::Invalid(Error::DuplicateParticle),
+        ),
+        ("negative rest length", Box::new(move |b| put_f32(b, rest, -1.0)), RestoreError::Invalid(Error::InvalidSize)),
+        ("distance kind tag 7", Box::new(move |b| b[rest + 4] = 7), RestoreError::InvalidTag),
+        ("stiffness tag 9", Box::new(move |b| b[rest + 5] = 9), RestoreError::InvalidTag),
+        ("stiffness 1.5", Box::new(move |b| put_f32(b, k, 1.5)), RestoreError::Invalid(Error::InvalidStiffness)),
+        ("constraint kind tag 9", Box::new(move |b| b[rest - 9] = 9), RestoreError::InvalidTag),
+        ("zero substeps", Box::new(move |b| put_u32(b, dt + 4, 0)), RestoreError::Invalid(Error::InvalidConfig)),
+        ("negative dt", Box::new(move |b| put_f32(b, dt, -0.01)), RestoreError::Invalid(Error::InvalidConfig)),
+        ("collision flag 2", Box::new(move |b| b[restitution + 4] = 2), RestoreError::InvalidTag),
+        ("particle count beyond capacity", Box::new(move |b| put_u32(b, count, 5)), RestoreError::CapacityExceeded),
+        (
+            "negative inverse mass",
+            Box::new(move |b| put_f32(b, slot(1) + 30, -1.0)),
+            RestoreError::Invalid(Error::InvalidMass),
+        ),
+        (
+            "negative radius",
+            Box::new(move |b| put_f32(b, slot(1) + 34, -1.0)),
+            RestoreError::Invalid(Error::InvalidSize),
+        ),
+        ("damping group 17", Box::new(move |b| b[slot(1) + 5] = 17), RestoreError::Invalid(Error::InvalidConfig)),
+        ("unknown particle flag", Box::new(move |b| b[slot(1) + 4] |= 0x80), RestoreError::InvalidTag),
+        ("dead slot with a position", Box::new(move |b| put_f32(b, slot(3) + 6, 1.0)), RestoreError::DeadSlotNotEmpty),
+        ("collider shape tag 9", Box::new(move |b| b[offset - 13] = 9), RestoreError::InvalidTag),
+        (
+            "zero plane normal",
+            Box::new(move |b| b[offset - 12..offset].fill(0)),
+            RestoreError::Invalid(Error::InvalidSize),
+        ),
+        (
+            "group damping 2",
+            Box::new(move |b| put_f32(b, damping, 2.0)),
+            RestoreError::Invalid(Error::InvalidStiffness),
+        ),
+        ("a byte after the state", Box::new(|b| b.insert(b.len() - TRAILER_BYTES, 0)), RestoreError::TrailingBytes),
+        (
+            "state cut short",
+            Box::new(|b| {
+                b.remove(b.len() - TRAILER_BYTES - 1);
+            }),
+            RestoreError::Truncated,
+        ),
+    ];
+    let mut w = target();
+    let before = w.state_hash();
+    for (what, edit, want) in table {
+        let mut b = bytes.clone();
+        edit(&mut b);
+        reseal(&mut b);
+        assert_eq!(w.restore(&b), Err(want), "{what}");
+        assert_eq!(Small::check_snapshot(&b), Err(want), "{what} (check_snapshot)");
+        assert_eq!(w.state_hash(), before, "{what}: world changed");
+    }
+    // Resealing alone changes nothing: the unmodified bytes are accepted.
+    let mut b = bytes.clone();
+    reseal(&mut b);
+    assert_eq!(b, bytes);
+    w.restore(&b).unwrap();
+}
