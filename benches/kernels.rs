@@ -16,6 +16,7 @@
 
 mod common;
 
+use common::Order;
 use criterion::{criterion_group, Criterion, Throughput};
 use std::hint::black_box;
 
@@ -27,9 +28,11 @@ fn distance(c: &mut Criterion) {
     let mut chain = common::chain(1, KERNEL_ITERATIONS);
     g.throughput(Throughput::Elements(common::constraint_iterations(&*chain)));
     g.bench_function("chain", |b| b.iter(|| black_box(chain.step().unwrap())));
-    let mut cloth = common::cloth(false, 1, KERNEL_ITERATIONS);
-    g.throughput(Throughput::Elements(common::constraint_iterations(&*cloth)));
-    g.bench_function("cloth", |b| b.iter(|| black_box(cloth.step().unwrap())));
+    for (name, order) in [("cloth", Order::Natural), ("cloth_coloured", Order::Coloured)] {
+        let mut cloth = common::cloth(false, 1, KERNEL_ITERATIONS, order);
+        g.throughput(Throughput::Elements(common::constraint_iterations(&*cloth)));
+        g.bench_function(name, |b| b.iter(|| black_box(cloth.step().unwrap())));
+    }
     g.finish();
 }
 
@@ -41,8 +44,8 @@ struct Flat {
 }
 
 impl Flat {
-    fn from_cloth() -> Self {
-        let world = common::cloth(false, 1, 1);
+    fn from_cloth(order: Order) -> Self {
+        let world = common::cloth(false, 1, 1, order);
         let p: Vec<[f32; 3]> = world.particles().map(|(_, x, _)| [x.x, x.y, x.z]).collect();
         let w = world.particles().map(|(h, _, _)| world.inv_mass(h).unwrap()).collect();
         let c = world
@@ -79,14 +82,16 @@ impl Flat {
 
 fn reference(c: &mut Criterion) {
     let mut g = c.benchmark_group("reference");
-    let mut flat = Flat::from_cloth();
-    g.throughput(Throughput::Elements(flat.c.len() as u64));
-    g.bench_function("cloth", |b| {
-        b.iter(|| {
-            flat.pass();
-            black_box(&flat.p);
-        })
-    });
+    for (name, order) in [("cloth", Order::Natural), ("cloth_coloured", Order::Coloured)] {
+        let mut flat = Flat::from_cloth(order);
+        g.throughput(Throughput::Elements(flat.c.len() as u64));
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                flat.pass();
+                black_box(&flat.p);
+            })
+        });
+    }
     g.finish();
 }
 
@@ -104,7 +109,11 @@ fn profiled_frames<const P: usize, const C: usize, const K: usize, const S: usiz
 
 /// `--profile <world> <frames>`: 10 warm-up frames, then `frames` frames
 /// inside `profiled_frames`; prints the projections per frame.
-fn profile(world: &str, frames: u32) {
+///
+/// `--min-time <world> <frames>` instead times every one of those frames and
+/// prints the fastest: on a shared, loaded machine the minimum is the figure
+/// least disturbed by other processes (criterion's mean is not).
+fn profile(world: &str, frames: u32, min_time: bool) {
     macro_rules! go {
         ($w:expr) => {{
             let mut w = $w;
@@ -112,16 +121,45 @@ fn profile(world: &str, frames: u32) {
             for _ in 0..10 {
                 w.step().unwrap();
             }
-            profiled_frames(&mut *w, frames);
-            println!("{world}: {} constraint-iterations per frame", common::constraint_iterations(&*w));
+            let ci = common::constraint_iterations(&*w);
+            if min_time {
+                let mut best = f64::MAX;
+                for _ in 0..frames {
+                    let t = std::time::Instant::now();
+                    profiled_frames(&mut *w, 1);
+                    best = best.min(t.elapsed().as_secs_f64());
+                }
+                println!(
+                    "{world}: min {:.1} µs/frame, {:.2} ns/constraint-iteration",
+                    best * 1e6,
+                    best * 1e9 / ci as f64
+                );
+            } else {
+                profiled_frames(&mut *w, frames);
+                println!("{world}: {ci} constraint-iterations per frame");
+            }
         }};
     }
     match world {
         "chain" => go!(common::chain(8, 1)),
-        "cloth" => go!(common::cloth(true, 4, 2)),
-        "cloth_distance_only" => go!(common::cloth(false, 4, 2)),
+        "cloth" => go!(common::cloth(true, 4, 2, Order::Natural)),
+        "cloth_coloured" => go!(common::cloth(true, 4, 2, Order::Coloured)),
+        "cloth_distance_only" => go!(common::cloth(false, 4, 2, Order::Natural)),
         "kernel_chain" => go!(common::chain(1, KERNEL_ITERATIONS)),
-        "kernel_cloth" => go!(common::cloth(false, 1, KERNEL_ITERATIONS)),
+        "kernel_cloth" => go!(common::cloth(false, 1, KERNEL_ITERATIONS, Order::Natural)),
+        "kernel_cloth_coloured" => go!(common::cloth(false, 1, KERNEL_ITERATIONS, Order::Coloured)),
+        "reference" | "reference_coloured" => {
+            let order = if world == "reference" { Order::Natural } else { Order::Coloured };
+            let mut flat = Flat::from_cloth(order);
+            let mut best = f64::MAX;
+            for _ in 0..frames {
+                let t = std::time::Instant::now();
+                flat.pass();
+                black_box(&flat.p);
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            println!("{world}: min {:.2} ns/constraint-iteration", best * 1e9 / flat.c.len() as f64);
+        }
         _ => panic!("unknown world {world}"),
     }
 }
@@ -130,10 +168,11 @@ criterion_group!(benches, distance, reference);
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if let Some(i) = args.iter().position(|a| a == "--profile") {
-        let world = args.get(i + 1).expect("--profile <world> <frames>");
-        let frames = args.get(i + 2).and_then(|f| f.parse().ok()).expect("--profile <world> <frames>");
-        profile(world, frames);
+    if let Some(i) = args.iter().position(|a| a == "--profile" || a == "--min-time") {
+        let usage = "--profile|--min-time <world> <frames>";
+        let world = args.get(i + 1).expect(usage);
+        let frames = args.get(i + 2).and_then(|f| f.parse().ok()).expect(usage);
+        profile(world, frames, args[i] == "--min-time");
         return;
     }
     benches();

@@ -13,6 +13,7 @@
 
 mod common;
 
+use common::Order;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use smolpbd::scenes::{self, Scene};
 use std::hint::black_box;
@@ -22,8 +23,12 @@ fn frames(c: &mut Criterion) {
     let mut chain = common::chain(8, 1);
     g.throughput(Throughput::Elements(common::constraint_iterations(&*chain)));
     g.bench_function("chain", |b| b.iter(|| black_box(chain.step().unwrap())));
-    for (name, bending) in [("cloth", true), ("cloth_distance_only", false)] {
-        let mut cloth = common::cloth(bending, 4, 2);
+    for (name, bending, order) in [
+        ("cloth", true, Order::Natural),
+        ("cloth_coloured", true, Order::Coloured),
+        ("cloth_distance_only", false, Order::Natural),
+    ] {
+        let mut cloth = common::cloth(bending, 4, 2, order);
         g.throughput(Throughput::Elements(common::constraint_iterations(&*cloth)));
         g.bench_function(name, |b| b.iter(|| black_box(cloth.step().unwrap())));
     }

@@ -4,8 +4,8 @@
 #
 #   scripts/callgrind.sh [world ...]      (default: every world below)
 #
-# Worlds (benches/common/mod.rs): chain, cloth, cloth_distance_only,
-# kernel_chain, kernel_cloth. Each runs 10 warm-up frames, then FRAMES frames
+# Worlds (benches/common/mod.rs): chain, cloth, cloth_coloured, cloth_distance_only,
+# kernel_chain, kernel_cloth, kernel_cloth_coloured. Each runs 10 warm-up frames, then FRAMES frames
 # (default 20) inside `profiled_frames`, the only function collected
 # (--toggle-collect), so building the world is not counted. Prints Ir per
 # frame and Ir per constraint-iteration. Output files: target/callgrind/.
@@ -14,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 FRAMES=${FRAMES:-20}
 worlds=("$@")
-[ ${#worlds[@]} -gt 0 ] || worlds=(chain cloth cloth_distance_only kernel_chain kernel_cloth)
+[ ${#worlds[@]} -gt 0 ] || worlds=(chain cloth cloth_coloured cloth_distance_only kernel_chain kernel_cloth kernel_cloth_coloured)
 
 bin=$(cargo bench --bench kernels --no-run --message-format=json 2>/dev/null |
     sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -1)

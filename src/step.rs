@@ -1,7 +1,7 @@
 //! The step: Algorithm 1 of [PBD07] with substeps [SMALL].
 
 use crate::collision;
-use crate::constraint::{Outcome, SolveCtx};
+use crate::constraint::{Constraint, Outcome, SolveCtx};
 use crate::damping;
 use crate::error::Result;
 use crate::math::Vec3;
@@ -107,10 +107,17 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         let p = &mut self.particles.p[..];
         let w = &self.particles.w[..];
         for slot in self.constraints.slots_mut() {
-            if let Some(c) = slot.item.as_mut() {
-                if c.project(p, w, ctx) == Outcome::Degenerate {
-                    stats.degenerate_skipped += 1;
-                }
+            // Distance constraints are most of the work (ropes, cloth), so
+            // their projection is inlined into this loop; the other kinds go
+            // through the out-of-line dispatch (inlining all four would give
+            // the loop the register pressure of the largest one).
+            let outcome = match slot.item.as_mut() {
+                Some(Constraint::Distance(c)) => c.project(p, w, ctx),
+                Some(c) => c.project(p, w, ctx),
+                None => continue,
+            };
+            if outcome == Outcome::Degenerate {
+                stats.degenerate_skipped += 1;
             }
         }
     }

@@ -5,7 +5,7 @@
 //! builders.
 #![allow(dead_code)]
 
-use smolpbd::{DistanceKind, ParticleDesc, ParticleHandle, Stiffness, Vec3, World, WorldConfig};
+use smolpbd::{DistanceKind, ParticleDesc, Stiffness, Vec3, World, WorldConfig};
 
 /// Links of the chain (as in the canonical scene).
 pub const LINKS: usize = 32;
@@ -36,54 +36,97 @@ pub fn chain(substeps: u32, iterations: u32) -> Box<Chain> {
     w
 }
 
+/// In which order the cloth's constraints are added (= solved).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Row by row: the four edges at (i, j), then those at (i, j + 1), ...
+    /// Consecutive constraints share a particle, so each projection waits
+    /// for the previous one (a chain of dependent sqrt and divisions).
+    Natural,
+    /// Greedy graph colouring: every constraint gets the lowest colour that
+    /// none of its particles has yet, then they are added colour by colour
+    /// (stable). Consecutive constraints touch disjoint particles, so the
+    /// CPU can overlap them. Still Gauss-Seidel, in another fixed order.
+    Coloured,
+}
+
+/// Stable reorder of `items` (particle index lists) by greedy colour.
+pub fn colour_order<const K: usize>(items: Vec<[usize; K]>, particles: usize) -> Vec<[usize; K]> {
+    // used[p] = bit set of the colours particle p already has.
+    let mut used = vec![0u64; particles];
+    let mut coloured: Vec<(u32, [usize; K])> = items
+        .into_iter()
+        .map(|idx| {
+            let taken = idx.iter().fold(0u64, |m, &p| m | used[p]);
+            let colour = (!taken).trailing_zeros();
+            assert!(colour < 64, "more than 64 colours");
+            for &p in &idx {
+                used[p] |= 1 << colour;
+            }
+            (colour, idx)
+        })
+        .collect();
+    coloured.sort_by_key(|&(c, _)| c);
+    coloured.into_iter().map(|(_, idx)| idx).collect()
+}
+
 /// A 1 m × 1 m cloth of `N × N` particles (10 g each) lying in the plane
 /// y = 2, pinned at the two corners of its first row. Structural and shear
 /// distance constraints (rigid), and, with `bending`, isometric bending
-/// across every interior structural edge (k = 0.1). Default config
-/// (4 substeps × 2 iterations) unless given.
-pub fn cloth(bending: bool, substeps: u32, iterations: u32) -> Box<Cloth> {
+/// across every interior structural edge (k = 0.1), added in `order`.
+pub fn cloth(bending: bool, substeps: u32, iterations: u32, order: Order) -> Box<Cloth> {
     let config = WorldConfig { substeps, iterations, particle_collisions: false, ..WorldConfig::default() };
     let mut w = Box::new(Cloth::try_new(config).unwrap());
     let spacing = 1.0 / (N - 1) as f32;
-    let mut h = [[None::<ParticleHandle>; N]; N];
-    for (i, row) in h.iter_mut().enumerate() {
-        for (j, cell) in row.iter_mut().enumerate() {
+    let mut h = Vec::with_capacity(N * N);
+    for i in 0..N {
+        for j in 0..N {
             let x = Vec3::new(j as f32 * spacing, 2.0, i as f32 * spacing);
             let d = ParticleDesc::new(x).with_mass(0.01);
             let d = if i == 0 && (j == 0 || j == N - 1) { d.fixed() } else { d };
-            *cell = Some(w.add_particle(d).unwrap());
+            h.push(w.add_particle(d).unwrap());
         }
     }
-    let at = |i: usize, j: usize| h[i][j].unwrap();
-    let rigid = Stiffness::RIGID;
+    let at = |i: usize, j: usize| i * N + j;
+    let mut edges = Vec::new();
     for i in 0..N {
         for j in 0..N {
             if j + 1 < N {
-                w.add_distance(at(i, j), at(i, j + 1), DistanceKind::Equal, rigid).unwrap();
+                edges.push([at(i, j), at(i, j + 1)]);
             }
             if i + 1 < N {
-                w.add_distance(at(i, j), at(i + 1, j), DistanceKind::Equal, rigid).unwrap();
+                edges.push([at(i, j), at(i + 1, j)]);
             }
             if i + 1 < N && j + 1 < N {
-                w.add_distance(at(i, j), at(i + 1, j + 1), DistanceKind::Equal, rigid).unwrap();
-                w.add_distance(at(i, j + 1), at(i + 1, j), DistanceKind::Equal, rigid).unwrap();
+                edges.push([at(i, j), at(i + 1, j + 1)]);
+                edges.push([at(i, j + 1), at(i + 1, j)]);
             }
         }
     }
+    let mut bends = Vec::new();
     if bending {
-        let k = Stiffness::Pbd(0.1);
         for i in 0..N {
             for j in 0..N {
                 // Edge (i,j)-(i,j+1) between the triangles towards rows i+1 and i-1.
                 if j + 1 < N && i >= 1 && i + 1 < N {
-                    w.add_bending(at(i, j), at(i, j + 1), at(i + 1, j), at(i - 1, j), k).unwrap();
+                    bends.push([at(i, j), at(i, j + 1), at(i + 1, j), at(i - 1, j)]);
                 }
                 // Edge (i,j)-(i+1,j) between the triangles towards columns j+1 and j-1.
                 if i + 1 < N && j >= 1 && j + 1 < N {
-                    w.add_bending(at(i, j), at(i + 1, j), at(i, j + 1), at(i, j - 1), k).unwrap();
+                    bends.push([at(i, j), at(i + 1, j), at(i, j + 1), at(i, j - 1)]);
                 }
             }
         }
+    }
+    if order == Order::Coloured {
+        edges = colour_order(edges, N * N);
+        bends = colour_order(bends, N * N);
+    }
+    for [a, b] in edges {
+        w.add_distance(h[a], h[b], DistanceKind::Equal, Stiffness::RIGID).unwrap();
+    }
+    for [e0, e1, o0, o1] in bends {
+        w.add_bending(h[e0], h[e1], h[o0], h[o1], Stiffness::Pbd(0.1)).unwrap();
     }
     w
 }

@@ -68,6 +68,15 @@ impl<R: Real> Distance<R> {
 
     /// `∇_a C = n = (p_a − p_b)/|p_a − p_b|`, `∇_b C = −n`, so
     /// `Δp_a = −s w_a n`, `Δp_b = +s w_b n` with `s = k' C / (w_a + w_b)`.
+    ///
+    /// PBD evaluates this as `Δp_a = −n (C g_a)` with the shares
+    /// `g_a = k' (w_a / (w_a + w_b))`, `g_b = k' (w_b / (w_a + w_b))`: they
+    /// depend only on the masses, not on the positions the previous
+    /// constraint just wrote, so the CPU computes them while it waits for
+    /// the square root. The dependent chain is then
+    /// `sqrt → C → C g → n (C g) → p`, one division shorter than
+    /// `s = k' C / Σw`. Each share is at most `k'` (since `w_a ≤ w_a + w_b`),
+    /// so it is finite for any masses and needs no guard.
     #[inline]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
         let (a, b) = (self.a as usize, self.b as usize);
@@ -91,12 +100,23 @@ impl<R: Real> Distance<R> {
             // Coincident particles: no direction to push along.
             return Outcome::Degenerate;
         }
-        let Some(s) = self.solve.multiplier(c, wsum, ctx.inv_h2) else {
-            return Outcome::Degenerate;
-        };
         let n = d * len.recip();
-        p[a] -= n * (s * wa);
-        p[b] += n * (s * wb);
+        let (ca, cb) = match self.solve.model {
+            Stiffness::Pbd(_) => {
+                let k = self.solve.k_pass;
+                (c * (k * (wa / wsum)), c * (k * (wb / wsum)))
+            }
+            #[cfg(feature = "xpbd")]
+            Stiffness::Compliance(_) => {
+                let Some(s) = self.solve.multiplier(c, wsum, ctx.inv_h2) else {
+                    return Outcome::Degenerate;
+                };
+                (s * wa, s * wb)
+            }
+        };
+        let _ = ctx; // only XPBD needs h
+        p[a] -= n * ca;
+        p[b] += n * cb;
         Outcome::Done
     }
 
