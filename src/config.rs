@@ -132,9 +132,14 @@ impl<R: Real> WorldConfig<R> {
     }
     /// Projection passes per step: `substeps × iterations`, the `n` of the
     /// per-pass stiffness `k' = 1 − (1 − k)^(1/n)`.
+    ///
+    /// Both factors are clamped to their valid ranges first: a world made by
+    /// the `const` [`crate::World::new`] may hold an out-of-range config
+    /// (which `step` rejects), and adding constraints to it must neither
+    /// overflow nor spend billions of multiplications computing `k'`.
     #[must_use]
     pub fn passes(&self) -> u32 {
-        self.substeps * self.iterations
+        self.substeps.clamp(1, MAX_SUBSTEPS) * self.iterations.clamp(1, MAX_ITERATIONS)
     }
 }
 

@@ -51,6 +51,12 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
         let inv_m = m_sum.recip();
         x_cm *= inv_m;
         v_cm *= inv_m;
+        // Σ mᵢvᵢ overflows for absurd but API-valid inputs (10¹² kg at
+        // 10²⁷ m/s); ∞ − ∞ would then put NaN into every member. Such a
+        // group is left undamped this substep (the speed clamp handles it).
+        if !(x_cm.is_finite() && v_cm.is_finite()) {
+            continue;
+        }
         // Angular momentum and inertia about the centre of mass.
         let mut l = Vec3::ZERO;
         let mut inertia = Mat3::ZERO;
@@ -76,7 +82,10 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
             if member(ps, i) {
                 let r = ps.x[i] - x_cm;
                 let dv = v_cm + omega.cross(r) - ps.v[i];
-                ps.v[i] += dv * kg;
+                let v = ps.v[i] + dv * kg;
+                if v.is_finite() {
+                    ps.v[i] = v;
+                }
             }
         }
     }

@@ -138,8 +138,20 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 p = clamped;
                 stats.bounds_clamped += 1;
             }
+            if !p.is_finite() {
+                // Last line of defence (no known path reaches it: every
+                // projection guards its own division): a NaN must never enter
+                // the state, so the particle stays where it was.
+                p = ps.x[i];
+                stats.degenerate_skipped += 1;
+            }
             let mut v = (p - ps.x[i]) * inv_h;
-            if v.length_squared() > max_speed * max_speed {
+            if !v.is_finite() {
+                // |p − x| / h overflows only with bounds near the scalar's
+                // range (e.g. f32 bounds of 1e38); stop the particle.
+                v = Vec3::ZERO;
+                stats.speed_clamped += 1;
+            } else if v.length_squared() > max_speed * max_speed {
                 v = v.clamp_length_max(max_speed);
                 stats.speed_clamped += 1;
             }

@@ -6,7 +6,7 @@
 
 use crate::collision::{Collider, Contacts};
 use crate::config::WorldConfig;
-use crate::constants::DAMPING_GROUPS;
+use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
 use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, Stiffness, Volume};
 use crate::error::{Error, Result};
 use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, Slots};
@@ -16,6 +16,17 @@ use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{Fnv1a, StateReader, StateSink};
 use crate::stats::StepStats;
+
+/// `x` clamped to `1..=max` in a `const` context.
+const fn clamp_const(x: u32, max: u32) -> u32 {
+    if x < 1 {
+        1
+    } else if x > max {
+        max
+    } else {
+        x
+    }
+}
 
 /// A simulation world with fixed capacities:
 /// `PARTICLES` particles, `CONSTRAINTS` constraints, `CONTACTS` contacts per
@@ -55,7 +66,8 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     #[must_use]
     pub const fn new(config: WorldConfig<R>) -> Self {
         Self {
-            passes: config.substeps.saturating_mul(config.iterations),
+            // Must equal `config.passes()` (not callable in a const fn).
+            passes: clamp_const(config.substeps, MAX_SUBSTEPS) * clamp_const(config.iterations, MAX_ITERATIONS),
             config,
             particles: Particles::new(),
             constraints: Slots::new(),

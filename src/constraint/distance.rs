@@ -97,8 +97,10 @@ impl<R: Real> Distance<R> {
             return Outcome::Done;
         }
         if len <= degenerate_length::<R>() {
-            // Coincident particles: no direction to push along.
-            return Outcome::Degenerate;
+            // Coincident particles: no direction to push along. A zero-length
+            // constraint that is (within the tolerance) satisfied has nothing
+            // to correct, so it is not counted as degenerate.
+            return if c.abs() <= degenerate_length::<R>() { Outcome::Done } else { Outcome::Degenerate };
         }
         let n = d * len.recip();
         let (ca, cb) = match self.solve.model {

@@ -61,12 +61,18 @@ impl<R: Real> Volume<R> {
         let g0 = -(g1 + g2 + g3);
         let g = [g0, g1, g2, g3];
         let mut denom = R::ZERO;
+        let mut w_sum = R::ZERO;
         for k in 0..4 {
             denom += w[i[k]] * g[k].length_squared();
+            w_sum += w[i[k]];
         }
-        if denom == R::ZERO {
-            return Outcome::Done;
+        if w_sum == R::ZERO {
+            return Outcome::Done; // all four immovable: nothing the solver may do
         }
+        // A tetrahedron collapsed to a point or a line has ∇V = 0 at every
+        // corner (denom ~ 0): there is no direction to restore the volume
+        // along, so `multiplier` refuses and the correction is counted as
+        // degenerate (it was silently skipped before).
         let Some(s) = self.solve.multiplier(c, denom, ctx.inv_h2) else {
             return Outcome::Degenerate;
         };
