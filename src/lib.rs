@@ -53,6 +53,10 @@ mod damping;
 pub mod error;
 pub mod handle;
 pub mod input;
+// Joints are exercised by their unit tests; the world wires them into its
+// step together with body storage (issue 3).
+#[allow(dead_code)]
+pub mod joint;
 pub mod math;
 pub mod particle;
 pub mod real;

@@ -135,6 +135,47 @@ pub trait Real:
     fn length3(x: Self, y: Self, z: Self) -> Self {
         (x * x + y * y + z * z).sqrt()
     }
+    /// `atan2(y, x)` in `(−π, π]`, `0` for `(0, 0)`. Used by joint limits.
+    /// The default is a range-reduced odd polynomial (max error about
+    /// 1e-5 rad) built from `+ − × ÷` only, so fixed-point scalars get it for
+    /// free; `f32` overrides it with `libm::atan2f`.
+    #[must_use]
+    fn atan2(y: Self, x: Self) -> Self {
+        let pi = Self::from_ratio(103_993, 33_102);
+        let half_pi = pi * Self::HALF;
+        let (ax, ay) = (x.abs(), y.abs());
+        if ax == Self::ZERO && ay == Self::ZERO {
+            return Self::ZERO;
+        }
+        // atan(t) for t = min/max ∈ [0, 1]: t (c1 + t² (c3 + t² (c5 + ...))),
+        // coefficients of a minimax fit (Abramowitz & Stegun 4.4.49 style).
+        let swap = ay > ax;
+        let t = if swap { ax / ay } else { ay / ax };
+        let t2 = t * t;
+        let c = [
+            Self::from_ratio(9_998_660, 10_000_000),
+            Self::from_ratio(-3_302_995, 10_000_000),
+            Self::from_ratio(1_801_410, 10_000_000),
+            Self::from_ratio(-851_330, 10_000_000),
+            Self::from_ratio(208_351, 10_000_000),
+        ];
+        let mut p = c[4];
+        for k in (0..4).rev() {
+            p = p * t2 + c[k];
+        }
+        let mut a = p * t;
+        if swap {
+            a = half_pi - a;
+        }
+        if x < Self::ZERO {
+            a = pi - a;
+        }
+        if y < Self::ZERO {
+            -a
+        } else {
+            a
+        }
+    }
     /// `x^n` for a small non-negative integer `n` by repeated multiplication.
     #[inline]
     #[must_use]
@@ -247,6 +288,10 @@ impl Real for f32 {
         f32::is_finite(self)
     }
     #[inline]
+    fn atan2(y: Self, x: Self) -> Self {
+        libm::atan2f(y, x)
+    }
+    #[inline]
     fn to_bits(self) -> u64 {
         // `+ 0.0` maps -0.0 to +0.0 and leaves every other value unchanged.
         (self + 0.0).to_bits() as u64
@@ -304,6 +349,105 @@ mod tests {
         assert_eq!(per_pass_stiffness(1.0f32, 7), 1.0);
         assert_eq!(per_pass_stiffness(0.0f32, 7), 0.0);
         assert_eq!(per_pass_stiffness(0.3f32, 1), 0.3);
+    }
+
+    /// The generic polynomial `atan2` (what fixed point uses), checked in
+    /// f64 so the reference is exact: every octant, axes, and the origin.
+    #[test]
+    fn generic_atan2_is_within_2e5_rad_everywhere() {
+        #[derive(Clone, Copy, Debug, Default, PartialEq, PartialOrd)]
+        struct D(f64);
+        // Exercise the trait's default method through a thin f64 wrapper.
+        macro_rules! op {
+            ($t:ident, $f:ident, $o:tt) => {
+                impl core::ops::$t for D { type Output = D; fn $f(self, b: D) -> D { D(self.0 $o b.0) } }
+            };
+        }
+        op!(Add, add, +);
+        op!(Sub, sub, -);
+        op!(Mul, mul, *);
+        op!(Div, div, /);
+        impl core::ops::Neg for D {
+            type Output = D;
+            fn neg(self) -> D {
+                D(-self.0)
+            }
+        }
+        impl core::ops::AddAssign for D {
+            fn add_assign(&mut self, b: D) {
+                self.0 += b.0
+            }
+        }
+        impl core::ops::SubAssign for D {
+            fn sub_assign(&mut self, b: D) {
+                self.0 -= b.0
+            }
+        }
+        impl core::ops::MulAssign for D {
+            fn mul_assign(&mut self, b: D) {
+                self.0 *= b.0
+            }
+        }
+        impl core::ops::DivAssign for D {
+            fn div_assign(&mut self, b: D) {
+                self.0 /= b.0
+            }
+        }
+        impl Real for D {
+            const ZERO: Self = D(0.0);
+            const ONE: Self = D(1.0);
+            const TWO: Self = D(2.0);
+            const HALF: Self = D(0.5);
+            const MAX: Self = D(f64::MAX);
+            const EPSILON: Self = D(f64::EPSILON);
+            const TINY: Self = D(1e-300);
+            const KIND: ScalarKind = ScalarKind::F32;
+            const BYTES: usize = 8;
+            fn from_int(i: i32) -> Self {
+                D(i as f64)
+            }
+            fn from_ratio(n: i32, d: i32) -> Self {
+                D(n as f64 / d as f64)
+            }
+            fn to_f64(self) -> f64 {
+                self.0
+            }
+            fn from_f64(x: f64) -> Self {
+                D(x)
+            }
+            fn sqrt(self) -> Self {
+                D(libm::sqrt(self.0.max(0.0)))
+            }
+            fn recip(self) -> Self {
+                D(1.0 / self.0)
+            }
+            fn abs(self) -> Self {
+                D(self.0.abs())
+            }
+            fn sin_cos(self) -> (Self, Self) {
+                (D(libm::sin(self.0)), D(libm::cos(self.0)))
+            }
+            fn is_finite(self) -> bool {
+                self.0.is_finite()
+            }
+            fn to_bits(self) -> u64 {
+                self.0.to_bits()
+            }
+            fn from_bits(b: u64) -> Option<Self> {
+                Some(D(f64::from_bits(b)))
+            }
+        }
+        assert_eq!(D::atan2(D(0.0), D(0.0)), D(0.0));
+        for k in 0..720 {
+            let a = -core::f64::consts::PI + (k as f64 + 0.5) * core::f64::consts::PI / 360.0;
+            for r in [1e-3, 1.0, 1e3] {
+                let (y, x) = (r * libm::sin(a), r * libm::cos(a));
+                let got = D::atan2(D(y), D(x)).0;
+                assert!((got - libm::atan2(y, x)).abs() < 2e-5, "atan2({y}, {x}) = {got}");
+            }
+        }
+        assert!((D::atan2(D(1.0), D(0.0)).0 - core::f64::consts::FRAC_PI_2).abs() < 2e-5);
+        assert!((D::atan2(D(0.0), D(-1.0)).0 - core::f64::consts::PI).abs() < 2e-5);
     }
 
     #[test]

@@ -89,8 +89,8 @@ pub(crate) fn positional<R: Real, const B: usize>(
     Some(dl)
 }
 
-/// Rotates the two bodies to reduce an angular error of `c` radians about the
-/// unit axis `n` (body 1 rotated by `−θ n`-ward, body 2 the opposite):
+/// Reduces by `c` radians the rotation of body 1 relative to body 2 about the
+/// unit axis `n` (body 1 turns about `−n`, body 2 about `+n`, weighted):
 /// `w = nᵀI₁⁻¹n + nᵀI₂⁻¹n`, `p = Δλ n`, `q₁ += ½[I₁⁻¹p, 0]q₁`,
 /// `q₂ −= ½[I₂⁻¹p, 0]q₂`.
 pub(crate) fn angular<R: Real, const B: usize>(
@@ -114,4 +114,38 @@ pub(crate) fn angular<R: Real, const B: usize>(
         b.q[j] = rotate_by(b.q[j], -a);
     }
     Some(-s)
+}
+
+/// Applies the velocity impulse `p` at offsets `r₁` (`+p`) and `r₂` (`−p`):
+/// `v₁ += p/m₁`, `ω₁ += I₁⁻¹(r₁ × p)`, and the opposite on body 2.
+pub(crate) fn velocity_impulse<R: Real, const B: usize>(
+    b: &mut Bodies<R, B>,
+    s1: Side,
+    s2: Side,
+    r1: Vec3<R>,
+    r2: Vec3<R>,
+    p: Vec3<R>,
+) {
+    if let Some(i) = s1 {
+        b.v[i] += p * b.inv_mass[i];
+        let dw = b.inv_inertia_mul(i, r1.cross(p));
+        b.omega[i] += dw;
+    }
+    if let Some(j) = s2 {
+        b.v[j] -= p * b.inv_mass[j];
+        let dw = b.inv_inertia_mul(j, r2.cross(p));
+        b.omega[j] -= dw;
+    }
+}
+
+/// Applies the angular velocity impulse `l`: `ω₁ += I₁⁻¹ l`, `ω₂ −= I₂⁻¹ l`.
+pub(crate) fn angular_velocity_impulse<R: Real, const B: usize>(b: &mut Bodies<R, B>, s1: Side, s2: Side, l: Vec3<R>) {
+    if let Some(i) = s1 {
+        let dw = b.inv_inertia_mul(i, l);
+        b.omega[i] += dw;
+    }
+    if let Some(j) = s2 {
+        let dw = b.inv_inertia_mul(j, l);
+        b.omega[j] -= dw;
+    }
 }
