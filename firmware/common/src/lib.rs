@@ -1,0 +1,343 @@
+//! The scene runner shared by every cross-target build of smolpbd (Cortex-M4F, Cortex-M0,
+//! RISC-V, wasm32, aarch64/x86_64 Linux), so that every target prints the same lines.
+//!
+//! # Line format (one line per record, ASCII, `\n`-terminated, fields separated by one space)
+//!
+//! ```text
+//! target <name>                                   first line: which build this is
+//! info <key> <value>                              free-form facts (FPSCR, free stack, ...)
+//! hash <scene> <scalar> <frame> <16 hex digits>   state hash after frame 60, 120, ... and after
+//!                                                 the last frame (frame numbers are 1-based)
+//! result <scene> <scalar> <verdict> <frames> <16 hex> <golden 16 hex or ->
+//!                                                 verdict: ok (= golden), mismatch (!= golden),
+//!                                                 nogolden (none recorded), error (run failed)
+//! stack <scene> <scalar> <bytes>                  stack high-water mark of that run (where measured)
+//! skip <scene> <scalar> <reason with spaces>      not run, and why (see `Target::fits`)
+//! error <scene> <scalar> <what>                   the run returned an error (counted as a mismatch)
+//! done <n_mismatch>                               last line: mismatches + errors; 0 = pass
+//! ```
+//!
+//! `<scene>` is `Scene::name()`, `<scalar>` is one of `f32`, `q16_16`, `q32_32`.
+//! Hashes are lower-case hex, zero-padded to 16 digits. `scripts/target-matrix.sh` parses this.
+#![no_std]
+
+use core::fmt::{self, Write};
+
+pub use smolpbd::scenes::Scene;
+use smolpbd::scenes::{golden, run};
+pub use smolpbd::ScalarKind;
+
+/// Every how many frames a `hash` line is printed (and after the last frame).
+pub const HASH_EVERY: u32 = 60;
+
+/// The scalars the matrix covers, in output order.
+pub const SCALARS: &[ScalarKind] = &[ScalarKind::F32, ScalarKind::Q16_16, ScalarKind::Q32_32];
+
+/// Short lower-case name of a scalar, as used in the output lines.
+#[must_use]
+pub fn scalar_name(s: ScalarKind) -> &'static str {
+    match s {
+        ScalarKind::F32 => "f32",
+        ScalarKind::Q16_16 => "q16_16",
+        ScalarKind::Q32_32 => "q32_32",
+    }
+}
+
+/// Whether a (scene, scalar) pair runs on a target, and if not why.
+pub enum Fit {
+    /// Run it.
+    Run,
+    /// Skip it, printing this reason (a stated rule, never a silent skip).
+    Skip(&'static str),
+    /// Skip it: the scene's measured stack need (plus 25 %) exceeds the target's stack region.
+    StackTooSmall {
+        /// Bytes the scene needs (from [`STACK_NEED`]).
+        need: u32,
+        /// Bytes the target's stack region has.
+        have: u32,
+    },
+}
+
+/// Stack each scene needs, in bytes: the largest `stack` line over the bare-metal targets, release
+/// build (the worlds live on the stack). The skip rule: a bare-metal target skips a scene when
+/// need + 25 % exceeds its stack region, printing `skip <scene> <scalar> needs N bytes of stack,
+/// has M`. A scene not listed here is run; if it overflows, the guard word at the bottom of the
+/// region (or a HardFault / trap) turns it into an `error` line, never silent corruption.
+/// Update from the matrix's `stack` lines when scenes change.
+pub const STACK_NEED: &[(&str, u32)] = &[("chain", 13_948)];
+
+/// The measured stack need of `scene` (see [`STACK_NEED`]).
+#[must_use]
+pub fn stack_need(scene: Scene) -> Option<u32> {
+    STACK_NEED.iter().find(|(n, _)| *n == scene.name()).map(|&(_, b)| b)
+}
+
+/// What a target provides to the runner.
+pub trait Target {
+    /// Name printed on the `target` line (e.g. `cortex-m4f`).
+    fn name(&self) -> &'static str;
+    /// Decide whether to run `scene` with `scalar` here. Default: everything runs.
+    fn fits(&mut self, _scene: Scene, _scalar: ScalarKind) -> Fit {
+        Fit::Run
+    }
+    /// Called just before a run (e.g. to paint the stack).
+    fn before_run(&mut self) {}
+    /// Called just after a run: the stack high-water mark in bytes, if the target measures it,
+    /// and whether the stack overflowed its region.
+    fn after_run(&mut self) -> Option<StackUse> {
+        None
+    }
+}
+
+/// A measured stack use.
+#[derive(Clone, Copy, Debug)]
+pub struct StackUse {
+    /// Bytes between the top of the stack and the deepest word written.
+    pub bytes: u32,
+    /// The guard word at the bottom of the region was overwritten.
+    pub overflowed: bool,
+}
+
+/// Whether the core crate has a `Real` type for this scalar yet. A scalar without one is a
+/// stated skip (`skip <scene> <scalar> scalar type not in smolpbd yet`).
+#[must_use]
+pub fn scalar_available(scalar: ScalarKind) -> bool {
+    matches!(scalar, ScalarKind::F32)
+}
+
+/// Runs `scene` on the `Real` type of `scalar` (only called when [`scalar_available`]).
+fn run_scalar(
+    scene: Scene,
+    scalar: ScalarKind,
+    frames: u32,
+    on_frame: &mut dyn FnMut(u32, u64),
+) -> Result<u64, RunError> {
+    match scalar {
+        ScalarKind::F32 => run::<f32>(scene, frames, on_frame).map_err(RunError::Core),
+        // Add a line here as each fixed-point type lands (and update `scalar_available`).
+        ScalarKind::Q16_16 | ScalarKind::Q32_32 => Err(RunError::Unavailable),
+    }
+}
+
+/// Why a run produced no hash.
+enum RunError {
+    /// The core crate returned an error (printed with its `Debug` form).
+    Core(smolpbd::Error),
+    /// No `Real` type for the scalar (guarded by `scalar_available`).
+    Unavailable,
+}
+
+/// Prints the first line, `target <name>`; `info` lines may follow, then [`run_all`].
+pub fn begin(target: &dyn Target, out: &mut dyn Write) {
+    let _ = writeln!(out, "target {}", target.name());
+}
+
+/// Runs every scene with every scalar, printing the lines above to `out` (after [`begin`]).
+/// Returns the number of mismatches (a golden that differs, or a run that errored).
+pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
+    let mut bad = 0u32;
+    for &scene in Scene::ALL {
+        for &scalar in SCALARS {
+            bad += run_one(target, out, scene, scalar);
+        }
+    }
+    let _ = writeln!(out, "done {bad}");
+    bad
+}
+
+/// Runs one (scene, scalar) pair; returns 1 if it is a mismatch or an error.
+pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scalar: ScalarKind) -> u32 {
+    let (sn, kn) = (scene.name(), scalar_name(scalar));
+    if !scalar_available(scalar) {
+        let _ = writeln!(out, "skip {sn} {kn} scalar type not in smolpbd yet");
+        return 0;
+    }
+    match target.fits(scene, scalar) {
+        Fit::Run => {}
+        Fit::Skip(why) => {
+            let _ = writeln!(out, "skip {sn} {kn} {why}");
+            return 0;
+        }
+        Fit::StackTooSmall { need, have } => {
+            let _ = writeln!(out, "skip {sn} {kn} needs {need} bytes of stack, has {have}");
+            return 0;
+        }
+    }
+    let frames = scene.frames();
+    target.before_run();
+    let result = {
+        let mut on_frame = |frame: u32, hash: u64| {
+            if frame.is_multiple_of(HASH_EVERY) || frame == frames {
+                let _ = writeln!(out, "hash {sn} {kn} {frame} {hash:016x}");
+            }
+        };
+        run_scalar(scene, scalar, frames, &mut on_frame)
+    };
+    let stack = target.after_run();
+    if let Some(s) = stack {
+        let _ = writeln!(out, "stack {sn} {kn} {}", s.bytes);
+    }
+    let gold = golden(scene, scalar);
+    match result {
+        Err(RunError::Core(e)) => {
+            let _ = writeln!(out, "error {sn} {kn} {e:?}");
+            1
+        }
+        Err(RunError::Unavailable) => {
+            let _ = writeln!(out, "error {sn} {kn} no Real type for this scalar");
+            1
+        }
+        Ok(_) if stack.is_some_and(|s| s.overflowed) => {
+            let _ = writeln!(out, "error {sn} {kn} stack overflow (guard word overwritten)");
+            1
+        }
+        Ok(h) => {
+            let (verdict, bad) = match gold {
+                Some(g) if g == h => ("ok", 0),
+                Some(_) => ("mismatch", 1),
+                None => ("nogolden", 0),
+            };
+            let _ = write!(out, "result {sn} {kn} {verdict} {frames} {h:016x} ");
+            let _ = match gold {
+                Some(g) => writeln!(out, "{g:016x}"),
+                None => writeln!(out, "-"),
+            };
+            bad
+        }
+    }
+}
+
+/// A `fmt::Write` adaptor that collects one line and hands it to `flush` at each `\n`, so a
+/// slow sink (a semihosting call, a UART) is hit once per line, not once per fragment.
+pub struct LineWriter<F: FnMut(&str)> {
+    buf: [u8; 160],
+    len: usize,
+    flush: F,
+}
+
+impl<F: FnMut(&str)> LineWriter<F> {
+    /// A writer that calls `flush` with each complete line (including its `\n`).
+    pub const fn new(flush: F) -> Self {
+        Self { buf: [0; 160], len: 0, flush }
+    }
+
+    fn emit(&mut self) {
+        // Only whole `&str`s are appended and a full buffer is flushed at a char boundary
+        // (see write_str), so the buffer is valid UTF-8.
+        if let Ok(s) = core::str::from_utf8(&self.buf[..self.len]) {
+            (self.flush)(s);
+        }
+        self.len = 0;
+    }
+}
+
+impl<F: FnMut(&str)> Write for LineWriter<F> {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        for c in s.chars() {
+            let mut tmp = [0u8; 4];
+            let enc = c.encode_utf8(&mut tmp).as_bytes();
+            if self.len + enc.len() > self.buf.len() {
+                self.emit();
+            }
+            self.buf[self.len..self.len + enc.len()].copy_from_slice(enc);
+            self.len += enc.len();
+            if c == '\n' {
+                self.emit();
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Stack painting for bare-metal targets: fill the unused stack with a pattern before a run,
+/// find the deepest overwritten word after it.
+pub mod stack {
+    use super::StackUse;
+
+    const PAINT: u32 = 0x5AFE_C0DE;
+
+    /// The stack region `[bottom, top)` (word-aligned addresses; the stack grows down from `top`).
+    #[derive(Clone, Copy)]
+    pub struct Region {
+        /// Lowest address the stack may reach (end of .bss/.uninit).
+        pub bottom: usize,
+        /// Initial stack pointer.
+        pub top: usize,
+    }
+
+    impl Region {
+        /// Bytes in the region.
+        #[must_use]
+        pub fn size(&self) -> usize {
+            self.top - self.bottom
+        }
+
+        /// Paints `[bottom, sp - margin)` with the pattern.
+        ///
+        /// # Safety
+        /// `bottom..top` must be this program's stack region, with nothing else living in it, and
+        /// the caller's frames must lie above `current_sp - 256`.
+        #[inline(never)]
+        pub unsafe fn paint(&self, current_sp: usize) {
+            let end = (current_sp.saturating_sub(256)) & !3;
+            let mut p = self.bottom;
+            while p < end {
+                // SAFETY: below the live stack, inside the region (caller's contract).
+                unsafe { core::ptr::write_volatile(p as *mut u32, PAINT) };
+                p += 4;
+            }
+        }
+
+        /// Finds the deepest word that is no longer the pattern.
+        ///
+        /// # Safety
+        /// As for [`Region::paint`], which must have been called first.
+        #[inline(never)]
+        pub unsafe fn measure(&self) -> StackUse {
+            let mut p = self.bottom;
+            // SAFETY: reading inside the region (caller's contract).
+            while p < self.top && unsafe { core::ptr::read_volatile(p as *const u32) } == PAINT {
+                p += 4;
+            }
+            StackUse { bytes: (self.top - p) as u32, overflowed: p == self.bottom }
+        }
+    }
+}
+
+#[cfg(feature = "cortex-m")]
+pub mod arm;
+#[cfg(feature = "riscv-virt")]
+pub mod riscv_virt;
+
+/// The common bare-metal [`Target`]: a name and a painted stack region; skips a scene by the
+/// [`STACK_NEED`] rule, and reports an overflow as an error after the run.
+pub struct BareMetal {
+    /// Name on the `target` line.
+    pub name: &'static str,
+    /// The stack region, painted before each run and measured after it.
+    pub stack: stack::Region,
+    /// Reads the current stack pointer.
+    pub sp: fn() -> usize,
+}
+
+impl Target for BareMetal {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn fits(&mut self, scene: Scene, _scalar: ScalarKind) -> Fit {
+        let have = self.stack.size() as u32;
+        match stack_need(scene) {
+            Some(need) if need.saturating_add(need / 4) > have => Fit::StackTooSmall { need, have },
+            _ => Fit::Run,
+        }
+    }
+    fn before_run(&mut self) {
+        // SAFETY: `stack` is this program's stack region (built from the linker's symbols by the
+        // arm / riscv_virt modules) and we are running on it, below `sp`.
+        unsafe { self.stack.paint((self.sp)()) }
+    }
+    fn after_run(&mut self) -> Option<StackUse> {
+        // SAFETY: as above; painted in before_run.
+        Some(unsafe { self.stack.measure() })
+    }
+}

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Installs what scripts/target-matrix.sh needs, on a fresh Debian 12 machine, as root.
+# Idempotent: a second run only checks. Quiet on success apart from one line per step.
+#
+#   rustup targets  thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
+#                   riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu
+#   rustup          llvm-tools (llvm-size for the footprint check)
+#   apt             qemu-user (qemu-aarch64), gcc-aarch64-linux-gnu (linker + sysroot)
+#   .tools/qemu     qemu-system-arm and qemu-system-riscv32, unpacked from Debian's .debs
+#
+# Why .tools/qemu: Debian 12's qemu-system-{arm,misc} (7.2) cannot be installed next to the
+# image's qemu-utils from backports (10.x: "Breaks: qemu-system-common (< 1:8.0)"). So we ask apt
+# which packages it would install if qemu-utils were absent (a copy of dpkg's status file without
+# it), download exactly those .debs into .tools/debs and `dpkg -x` them into .tools/qemu.
+# scripts/qemu-system-arm and scripts/qemu-system-riscv32 run them with the right LD_LIBRARY_PATH.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+TOOLS="$ROOT/.tools"
+TARGETS=(thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
+         riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu)
+APT_PKGS=(qemu-user gcc-aarch64-linux-gnu libc6-dev-arm64-cross)
+QEMU_SYSTEM_PKGS=(qemu-system-arm qemu-system-misc)
+
+step() { echo "install-tools: $*"; }
+quiet() { # run a command, show its output only if it fails
+    local log; log="$(mktemp)"
+    if ! "$@" >"$log" 2>&1; then cat "$log" >&2; rm -f "$log"; echo "install-tools: FAILED: $*" >&2; exit 1; fi
+    rm -f "$log"
+}
+
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+[[ $(id -u) == 0 ]] || { echo "install-tools: run as root (apt-get)" >&2; exit 1; }
+export DEBIAN_FRONTEND=noninteractive
+
+# --- rustup ------------------------------------------------------------------------------------
+installed="$(rustup target list --installed)"
+missing=()
+for t in "${TARGETS[@]}"; do grep -qx "$t" <<<"$installed" || missing+=("$t"); done
+if ((${#missing[@]})); then step "rustup target add ${missing[*]}"; quiet rustup target add "${missing[@]}"
+else step "rustup targets present"; fi
+if ! rustup component list --installed | grep -q '^llvm-tools'; then
+    step "rustup component add llvm-tools"; quiet rustup component add llvm-tools
+else step "rustup llvm-tools present"; fi
+
+# --- apt: qemu-user, aarch64 cross gcc ----------------------------------------------------------
+apt_updated=0
+apt_update() { if ((apt_updated == 0)); then step "apt-get update"; quiet apt-get update; apt_updated=1; fi; }
+need=()
+for p in "${APT_PKGS[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || need+=("$p"); done
+if ((${#need[@]})); then
+    apt_update
+    step "apt-get install ${need[*]}"
+    quiet apt-get install -y --no-install-recommends "${need[@]}"
+else step "apt packages present (${APT_PKGS[*]})"; fi
+
+# --- qemu-system-arm / -riscv32 unpacked into .tools/qemu ----------------------------------------
+QEMU="$TOOLS/qemu"
+qemu_ok() {
+    "$ROOT/scripts/qemu-system-arm" --version >/dev/null 2>&1 &&
+    "$ROOT/scripts/qemu-system-riscv32" --version >/dev/null 2>&1
+}
+if ! qemu_ok; then
+    apt_update
+    mkdir -p "$TOOLS/debs"
+    # dpkg's status without qemu-utils, so the resolver plans the install as if it were absent.
+    status="$TOOLS/dpkg-status-without-qemu-utils"
+    awk 'BEGIN{RS="";ORS="\n\n"} !/^Package: qemu-utils\n/' /var/lib/dpkg/status >"$status"
+    mapfile -t debs < <(apt-get install -s --no-install-recommends -o Dir::State::status="$status" \
+                            "${QEMU_SYSTEM_PKGS[@]}" | awk '$1=="Inst"{print $2}')
+    ((${#debs[@]})) || { echo "install-tools: apt planned no packages for ${QEMU_SYSTEM_PKGS[*]}" >&2; exit 1; }
+    step "apt-get download ${#debs[@]} packages into .tools/debs (${QEMU_SYSTEM_PKGS[*]} and their libraries)"
+    (cd "$TOOLS/debs" && quiet apt-get download "${debs[@]}")
+    step "dpkg -x into .tools/qemu"
+    rm -rf "$QEMU"; mkdir -p "$QEMU"
+    for d in "$TOOLS"/debs/*.deb; do quiet dpkg -x "$d" "$QEMU"; done
+    qemu_ok || { "$ROOT/scripts/qemu-system-arm" --version; "$ROOT/scripts/qemu-system-riscv32" --version; exit 1; }
+else step "qemu-system-arm/riscv32 present in .tools/qemu"; fi
+
+# --- check that everything starts -----------------------------------------------------------------
+check() { local what="$1"; shift; "$@" >/dev/null 2>&1 || { echo "install-tools: $what does not start: $*" >&2; "$@"; exit 1; }; }
+check qemu-aarch64 qemu-aarch64 --version
+check aarch64-linux-gnu-gcc aarch64-linux-gnu-gcc --version
+"$ROOT/scripts/qemu-system-arm" -machine help | grep -q '^mps2-an386 ' || { echo "install-tools: qemu-system-arm lacks mps2-an386" >&2; exit 1; }
+"$ROOT/scripts/qemu-system-arm" -machine help | grep -q '^mps2-an385 ' || { echo "install-tools: qemu-system-arm lacks mps2-an385" >&2; exit 1; }
+"$ROOT/scripts/qemu-system-riscv32" -machine help | grep -q '^virt ' || { echo "install-tools: qemu-system-riscv32 lacks virt" >&2; exit 1; }
+command -v node >/dev/null || echo "install-tools: warning: node not found (needed for the wasm32 run)" >&2
+step "ok: $("$ROOT/scripts/qemu-system-arm" --version | head -1); $(qemu-aarch64 --version | head -1)"
