@@ -50,7 +50,15 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             // 3. Prediction.
             self.predict(h, n - sub);
             // 4. Collision constraints for x → p.
-            collision::generate(&self.particles, &self.colliders, &self.config, &mut self.contacts, &mut stats);
+            collision::generate(
+                &self.particles,
+                &self.colliders,
+                &self.config,
+                &mut self.contacts,
+                &mut self.broadphase,
+                h,
+                &mut stats,
+            );
             // 5. Gauss-Seidel passes.
             self.reset_multipliers();
             for _ in 0..self.config.iterations {

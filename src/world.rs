@@ -4,7 +4,7 @@
 //! anything, so on `Err` the world (and its [`World::state_hash`]) is
 //! unchanged.
 
-use crate::collision::{Collider, Contacts};
+use crate::collision::{Broadphase, Collider, ContactInfo, Contacts};
 use crate::config::WorldConfig;
 use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
 use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, Stiffness, Volume};
@@ -49,6 +49,8 @@ pub struct World<
     pub(crate) constraints: Slots<Constraint<R>, CONSTRAINTS>,
     pub(crate) colliders: Slots<Collider<R>, COLLIDERS>,
     pub(crate) contacts: Contacts<R, CONTACTS>,
+    /// Broadphase scratch (not state: rebuilt every substep).
+    pub(crate) broadphase: Broadphase<PARTICLES>,
     /// Rigid-mode damping coefficient of groups `1..=16` (index `g − 1`).
     pub(crate) group_damping: [R; DAMPING_GROUPS],
     pub(crate) frame: u64,
@@ -73,6 +75,7 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             constraints: Slots::new(),
             colliders: Slots::new(),
             contacts: Contacts::new(),
+            broadphase: Broadphase::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
             last_stats: StepStats {
@@ -399,7 +402,11 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
 
     // ----- colliders -----------------------------------------------------
 
-    /// Adds a static collider (validated; a plane's normal is normalised).
+    /// Adds a static collider. Validated: [`Error::NonFinite`] for NaN/inf,
+    /// [`Error::InvalidSize`] for a zero normal or quaternion or a size
+    /// `≤ 0`, [`Error::InvalidConfig`] for a negative friction or a
+    /// restitution outside `[0, 1]`. A plane's normal and a box's rotation
+    /// are normalised (see [`crate::Shape`]).
     pub fn add_collider(&mut self, collider: Collider<R>) -> Result<ColliderHandle> {
         let c = collider.validated()?;
         let (index, generation) = self.colliders.insert(c)?;
@@ -416,6 +423,13 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     /// Live colliders in slot order.
     pub fn colliders(&self) -> impl Iterator<Item = (ColliderHandle, &Collider<R>)> + '_ {
         self.colliders.iter().map(|(index, generation, c)| (ColliderHandle { index, generation }, c))
+    }
+
+    /// The contacts of the last substep, in canonical order (collider
+    /// contacts by (particle, collider) slot, then particle pairs by
+    /// (lower, higher) slot). Not part of the state: rebuilt every substep.
+    pub fn contacts(&self) -> impl Iterator<Item = ContactInfo<R>> + '_ {
+        self.contacts.infos()
     }
 
     // ----- determinism ---------------------------------------------------

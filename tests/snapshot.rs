@@ -5,7 +5,7 @@
 use smolpbd::scenes::{self, Scene, SceneVisitor};
 use smolpbd::snapshot::{crc32, HEADER_BYTES, TRAILER_BYTES};
 use smolpbd::{
-    Collider, DistanceKind, Error, ParticleDesc, RestoreError, Shape, SnapshotError, Stiffness, Vec3, World,
+    Collider, DistanceKind, Error, ParticleDesc, Quat, RestoreError, Shape, SnapshotError, Stiffness, Vec3, World,
     WorldConfig,
 };
 
@@ -137,7 +137,7 @@ fn restore_replaces_a_world_that_has_more_slots_in_use() {
 #[test]
 fn snapshot_size_bound_is_reached_by_a_world_full_of_the_largest_items() {
     // Every slot used by the largest kind (bending; a collider with all three
-    // materials). If a writer grows without its size constant, this fails.
+    // materials, the largest shape). If a writer grows without its size constant, this fails.
     type W = World<f32, 4, 6, 4, 3>;
     let mut w = W::new(WorldConfig::default());
     let ps = [(0.0, 0.0), (1.0, 0.0), (0.5, 1.0), (0.5, -1.0)]
@@ -146,7 +146,9 @@ fn snapshot_size_bound_is_reached_by_a_world_full_of_the_largest_items() {
         w.add_bending(ps[0], ps[1], ps[2], ps[3], Stiffness::Pbd(0.5)).unwrap();
     }
     for i in 0..3 {
-        let shape = Shape::Sphere { center: Vec3::new(i as f32, 5.0, 0.0), radius: 0.5 };
+        // The box is the largest shape (centre, rotation, half extents).
+        let shape =
+            Shape::Box { center: Vec3::new(i as f32, 5.0, 0.0), rotation: Quat::IDENTITY, half_extents: Vec3::ONE };
         let c = Collider {
             static_friction: Some(0.5),
             dynamic_friction: Some(0.4),

@@ -8,8 +8,12 @@
 //!    and static friction), once per solver iteration after the constraints;
 //! 3. [`velocity_pass`]: dynamic friction and restitution after `v = (p − x)/h`.
 
+pub mod broadphase;
 pub mod collider;
-pub(crate) mod contact;
+pub mod contact;
 
+pub use broadphase::pair_reach;
+pub(crate) use broadphase::Broadphase;
 pub use collider::{Collider, Shape};
 pub(crate) use contact::{generate, project, velocity_pass, Contacts};
+pub use contact::{ContactInfo, ContactTarget};
