@@ -48,7 +48,7 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             damping::global(&mut self.particles, damp);
             damping::rigid_modes(&mut self.particles, &group_damp);
             // 3. Prediction.
-            self.predict(h, n - sub);
+            self.predict(h, n - sub, &mut stats);
             // 4. Collision constraints for x → p.
             collision::generate(
                 &self.particles,
@@ -79,27 +79,49 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     /// `v += h (g + w f)` for particles with finite mass.
     fn apply_forces(&mut self, h: R) {
         let g = self.config.gravity;
+        // `w f` overflows to ±∞ for a huge force on a light particle (and
+        // damping would then make ∞·0 = NaN); saturating each component at
+        // `max_speed` keeps it finite, and the speed clamp of stage 6 would
+        // cut it to `max_speed` anyway.
+        let vmax = Vec3::splat(self.config.max_speed);
         let ps = &mut self.particles;
         for i in 0..ps.len() {
             let w = ps.w[i];
             if w != R::ZERO {
-                ps.v[i] += (g + ps.force[i] * w) * h;
+                ps.v[i] = (ps.v[i] + (g + ps.force[i] * w) * h).clamp(-vmax, vmax);
             }
         }
     }
 
     /// `p = x + h v`; a kinematic particle with a target covers `1/remaining`
     /// of the way there, so it lands on the target exactly at the last substep.
-    fn predict(&mut self, h: R, remaining: u32) {
+    ///
+    /// The prediction is clamped to the world bounds: a particle the user put
+    /// near `R::MAX` would otherwise predict to ±∞, and a constraint on it
+    /// would compute ∞ − ∞ = NaN (found by the `world_ops` fuzz target). The
+    /// bounds clamp of stage 6 would move it there anyway; it is counted in
+    /// `bounds_clamped` here.
+    fn predict(&mut self, h: R, remaining: u32, stats: &mut StepStats) {
+        let b = self.config.bounds;
+        let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
         let ps = &mut self.particles;
         for i in 0..ps.len() {
-            if ps.flags[i] & HAS_TARGET != 0 {
+            let p = if ps.flags[i] & HAS_TARGET != 0 {
                 let frac = R::from_int(remaining as i32).recip();
                 let t = ps.target[i];
-                ps.p[i] = if remaining == 1 { t } else { ps.x[i] + (t - ps.x[i]) * frac };
+                if remaining == 1 {
+                    t
+                } else {
+                    ps.x[i] + (t - ps.x[i]) * frac
+                }
             } else {
-                ps.p[i] = ps.x[i] + ps.v[i] * h;
+                ps.x[i] + ps.v[i] * h
+            };
+            let clamped = p.clamp(lo, hi);
+            if clamped != p && ps.flags[i] & ALIVE != 0 {
+                stats.bounds_clamped += 1;
             }
+            ps.p[i] = clamped;
         }
     }
 
@@ -135,6 +157,7 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         let max_speed = self.config.max_speed;
         let b = self.config.bounds;
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
+        let vmax = Vec3::splat(max_speed);
         let ps = &mut self.particles;
         for i in 0..ps.len() {
             if ps.flags[i] & ALIVE == 0 {
@@ -156,12 +179,21 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             let mut v = (p - ps.x[i]) * inv_h;
             if !v.is_finite() {
                 // |p − x| / h overflows only with bounds near the scalar's
-                // range (e.g. f32 bounds of 1e38); stop the particle.
+                // range (e.g. f32 bounds of 1e38) or a particle set near
+                // `R::MAX`; stop the particle.
                 v = Vec3::ZERO;
                 stats.speed_clamped += 1;
-            } else if v.length_squared() > max_speed * max_speed {
-                v = v.clamp_length_max(max_speed);
-                stats.speed_clamped += 1;
+            } else {
+                // The length is compared in units of `max_speed` (components
+                // saturated to [−1, 1]) so that the square cannot overflow:
+                // with `max_speed` = 1e30, |v|² = ∞ and ∞ > ∞ is false, which
+                // let √3·10³⁰ m/s through (found by the `world_ops` fuzz target).
+                let vc = v.clamp(-vmax, vmax);
+                let u = vc / max_speed;
+                if vc != v || u.length_squared() > R::ONE {
+                    v = u.normalize_or_zero() * max_speed;
+                    stats.speed_clamped += 1;
+                }
             }
             ps.v[i] = v;
             ps.x[i] = p;

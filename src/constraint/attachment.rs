@@ -45,7 +45,13 @@ impl<R: Real> Attachment<R> {
         let d = p[a] - self.target;
         match self.solve.model {
             Stiffness::Pbd(_) => {
-                p[a] -= d * self.solve.k_pass;
+                // A target far from the particle (both near `R::MAX`) can
+                // overflow; skip rather than write ±∞ (or NaN) into `p`.
+                let q = p[a] - d * self.solve.k_pass;
+                if !q.is_finite() {
+                    return Outcome::Degenerate;
+                }
+                p[a] = q;
                 Outcome::Done
             }
             #[cfg(feature = "xpbd")]

@@ -1,0 +1,4 @@
+//! `world_ops`: see `smolpbd_fuzz::world_ops` (fuzz/src/lib.rs) for the invariants.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| smolpbd_fuzz::world_ops(data));

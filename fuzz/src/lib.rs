@@ -1,0 +1,459 @@
+//! The bodies of the fuzz targets, shared by the cargo-fuzz binaries
+//! (`fuzz/fuzz_targets/*.rs`, nightly, libFuzzer) and by the stable replay
+//! test (`tests/fuzz_replay.rs`, which includes this file with `#[path]`), so
+//! that stable CI runs exactly the code the fuzzer runs.
+//!
+//! Each body takes arbitrary bytes, decodes them with the small hand-written
+//! [`Bytes`] reader (exhausted input reads as zeros, so every byte string is a
+//! valid program) and panics only when an invariant of the API is broken.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use smolpbd::{
+    Collider, ColliderHandle, ConstraintHandle, DistanceKind, ParticleDesc, ParticleHandle, Real, Shape, Stiffness,
+    Vec3, World, WorldConfig,
+};
+
+/// When set, every decoded op and the world after it are printed to stderr
+/// (for reading a minimised crasher: `fuzz/examples/trace.rs`).
+pub static TRACE: AtomicBool = AtomicBool::new(false);
+
+/// The world the `world_ops` and `determinism` targets drive: small
+/// capacities so that `CapacityFull` is reached often.
+pub type OpsWorld<R> = World<R, 12, 16, 8, 3>;
+
+/// Steps per input are bounded so that one input runs in milliseconds even
+/// with 64 substeps × 64 iterations.
+pub const MAX_STEPS: u32 = 48;
+
+/// A reader over the fuzz bytes; reads past the end give zeros.
+pub struct Bytes<'a> {
+    data: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Bytes<'a> {
+    /// A reader at the start of `data`.
+    pub fn new(data: &'a [u8]) -> Self {
+        Self { data, pos: 0 }
+    }
+    /// Whether every byte has been read.
+    pub fn is_empty(&self) -> bool {
+        self.pos >= self.data.len()
+    }
+    /// The next byte (0 past the end).
+    pub fn u8(&mut self) -> u8 {
+        let b = self.data.get(self.pos).copied().unwrap_or(0);
+        self.pos += 1;
+        b
+    }
+    /// The next little-endian `u16`.
+    pub fn u16(&mut self) -> u16 {
+        u16::from_le_bytes([self.u8(), self.u8()])
+    }
+    /// The next little-endian `u32`.
+    pub fn u32(&mut self) -> u32 {
+        u32::from_le_bytes([self.u8(), self.u8(), self.u8(), self.u8()])
+    }
+    /// A real number biased toward the interesting ones: signed zeros, ±1,
+    /// NaN, ±∞, `f32::MAX`, a subnormal, ±10⁶, 10³⁰, a moderate value in
+    /// ±128 (most often), or raw `f32` bits.
+    pub fn real(&mut self) -> f64 {
+        let tag = self.u8() % 32;
+        match tag {
+            0 => 0.0,
+            1 => -0.0,
+            2 => 1.0,
+            3 => -1.0,
+            4 => f64::NAN,
+            5 => f64::INFINITY,
+            6 => f64::NEG_INFINITY,
+            7 => f32::MAX as f64,
+            8 => 1e-40,
+            9 => 1e6,
+            10 => -1e6,
+            11 => 1e30,
+            12..=27 => self.u16() as i16 as f64 / 256.0,
+            _ => f32::from_bits(self.u32()) as f64,
+        }
+    }
+    /// A real in `[0, 1]` most of the time (stiffness, damping), else any.
+    pub fn unit(&mut self) -> f64 {
+        let b = self.u8();
+        if b < 224 {
+            b as f64 / 223.0
+        } else {
+            self.real()
+        }
+    }
+    /// A vector of three [`Bytes::real`]s.
+    pub fn vec3<R: FuzzReal>(&mut self) -> Vec3<R> {
+        Vec3::new(R::from_fuzz(self.real()), R::from_fuzz(self.real()), R::from_fuzz(self.real()))
+    }
+    /// An index into a pool of `n > 0` items.
+    pub fn pick(&mut self, n: usize) -> usize {
+        self.u8() as usize % n
+    }
+}
+
+/// A scalar the fuzz bodies can run on.
+pub trait FuzzReal: Real {
+    /// The value nearest `x`. For `f32` non-finite values pass through (the
+    /// API must reject them); a fixed-point scalar saturates.
+    fn from_fuzz(x: f64) -> Self;
+}
+
+impl FuzzReal for f32 {
+    fn from_fuzz(x: f64) -> Self {
+        x as f32
+    }
+}
+
+/// Handles handed out so far (stale ones are kept on purpose) plus a few
+/// whose index is beyond the world's capacity.
+struct Pool {
+    particles: Vec<ParticleHandle>,
+    constraints: Vec<ConstraintHandle>,
+    colliders: Vec<ColliderHandle>,
+}
+
+impl Pool {
+    fn new<R: FuzzReal>() -> Self {
+        // Handles from a bigger world: indices 12.. are out of range for OpsWorld.
+        let mut big: World<R, 16, 1, 1, 4> = World::new(WorldConfig::default());
+        let mut particles = Vec::new();
+        for i in 0..16 {
+            if let Ok(h) = big.add_particle(ParticleDesc::new(Vec3::splat(R::from_int(i)))) {
+                if i >= 12 {
+                    particles.push(h);
+                }
+            }
+        }
+        let mut colliders = Vec::new();
+        for i in 0..4 {
+            let s = Shape::Sphere { center: Vec3::splat(R::from_int(i)), radius: R::ONE };
+            if let Ok(h) = big.add_collider(Collider::new(s)) {
+                if i >= 3 {
+                    colliders.push(h);
+                }
+            }
+        }
+        Self { particles, constraints: Vec::new(), colliders }
+    }
+    fn particle(&self, b: &mut Bytes) -> ParticleHandle {
+        self.particles[b.pick(self.particles.len())]
+    }
+    fn constraint(&self, b: &mut Bytes) -> Option<ConstraintHandle> {
+        if self.constraints.is_empty() {
+            None
+        } else {
+            Some(self.constraints[b.pick(self.constraints.len())])
+        }
+    }
+    fn collider(&self, b: &mut Bytes) -> ColliderHandle {
+        self.colliders[b.pick(self.colliders.len())]
+    }
+}
+
+fn stiffness<R: FuzzReal>(b: &mut Bytes) -> Stiffness<R> {
+    Stiffness::Pbd(R::from_fuzz(b.unit()))
+}
+
+fn kind(b: &mut Bytes) -> DistanceKind {
+    match b.u8() % 3 {
+        0 => DistanceKind::Equal,
+        1 => DistanceKind::MaxLength,
+        _ => DistanceKind::MinLength,
+    }
+}
+
+/// A config: the current one with one to three fields replaced.
+fn mutate_config<R: FuzzReal>(mut c: WorldConfig<R>, b: &mut Bytes) -> WorldConfig<R> {
+    for _ in 0..1 + b.u8() % 3 {
+        match b.u8() % 11 {
+            0 => c.gravity = b.vec3(),
+            1 => c.dt = R::from_fuzz(b.real()),
+            2 => c.substeps = (b.u8() % 70) as u32,
+            3 => c.iterations = (b.u8() % 70) as u32,
+            4 => c.damping = R::from_fuzz(b.unit()),
+            5 => c.static_friction = R::from_fuzz(b.real()),
+            6 => c.dynamic_friction = R::from_fuzz(b.real()),
+            7 => c.restitution = R::from_fuzz(b.unit()),
+            8 => c.particle_collisions = b.u8() & 1 == 1,
+            9 => c.max_speed = R::from_fuzz(b.real()),
+            _ => c.bounds = R::from_fuzz(b.real()),
+        }
+    }
+    c
+}
+
+fn collider<R: FuzzReal>(b: &mut Bytes) -> Collider<R> {
+    let shape = if b.u8() & 1 == 0 {
+        Shape::Plane { normal: b.vec3(), offset: R::from_fuzz(b.real()) }
+    } else {
+        Shape::Sphere { center: b.vec3(), radius: R::from_fuzz(b.real()) }
+    };
+    let mut c = Collider::new(shape);
+    let m = b.u8();
+    if m & 1 != 0 {
+        c.static_friction = Some(R::from_fuzz(b.real()));
+    }
+    if m & 2 != 0 {
+        c.dynamic_friction = Some(R::from_fuzz(b.real()));
+    }
+    if m & 4 != 0 {
+        c.restitution = Some(R::from_fuzz(b.unit()));
+    }
+    c
+}
+
+/// Checks what must hold of any world at any time (finite state) and, after
+/// a step, what the step promises: positions inside `config.bounds`, speeds
+/// at most `config.max_speed` (relative slack 10⁻⁴ for the rounding of the
+/// clamp, plus 10⁻³ m/s for fixed point's LSBs).
+pub fn check_world<R: FuzzReal, const P: usize, const C: usize, const K: usize, const S: usize>(
+    w: &World<R, P, C, K, S>,
+    after_step: bool,
+) {
+    let cfg = w.config();
+    let bounds = cfg.bounds.to_f64();
+    let max_speed = cfg.max_speed.to_f64();
+    for (h, x, r) in w.particles() {
+        let v = w.velocity(h).expect("a listed particle is live");
+        assert!(x.is_finite() && v.is_finite() && r.is_finite(), "non-finite particle {h:?}: x={x:?} v={v:?}");
+        if after_step {
+            for c in x.to_array() {
+                assert!(c.to_f64().abs() <= bounds, "particle {h:?} at {x:?} outside bounds {bounds}");
+            }
+            let speed = v.to_array().iter().map(|c| c.to_f64() * c.to_f64()).sum::<f64>().sqrt();
+            assert!(speed <= max_speed * (1.0 + 1e-4) + 1e-3, "particle {h:?} speed {speed} > max_speed {max_speed}");
+        }
+    }
+}
+
+/// Runs `f` on the world; if it fails, the world's state hash must be unchanged.
+fn unchanged_on_err<W, T, E: core::fmt::Debug>(
+    w: &mut W,
+    hash: impl Fn(&W) -> u64,
+    f: impl FnOnce(&mut W) -> Result<T, E>,
+) -> Option<T> {
+    let before = hash(w);
+    match f(w) {
+        Ok(t) => Some(t),
+        Err(e) => {
+            assert_eq!(hash(w), before, "API error {e:?} changed the state");
+            None
+        }
+    }
+}
+
+/// Decodes one operation from `b` and applies it to `w`, checking that a
+/// failed call changed nothing; steps count against [`MAX_STEPS`].
+fn apply_op<R: FuzzReal>(w: &mut OpsWorld<R>, pool: &mut Pool, b: &mut Bytes, steps: &mut u32) {
+    let hash = |w: &OpsWorld<R>| w.state_hash();
+    let code = b.u8() % 24;
+    if TRACE.load(Ordering::Relaxed) {
+        eprintln!("op {code} at byte {}", b.pos - 1);
+    }
+    match code {
+        0 | 1 => {
+            let mut d = ParticleDesc::new(b.vec3()).with_velocity(b.vec3());
+            d = match b.u8() % 4 {
+                0 => d.fixed(),
+                1 => d.with_mass(R::from_fuzz(b.real())),
+                2 => d.with_inv_mass(R::from_fuzz(b.real())),
+                _ => d,
+            };
+            d = d.with_radius(R::from_fuzz(b.unit())).with_group(b.u8() % 18);
+            if let Some(h) = unchanged_on_err(w, hash, |w| w.add_particle(d)) {
+                pool.particles.push(h);
+            }
+        }
+        2 => {
+            let h = pool.particle(b);
+            let before = w.constraint_count();
+            if let Some(n) = unchanged_on_err(w, hash, |w| w.remove_particle(h)) {
+                assert_eq!(w.constraint_count() + n as usize, before, "remove_particle's cascade count");
+                assert!(w.position(h).is_err(), "a removed particle's handle is stale");
+            }
+        }
+        3 | 4 => {
+            let (a, c) = (pool.particle(b), pool.particle(b));
+            let (k, s) = (kind(b), stiffness(b));
+            let r = if b.u8() & 1 == 0 {
+                unchanged_on_err(w, hash, |w| w.add_distance(a, c, k, s))
+            } else {
+                let rest = R::from_fuzz(b.real());
+                unchanged_on_err(w, hash, |w| w.add_distance_with_rest(a, c, rest, k, s))
+            };
+            pool.constraints.extend(r);
+        }
+        5 => {
+            let (a, t, s) = (pool.particle(b), b.vec3(), stiffness(b));
+            pool.constraints.extend(unchanged_on_err(w, hash, |w| w.add_attachment(a, t, s)));
+        }
+        6 => {
+            if let Some(h) = pool.constraint(b) {
+                let t = b.vec3();
+                unchanged_on_err(w, hash, |w| w.set_attachment_target(h, t));
+            }
+        }
+        7 | 8 => {
+            let q = [pool.particle(b), pool.particle(b), pool.particle(b), pool.particle(b)];
+            let s = stiffness(b);
+            let r = if b.u8() & 1 == 0 {
+                unchanged_on_err(w, hash, |w| w.add_bending(q[0], q[1], q[2], q[3], s))
+            } else {
+                unchanged_on_err(w, hash, |w| w.add_volume(q[0], q[1], q[2], q[3], s))
+            };
+            pool.constraints.extend(r);
+        }
+        9 => {
+            if let Some(h) = pool.constraint(b) {
+                if unchanged_on_err(w, hash, |w| w.remove_constraint(h)).is_some() {
+                    assert!(w.constraint(h).is_err(), "a removed constraint's handle is stale");
+                }
+            }
+        }
+        10 => {
+            let c = collider(b);
+            pool.colliders.extend(unchanged_on_err(w, hash, |w| w.add_collider(c)));
+        }
+        11 => {
+            let h = pool.collider(b);
+            unchanged_on_err(w, hash, |w| w.remove_collider(h));
+        }
+        12 => {
+            let (h, x) = (pool.particle(b), b.vec3());
+            unchanged_on_err(w, hash, |w| w.set_position(h, x));
+        }
+        13 => {
+            let (h, v) = (pool.particle(b), b.vec3());
+            unchanged_on_err(w, hash, |w| w.set_velocity(h, v));
+        }
+        14 => {
+            let (h, m) = (pool.particle(b), R::from_fuzz(b.real()));
+            unchanged_on_err(w, hash, |w| w.set_inv_mass(h, m));
+        }
+        15 => {
+            let (h, f) = (pool.particle(b), b.vec3());
+            unchanged_on_err(w, hash, |w| w.apply_force(h, f));
+        }
+        16 => {
+            let (h, j) = (pool.particle(b), b.vec3());
+            unchanged_on_err(w, hash, |w| w.apply_impulse(h, j));
+        }
+        17 => {
+            let (h, x) = (pool.particle(b), b.vec3());
+            unchanged_on_err(w, hash, |w| w.set_kinematic_target(h, x));
+        }
+        18 => {
+            let (g, k) = (b.u8() % 18, R::from_fuzz(b.unit()));
+            unchanged_on_err(w, hash, |w| w.set_group_damping(g, k));
+        }
+        19 => {
+            let c = mutate_config(*w.config(), b);
+            if unchanged_on_err(w, hash, |w| w.set_config(c)).is_some() {
+                assert_eq!(*w.config(), c);
+            }
+        }
+        _ => {
+            for _ in 0..1 + b.u8() % 4 {
+                if *steps >= MAX_STEPS {
+                    return;
+                }
+                *steps += 1;
+                step_checked(w);
+            }
+        }
+    }
+}
+
+/// One step with every post-condition checked.
+pub fn step_checked<R: FuzzReal, const P: usize, const C: usize, const K: usize, const S: usize>(
+    w: &mut World<R, P, C, K, S>,
+) {
+    let frame = w.frame();
+    let live = w.particle_count() as u64;
+    let constraints = w.constraint_count() as u64;
+    let substeps = w.config().substeps as u64;
+    let passes = substeps * w.config().iterations as u64;
+    let stats = unchanged_on_err(w, |w| w.state_hash(), |w| w.step());
+    let Some(stats) = stats else { return };
+    assert_eq!(w.frame(), frame + 1, "a step advances the frame counter by one");
+    assert_eq!(w.last_stats(), stats, "last_stats reports the step's stats");
+    assert!(stats.contacts_found as u64 <= K as u64 * substeps, "more contacts than capacity: {stats:?}");
+    assert!(stats.speed_clamped as u64 <= live * substeps, "speed clamps: {stats:?}");
+    // Counted at most once in the prediction and once after the projections.
+    assert!(stats.bounds_clamped as u64 <= 2 * live * substeps, "bounds clamps: {stats:?}");
+    assert!(
+        stats.degenerate_skipped as u64 <= (constraints + K as u64) * passes,
+        "degenerate count exceeds projections: {stats:?}"
+    );
+    check_world(w, true);
+}
+
+/// `world_ops`: an arbitrary sequence of API calls and steps on an
+/// [`OpsWorld<f32>`]; panics if an invariant breaks.
+pub fn world_ops(data: &[u8]) {
+    world_ops_with::<f32>(data);
+}
+
+/// [`world_ops`] on any scalar.
+pub fn world_ops_with<R: FuzzReal>(data: &[u8]) {
+    let mut b = Bytes::new(data);
+    let mut w = OpsWorld::<R>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut pool = Pool::new::<R>();
+    let mut steps = 0;
+    while !b.is_empty() {
+        apply_op(&mut w, &mut pool, &mut b, &mut steps);
+        if TRACE.load(Ordering::Relaxed) {
+            eprintln!("  config {:?}", w.config());
+            for (h, x, _) in w.particles() {
+                eprintln!("  {h:?} x={x:?} v={:?} w={:?}", w.velocity(h), w.inv_mass(h));
+            }
+        }
+        check_world(&w, false);
+    }
+}
+
+/// `determinism`: two worlds fed the same calls stay bit-identical, and a
+/// world forked at an arbitrary op (today by `Clone`; by snapshot → restore
+/// into a fresh world once snapshots exist) and continued with the same calls
+/// stays identical to the original, op by op.
+pub fn determinism(data: &[u8]) {
+    let fork_at = data.first().copied().unwrap_or(0) as usize % 16;
+    let mut b1 = Bytes::new(data.get(1..).unwrap_or(&[]));
+    let mut b2 = Bytes::new(data.get(1..).unwrap_or(&[]));
+    let mut a = OpsWorld::<f32>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut twin = a.clone();
+    let (mut pa, mut pt) = (Pool::new::<f32>(), Pool::new::<f32>());
+    let (mut sa, mut st) = (0, 0);
+    let mut forked: Option<(OpsWorld<f32>, Pool, u32, Bytes)> = None;
+    let mut op = 0;
+    while !b1.is_empty() {
+        if op == fork_at {
+            let f = fork(&a);
+            assert_eq!(f.state_hash(), a.state_hash(), "a fork starts equal");
+            let pool = Pool {
+                particles: pa.particles.clone(),
+                constraints: pa.constraints.clone(),
+                colliders: pa.colliders.clone(),
+            };
+            forked = Some((f, pool, sa, Bytes { data: b1.data, pos: b1.pos }));
+        }
+        apply_op(&mut a, &mut pa, &mut b1, &mut sa);
+        apply_op(&mut twin, &mut pt, &mut b2, &mut st);
+        assert_eq!(a.state_hash(), twin.state_hash(), "same calls, different state at op {op}");
+        if let Some((f, pf, sf, bf)) = forked.as_mut() {
+            apply_op(f, pf, bf, sf);
+            assert_eq!(a.state_hash(), f.state_hash(), "forked world diverged at op {op}");
+        }
+        op += 1;
+    }
+}
+
+/// A copy of `w` made the way a lockstep peer would receive it.
+fn fork(w: &OpsWorld<f32>) -> OpsWorld<f32> {
+    w.clone()
+}

@@ -1,0 +1,133 @@
+//! The fuzz targets on stable: every checked-in corpus input
+//! (`fuzz/corpus/<target>/`), every minimised crasher as a named regression
+//! test (`fuzz/regressions/<target>/`), and a bounded number of inputs from a
+//! seeded PRNG through the same bodies the cargo-fuzz binaries run
+//! (`fuzz/src/lib.rs`). A body panics when an invariant breaks, so each test
+//! here fails exactly when the fuzzer would report a crash.
+
+#[allow(dead_code)]
+#[path = "../fuzz/src/lib.rs"]
+mod bodies;
+
+use std::path::Path;
+
+/// Every file under `fuzz/<dir>/<target>/`, sorted by name (deterministic order).
+fn inputs(dir: &str, target: &str) -> Vec<(String, Vec<u8>)> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz").join(dir).join(target);
+    let Ok(rd) = std::fs::read_dir(&d) else { return Vec::new() };
+    let mut v: Vec<_> = rd
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_file())
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).expect("readable")))
+        .collect();
+    v.sort();
+    v
+}
+
+fn replay(target: &str, body: fn(&[u8])) -> usize {
+    let mut n = 0;
+    for dir in ["corpus", "regressions"] {
+        for (name, data) in inputs(dir, target) {
+            let r = std::panic::catch_unwind(|| body(&data));
+            assert!(r.is_ok(), "fuzz/{dir}/{target}/{name} broke an invariant");
+            n += 1;
+        }
+    }
+    n
+}
+
+/// SplitMix64: a fixed, seeded stream so the "random" inputs are the same on
+/// every run and machine.
+struct SplitMix(u64);
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+}
+
+/// `count` inputs of 0..`max_len` bytes from the seed. Every fourth input is
+/// biased toward small bytes (moderate values, low opcodes) so that long,
+/// mostly-valid programs are covered as well as noise.
+fn prng_inputs(seed: u64, count: usize, max_len: usize) -> impl Iterator<Item = Vec<u8>> {
+    let mut rng = SplitMix(seed);
+    (0..count).map(move |i| {
+        let len = (rng.next() as usize) % max_len;
+        (0..len)
+            .map(|_| {
+                let b = rng.next() as u8;
+                if i % 4 == 3 {
+                    b % 28
+                } else {
+                    b
+                }
+            })
+            .collect()
+    })
+}
+
+fn prng_run(seed: u64, count: usize, max_len: usize, body: fn(&[u8])) {
+    for (i, data) in prng_inputs(seed, count, max_len).enumerate() {
+        let r = std::panic::catch_unwind(|| body(&data));
+        assert!(r.is_ok(), "seed {seed:#x} input {i} broke an invariant: {data:02x?}");
+    }
+}
+
+#[test]
+fn world_ops_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("world_ops", bodies::world_ops);
+}
+
+#[test]
+fn world_ops_seeded_random_programs_keep_invariants() {
+    prng_run(0x5eed_0001, 2000, 600, bodies::world_ops);
+}
+
+#[test]
+fn determinism_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("determinism", bodies::determinism);
+}
+
+#[test]
+fn determinism_seeded_random_programs_stay_identical() {
+    prng_run(0x5eed_0002, 600, 600, bodies::determinism);
+}
+
+/// A minimised crasher from `fuzz/regressions/<target>/<name>`, replayed as
+/// the test `<name>` (what broke, and the fix, are in the commit that added it).
+macro_rules! regression {
+    ($target:ident, $name:ident) => {
+        #[test]
+        fn $name() {
+            bodies::$target(include_bytes!(concat!(
+                "../fuzz/regressions/",
+                stringify!($target),
+                "/",
+                stringify!($name)
+            )));
+        }
+    };
+}
+
+// A fixed particle teleported to x = f32::MAX: `(p − x)/h` overflowed to −∞
+// and the speed clamp turned it into NaN (fixed in `update_velocities`).
+regression!(world_ops, fixed_particle_at_f32_max_gave_nan_velocity);
+// A particle at f32::MAX moving at f32::MAX with an attachment: `x + h v`
+// predicted +∞ and the attachment computed ∞ − ∞ (fixed: the prediction is
+// clamped to the bounds, and the attachment skips a non-finite correction).
+regression!(world_ops, attached_particle_near_f32_max_predicted_infinity);
+// max_speed = 10³⁰: |v|² overflowed to ∞ and ∞ > ∞ is false, so the speed
+// clamp let √3·10³⁰ m/s through (fixed: the length is compared in units of
+// max_speed).
+regression!(world_ops, speed_clamp_overflowed_for_huge_max_speed);
+
+#[test]
+fn empty_and_tiny_inputs_are_valid_programs() {
+    for data in [&[][..], &[0], &[255], &[20, 0, 0, 0], &[0xff; 64]] {
+        bodies::world_ops(data);
+        bodies::determinism(data);
+    }
+}
