@@ -21,7 +21,8 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     /// 5. `iterations` Gauss-Seidel passes: every constraint in slot order,
     ///    then every contact in generation order;
     /// 6. `v = (p − x)/h`, speed clamp; `x = p`, bounds clamp;
-    /// 7. velocity pass over the contacts found: dynamic friction, restitution.
+    /// 7. velocity pass over the contacts found: dynamic friction, restitution;
+    ///    speed clamp again.
     ///
     /// Afterwards pending forces and kinematic targets are cleared.
     ///
@@ -69,6 +70,10 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             self.update_velocities(inv_h, &mut stats);
             // 7. Friction and restitution.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
+            // Restitution and contact exchanges can raise a speed above the
+            // stage-6 clamp; the config promises `|v| ≤ max_speed` after every
+            // substep (found by the `world_ops` fuzz target).
+            self.clamp_speeds(&mut stats);
         }
         self.clear_inputs();
         self.frame = self.frame.wrapping_add(1);
@@ -157,7 +162,6 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         let max_speed = self.config.max_speed;
         let b = self.config.bounds;
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
-        let vmax = Vec3::splat(max_speed);
         let ps = &mut self.particles;
         for i in 0..ps.len() {
             if ps.flags[i] & ALIVE == 0 {
@@ -183,21 +187,27 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 // `R::MAX`; stop the particle.
                 v = Vec3::ZERO;
                 stats.speed_clamped += 1;
-            } else {
-                // The length is compared in units of `max_speed` (components
-                // saturated to [−1, 1]) so that the square cannot overflow:
-                // with `max_speed` = 1e30, |v|² = ∞ and ∞ > ∞ is false, which
-                // let √3·10³⁰ m/s through (found by the `world_ops` fuzz target).
-                let vc = v.clamp(-vmax, vmax);
-                let u = vc / max_speed;
-                if vc != v || u.length_squared() > R::ONE {
-                    v = u.normalize_or_zero() * max_speed;
-                    stats.speed_clamped += 1;
-                }
+            } else if let Some(c) = clamp_speed(v, max_speed) {
+                v = c;
+                stats.speed_clamped += 1;
             }
             ps.v[i] = v;
             ps.x[i] = p;
             ps.p[i] = p;
+        }
+    }
+
+    /// The speed clamp of [`clamp_speed`] over every live particle.
+    fn clamp_speeds(&mut self, stats: &mut StepStats) {
+        let max_speed = self.config.max_speed;
+        let ps = &mut self.particles;
+        for i in 0..ps.len() {
+            if ps.flags[i] & ALIVE != 0 {
+                if let Some(c) = clamp_speed(ps.v[i], max_speed) {
+                    ps.v[i] = c;
+                    stats.speed_clamped += 1;
+                }
+            }
         }
     }
 
@@ -209,5 +219,22 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             ps.target[i] = Vec3::ZERO;
             ps.flags[i] &= !HAS_TARGET;
         }
+    }
+}
+
+/// `v` limited to length `max_speed` (direction kept), or `None` if it is
+/// within. The length is compared in units of `max_speed`, with components
+/// saturated to [−1, 1], so that the square cannot overflow: with
+/// `max_speed = 1e30`, |v|² = ∞ and ∞ > ∞ is false, which let √3·10³⁰ m/s
+/// through (found by the `world_ops` fuzz target). `v` must be finite.
+#[inline]
+fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
+    let vmax = Vec3::splat(max_speed);
+    let vc = v.clamp(-vmax, vmax);
+    let u = vc / max_speed;
+    if vc != v || u.length_squared() > R::ONE {
+        Some(u.normalize_or_zero() * max_speed)
+    } else {
+        None
     }
 }

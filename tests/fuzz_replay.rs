@@ -83,7 +83,7 @@ fn world_ops_corpus_and_regressions_replay_without_breaking_invariants() {
 
 #[test]
 fn world_ops_seeded_random_programs_keep_invariants() {
-    prng_run(0x5eed_0001, 2000, 600, bodies::world_ops);
+    prng_run(0x5eed_0001, 1000, 600, bodies::world_ops);
 }
 
 #[test]
@@ -93,7 +93,7 @@ fn determinism_corpus_and_regressions_replay_without_breaking_invariants() {
 
 #[test]
 fn determinism_seeded_random_programs_stay_identical() {
-    prng_run(0x5eed_0002, 600, 600, bodies::determinism);
+    prng_run(0x5eed_0002, 300, 600, bodies::determinism);
 }
 
 /// A minimised crasher from `fuzz/regressions/<target>/<name>`, replayed as

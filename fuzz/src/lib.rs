@@ -383,7 +383,8 @@ pub fn step_checked<R: FuzzReal, const P: usize, const C: usize, const K: usize,
     assert_eq!(w.frame(), frame + 1, "a step advances the frame counter by one");
     assert_eq!(w.last_stats(), stats, "last_stats reports the step's stats");
     assert!(stats.contacts_found as u64 <= K as u64 * substeps, "more contacts than capacity: {stats:?}");
-    assert!(stats.speed_clamped as u64 <= live * substeps, "speed clamps: {stats:?}");
+    // Clamped at most once after the projections and once after the velocity pass.
+    assert!(stats.speed_clamped as u64 <= 2 * live * substeps, "speed clamps: {stats:?}");
     // Counted at most once in the prediction and once after the projections.
     assert!(stats.bounds_clamped as u64 <= 2 * live * substeps, "bounds clamps: {stats:?}");
     assert!(
