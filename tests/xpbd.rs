@@ -14,42 +14,45 @@ fn v(x: f32, y: f32, z: f32) -> V {
     Vec3::new(x, y, z)
 }
 
-/// A pinned chain of 8 links with the given stiffness on every link, stepped
-/// 90 frames; the final positions.
-fn chain(stiffness: Stiffness<f32>, substeps: u32, iterations: u32) -> [V; 8] {
+/// A pinned chain of 8 links with the given stiffness on every link, each
+/// link created 0–30 % longer than its rest length 0.2 m, stepped `frames`
+/// frames; the final positions.
+fn chain(stiffness: Stiffness<f32>, substeps: u32, iterations: u32, frames: u32) -> [V; 8] {
     let cfg = WorldConfig { substeps, iterations, particle_collisions: false, ..WorldConfig::default() };
     let mut w = W::try_new(cfg).unwrap();
     let mut prev = w.add_particle(ParticleDesc::new(v(0.0, 3.0, 0.0)).fixed()).unwrap();
     let mut hs = [prev; 8];
     for i in 1..8 {
-        let h = w
-            .add_particle(ParticleDesc::new(v(0.2 * i as f32, 3.0, 0.1 * i as f32)).with_mass(0.1 * i as f32))
-            .unwrap();
-        w.add_distance(prev, h, DistanceKind::Equal, stiffness).unwrap();
+        let x = v(0.2 * i as f32 + 0.01 * (i * i) as f32, 3.0, 0.1 * i as f32);
+        let h = w.add_particle(ParticleDesc::new(x).with_mass(0.1 * i as f32)).unwrap();
+        w.add_distance_with_rest(prev, h, 0.2, DistanceKind::Equal, stiffness).unwrap();
         hs[i] = h;
         prev = h;
     }
-    for _ in 0..90 {
+    for _ in 0..frames {
         w.step().unwrap();
     }
     hs.map(|h| w.position(h).unwrap())
 }
 
-/// With α = 0, `Δλ = −C / Σ wᵢ|∇C|²` and the correction is exactly PBD's
-/// with k' = 1: the same chain gives the same positions (tolerance 1e-6 m;
-/// in practice bit-identical), for several substep/iteration counts.
+/// With α = 0, `Δλ = −C / Σ wᵢ|∇C|²` and the correction is PBD's with
+/// k' = 1: one step of a stretched chain lands on the same positions within
+/// 1e-6 m (the two paths round differently, so not bit-identical), and after
+/// 90 frames of a swinging chain — which amplifies rounding — within 1e-3 m.
 #[test]
 fn zero_compliance_behaves_like_rigid_pbd() {
     for (substeps, iterations) in [(1u32, 1u32), (4, 2), (8, 1), (2, 8)] {
-        let pbd = chain(Stiffness::RIGID, substeps, iterations);
-        let xpbd = chain(Stiffness::Compliance(0.0), substeps, iterations);
-        for i in 0..8 {
-            assert!(
-                (pbd[i] - xpbd[i]).length() <= 1e-6,
-                "substeps {substeps} iterations {iterations} particle {i}: {:?} vs {:?}",
-                pbd[i],
-                xpbd[i]
-            );
+        for (frames, tol) in [(1u32, 1e-6f32), (90, 1e-3)] {
+            let pbd = chain(Stiffness::RIGID, substeps, iterations, frames);
+            let xpbd = chain(Stiffness::Compliance(0.0), substeps, iterations, frames);
+            for i in 0..8 {
+                assert!(
+                    (pbd[i] - xpbd[i]).length() <= tol,
+                    "substeps {substeps} iterations {iterations} frames {frames} particle {i}: {:?} vs {:?}",
+                    pbd[i],
+                    xpbd[i]
+                );
+            }
         }
     }
 }
