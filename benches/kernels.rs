@@ -117,7 +117,6 @@ fn profile(world: &str, frames: u32, min_time: bool) {
     macro_rules! go {
         ($w:expr) => {{
             let mut w = $w;
-            profiled_frames(&mut *w, 0);
             for _ in 0..10 {
                 w.step().unwrap();
             }

@@ -139,8 +139,12 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
 
     /// One Gauss-Seidel pass over all constraints in slot order.
     fn project_constraints(&mut self, ctx: &SolveCtx<R>, stats: &mut StepStats) {
-        let p = &mut self.particles.p[..];
-        let w = &self.particles.w[..];
+        // Both arrays hold one entry per particle slot; cutting them to one
+        // length lets the compiler prove `i < w.len()` from `i < p.len()`,
+        // so each index is bounds-checked once, not once per array.
+        let n = self.particles.p.len();
+        let p = &mut self.particles.p[..n];
+        let w = &self.particles.w[..n];
         for slot in self.constraints.slots_mut() {
             // Distance constraints are most of the work (ropes, cloth), so
             // their projection is inlined into this loop; the other kinds go
@@ -214,10 +218,10 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     /// Pending forces and targets apply to one step only.
     fn clear_inputs(&mut self) {
         let ps = &mut self.particles;
-        for i in 0..ps.len() {
-            ps.force[i] = Vec3::ZERO;
-            ps.target[i] = Vec3::ZERO;
-            ps.flags[i] &= !HAS_TARGET;
+        ps.force.fill(Vec3::ZERO);
+        ps.target.fill(Vec3::ZERO);
+        for f in ps.flags.iter_mut() {
+            *f &= !HAS_TARGET;
         }
     }
 }

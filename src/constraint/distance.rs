@@ -77,7 +77,10 @@ impl<R: Real> Distance<R> {
     /// `sqrt → C → C g → n (C g) → p`, one division shorter than
     /// `s = k' C / Σw`. Each share is at most `k'` (since `w_a ≤ w_a + w_b`),
     /// so it is finite for any masses and needs no guard.
-    #[inline]
+    ///
+    /// `inline(always)`: this is the body of the solver's hottest loop, and
+    /// a call per constraint costs about a tenth of the projection.
+    #[inline(always)]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
         let (a, b) = (self.a as usize, self.b as usize);
         let (wa, wb) = (w[a], w[b]);
@@ -106,7 +109,8 @@ impl<R: Real> Distance<R> {
         let (ca, cb) = match self.solve.model {
             Stiffness::Pbd(_) => {
                 let k = self.solve.k_pass;
-                (c * (k * (wa / wsum)), c * (k * (wb / wsum)))
+                let ga = k * (wa / wsum);
+                (c * ga, c * (k - ga))
             }
             #[cfg(feature = "xpbd")]
             Stiffness::Compliance(_) => {
