@@ -1,0 +1,60 @@
+//! The "panic-never" proof: this binary calls `World::step` and
+//! `World::restore` of the canonical world types, and its `#[panic_handler]`
+//! calls a function that is declared but defined nowhere. After optimisation
+//! (LTO, `opt-level = 3`) the linker keeps the panic handler only if some
+//! panic path survived, so the link fails exactly when one remains: every
+//! bounds check, `unwrap`, overflow check and slice index in the step and in
+//! restore has been proved unreachable by the optimiser.
+//!
+//! Build with `scripts/panic-never.sh` (release is required: a debug build
+//! keeps every check).
+#![no_std]
+#![no_main]
+// `unsafe` only for the call to the undefined symbol (and `no_mangle` for the entry).
+
+use core::hint::black_box;
+use smolpbd::scenes::ChainWorld;
+
+extern "Rust" {
+    /// Defined nowhere: referencing it makes the link fail.
+    fn panic_path_remains_in_smolpbd() -> !;
+}
+
+/// With `--features locate` the symbol exists, the binary links, and
+/// `scripts/panic-never.sh --locate` lists who calls the panic machinery.
+#[cfg(feature = "locate")]
+mod locate {
+    #[no_mangle]
+    pub extern "Rust" fn panic_path_remains_in_smolpbd() -> ! {
+        loop {
+            core::hint::spin_loop();
+        }
+    }
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    // SAFETY: never called if the link succeeds; if it is reachable the link fails.
+    unsafe { panic_path_remains_in_smolpbd() }
+}
+
+/// Stand-in for bytes received from a peer.
+static SNAPSHOT: [u8; 64] = [0; 64];
+
+/// The entry point the linker keeps; the world is opaque to the optimiser
+/// (`black_box`), so nothing is proved from its contents.
+#[no_mangle]
+pub extern "C" fn _start() -> ! {
+    let mut w: ChainWorld<f32> = ChainWorld::new(smolpbd::WorldConfig::default());
+    let w = black_box(&mut w);
+    let _ = black_box(w.step());
+    // Untrusted bytes from the network: restore must reject anything bad
+    // without a panic. `SNAPSHOT` is opaque, so nothing is assumed about it.
+    let buf: &[u8] = black_box(&SNAPSHOT);
+    let _ = black_box(w.restore(buf));
+    let mut out = [0u8; 64];
+    let _ = black_box(w.snapshot(black_box(&mut out[..])));
+    loop {
+        core::hint::spin_loop();
+    }
+}
