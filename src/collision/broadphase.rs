@@ -1,16 +1,17 @@
 //! The particle broadphase: a uniform grid stored as a hashed cell list,
 //! built by counting sort into fixed-capacity scratch (no allocation).
 //!
-//! Cell size `s = 2 r_max (1 + m)` with `m = 1/8` the margin of [`pair_reach`], so two
-//! particles that can touch (`|p_i − p_j| < (r_i + r_j)(1 + m) ≤ s`) are in
-//! the same or adjacent cells (integer cell coordinates differ by at most 1
-//! per axis; the grid is slightly enlarged by 1/16 so that rounding of
-//! `p / s` cannot break that). Cells are hashed into `P` buckets
-//! [Teschner et al. 2003, *Optimized Spatial Hashing for Collision Detection
-//! of Deformable Objects*]; a bucket collision only adds candidates that the
-//! exact distance test rejects. Building is `O(n)`; a query visits the 27
-//! neighbouring cells (deduplicated buckets), so with bounded density the
-//! whole pass is `O(n)` (see `benches/broadphase.rs`).
+//! Cell size `s = 2 r_max (1 + m)` with `m = 1/8` the margin of
+//! [`pair_reach`], so two particles that can touch
+//! (`|p_i − p_j| < (r_i + r_j)(1 + m) ≤ s`) are in the same or adjacent
+//! cells (integer cell coordinates differ by at most 1 per axis; the cell is
+//! enlarged by 1/16 so that rounding of `p / s` cannot break that). Cells
+//! are hashed into a power-of-two table of at most `P` buckets [Teschner et
+//! al. 2003, *Optimized Spatial Hashing for Collision Detection of
+//! Deformable Objects*]; a bucket shared by several cells costs a few extra
+//! cell-key comparisons, never a wrong or duplicate pair. Building is
+//! `O(n)`; a query visits the 27 neighbouring cells, so with bounded density
+//! the whole pass is `O(n)` (see `benches/broadphase.rs`).
 //!
 //! Order: particles are visited in slot order `i`; the candidates `j > i`
 //! of each are sorted ascending, so pairs come out sorted by `(i, j)` with
@@ -71,13 +72,15 @@ impl<const P: usize> Broadphase<P> {
         self.cell.clear();
         self.start.clear();
         self.entries.clear();
-        // Grid origin and cell size from the eligible particles.
+        // Grid origin, extent and cell size from the eligible particles.
         let mut lo = Vec3::splat(R::MAX);
+        let mut hi = Vec3::splat(-R::MAX);
         let mut r_max = R::ZERO;
         let mut any = false;
         for i in 0..n {
             if flags[i] & ALIVE != 0 && radius[i] > R::ZERO {
                 lo = lo.min(p[i]);
+                hi = hi.max(p[i]);
                 r_max = r_max.max(radius[i]);
                 any = true;
             }
@@ -91,17 +94,29 @@ impl<const P: usize> Broadphase<P> {
             return;
         }
         let inv = size.recip();
-        // Count per bucket.
-        for _ in 0..P {
-            // `start` holds counts first; capacity P, so the push cannot fail.
+        // Bits the cell coordinates need: the smallest k with 2^k > extent/s + 2
+        // (at most GRID_BITS); `coord` then runs k steps instead of 15.
+        let ext = (hi - lo) * inv;
+        let u_max = ext.x.max(ext.y).max(ext.z) + R::TWO;
+        let mut bits = 1;
+        while bits < GRID_BITS && u_max >= R::from_int(1 << bits) {
+            bits += 1;
+        }
+        // Table size: the largest power of two ≤ P (load factor 1–2), so the
+        // bucket is a mask, not a division.
+        let table = 1usize << (usize::BITS - 1 - P.leading_zeros());
+        let mask = table - 1;
+        // Count per bucket (`start` holds counts first; capacity P ≥ table,
+        // so the pushes cannot fail).
+        for _ in 0..table {
             let _ = self.start.push(0);
         }
         for i in 0..n {
             let key = if flags[i] & ALIVE != 0 && radius[i] > R::ZERO {
-                let d = (p[i] - lo) * inv;
-                let c = [coord(d.x), coord(d.y), coord(d.z)];
-                let b = bucket::<P>(c);
-                self.start[b] += 1;
+                // Coordinates start at 1, so every neighbour is ≥ 0.
+                let d = (p[i] - lo) * inv + Vec3::ONE;
+                let c = [coord(d.x, bits), coord(d.y, bits), coord(d.z, bits)];
+                self.start[bucket(c, mask)] += 1;
                 pack(c)
             } else {
                 u64::MAX
@@ -109,12 +124,12 @@ impl<const P: usize> Broadphase<P> {
             let _ = self.cell.push(key);
         }
         // Inclusive prefix sums: start[b] = end of bucket b.
-        let mut acc = 0u32;
+        let mut total = 0u32;
         for s in self.start.iter_mut() {
-            acc += *s;
-            *s = acc;
+            total += *s;
+            *s = total;
         }
-        for _ in 0..acc {
+        for _ in 0..total {
             let _ = self.entries.push(0);
         }
         // Fill in reverse slot order, so that after the decrements start[b]
@@ -122,53 +137,46 @@ impl<const P: usize> Broadphase<P> {
         for i in (0..n).rev() {
             let key = self.cell[i];
             if key != u64::MAX {
-                let b = bucket::<P>(unpack(key));
+                let b = bucket(unpack(key), mask);
                 self.start[b] -= 1;
                 self.entries[self.start[b] as usize] = i as u32;
             }
         }
-        let total = acc;
-        // Queries in slot order.
+        // Queries in slot order over the 27 neighbouring cells. A bucket
+        // shared by two cells (hash collision) may be scanned twice; the
+        // cell-key test keeps every candidate to its own cell, so it is
+        // found once.
+        let (cells, start, entries) = (&self.cell[..n], &self.start[..], &self.entries[..]);
         for i in 0..n {
-            let key = self.cell[i];
+            let key = cells[i];
             if key == u64::MAX {
                 continue;
             }
             let c = unpack(key);
-            let mut buckets = [u32::MAX; 27];
-            let mut nb = 0;
-            for dz in -1..=1 {
-                for dy in -1..=1 {
-                    for dx in -1..=1 {
-                        let q = [c[0] + dx, c[1] + dy, c[2] + dz];
-                        if q.iter().all(|&v| (0..=GRID_MAX).contains(&v)) {
-                            buckets[nb] = bucket::<P>(q) as u32;
-                            nb += 1;
-                        }
-                    }
-                }
-            }
-            let buckets = &mut buckets[..nb];
-            buckets.sort_unstable();
             self.cand.clear();
             let (pi, ri, wi) = (p[i], radius[i], w[i]);
-            let mut prev = u32::MAX;
-            for &b in buckets.iter() {
-                if b == prev {
-                    continue;
-                }
-                prev = b;
-                let b = b as usize;
-                let end = if b + 1 < P { self.start[b + 1] } else { total };
-                for e in self.start[b]..end {
-                    let j = self.entries[e as usize] as usize;
-                    if j <= i || (wi == R::ZERO && w[j] == R::ZERO) {
-                        continue;
-                    }
-                    let reach = pair_reach(ri, radius[j]);
-                    if (pi - p[j]).length_squared() < reach * reach {
-                        // At most one entry per slot, so at most P candidates.
-                        let _ = self.cand.push(j as u32);
+            let axis = |v: i32, k: u32| [hash_axis(v - 1, k), hash_axis(v, k), hash_axis(v + 1, k)];
+            let (hx, hy, hz) = (axis(c[0], 0), axis(c[1], 1), axis(c[2], 2));
+            // Key of the neighbour (−1, −1, −1); the others are offsets.
+            let corner = key - (1 | (1 << FIELD) | (1 << (2 * FIELD)));
+            for (zi, &z) in hz.iter().enumerate() {
+                for (yi, &y) in hy.iter().enumerate() {
+                    let row = corner + ((yi as u64) << FIELD) + ((zi as u64) << (2 * FIELD));
+                    for (xi, &x) in hx.iter().enumerate() {
+                        let qkey = row + xi as u64;
+                        let b = ((x ^ y ^ z) as usize) & mask;
+                        let end = if b < mask { start[b + 1] } else { total };
+                        for &j in &entries[start[b] as usize..end as usize] {
+                            let j = j as usize;
+                            if j <= i || cells[j] != qkey || (wi == R::ZERO && w[j] == R::ZERO) {
+                                continue;
+                            }
+                            let reach = pair_reach(ri, radius[j]);
+                            if (pi - p[j]).length_squared() < reach * reach {
+                                // Each slot is in one cell, so at most P candidates.
+                                let _ = self.cand.push(j as u32);
+                            }
+                        }
                     }
                 }
             }
@@ -180,14 +188,14 @@ impl<const P: usize> Broadphase<P> {
     }
 }
 
-/// `⌊u⌋` clamped to `[0, 2¹⁵ − 1]`, by binary decomposition with only
+/// `⌊u⌋` for `u ≥ 1`, clamped to `[1, min(2^bits, 2¹⁵) − 2]`, by binary decomposition with only
 /// comparisons and exact subtractions (`u − 2^k` is exact when
 /// `2^k ≤ u < 2^(k+1)`, Sterbenz), so it needs no float-to-int conversion
 /// and works for fixed point.
 #[inline]
-fn coord<R: Real>(mut u: R) -> i32 {
+fn coord<R: Real>(mut u: R, bits: u32) -> i32 {
     let mut c = 0;
-    let mut k = GRID_BITS;
+    let mut k = bits;
     while k > 0 {
         k -= 1;
         let pk = R::from_int(1 << k);
@@ -196,25 +204,34 @@ fn coord<R: Real>(mut u: R) -> i32 {
             c |= 1 << k;
         }
     }
-    c
+    c.clamp(1, GRID_MAX - 1)
 }
+
+/// Bits per field of a packed cell key (wider than GRID_BITS, so adding a
+/// neighbour offset never carries into the next field).
+const FIELD: u32 = 20;
 
 #[inline]
 fn pack(c: [i32; 3]) -> u64 {
-    (c[0] as u64) | ((c[1] as u64) << 20) | ((c[2] as u64) << 40)
+    (c[0] as u64) | ((c[1] as u64) << FIELD) | ((c[2] as u64) << (2 * FIELD))
 }
 
 #[inline]
 fn unpack(k: u64) -> [i32; 3] {
-    let m = (1u64 << 20) - 1;
-    [(k & m) as i32, ((k >> 20) & m) as i32, ((k >> 40) & m) as i32]
+    let m = (1u64 << FIELD) - 1;
+    [(k & m) as i32, ((k >> FIELD) & m) as i32, ((k >> (2 * FIELD)) & m) as i32]
 }
 
-/// Bucket of a cell: the spatial hash of Teschner et al. 2003 modulo `P`.
+/// One axis' term of the spatial hash (Teschner et al. 2003's primes).
 #[inline]
-fn bucket<const P: usize>(c: [i32; 3]) -> usize {
-    let h = (c[0] as u32).wrapping_mul(73_856_093)
-        ^ (c[1] as u32).wrapping_mul(19_349_663)
-        ^ (c[2] as u32).wrapping_mul(83_492_791);
-    (h as usize) % P
+fn hash_axis(v: i32, axis: u32) -> u32 {
+    const PRIMES: [u32; 3] = [73_856_093, 19_349_663, 83_492_791];
+    (v as u32).wrapping_mul(PRIMES[axis as usize])
+}
+
+/// Bucket of a cell: the spatial hash of Teschner et al. 2003, masked to
+/// the power-of-two table.
+#[inline]
+fn bucket(c: [i32; 3], mask: usize) -> usize {
+    ((hash_axis(c[0], 0) ^ hash_axis(c[1], 1) ^ hash_axis(c[2], 2)) as usize) & mask
 }
