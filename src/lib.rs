@@ -51,6 +51,7 @@ pub mod constants;
 pub mod constraint;
 mod damping;
 pub mod error;
+pub mod fixed;
 pub mod handle;
 pub mod input;
 // Joints are exercised by their unit tests; the world wires them into its
@@ -72,6 +73,7 @@ pub use collision::{Collider, Shape};
 pub use config::WorldConfig;
 pub use constraint::{Constraint, DistanceKind, Stiffness};
 pub use error::{Error, Result};
+pub use fixed::{Q16, Q32};
 pub use handle::{ColliderHandle, ConstraintHandle, ParticleHandle};
 pub use input::{Applied, Input};
 pub use math::{Mat3, Quat, Vec3};

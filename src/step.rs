@@ -67,7 +67,7 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 collision::project(&mut self.contacts, &mut self.particles, &mut stats);
             }
             // 6. Velocity and position update.
-            self.update_velocities(inv_h, &mut stats);
+            self.update_velocities(h, inv_h, &mut stats);
             // 7. Friction and restitution.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
             // Restitution and contact exchanges can raise a speed above the
@@ -162,7 +162,15 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     }
 
     /// `v = (p − x)/h` with the speed clamp, then `x = p` with the bounds clamp.
-    fn update_velocities(&mut self, inv_h: R, stats: &mut StepStats) {
+    ///
+    /// Computed as `v + (p − p̃)/h` with the prediction `p̃ = x + h v`
+    /// recomputed bit-identically to stage 3: equal in exact arithmetic, but
+    /// the velocity keeps the part of `h·v` that the position could not
+    /// represent. In Q16.16 at 8 substeps of 1/60 s, one position step per
+    /// substep is `lsb/h ≈ 7 mm/s`, and `(p − x)/h` rounded gravity's
+    /// `g h² ≈ 2.77 lsb` to 3 every substep: free fall 8 % too fast.
+    /// Kinematic particles with a target keep `(p − x)/h`.
+    fn update_velocities(&mut self, h: R, inv_h: R, stats: &mut StepStats) {
         let max_speed = self.config.max_speed;
         let b = self.config.bounds;
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
@@ -184,7 +192,12 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 p = ps.x[i];
                 stats.degenerate_skipped += 1;
             }
-            let mut v = (p - ps.x[i]) * inv_h;
+            let mut v = if ps.flags[i] & HAS_TARGET != 0 {
+                (p - ps.x[i]) * inv_h
+            } else {
+                let predicted = ps.x[i] + ps.v[i] * h;
+                ps.v[i] + (p - predicted) * inv_h
+            };
             if !v.is_finite() {
                 // |p − x| / h overflows only with bounds near the scalar's
                 // range (e.g. f32 bounds of 1e38) or a particle set near

@@ -69,7 +69,9 @@ impl<R: Real> Vec3<R> {
     pub fn normalize_or_zero(self) -> Self {
         let l = self.length();
         if l > R::EPSILON {
-            self * l.recip()
+            // Divide, not multiply by `1/l`: in Q16.16 `1/l` of a 5000 m
+            // vector is 13 lsb (±4 %), while `x / l` is rounded once.
+            self / l
         } else {
             Self::ZERO
         }
@@ -121,8 +123,9 @@ impl<R: Real> Vec3<R> {
     #[inline]
     #[must_use]
     pub fn clamp_length_max(self, max: R) -> Self {
-        let l2 = self.length_squared();
-        if l2 > max * max {
+        // `length()` (wide in fixed point), not `length_squared() > max²`,
+        // which saturates in Q16.16 above ~181.
+        if self.length() > max {
             self.normalize_or_zero() * max
         } else {
             self

@@ -10,7 +10,7 @@ use crate::error::Result;
 use crate::real::{Real, ScalarKind};
 use crate::world::World;
 
-pub use chain::ChainWorld;
+pub use chain::{build as build_chain, ChainWorld, LINKS as CHAIN_LINKS};
 
 /// A canonical scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,0 +1,334 @@
+//! Fixed-point scalars: [`Q16`] (Q16.16 on `i32`) and [`Q32`] (Q32.32 on
+//! `i64`), for FPU-less microcontrollers and lockstep games.
+//!
+//! Both wrap the `fixed` crate's `I16F16` / `I32F32` and implement
+//! [`Real`], so every world, constraint and scene runs on them unchanged:
+//! `World<Q16, …>`, `smolpbd::scenes::run::<Q16>(…)`.
+//!
+//! ## Range and resolution
+//! | scalar | storage | range | resolution (1 lsb) | `√MAX` (squares saturate above) |
+//! |--------|---------|-------|--------------------|---------------------------------|
+//! | [`Q16`] | `i32` | `[−32768, 32768 − 2⁻¹⁶]` | `2⁻¹⁶ ≈ 1.5·10⁻⁵` | `≈ 181` |
+//! | [`Q32`] | `i64` | `[−2³¹, 2³¹ − 2⁻³²]` | `2⁻³² ≈ 2.3·10⁻¹⁰` | `≈ 46341` |
+//!
+//! ## Every operation is total and saturating
+//! Integer overflow panics in debug builds and wraps in release, which would
+//! split the two profiles (and a wrap is a teleport). So nothing here uses the
+//! plain integer operators on values:
+//! - `+ − ×` saturate at [`Real::MAX`] / `MIN` (the `fixed` crate's
+//!   `saturating_*`); `×` rounds toward −∞, `÷` toward zero (the `fixed` crate's
+//!   rounding), the same on every target;
+//! - `x / 0` is `MAX` for `x > 0`, `−MAX` for `x < 0` and `0` for `0 / 0`;
+//!   `recip(0)` is `MAX`;
+//! - unary `−` and `abs` saturate (`−MIN = MAX`);
+//! - `sqrt` of a negative number is `0`; it is an integer square root of the
+//!   raw bits, rounded to nearest;
+//! - [`Real::length3`] squares the raw components into `u64` (Q16) / `u128`
+//!   (Q32) before the integer square root, so `|v|` of a 1000 m Q16 vector is
+//!   exact to 1 lsb even though `v.length_squared()` saturates above ~181 m;
+//! - [`Real::from_ratio`] rounds to nearest (half away from zero) in integer
+//!   arithmetic; [`Real::from_int`] saturates;
+//! - [`Real::sin_cos`] is integer-only (range reduction by a wide multiply
+//!   with `1/2π`, Taylor series in Q2.62), within 1 lsb;
+//! - [`Real::from_f64`] / [`Real::to_f64`] exist for host set-up and
+//!   rendering only; the solver never converts through floats.
+//!
+//! ## Which scenes are safe
+//! The solver computes lengths through [`Real::length3`], so positions may
+//! span the whole range (the default [`crate::WorldConfig::bounds`] is
+//! 10 000 m). What limits Q16 is resolution, not range:
+//! - particle spacing and rest lengths should be ≥ ~0.05 m (≥ 3000 lsb), so a
+//!   1 lsb rounding is < 0.03 % of a link; the canonical scenes (0.1 m links,
+//!   0.1 kg particles, 60 Hz × 8 substeps) keep their links within ~10⁻³ m;
+//! - the substep `h = dt/substeps` is only ~136 lsb at 60 Hz × 8, so `h` is
+//!   off by up to 0.4 % (time runs at a slightly different rate than in f32),
+//!   and `1/h²` (XPBD compliance) does not fit: use PBD stiffness with Q16,
+//!   or Q32;
+//! - masses and inverse masses within `[1/300, 300]` keep `w` accurate to ~1 %;
+//! - `v.length_squared()` saturates above ~181 m/s; the step compares
+//!   speeds through `length()` so the speed clamp still works.
+//!
+//! Q32's resolution (2.3·10⁻¹⁰ m everywhere) is finer than f32's beyond
+//! ~2 mm from the origin (f32's step at 1 m is 1.2·10⁻⁷ m), with a range of
+//! ±2·10⁹ m and none of the above limits in realistic scenes; it costs 64-bit
+//! multiplies with 128-bit intermediates.
+
+mod trig;
+
+use crate::real::{Real, ScalarKind};
+use ::fixed::types::{I16F16, I32F32};
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// `round(√n)` (nearest; `isqrt` floors, and `n − s² > s` means
+/// `n > (s + ½)² − ¼`, i.e. the root is nearer `s + 1`).
+macro_rules! isqrt_round {
+    ($n:expr) => {{
+        let n = $n;
+        let s = n.isqrt();
+        if n - s * s > s {
+            s + 1
+        } else {
+            s
+        }
+    }};
+}
+
+macro_rules! fixed_real {
+    (
+        $(#[$doc:meta])*
+        $name:ident, $fix:ty, $raw:ty, $uraw:ty, $wide:ty, $uwide:ty,
+        frac: $frac:expr, kind: $kind:expr, bytes: $bytes:expr
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        #[repr(transparent)]
+        pub struct $name($fix);
+
+        impl $name {
+            /// The value with this raw two's-complement representation
+            /// (`value = raw / 2^frac`).
+            #[inline]
+            #[must_use]
+            pub const fn from_raw(raw: $raw) -> Self {
+                Self(<$fix>::from_bits(raw))
+            }
+            /// The raw two's-complement representation.
+            #[inline]
+            #[must_use]
+            pub const fn to_raw(self) -> $raw {
+                self.0.to_bits()
+            }
+            /// From the `fixed` crate's type.
+            #[inline]
+            #[must_use]
+            pub const fn from_fixed(x: $fix) -> Self {
+                Self(x)
+            }
+            /// As the `fixed` crate's type.
+            #[inline]
+            #[must_use]
+            pub const fn to_fixed(self) -> $fix {
+                self.0
+            }
+            /// The most negative value (`−MAX − 1 lsb`); only saturation
+            /// reaches it.
+            pub const MIN: Self = Self(<$fix>::MIN);
+            /// Fraction bits.
+            pub const FRAC_BITS: u32 = $frac;
+        }
+
+        impl core::fmt::Debug for $name {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                write!(f, "{}({})", stringify!($name), self.0)
+            }
+        }
+
+        impl core::fmt::Display for $name {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                core::fmt::Display::fmt(&self.0, f)
+            }
+        }
+
+        impl Add for $name {
+            type Output = Self;
+            #[inline]
+            fn add(self, o: Self) -> Self {
+                Self(self.0.saturating_add(o.0))
+            }
+        }
+        impl Sub for $name {
+            type Output = Self;
+            #[inline]
+            fn sub(self, o: Self) -> Self {
+                Self(self.0.saturating_sub(o.0))
+            }
+        }
+        impl Mul for $name {
+            type Output = Self;
+            #[inline]
+            fn mul(self, o: Self) -> Self {
+                // The exact product of the raw values fits the wide type;
+                // adding half an lsb before the arithmetic shift rounds to
+                // nearest (ties toward +∞).
+                let p = (self.to_raw() as $wide) * (o.to_raw() as $wide);
+                let r = (p + (1 << ($frac - 1))) >> $frac;
+                Self::from_raw(r.clamp(<$raw>::MIN as $wide, <$raw>::MAX as $wide) as $raw)
+            }
+        }
+        impl Div for $name {
+            type Output = Self;
+            /// Saturating; `x / 0` is `±MAX` by the sign of `x`, `0 / 0 = 0`.
+            #[inline]
+            fn div(self, o: Self) -> Self {
+                if o.0 == <$fix>::ZERO {
+                    if self.0 > <$fix>::ZERO {
+                        Self(<$fix>::MAX)
+                    } else if self.0 < <$fix>::ZERO {
+                        Self(-<$fix>::MAX)
+                    } else {
+                        Self(<$fix>::ZERO)
+                    }
+                } else {
+                    // `(a · 2^f) / b` in the wide type (|a · 2^f| < 2^(2·bits−1)),
+                    // rounded to nearest, half away from zero, then saturated.
+                    let n = (self.to_raw() as $wide) << $frac;
+                    let d = o.to_raw() as $wide;
+                    let half = d.abs() / 2;
+                    let q = (n + if n < 0 { -half } else { half }) / d;
+                    Self::from_raw(q.clamp(<$raw>::MIN as $wide, <$raw>::MAX as $wide) as $raw)
+                }
+            }
+        }
+        impl Neg for $name {
+            type Output = Self;
+            #[inline]
+            fn neg(self) -> Self {
+                Self(self.0.saturating_neg())
+            }
+        }
+        impl AddAssign for $name {
+            #[inline]
+            fn add_assign(&mut self, o: Self) {
+                *self = *self + o;
+            }
+        }
+        impl SubAssign for $name {
+            #[inline]
+            fn sub_assign(&mut self, o: Self) {
+                *self = *self - o;
+            }
+        }
+        impl MulAssign for $name {
+            #[inline]
+            fn mul_assign(&mut self, o: Self) {
+                *self = *self * o;
+            }
+        }
+        impl DivAssign for $name {
+            #[inline]
+            fn div_assign(&mut self, o: Self) {
+                *self = *self / o;
+            }
+        }
+
+        impl Real for $name {
+            const ZERO: Self = Self(<$fix>::ZERO);
+            const ONE: Self = Self(<$fix>::from_bits(1 << $frac));
+            const TWO: Self = Self(<$fix>::from_bits(2 << $frac));
+            const HALF: Self = Self(<$fix>::from_bits(1 << ($frac - 1)));
+            const MAX: Self = Self(<$fix>::MAX);
+            const EPSILON: Self = Self(<$fix>::DELTA);
+            const TINY: Self = Self(<$fix>::DELTA);
+            const KIND: ScalarKind = $kind;
+            const BYTES: usize = $bytes;
+
+            #[inline]
+            fn from_int(i: i32) -> Self {
+                let r = (i as i128) << $frac;
+                Self::from_raw(r.clamp(<$raw>::MIN as i128, <$raw>::MAX as i128) as $raw)
+            }
+            #[inline]
+            fn from_ratio(num: i32, den: i32) -> Self {
+                if den == 0 {
+                    return Self::ZERO;
+                }
+                // Both widened to i128 so that `num << frac` and `den / 2`
+                // cannot overflow; rounding is half away from zero.
+                let (mut n, mut d) = ((num as i128) << $frac, den as i128);
+                if d < 0 {
+                    n = -n;
+                    d = -d;
+                }
+                let q = if n >= 0 { (n + d / 2) / d } else { -((-n + d / 2) / d) };
+                Self::from_raw(q.clamp(<$raw>::MIN as i128, <$raw>::MAX as i128) as $raw)
+            }
+            #[inline]
+            fn to_f64(self) -> f64 {
+                self.0.to_num::<f64>()
+            }
+            #[inline]
+            fn from_f64(x: f64) -> Self {
+                if x.is_finite() {
+                    Self(<$fix>::saturating_from_num(x))
+                } else {
+                    Self::ZERO
+                }
+            }
+            /// Integer square root of `raw << frac`, rounded to nearest;
+            /// `≤ 0` gives 0.
+            #[inline]
+            fn sqrt(self) -> Self {
+                let r = self.to_raw();
+                if r <= 0 {
+                    return Self::ZERO;
+                }
+                // √(r/2^f) · 2^f = √(r · 2^f); at most √(2^(2f+f−1)) < MAX.
+                let s = isqrt_round!((r as $uwide) << $frac);
+                Self::from_raw(s as $raw)
+            }
+            #[inline]
+            fn recip(self) -> Self {
+                Self::ONE / self
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                Self(self.0.saturating_abs())
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                let x_q32 = (self.to_raw() as i64) << (32 - $frac);
+                let (s, c) = trig::sin_cos_q62(x_q32);
+                (
+                    Self::from_raw(trig::round_q62(s, $frac) as $raw),
+                    Self::from_raw(trig::round_q62(c, $frac) as $raw),
+                )
+            }
+            #[inline]
+            fn is_finite(self) -> bool {
+                true
+            }
+            #[inline]
+            fn to_bits(self) -> u64 {
+                self.to_raw() as $uraw as u64
+            }
+            #[inline]
+            fn from_bits(bits: u64) -> Option<Self> {
+                if bits > <$uraw>::MAX as u64 {
+                    None
+                } else {
+                    Some(Self::from_raw(bits as $uraw as $raw))
+                }
+            }
+            /// `√(x² + y² + z²)` with the squares of the raw values summed in
+            /// a type twice as wide (each square `< 2^(2·bits−2)`, the sum of
+            /// three `< 2^(2·bits)`), so nothing saturates before the root;
+            /// only a result above `MAX` does. `√(Σ raw²)` is already the raw
+            /// result: `√(Σ (raw/2^f)²) · 2^f = √(Σ raw²)`.
+            #[inline]
+            fn length3(x: Self, y: Self, z: Self) -> Self {
+                let sq = |v: Self| {
+                    let a = v.to_raw().unsigned_abs() as $uwide;
+                    a * a
+                };
+                let s = isqrt_round!(sq(x) + sq(y) + sq(z));
+                Self::from_raw(s.min(<$raw>::MAX as $uwide) as $raw)
+            }
+        }
+    };
+}
+
+fixed_real! {
+    /// Signed Q16.16 fixed point on `i32` (`fixed::types::I16F16`):
+    /// range ±32768, resolution 2⁻¹⁶ ≈ 1.5·10⁻⁵, every operation saturating
+    /// (see the [module docs](self)).
+    Q16, I16F16, i32, u32, i64, u64,
+    frac: 16, kind: ScalarKind::Q16_16, bytes: 4
+}
+
+fixed_real! {
+    /// Signed Q32.32 fixed point on `i64` (`fixed::types::I32F32`):
+    /// range ±2³¹, resolution 2⁻³² ≈ 2.3·10⁻¹⁰, every operation saturating
+    /// (see the [module docs](self)).
+    Q32, I32F32, i64, u64, i128, u128,
+    frac: 32, kind: ScalarKind::Q32_32, bytes: 8
+}
