@@ -460,3 +460,65 @@ fn contact_overflow_drops_the_last_contacts_deterministically_and_counts_them() 
         assert_eq!(small.state_hash(), small2.state_hash());
     }
 }
+
+#[test]
+fn touching_balls_conserve_momentum_and_do_not_gain_energy() {
+    // The exactly-touching variant of the cradle: PBD's simultaneous
+    // contacts do not reproduce the ideal sequential result (see the cradle
+    // test above), but they must still conserve momentum and never create
+    // kinetic energy, even with e = 1.
+    let r = 0.1;
+    let config = WorldConfig { gravity: V::ZERO, restitution: 1.0, substeps: 8, ..frictionless() };
+    let mut w: World<f32, 8, 1, 64, 1> = World::new(config);
+    let balls: Vec<_> = (0..5)
+        .map(|k| w.add_particle(ParticleDesc::new(v(k as f32 * 2.0 * r, 0.0, 0.0)).with_radius(r)).unwrap())
+        .collect();
+    w.set_velocity(balls[0], v(1.0, 0.0, 0.0)).unwrap();
+    for _ in 0..60 {
+        w.step().unwrap();
+        let vs: Vec<V> = balls.iter().map(|&b| w.velocity(b).unwrap()).collect();
+        let momentum = vs.iter().fold(V::ZERO, |a, &b| a + b);
+        let energy: f32 = vs.iter().map(|u| 0.5 * u.length_squared()).sum();
+        // Tolerances: momentum to 1e-4 kg·m/s (rounding of (p − x)/h), energy
+        // at most the initial 0.5 J plus 1e-4 J.
+        assert!((momentum - v(1.0, 0.0, 0.0)).length() < 1e-4, "momentum {momentum:?}");
+        assert!(energy < 0.5 + 1e-4, "kinetic energy grew to {energy} J");
+    }
+}
+
+#[test]
+fn snapshot_of_a_world_with_every_shape_restores_and_continues_identically() {
+    type W = World<f32, 16, 4, 64, 4>;
+    let build = || {
+        let mut w = W::new(WorldConfig::default());
+        let q = Quat::from_axis_angle(v(1.0, 1.0, 0.0), 0.3);
+        w.add_collider(Collider::new(ground()).with_restitution(0.3)).unwrap();
+        w.add_collider(Collider::new(Shape::Sphere { center: v(0.0, 0.3, 0.0), radius: 0.3 })).unwrap();
+        w.add_collider(
+            Collider::new(Shape::Box { center: v(1.0, 0.2, 0.0), rotation: q, half_extents: v(0.3, 0.2, 0.3) })
+                .with_friction(0.9, 0.8),
+        )
+        .unwrap();
+        w.add_collider(Collider::new(Shape::Capsule { a: v(-1.0, 0.2, -0.5), b: v(-1.0, 0.2, 0.5), radius: 0.2 }))
+            .unwrap();
+        for k in 0..12 {
+            let x = v(-1.2 + 0.2 * k as f32, 1.0 + 0.05 * k as f32, 0.01 * k as f32);
+            w.add_particle(ParticleDesc::new(x).with_radius(0.05)).unwrap();
+        }
+        w
+    };
+    let mut a = build();
+    for _ in 0..30 {
+        a.step().unwrap();
+    }
+    let mut buf = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+    let n = a.snapshot(&mut buf).unwrap();
+    let mut b = build();
+    b.restore(&buf[..n]).unwrap();
+    assert_eq!(a.state_hash(), b.state_hash());
+    // Exact (no tolerance): contacts are rebuilt each substep from the state.
+    for _ in 0..60 {
+        assert_eq!(a.step().unwrap(), b.step().unwrap());
+        assert_eq!(a.state_hash(), b.state_hash());
+    }
+}
