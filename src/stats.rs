@@ -3,7 +3,9 @@
 /// Statistics of one [`crate::World::step`], summed over its substeps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StepStats {
-    /// Contacts generated (kept), summed over substeps.
+    /// Contacts generated (kept), summed over substeps: at most
+    /// `CONTACTS` per substep, so at most `CONTACTS × substeps` per step.
+    /// Speculative contacts (within the margin, never acting) count too.
     pub contacts_found: u32,
     /// Contacts dropped because the contact array was full, summed over
     /// substeps. The dropped ones are the last in canonical order.

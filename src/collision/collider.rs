@@ -1,7 +1,7 @@
 //! Static colliders: infinite plane, sphere, oriented box, capsule.
 //!
 //! A collider is a convex solid with infinite mass that never moves. For a
-//! particle at `x` it reports the *closest feature* ([`Collider::closest`]):
+//! particle at `x` it reports the *closest feature* (`Collider::closest`):
 //! the outward unit normal `n` at the surface point nearest to `x` and the
 //! signed distance `φ(x)` to the surface (negative inside). The contact built
 //! from it is the tangent half-space `n·p ≥ n·x − φ(x) + r`, which, because
