@@ -22,8 +22,10 @@ use crate::snapshot::{RestoreError, SnapshotError};
 use crate::state::{StateReader, StateSink};
 use crate::world::World;
 
-/// One command to a world, applied with [`World::apply`].
+/// One command to a world, applied with [`World::apply`]. Non-exhaustive:
+/// rigid-body inputs (motor targets, body prefabs) come with a new tag.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Input<R> {
     /// [`World::apply_impulse`]: `v += w j` now, N·s.
     Impulse {
@@ -63,6 +65,7 @@ pub enum Input<R> {
 
 /// What [`World::apply`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Applied {
     /// The input took effect.
     Done,
@@ -205,5 +208,99 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             Input::AddParticle(desc) => self.add_particle(desc).map(Applied::Added),
             Input::RemoveParticle(h) => self.remove_particle(h).map(|constraints| Applied::Removed { constraints }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::WorldConfig;
+    use crate::constraint::Stiffness;
+    use crate::error::Error;
+
+    fn samples() -> [Input<f32>; 6] {
+        let p = ParticleHandle { index: 3, generation: 0x0102_0304 };
+        let c = ConstraintHandle { index: 7, generation: 9 };
+        let v = Vec3::new(1.5, -2.25, 1e-40); // a subnormal survives the round trip
+        [
+            Input::Impulse { particle: p, impulse: v },
+            Input::Force { particle: p, force: v },
+            Input::AttachmentTarget { constraint: c, target: v },
+            Input::KinematicTarget { particle: p, target: v },
+            Input::AddParticle(ParticleDesc::new(v).with_velocity(-v).with_radius(0.5).with_group(16)),
+            Input::RemoveParticle(p),
+        ]
+    }
+
+    #[test]
+    fn every_input_kind_decodes_to_itself_and_takes_its_encoded_length() {
+        // (input, encoded size for f32): tag + handle 8 + vector 12, or tag +
+        // 8 reals + group, or tag + handle.
+        let sizes = [21, 21, 21, 21, 34, 9];
+        for (input, want) in samples().into_iter().zip(sizes) {
+            let mut buf = [0u8; Input::<f32>::MAX_ENCODED_BYTES + 3];
+            let n = input.encode(&mut buf).unwrap();
+            assert_eq!(n, want, "{input:?}");
+            assert!(n <= Input::<f32>::MAX_ENCODED_BYTES);
+            assert_eq!(Input::<f32>::decode(&buf[..n]), Ok((input, n)), "{input:?}");
+            // Decoding stops at the end of the input: trailing bytes are the next input.
+            assert_eq!(Input::<f32>::decode(&buf), Ok((input, n)));
+        }
+    }
+
+    #[test]
+    fn truncated_unknown_or_non_finite_inputs_are_rejected() {
+        for input in samples() {
+            let mut buf = [0u8; Input::<f32>::MAX_ENCODED_BYTES];
+            let n = input.encode(&mut buf).unwrap();
+            for len in 0..n {
+                assert_eq!(Input::<f32>::decode(&buf[..len]), Err(RestoreError::Truncated), "{input:?} cut to {len}");
+            }
+            assert_eq!(input.encode(&mut buf[..n - 1]), Err(SnapshotError::BufferTooSmall { needed: n }));
+        }
+        for tag in [0u8, 7, 255] {
+            assert_eq!(Input::<f32>::decode(&[tag; 40]), Err(RestoreError::InvalidTag), "tag {tag}");
+        }
+        let p = ParticleHandle { index: 0, generation: 0 };
+        let bad = Input::Impulse { particle: p, impulse: Vec3::new(0.0, f32::NAN, 0.0) };
+        let mut buf = [0u8; 32];
+        let n = bad.encode(&mut buf).unwrap();
+        assert_eq!(Input::<f32>::decode(&buf[..n]), Err(RestoreError::NonFinite));
+    }
+
+    #[test]
+    fn apply_performs_the_api_call_and_leaves_the_world_unchanged_on_error() {
+        let mut w: World<f32, 4, 4, 4> = World::new(WorldConfig::default());
+        let Ok(Applied::Added(a)) = w.apply(&Input::AddParticle(ParticleDesc::new(Vec3::ZERO))) else {
+            panic!("add failed");
+        };
+        let Ok(Applied::Added(pin)) = w.apply(&Input::AddParticle(ParticleDesc::new(Vec3::X).fixed())) else {
+            panic!("add failed");
+        };
+        let c = w.add_attachment(a, Vec3::Y, Stiffness::RIGID).unwrap();
+        let ok = [
+            Input::Impulse { particle: a, impulse: Vec3::X },
+            Input::Force { particle: a, force: Vec3::Y },
+            Input::AttachmentTarget { constraint: c, target: Vec3::Z },
+            Input::KinematicTarget { particle: pin, target: Vec3::Z },
+        ];
+        for i in ok {
+            assert_eq!(w.apply(&i), Ok(Applied::Done), "{i:?}");
+        }
+        assert_eq!(w.velocity(a), Ok(Vec3::X), "impulse of 1 N·s on 1 kg");
+        // Rejected inputs: the world's hash does not move.
+        let before = w.state_hash();
+        let stale = ParticleHandle { index: a.index, generation: a.generation + 1 };
+        let bad: [(Input<f32>, Error); 4] = [
+            (Input::Impulse { particle: stale, impulse: Vec3::X }, Error::StaleHandle),
+            (Input::KinematicTarget { particle: a, target: Vec3::Z }, Error::WrongKind),
+            (Input::AddParticle(ParticleDesc::new(Vec3::ZERO).with_inv_mass(-1.0)), Error::InvalidMass),
+            (Input::RemoveParticle(ParticleHandle { index: 9, generation: 0 }), Error::InvalidHandle),
+        ];
+        for (i, e) in bad {
+            assert_eq!(w.apply(&i), Err(e), "{i:?}");
+            assert_eq!(w.state_hash(), before, "{i:?}");
+        }
+        assert_eq!(w.apply(&Input::RemoveParticle(a)), Ok(Applied::Removed { constraints: 1 }));
     }
 }
