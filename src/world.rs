@@ -7,7 +7,7 @@
 use crate::collision::{Broadphase, Collider, ContactInfo, Contacts};
 use crate::config::WorldConfig;
 use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
-use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, Stiffness, Volume};
+use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, ReadCtx, Stiffness, Volume};
 use crate::error::{Error, Result};
 use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, Slots};
 use crate::math::Vec3;
@@ -507,13 +507,14 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         if let Some(w) = out.as_deref_mut() {
             w.constraints.clear();
         }
+        let mut ctx = ReadCtx::new(passes);
         for _ in 0..slots {
             let generation = r.get_u32()?;
             let item = if r.peek_u8()? == 0 {
                 r.get_u8()?;
                 None
             } else {
-                let c = Constraint::read_state(r, passes)?;
+                let c = Constraint::read_state(r, &mut ctx)?;
                 let (idx, k) = c.particle_indices();
                 for &i in &idx[..k] {
                     if i >= n {

@@ -243,8 +243,8 @@ fn run_peers(delay: usize, frames: usize) -> [Peer; 2] {
         for (_, to, bytes) in now {
             peers[to].receive(&bytes);
         }
-        for p in 0..2 {
-            let bytes = peers[p].tick();
+        for (p, peer) in peers.iter_mut().enumerate() {
+            let bytes = peer.tick();
             wire.push((t + delay, 1 - p, bytes));
         }
     }

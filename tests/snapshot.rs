@@ -87,6 +87,8 @@ fn kitchen_sink() -> Kitchen {
     w.add_bending(a, b, pin, c, Stiffness::Pbd(0.3)).unwrap();
     w.add_volume(t, t1, t2, t3, Stiffness::Pbd(0.9)).unwrap();
     w.add_attachment(t, Vec3::new(-1.0, 2.0, 0.0), Stiffness::Pbd(0.1)).unwrap();
+    #[cfg(feature = "xpbd")]
+    w.add_distance(t1, t2, DistanceKind::Equal, Stiffness::Compliance(1e-4)).unwrap();
     w.remove_constraint(gone).unwrap();
     w.remove_particle(doomed).unwrap();
     w.add_collider(Collider::new(Shape::Plane { normal: Vec3::new(0.0, 1.0, 0.1), offset: 0.0 })).unwrap();

@@ -2,7 +2,7 @@
 //! `C = |p − t|`. The user moves the target every frame with
 //! [`crate::World::set_attachment_target`] (a mouse drag, a hand, a hook).
 
-use super::{Outcome, Solve, SolveCtx, Stiffness};
+use super::{Outcome, ReadCtx, Solve, SolveCtx, Stiffness};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
@@ -72,9 +72,12 @@ impl<R: Real> Attachment<R> {
     /// Bytes [`Attachment::write_state`] writes (keep in sync with it).
     pub(crate) const STATE_BYTES: usize = 4 + 3 * R::BYTES + Solve::<R>::STATE_BYTES;
     /// Reads what [`Attachment::write_state`] wrote.
-    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        ctx: &mut ReadCtx<R>,
+    ) -> core::result::Result<Self, RestoreError> {
         let (a, target) = (r.get_u32()?, r.get_vec3()?);
-        let solve = Solve::read_state(r, passes)?;
+        let solve = Solve::read_state(r, ctx)?;
         Ok(Self { a, target, solve })
     }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {

@@ -20,7 +20,7 @@
 //! **flat**: a flat cloth stays flat and a bent one returns to flat. Surfaces
 //! with a curved rest shape want a dihedral model (not provided).
 
-use super::{Outcome, Solve, SolveCtx, Stiffness};
+use super::{Outcome, ReadCtx, Solve, SolveCtx, Stiffness};
 use crate::constants::degenerate_length;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
@@ -117,10 +117,13 @@ impl<R: Real> Bending<R> {
     /// Reads what [`Bending::write_state`] wrote. The rest shape is not
     /// stored, only its weights `Kᵢ`, so the check is: four distinct
     /// particles and finite weights.
-    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        ctx: &mut ReadCtx<R>,
+    ) -> core::result::Result<Self, RestoreError> {
         let idx = [r.get_u32()?, r.get_u32()?, r.get_u32()?, r.get_u32()?];
         let k = [r.get_real()?, r.get_real()?, r.get_real()?, r.get_real()?];
-        let solve = Solve::read_state(r, passes)?;
+        let solve = Solve::read_state(r, ctx)?;
         super::no_duplicates(&idx)?;
         Ok(Self { idx, k, solve })
     }

@@ -2,7 +2,7 @@
 //! variants: a rope (`C ≤ 0` allowed: only stretching is corrected) and a
 //! strut (only compression is corrected).
 
-use super::{Outcome, Solve, SolveCtx, Stiffness};
+use super::{Outcome, ReadCtx, Solve, SolveCtx, Stiffness};
 use crate::constants::degenerate_length;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
@@ -128,8 +128,12 @@ impl<R: Real> Distance<R> {
 
     /// Bytes [`Distance::write_state`] writes (keep in sync with it).
     pub(crate) const STATE_BYTES: usize = 9 + R::BYTES + Solve::<R>::STATE_BYTES;
-    /// Reads what [`Distance::write_state`] wrote, validated by [`Distance::new`].
-    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+    /// Reads what [`Distance::write_state`] wrote, with the checks of
+    /// [`Distance::new`] (two particles, a finite rest length `≥ 0`).
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        ctx: &mut ReadCtx<R>,
+    ) -> core::result::Result<Self, RestoreError> {
         let (a, b, rest) = (r.get_u32()?, r.get_u32()?, r.get_real()?);
         let kind = match r.get_u8()? {
             0 => DistanceKind::Equal,
@@ -137,10 +141,14 @@ impl<R: Real> Distance<R> {
             2 => DistanceKind::MinLength,
             _ => return Err(RestoreError::InvalidTag),
         };
-        let solve = Solve::read_state(r, passes)?;
-        let mut c = Self::new(a, b, rest, kind, solve.model, passes).map_err(RestoreError::Invalid)?;
-        c.solve = solve;
-        Ok(c)
+        let solve = Solve::read_state(r, ctx)?;
+        if a == b {
+            return Err(RestoreError::Invalid(Error::DuplicateParticle));
+        }
+        if rest < R::ZERO {
+            return Err(RestoreError::Invalid(Error::InvalidSize));
+        }
+        Ok(Self { a, b, rest, kind, solve })
     }
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         s.put_u32(self.a);

@@ -158,19 +158,56 @@ impl<R: Real> Solve<R> {
     }
 }
 
+/// Restore-time context for constraints: the pass count, and the last
+/// stiffness model with its per-pass `k'`. `k'` is derived (recomputed on
+/// restore, not stored), and its bisection costs ~500 instructions; whole
+/// meshes share one stiffness, so remembering the last one makes restoring
+/// a cloth several times faster. `per_pass_stiffness` is a pure function,
+/// so the cached value is the same bits as a fresh one.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ReadCtx<R> {
+    passes: u32,
+    last: Option<(Stiffness<R>, R)>,
+}
+
+impl<R: Real> ReadCtx<R> {
+    pub(crate) fn new(passes: u32) -> Self {
+        Self { passes, last: None }
+    }
+}
+
 impl<R: Real> Solve<R> {
     /// Bytes [`Solve::write_state`] writes (keep in sync with it).
     pub(crate) const STATE_BYTES: usize = 1 + R::BYTES;
     /// Reads what [`Solve::write_state`] wrote; the model is validated and
-    /// `k'` recomputed for `passes` (derived data is not stored).
-    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+    /// `k'` recomputed for the pass count (derived data is not stored).
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        ctx: &mut ReadCtx<R>,
+    ) -> core::result::Result<Self, RestoreError> {
         let model = match r.get_u8()? {
             0 => Stiffness::Pbd(r.get_real()?),
             #[cfg(feature = "xpbd")]
             1 => Stiffness::Compliance(r.get_real()?),
             _ => return Err(RestoreError::InvalidTag),
         };
-        Self::new(model, passes).map_err(RestoreError::Invalid)
+        if let Some((m, k_pass)) = ctx.last {
+            if m == model {
+                return Ok(Self {
+                    model,
+                    k_pass,
+                    #[cfg(feature = "xpbd")]
+                    lambda: R::ZERO,
+                });
+            }
+        }
+        let s = Self::new(model, ctx.passes).map_err(RestoreError::Invalid)?;
+        // Rigid and zero stiffness are cheap (no bisection): keep the
+        // cached soft value when a mesh interleaves rigid and soft constraints.
+        if s.k_pass != R::ONE && s.k_pass != R::ZERO {
+            ctx.last = Some((model, s.k_pass));
+        }
+        Ok(s)
     }
 }
 
@@ -241,12 +278,15 @@ impl<R: Real> Constraint<R> {
     /// Reads what [`Constraint::write_state`] wrote (tag, then the kind's
     /// fields), validated like the kind's constructor. Particle indices are
     /// checked against the particles by the caller.
-    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        ctx: &mut ReadCtx<R>,
+    ) -> core::result::Result<Self, RestoreError> {
         Ok(match r.get_u8()? {
-            1 => Constraint::Distance(Distance::read_state(r, passes)?),
-            2 => Constraint::Attachment(Attachment::read_state(r, passes)?),
-            3 => Constraint::Bending(Bending::read_state(r, passes)?),
-            4 => Constraint::Volume(Volume::read_state(r, passes)?),
+            1 => Constraint::Distance(Distance::read_state(r, ctx)?),
+            2 => Constraint::Attachment(Attachment::read_state(r, ctx)?),
+            3 => Constraint::Bending(Bending::read_state(r, ctx)?),
+            4 => Constraint::Volume(Volume::read_state(r, ctx)?),
             _ => return Err(RestoreError::InvalidTag),
         })
     }

@@ -5,7 +5,7 @@
 //! `∇₃ = (x1 − x0) × (x2 − x0)/6`, `∇₀ = −(∇₁ + ∇₂ + ∇₃)`. The signed volume
 //! keeps an inverted tetrahedron's gradient pointing back to the rest sign.
 
-use super::{Outcome, Solve, SolveCtx, Stiffness};
+use super::{Outcome, ReadCtx, Solve, SolveCtx, Stiffness};
 use crate::constants::min_denominator;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
@@ -86,10 +86,13 @@ impl<R: Real> Volume<R> {
     pub(crate) const STATE_BYTES: usize = 16 + R::BYTES + Solve::<R>::STATE_BYTES;
     /// Reads what [`Volume::write_state`] wrote: four distinct particles and
     /// a rest volume that [`Volume::new`] would have accepted.
-    pub(crate) fn read_state(r: &mut StateReader<'_>, passes: u32) -> core::result::Result<Self, RestoreError> {
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        ctx: &mut ReadCtx<R>,
+    ) -> core::result::Result<Self, RestoreError> {
         let idx = [r.get_u32()?, r.get_u32()?, r.get_u32()?, r.get_u32()?];
         let rest: R = r.get_real()?;
-        let solve = Solve::read_state(r, passes)?;
+        let solve = Solve::read_state(r, ctx)?;
         super::no_duplicates(&idx)?;
         if rest.abs() <= min_denominator::<R>() {
             return Err(RestoreError::Invalid(Error::DegenerateRestShape));
