@@ -44,7 +44,7 @@ fn bench_world<const P: usize, const C: usize, const K: usize, const S: usize>(
 
 fn snapshots(c: &mut Criterion) {
     bench_world(c, "chain", &mut *common::chain(8, 1));
-    bench_world(c, "cloth", &mut *common::cloth(true, 4, 2));
+    bench_world(c, "cloth", &mut *common::cloth(true, 4, 2, common::Order::Natural));
 }
 
 criterion_group!(benches, snapshots);

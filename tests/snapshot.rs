@@ -59,12 +59,13 @@ fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes() {
     }
 }
 
-type Kitchen = World<f32, 12, 12, 32, 4>;
+type Kitchen = World<f32, 12, 12, 32, 6>;
 
 /// A world with every kind of state: each constraint kind and distance
-/// kind, both collider shapes with and without materials, damping groups,
-/// a dead particle slot, an empty constraint slot and an empty collider
-/// slot, a pending force and a pending kinematic target.
+/// kind, all four collider shapes with and without materials, damping
+/// groups, a dead particle slot, an empty constraint slot and an empty
+/// collider slot, a pending force and a pending kinematic target, and
+/// (with collisions on) contacts with the plane, the sphere and each other.
 fn kitchen_sink() -> Kitchen {
     let config = WorldConfig { substeps: 3, iterations: 2, damping: 0.01, restitution: 0.2, ..WorldConfig::default() };
     let mut w = Kitchen::try_new(config).unwrap();
@@ -101,6 +102,11 @@ fn kitchen_sink() -> Kitchen {
     let gone = w.add_collider(Collider::new(Shape::Sphere { center: Vec3::ZERO, radius: 1.0 })).unwrap();
     w.add_collider(sphere).unwrap();
     w.remove_collider(gone).unwrap();
+    let rotation = Quat::from_axis_angle(Vec3::new(0.0, 1.0, 1.0).normalize(), 0.3);
+    let half_extents = Vec3::new(0.2, 0.1, 0.3);
+    w.add_collider(Collider::new(Shape::Box { center: Vec3::new(-1.0, 0.2, 0.0), rotation, half_extents })).unwrap();
+    let capsule = Shape::Capsule { a: Vec3::new(1.0, 0.3, -1.0), b: Vec3::new(1.0, 0.3, 1.0), radius: 0.1 };
+    w.add_collider(Collider { restitution: Some(0.5), ..Collider::new(capsule) }).unwrap();
     w.set_group_damping(1, 0.25).unwrap();
     w.set_group_damping(16, 1.0).unwrap();
     for _ in 0..5 {

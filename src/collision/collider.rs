@@ -223,8 +223,9 @@ impl<R: Real> Collider<R> {
     pub(crate) const MAX_STATE_BYTES: usize = 1 + 10 * R::BYTES + 3 * (1 + R::BYTES);
     /// Reads what [`Collider::write_state`] wrote. It must pass the same
     /// checks as [`crate::World::add_collider`]; the stored values are kept
-    /// bit for bit (a plane's normal is not re-normalised, which could round
-    /// differently and break the byte-exact round trip).
+    /// bit for bit (a plane's normal or a box's rotation is not
+    /// re-normalised, which could round differently and break the byte-exact
+    /// round trip).
     pub(crate) fn read_state(r: &mut StateReader<'_>) -> core::result::Result<Self, RestoreError> {
         let shape = match r.get_u8()? {
             1 => Shape::Plane { normal: r.get_vec3()?, offset: r.get_real()? },
