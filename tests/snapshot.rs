@@ -5,58 +5,91 @@
 use smolpbd::scenes::{self, Scene, SceneVisitor};
 use smolpbd::snapshot::{crc32, HEADER_BYTES, TRAILER_BYTES};
 use smolpbd::{
-    Collider, DistanceKind, Error, ParticleDesc, Quat, RestoreError, Shape, SnapshotError, Stiffness, Vec3, World,
-    WorldConfig,
+    Collider, DistanceKind, Error, ParticleDesc, Quat, Real, RestoreError, Shape, SnapshotError, Stiffness, Vec3,
+    World, WorldConfig, Q16, Q32,
 };
 
 /// Steps compared after a restore (the 600).
 const STEPS: usize = 600;
 
-fn snap<const P: usize, const C: usize, const K: usize, const S: usize>(w: &World<f32, P, C, K, S>) -> Vec<u8> {
-    let mut buf = vec![0u8; World::<f32, P, C, K, S>::SNAPSHOT_MAX_BYTES];
+fn snap<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(w: &World<R, P, C, K, S>) -> Vec<u8> {
+    let mut buf = vec![0u8; World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES];
     let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
     buf.truncate(n);
     buf
 }
 
-/// Restores `bytes` into a fresh empty world, checks the restored world
-/// re-serialises to the same bytes, then steps the original and the copy
-/// side by side and checks the hash after every step.
-fn check_round_trip_and_continuation<const P: usize, const C: usize, const K: usize, const S: usize>(
-    original: &mut World<f32, P, C, K, S>,
+/// Restores a snapshot into a fresh empty world and checks that the
+/// restored world re-serialises to the same bytes and hashes the same.
+fn restored_copy<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
+    original: &World<R, P, C, K, S>,
     what: &str,
-) {
+) -> World<R, P, C, K, S> {
     let bytes = snap(original);
-    assert!(bytes.len() <= World::<f32, P, C, K, S>::SNAPSHOT_MAX_BYTES, "{what}: size bound");
-    let mut copy = World::<f32, P, C, K, S>::new(WorldConfig::default());
+    assert!(bytes.len() <= World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES, "{what}: size bound");
+    let mut copy = World::<R, P, C, K, S>::new(WorldConfig::default());
     copy.restore(&bytes).unwrap_or_else(|e| panic!("{what}: restore failed: {e}"));
     assert_eq!(snap(&copy), bytes, "{what}: restored world re-serialises to different bytes");
     assert_eq!(copy.state_hash(), original.state_hash(), "{what}: hash after restore");
+    copy
+}
+
+/// Steps `original` for `STEPS` steps; a copy restored from its snapshot at
+/// step 0 and another restored at step `STEPS / 2` (mid-motion: velocities,
+/// contacts) step alongside, and their hash must equal the original's after
+/// every step.
+fn check_round_trip_and_continuation<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
+    original: &mut World<R, P, C, K, S>,
+    what: &str,
+) {
+    let mut early = restored_copy(original, &format!("{what} @0"));
+    let mut late = None;
     for step in 1..=STEPS {
+        if step == STEPS / 2 {
+            late = Some(restored_copy(original, &format!("{what} @{}", step - 1)));
+        }
         original.step().unwrap();
-        copy.step().unwrap();
-        assert_eq!(copy.state_hash(), original.state_hash(), "{what}: restored run diverged at step {step}");
+        early.step().unwrap();
+        assert_eq!(early.state_hash(), original.state_hash(), "{what}: copy from step 0 diverged at step {step}");
+        if let Some(late) = late.as_mut() {
+            late.step().unwrap();
+            assert_eq!(late.state_hash(), original.state_hash(), "{what}: copy from mid-run diverged at step {step}");
+        }
     }
-    assert_eq!(snap(&copy), snap(original), "{what}: final snapshots differ");
+    assert_eq!(snap(&early), snap(original), "{what}: final snapshots differ");
 }
 
 struct RoundTrip(Scene);
 
-impl SceneVisitor<f32> for RoundTrip {
+impl<R: Real> SceneVisitor<R> for RoundTrip {
     type Output = ();
-    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(self, w: &mut World<f32, P, C, K, S>) {
-        let name = self.0.name();
-        // Saved at the start, and again mid-motion (velocities non-zero).
-        check_round_trip_and_continuation(w, &format!("{name} @0"));
-        check_round_trip_and_continuation(w, &format!("{name} @{STEPS}"));
+    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(self, w: &mut World<R, P, C, K, S>) {
+        let name = format!("{} ({:?})", self.0.name(), R::KIND);
+        check_round_trip_and_continuation(w, &name);
     }
 }
 
 #[test]
-fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes() {
+fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes_for_every_scalar() {
     for &scene in Scene::ALL {
         scenes::visit::<f32, _>(scene, RoundTrip(scene)).unwrap();
+        scenes::visit::<Q16, _>(scene, RoundTrip(scene)).unwrap();
+        scenes::visit::<Q32, _>(scene, RoundTrip(scene)).unwrap();
     }
+}
+
+#[test]
+fn a_snapshot_of_one_scalar_is_rejected_by_a_world_of_another() {
+    // Same capacities, so only the scalar fields of the fingerprint differ.
+    let f = snap(&World::<f32, 4, 4, 4, 2>::new(WorldConfig::default()));
+    let q = snap(&World::<Q16, 4, 4, 4, 2>::new(WorldConfig::default()));
+    let mut wf = World::<f32, 4, 4, 4, 2>::new(WorldConfig::default());
+    let mut wq = World::<Q16, 4, 4, 4, 2>::new(WorldConfig::default());
+    let mut w32 = World::<Q32, 4, 4, 4, 2>::new(WorldConfig::default());
+    assert_eq!(wf.restore(&q), Err(RestoreError::LayoutMismatch));
+    assert_eq!(wq.restore(&f), Err(RestoreError::LayoutMismatch));
+    assert_eq!(w32.restore(&q), Err(RestoreError::LayoutMismatch));
+    assert_eq!((wf.restore(&f), wq.restore(&q)), (Ok(()), Ok(())));
 }
 
 type Kitchen = World<f32, 12, 12, 32, 6>;
