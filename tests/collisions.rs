@@ -522,3 +522,40 @@ fn snapshot_of_a_world_with_every_shape_restores_and_continues_identically() {
         assert_eq!(a.state_hash(), b.state_hash());
     }
 }
+
+#[test]
+fn extreme_shapes_and_particles_never_produce_nan() {
+    // Sizes and positions at the edges of what validation accepts: huge and
+    // tiny spheres, boxes and capsules, a degenerate capsule (a == b),
+    // particles inside, at centres, huge radii and huge speeds. Property:
+    // every position and velocity stays finite for 120 steps (no tolerance).
+    let big = 1e30f32;
+    let tiny = 1e-30f32;
+    let shapes = [
+        Shape::Plane { normal: v(1.0, 1.0, 0.0), offset: big },
+        Shape::Sphere { center: V::ZERO, radius: big },
+        Shape::Sphere { center: v(0.5, 0.5, 0.5), radius: tiny },
+        Shape::Box { center: V::ZERO, rotation: Quat::from_xyzw(1.0, 2.0, 3.0, 4.0), half_extents: v(big, tiny, 1.0) },
+        Shape::Capsule { a: V::ONE, b: V::ONE, radius: 0.5 },
+        Shape::Capsule { a: v(-big, 0.0, 0.0), b: v(big, 0.0, 0.0), radius: big },
+    ];
+    let mut rng = Lcg(99);
+    for (k, shape) in shapes.into_iter().enumerate() {
+        let mut w: World<f32, 32, 1, 128, 2> = World::new(WorldConfig::default());
+        w.add_collider(Collider::new(shape).with_restitution(1.0)).unwrap();
+        w.add_collider(Collider::new(ground())).unwrap();
+        for j in 0..32 {
+            let x = if j % 4 == 0 { V::ZERO } else { v(rng.next(), rng.next(), rng.next()) * 2.0 - V::ONE };
+            let r = [0.0, tiny, 0.05, 1e3][j % 4];
+            let vel = if j % 5 == 0 { v(big, -big, big) } else { V::ZERO };
+            w.add_particle(ParticleDesc::new(x).with_radius(r).with_velocity(vel)).unwrap();
+        }
+        for _ in 0..120 {
+            w.step().unwrap();
+        }
+        for (h, x, _) in w.particles() {
+            let u = w.velocity(h).unwrap();
+            assert!(x.is_finite() && u.is_finite(), "shape {k}: particle {} at {x:?} with {u:?}", h.index());
+        }
+    }
+}

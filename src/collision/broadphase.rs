@@ -12,6 +12,10 @@
 //! cell-key comparisons, never a wrong or duplicate pair. Building is
 //! `O(n)`; a query visits the 27 neighbouring cells, so with bounded density
 //! the whole pass is `O(n)` (see `benches/broadphase.rs`).
+//! The cell size follows the *largest* radius: a few very large particles
+//! among many small ones put many small ones in each cell and the cost
+//! grows toward `O(n²)` (correct, just slower); a multi-level grid would fix
+//! that and is not implemented.
 //!
 //! Order: particles are visited in slot order `i`; the candidates `j > i`
 //! of each are sorted ascending, so pairs come out sorted by `(i, j)` with
