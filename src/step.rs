@@ -90,10 +90,12 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         // cut it to `max_speed` anyway.
         let vmax = Vec3::splat(self.config.max_speed);
         let ps = &mut self.particles;
-        for i in 0..ps.len() {
-            let w = ps.w[i];
+        // Zipped iterators over the SoA arrays (here and in the stages
+        // below): the same slot order as indexing, without a bounds check
+        // per array per particle.
+        for ((v, &w), &f) in ps.v.iter_mut().zip(&ps.w).zip(&ps.force) {
             if w != R::ZERO {
-                ps.v[i] = (ps.v[i] + (g + ps.force[i] * w) * h).clamp(-vmax, vmax);
+                *v = (*v + (g + f * w) * h).clamp(-vmax, vmax);
             }
         }
     }
@@ -110,23 +112,21 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         let b = self.config.bounds;
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
         let ps = &mut self.particles;
-        for i in 0..ps.len() {
-            let p = if ps.flags[i] & HAS_TARGET != 0 {
-                let frac = R::from_int(remaining as i32).recip();
-                let t = ps.target[i];
-                if remaining == 1 {
-                    t
-                } else {
-                    ps.x[i] + (t - ps.x[i]) * frac
-                }
+        let frac = R::from_int(remaining as i32).recip();
+        let moving = ps.x.iter().zip(&ps.v).zip(ps.flags.iter().zip(&ps.target));
+        for (pi, ((&x, &v), (&flags, &t))) in ps.p.iter_mut().zip(moving) {
+            let p = if flags & HAS_TARGET == 0 {
+                x + v * h
+            } else if remaining == 1 {
+                t
             } else {
-                ps.x[i] + ps.v[i] * h
+                x + (t - x) * frac
             };
             let clamped = p.clamp(lo, hi);
-            if clamped != p && ps.flags[i] & ALIVE != 0 {
+            if clamped != p && flags & ALIVE != 0 {
                 stats.bounds_clamped += 1;
             }
-            ps.p[i] = clamped;
+            *pi = clamped;
         }
     }
 
@@ -175,11 +175,12 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         let b = self.config.bounds;
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
         let ps = &mut self.particles;
-        for i in 0..ps.len() {
-            if ps.flags[i] & ALIVE == 0 {
+        let slots = ps.p.iter_mut().zip(ps.x.iter_mut()).zip(ps.v.iter_mut().zip(&ps.flags));
+        for ((pi, xi), (vi, &flags)) in slots {
+            if flags & ALIVE == 0 {
                 continue;
             }
-            let mut p = ps.p[i];
+            let mut p = *pi;
             let clamped = p.clamp(lo, hi);
             if clamped != p {
                 p = clamped;
@@ -189,14 +190,14 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 // Last line of defence (no known path reaches it: every
                 // projection guards its own division): a NaN must never enter
                 // the state, so the particle stays where it was.
-                p = ps.x[i];
+                p = *xi;
                 stats.degenerate_skipped += 1;
             }
-            let mut v = if ps.flags[i] & HAS_TARGET != 0 {
-                (p - ps.x[i]) * inv_h
+            let mut v = if flags & HAS_TARGET != 0 {
+                (p - *xi) * inv_h
             } else {
-                let predicted = ps.x[i] + ps.v[i] * h;
-                ps.v[i] + (p - predicted) * inv_h
+                let predicted = *xi + *vi * h;
+                *vi + (p - predicted) * inv_h
             };
             if !v.is_finite() {
                 // |p − x| / h overflows only with bounds near the scalar's
@@ -208,9 +209,9 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 v = c;
                 stats.speed_clamped += 1;
             }
-            ps.v[i] = v;
-            ps.x[i] = p;
-            ps.p[i] = p;
+            *vi = v;
+            *xi = p;
+            *pi = p;
         }
     }
 
@@ -218,10 +219,10 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
     fn clamp_speeds(&mut self, stats: &mut StepStats) {
         let max_speed = self.config.max_speed;
         let ps = &mut self.particles;
-        for i in 0..ps.len() {
-            if ps.flags[i] & ALIVE != 0 {
-                if let Some(c) = clamp_speed(ps.v[i], max_speed) {
-                    ps.v[i] = c;
+        for (v, &flags) in ps.v.iter_mut().zip(&ps.flags) {
+            if flags & ALIVE != 0 {
+                if let Some(c) = clamp_speed(*v, max_speed) {
+                    *v = c;
                     stats.speed_clamped += 1;
                 }
             }
@@ -246,6 +247,16 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
 /// through (found by the `world_ops` fuzz target). `v` must be finite.
 #[inline]
 fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
+    // Fast path for the common case, with the same answer as below: if every
+    // component is within `max_speed / 4`, then `|uᵢ|` is 1/4 plus rounding
+    // and `|u|² ≈ 3/16 < 1`, so nothing is clamped. The wide margin covers
+    // fixed-point rounding of `max_speed / 4` and of `v / max_speed` even
+    // for a `max_speed` of a few LSB. It saves three divisions per particle
+    // per substep (this runs twice per substep for every particle).
+    let quarter = Vec3::splat(max_speed * R::from_ratio(1, 4));
+    if v.clamp(-quarter, quarter) == v {
+        return None;
+    }
     let vmax = Vec3::splat(max_speed);
     let vc = v.clamp(-vmax, vmax);
     let u = vc / max_speed;
