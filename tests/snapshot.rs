@@ -71,11 +71,17 @@ impl<R: Real> SceneVisitor<R> for RoundTrip {
 
 #[test]
 fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes_for_every_scalar() {
-    for &scene in Scene::ALL {
-        scenes::visit::<f32, _>(scene, RoundTrip(scene)).unwrap();
-        scenes::visit::<Q16, _>(scene, RoundTrip(scene)).unwrap();
-        scenes::visit::<Q32, _>(scene, RoundTrip(scene)).unwrap();
-    }
+    // Three worlds of a scene live on the stack at once (the scene's and two
+    // restored copies); the largest scene worlds are hundreds of KiB, more
+    // than a test thread's default 2 MiB allows in debug.
+    let run = || {
+        for &scene in Scene::ALL {
+            scenes::visit::<f32, _>(scene, RoundTrip(scene)).unwrap();
+            scenes::visit::<Q16, _>(scene, RoundTrip(scene)).unwrap();
+            scenes::visit::<Q32, _>(scene, RoundTrip(scene)).unwrap();
+        }
+    };
+    std::thread::Builder::new().stack_size(64 << 20).spawn(run).unwrap().join().unwrap();
 }
 
 #[test]

@@ -1,0 +1,429 @@
+//! `record` and `replay`: a scene's input stream and every frame's hash,
+//! written to a file and re-run in another process (issue 6).
+//!
+//! ```text
+//! smolpbd-harness record SCENE [--frames N] [--scalar f32|q16|q32] --out FILE
+//! smolpbd-harness replay FILE [--perturb FRAME]
+//! ```
+//!
+//! `record` builds the scene, and on every frame applies a scripted input
+//! stream (an impulse on one live particle every 20 frames, the kind of input
+//! a game sends) through [`World::apply`], steps, and writes the inputs and
+//! the frame's state hash; every [`KEYFRAME`] frames it also writes a full
+//! snapshot. `replay` rebuilds the scene, applies the *recorded* inputs and
+//! compares every hash. At the first divergent frame it reports the frame,
+//! runs on to the next keyframe and prints a field-level diff (which
+//! particle, constraint or collider, which field, both values with their
+//! bits) between the recorded snapshot and its own state there.
+//! `--perturb FRAME` adds one tiny extra impulse at that frame, to see a
+//! divergence report on purpose. Exit status: 0 all hashes match, 1
+//! divergence, 2 usage or file error.
+//!
+//! File format (little-endian): `b"SPBR"`, format `u32` = 1, scalar `u8`
+//! ([`ScalarKind`]), scene name (`u8` length, bytes), frames `u32`, keyframe
+//! interval `u32`, the initial state hash `u64`; then per frame: input count
+//! `u8`, each input as `u8` length + [`Input::encode`] bytes, the hash `u64`
+//! after the step, and on keyframes a `u32` length + [`World::snapshot`]
+//! bytes.
+
+use smolpbd::scenes::{self, Scene, SceneVisitor};
+use smolpbd::{Input, Real, ScalarKind, Vec3, World, WorldConfig, Q16, Q32};
+use std::fmt::Write as _;
+
+/// A full snapshot is stored every this many frames.
+pub const KEYFRAME: u32 = 30;
+const MAGIC: &[u8; 4] = b"SPBR";
+const FORMAT: u32 = 1;
+
+/// Handles `record` and `replay`; `None` if `args[1]` is neither (the
+/// caller's own subcommands then run). `Some(exit status)` otherwise.
+pub fn dispatch(args: &[String]) -> Option<i32> {
+    let cmd = args.get(1)?.as_str();
+    let rest = &args[2..];
+    let result = match cmd {
+        "record" => record_cmd(rest),
+        "replay" => replay_cmd(rest),
+        _ => return None,
+    };
+    Some(match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("{cmd}: {e}");
+            2
+        }
+    })
+}
+
+fn flag<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).map(String::as_str)
+}
+
+fn record_cmd(args: &[String]) -> Result<i32, String> {
+    let usage = "usage: record SCENE [--frames N] [--scalar f32|q16|q32] --out FILE";
+    let name = args.first().ok_or(usage)?;
+    let scene = Scene::from_name(name).ok_or_else(|| format!("unknown scene {name:?}"))?;
+    let frames = match flag(args, "--frames") {
+        Some(n) => n.parse::<u32>().map_err(|e| format!("--frames: {e}"))?,
+        None => scene.frames(),
+    };
+    let scalar = match flag(args, "--scalar").unwrap_or("f32") {
+        "f32" => ScalarKind::F32,
+        "q16" => ScalarKind::Q16_16,
+        "q32" => ScalarKind::Q32_32,
+        s => return Err(format!("unknown scalar {s:?}")),
+    };
+    let out = flag(args, "--out").ok_or(usage)?;
+    let bytes = record(scene, scalar, frames)?;
+    std::fs::write(out, &bytes).map_err(|e| format!("{out}: {e}"))?;
+    println!("recorded {} ({scalar:?}), {frames} frames, {} bytes -> {out}", scene.name(), bytes.len());
+    Ok(0)
+}
+
+fn replay_cmd(args: &[String]) -> Result<i32, String> {
+    let file = args.first().ok_or("usage: replay FILE [--perturb FRAME]")?;
+    let perturb = match flag(args, "--perturb") {
+        Some(f) => Some(f.parse::<u32>().map_err(|e| format!("--perturb: {e}"))?),
+        None => None,
+    };
+    let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
+    let report = replay(&bytes, perturb)?;
+    print!("{}", report.text);
+    Ok(if report.diverged_at.is_some() { 1 } else { 0 })
+}
+
+/// Records `frames` frames of `scene` with the scripted inputs.
+pub fn record(scene: Scene, scalar: ScalarKind, frames: u32) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT.to_le_bytes());
+    out.push(scalar as u8);
+    out.push(scene.name().len() as u8);
+    out.extend_from_slice(scene.name().as_bytes());
+    out.extend_from_slice(&frames.to_le_bytes());
+    out.extend_from_slice(&KEYFRAME.to_le_bytes());
+    let rec = Recorder { frames, out: &mut out };
+    let r = match scalar {
+        ScalarKind::F32 => scenes::visit::<f32, _>(scene, rec),
+        ScalarKind::Q16_16 => scenes::visit::<Q16, _>(scene, rec),
+        ScalarKind::Q32_32 => scenes::visit::<Q32, _>(scene, rec),
+    };
+    r.map_err(|e| format!("building {}: {e}", scene.name()))??;
+    Ok(out)
+}
+
+/// The scripted inputs of frame `f` (1-based): every 20 frames, an impulse
+/// of (0, 0.05, 0.02) N·s on one live particle, chosen by the frame number.
+fn script<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
+    f: u32,
+    w: &World<R, P, C, K, S>,
+) -> Vec<Input<R>> {
+    let n = w.particle_count();
+    if f % 20 != 10 || n == 0 {
+        return Vec::new();
+    }
+    let pick = (f as usize / 20 * 7) % n;
+    let (particle, _, _) = w.particles().nth(pick).expect("pick < live count");
+    let impulse = Vec3::new(R::ZERO, R::from_ratio(1, 20), R::from_ratio(1, 50));
+    vec![Input::Impulse { particle, impulse }]
+}
+
+fn snapshot_vec<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
+    w: &World<R, P, C, K, S>,
+) -> Vec<u8> {
+    let mut b = vec![0u8; World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES];
+    let n = w.snapshot(&mut b).expect("SNAPSHOT_MAX_BYTES suffices");
+    b.truncate(n);
+    b
+}
+
+struct Recorder<'a> {
+    frames: u32,
+    out: &'a mut Vec<u8>,
+}
+
+impl<R: Real> SceneVisitor<R> for Recorder<'_> {
+    type Output = Result<(), String>;
+    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+        self,
+        w: &mut World<R, P, C, K, S>,
+    ) -> Self::Output {
+        self.out.extend_from_slice(&w.state_hash().to_le_bytes());
+        let mut buf = [0u8; 256];
+        for f in 1..=self.frames {
+            let inputs = script(f, w);
+            self.out.push(inputs.len() as u8);
+            for i in &inputs {
+                let n = i.encode(&mut buf).map_err(|e| e.to_string())?;
+                self.out.push(n as u8);
+                self.out.extend_from_slice(&buf[..n]);
+                w.apply(i).map_err(|e| format!("frame {f}: {e}"))?;
+            }
+            w.step().map_err(|e| format!("frame {f}: {e}"))?;
+            self.out.extend_from_slice(&w.state_hash().to_le_bytes());
+            if f % KEYFRAME == 0 {
+                let snap = snapshot_vec(w);
+                self.out.extend_from_slice(&(snap.len() as u32).to_le_bytes());
+                self.out.extend_from_slice(&snap);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What a replay found.
+pub struct Report {
+    /// The first frame whose hash differed (0: the initial state), if any.
+    pub diverged_at: Option<u32>,
+    /// The human-readable report (frame table summary and field diff).
+    pub text: String,
+}
+
+struct Cursor<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Cursor<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        let s = self.b.get(self.at..self.at + n).ok_or("recording is truncated")?;
+        self.at += n;
+        Ok(s)
+    }
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+}
+
+/// Re-runs a recording; `perturb` adds a tiny impulse at that frame.
+pub fn replay(bytes: &[u8], perturb: Option<u32>) -> Result<Report, String> {
+    let mut c = Cursor { b: bytes, at: 0 };
+    if c.take(4)? != MAGIC {
+        return Err("not a smolpbd recording".into());
+    }
+    if c.u32()? != FORMAT {
+        return Err("unsupported recording format".into());
+    }
+    let scalar = c.u8()?;
+    let len = c.u8()? as usize;
+    let name = std::str::from_utf8(c.take(len)?).map_err(|e| e.to_string())?;
+    let scene = Scene::from_name(name).ok_or_else(|| format!("unknown scene {name:?}"))?;
+    let frames = c.u32()?;
+    let keyframe = c.u32()?;
+    let rep = Replayer { c, frames, keyframe, perturb };
+    let r = match scalar {
+        s if s == ScalarKind::F32 as u8 => scenes::visit::<f32, _>(scene, rep),
+        s if s == ScalarKind::Q16_16 as u8 => scenes::visit::<Q16, _>(scene, rep),
+        s if s == ScalarKind::Q32_32 as u8 => scenes::visit::<Q32, _>(scene, rep),
+        s => return Err(format!("unknown scalar {s}")),
+    };
+    let mut report = r.map_err(|e| format!("building {name}: {e}"))??;
+    report.text = format!("replay {name}, {frames} frames: ") + &report.text;
+    Ok(report)
+}
+
+struct Replayer<'a> {
+    c: Cursor<'a>,
+    frames: u32,
+    keyframe: u32,
+    perturb: Option<u32>,
+}
+
+impl<R: Real> SceneVisitor<R> for Replayer<'_> {
+    type Output = Result<Report, String>;
+    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+        mut self,
+        w: &mut World<R, P, C, K, S>,
+    ) -> Self::Output {
+        let mut text = String::new();
+        let initial = self.c.u64()?;
+        if initial != w.state_hash() {
+            let _ = writeln!(text, "the initial state differs (scene built differently)");
+            return Ok(Report { diverged_at: Some(0), text });
+        }
+        let mut diverged: Option<u32> = None;
+        for f in 1..=self.frames {
+            let n = self.c.u8()?;
+            for _ in 0..n {
+                let len = self.c.u8()? as usize;
+                let (input, used) = Input::<R>::decode(self.c.take(len)?).map_err(|e| format!("frame {f}: {e}"))?;
+                if used != len {
+                    return Err(format!("frame {f}: input length mismatch"));
+                }
+                // A rejected input was rejected in the recording too (the
+                // recorder stops on errors), so an error here is a divergence
+                // that the hash below will show.
+                let _ = w.apply(&input);
+            }
+            if self.perturb == Some(f) {
+                let free = w.particles().map(|(h, _, _)| h).find(|&h| w.inv_mass(h).is_ok_and(|m| m > R::ZERO));
+                if let Some(h) = free {
+                    let _ = w.apply_impulse(h, Vec3::new(R::ZERO, R::from_ratio(1, 1000), R::ZERO));
+                }
+            }
+            w.step().map_err(|e| format!("frame {f}: {e}"))?;
+            let want = self.c.u64()?;
+            let got = w.state_hash();
+            if got != want && diverged.is_none() {
+                diverged = Some(f);
+                let _ = writeln!(text, "first divergent frame {f}: hash {got:016x}, recorded {want:016x}");
+            }
+            if f % self.keyframe == 0 {
+                let len = self.c.u32()? as usize;
+                let recorded = self.c.take(len)?;
+                if diverged.is_some() {
+                    let mut other = World::<R, P, C, K, S>::new(WorldConfig::default());
+                    other.restore(recorded).map_err(|e| format!("recorded snapshot of frame {f}: {e}"))?;
+                    let _ = writeln!(text, "field differences at keyframe {f} (recorded vs replayed):");
+                    text += &diff(&other, w, 20);
+                    return Ok(Report { diverged_at: diverged, text });
+                }
+                if recorded != snapshot_vec(w).as_slice() {
+                    // Equal hashes but different bytes: cannot happen (the
+                    // hash covers the snapshot body), but say so if it does.
+                    let _ = writeln!(text, "frame {f}: snapshot bytes differ although hashes match");
+                    return Ok(Report { diverged_at: Some(f), text });
+                }
+            }
+        }
+        if self.c.at != self.c.b.len() {
+            return Err("bytes after the last frame".into());
+        }
+        if diverged.is_none() {
+            let _ = writeln!(text, "all {} frame hashes match (final {:016x})", self.frames, w.state_hash());
+        } else {
+            let _ = writeln!(text, "(no keyframe after the divergence to diff)");
+        }
+        Ok(Report { diverged_at: diverged, text })
+    }
+}
+
+fn real<R: Real>(x: R) -> String {
+    format!("{} (bits {:0w$x})", x.to_f64(), x.to_bits(), w = 2 * R::BYTES)
+}
+
+/// Field-level differences between two worlds of the same type, at most
+/// `limit` lines: frame, config, then per particle slot every field, then
+/// constraints and colliders (their `Debug` forms).
+pub fn diff<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
+    a: &World<R, P, C, K, S>,
+    b: &World<R, P, C, K, S>,
+    limit: usize,
+) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    if a.frame() != b.frame() {
+        lines.push(format!("  frame: {} vs {}", a.frame(), b.frame()));
+    }
+    if a.config() != b.config() {
+        lines.push(format!("  config: {:?} vs {:?}", a.config(), b.config()));
+    }
+    let pa: Vec<_> = a.particles().collect();
+    let pb: Vec<_> = b.particles().collect();
+    if pa.len() != pb.len() {
+        lines.push(format!("  live particles: {} vs {}", pa.len(), pb.len()));
+    }
+    for (&(ha, xa, ra), &(hb, xb, rb)) in pa.iter().zip(&pb) {
+        if ha != hb {
+            lines.push(format!("  particle handles: {ha:?} vs {hb:?}"));
+            continue;
+        }
+        let va = a.velocity(ha).unwrap_or(Vec3::ZERO);
+        let vb = b.velocity(hb).unwrap_or(Vec3::ZERO);
+        let fields = [("position", xa, xb), ("velocity", va, vb)];
+        for (field, u, v) in fields {
+            for (axis, p, q) in [("x", u.x, v.x), ("y", u.y, v.y), ("z", u.z, v.z)] {
+                if p.to_bits() != q.to_bits() {
+                    lines.push(format!(
+                        "  particle {} (gen {}): {field}.{axis} {} vs {}",
+                        ha.index(),
+                        ha.generation(),
+                        real(p),
+                        real(q)
+                    ));
+                }
+            }
+        }
+        if ra.to_bits() != rb.to_bits() {
+            lines.push(format!("  particle {}: radius {} vs {}", ha.index(), real(ra), real(rb)));
+        }
+        let (wa, wb) = (a.inv_mass(ha).unwrap_or(R::ZERO), b.inv_mass(hb).unwrap_or(R::ZERO));
+        if wa.to_bits() != wb.to_bits() {
+            lines.push(format!("  particle {}: inverse mass {} vs {}", ha.index(), real(wa), real(wb)));
+        }
+    }
+    let ca: Vec<_> = a.constraints().collect();
+    let cb: Vec<_> = b.constraints().collect();
+    if ca.len() != cb.len() {
+        lines.push(format!("  constraints: {} vs {}", ca.len(), cb.len()));
+    }
+    for ((ha, x), (hb, y)) in ca.iter().zip(&cb) {
+        if ha != hb || x != y {
+            lines.push(format!("  constraint {}: {x:?} vs {y:?}", ha.index()));
+        }
+    }
+    let sa: Vec<_> = a.colliders().collect();
+    let sb: Vec<_> = b.colliders().collect();
+    for ((ha, x), (hb, y)) in sa.iter().zip(&sb) {
+        if ha != hb || x != y {
+            lines.push(format!("  collider {}: {x:?} vs {y:?}", ha.index()));
+        }
+    }
+    if sa.len() != sb.len() {
+        lines.push(format!("  colliders: {} vs {}", sa.len(), sb.len()));
+    }
+    if lines.is_empty() {
+        // Pending forces / kinematic targets and damping groups are not
+        // visible through the public API; the hash still covers them.
+        lines.push("  (no difference in the fields the API exposes: pending inputs or damping groups)".into());
+    }
+    let total = lines.len();
+    let mut out: String = lines.into_iter().take(limit).map(|l| l + "\n").collect();
+    if total > limit {
+        let _ = writeln!(out, "  ... and {} more", total - limit);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_recording_replays_with_every_hash_matching() {
+        for scalar in [ScalarKind::F32, ScalarKind::Q16_16] {
+            let rec = record(Scene::Chain, scalar, 95).unwrap();
+            let r = replay(&rec, None).unwrap();
+            assert_eq!(r.diverged_at, None, "{scalar:?}: {}", r.text);
+        }
+    }
+
+    #[test]
+    fn a_perturbed_replay_reports_the_frame_and_the_particle_that_moved() {
+        let rec = record(Scene::Chain, ScalarKind::F32, 95).unwrap();
+        let r = replay(&rec, Some(40)).unwrap();
+        assert_eq!(r.diverged_at, Some(40), "{}", r.text);
+        // Keyframe 60 is the first after frame 40; particle 1 is the first
+        // free link (slot 0 is the pin), which got the extra impulse.
+        assert!(r.text.contains("keyframe 60"), "{}", r.text);
+        assert!(r.text.contains("particle 1 (gen 0): position"), "{}", r.text);
+    }
+
+    #[test]
+    fn a_damaged_recording_is_an_error_or_a_divergence_never_a_match() {
+        let rec = record(Scene::Chain, ScalarKind::F32, 35).unwrap();
+        // Cut anywhere: an error (truncated), never "all hashes match".
+        for len in [0, 3, 10, rec.len() / 2, rec.len() - 1] {
+            assert!(replay(&rec[..len], None).is_err(), "cut to {len}");
+        }
+        // A flipped bit in the last frame's hash is a divergence at that frame.
+        let mut bad = rec.clone();
+        let last_hash = bad.len() - 8;
+        bad[last_hash] ^= 1;
+        assert_eq!(replay(&bad, None).unwrap().diverged_at, Some(35));
+    }
+}
