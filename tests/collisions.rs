@@ -559,3 +559,97 @@ fn extreme_shapes_and_particles_never_produce_nan() {
         }
     }
 }
+
+// ----- fixed point ---------------------------------------------------------
+
+/// Resting penetration on every shape, rebound height and slope acceleration
+/// for scalar `R`; returns (worst penetration m, rebound/expected, accel/expected).
+fn contact_figures<R: smolpbd::Real>() -> (f64, f64, f64) {
+    let f = R::from_f64;
+    let vr = |x: f64, y: f64, z: f64| Vec3::new(f(x), f(y), f(z));
+    let r = 0.05;
+    let mut worst = 0.0f64;
+    let shapes = [
+        (Shape::Plane { normal: Vec3::Y, offset: R::ZERO }, vr(0.3, r, -0.2)),
+        (Shape::Sphere { center: Vec3::ZERO, radius: f(0.5) }, vr(0.0, 0.5 + r, 0.0)),
+        (
+            Shape::Box {
+                center: Vec3::ZERO,
+                rotation: Quat::from_axis_angle(Vec3::Y, f(0.5)),
+                half_extents: vr(0.5, 0.25, 0.4),
+            },
+            vr(0.1, 0.25 + r, 0.05),
+        ),
+        (Shape::Capsule { a: vr(-0.5, 0.0, 0.0), b: vr(0.5, 0.0, 0.0), radius: f(0.2) }, vr(0.1, 0.2 + r, 0.0)),
+    ];
+    let surface = [0.0, 0.5, 0.25, 0.2];
+    for ((shape, start), top) in shapes.into_iter().zip(surface) {
+        let mut w: World<R, 4, 1, 8, 1> = World::new(WorldConfig::default());
+        w.add_collider(Collider::new(shape)).unwrap();
+        let p = w.add_particle(ParticleDesc::new(start).with_radius(f(r))).unwrap();
+        for _ in 0..120 {
+            w.step().unwrap();
+        }
+        // All four start straight above the shape's top point.
+        let x = w.position(p).unwrap();
+        let gap = match shape {
+            Shape::Sphere { .. } => {
+                (x.x.to_f64().powi(2) + x.y.to_f64().powi(2) + x.z.to_f64().powi(2)).sqrt() - top - r
+            }
+            Shape::Capsule { .. } => (x.y.to_f64().powi(2) + x.z.to_f64().powi(2)).sqrt() - top - r,
+            _ => x.y.to_f64() - top - r,
+        };
+        worst = worst.max(-gap);
+    }
+    // Rebound with e = 0.5 from 1 m.
+    let mut w: World<R, 4, 1, 8, 1> = World::new(WorldConfig { substeps: 8, ..WorldConfig::default() });
+    w.add_collider(Collider::new(Shape::Plane { normal: Vec3::Y, offset: R::ZERO }).with_restitution(f(0.5))).unwrap();
+    let p = w.add_particle(ParticleDesc::new(vr(0.0, 1.0 + r, 0.0)).with_radius(f(r))).unwrap();
+    let (mut bounced, mut peak) = (false, 0.0f64);
+    for _ in 0..150 {
+        w.step().unwrap();
+        let vy = w.velocity(p).unwrap().y.to_f64();
+        bounced |= vy > 0.0;
+        if bounced {
+            peak = peak.max(w.position(p).unwrap().y.to_f64() - r);
+            if vy < 0.0 {
+                break;
+            }
+        }
+    }
+    // Slide on 30° with μ = 0.2 for 1 s.
+    let th = core::f64::consts::FRAC_PI_6;
+    let n = vr(th.sin(), th.cos(), 0.0);
+    let mut w: World<R, 4, 1, 8, 1> = World::new(WorldConfig::default());
+    w.add_collider(Collider::new(Shape::Plane { normal: n, offset: R::ZERO }).with_friction(f(0.2), f(0.2))).unwrap();
+    let p = w.add_particle(ParticleDesc::new(n * f(r)).with_radius(f(r))).unwrap();
+    for _ in 0..60 {
+        w.step().unwrap();
+    }
+    let u = w.velocity(p).unwrap();
+    let speed = (u.x.to_f64().powi(2) + u.y.to_f64().powi(2)).sqrt();
+    let accel = 9.81 * (th.sin() - 0.2 * th.cos());
+    (worst, peak / 0.25, speed / accel)
+}
+
+#[test]
+fn contacts_work_on_fixed_point_scalars_too() {
+    // (scalar, figures, resting tolerance m, relative tolerance). Q16.16
+    // resolves 1.5e-5 m, so a velocity recovered as (p − x)/h at h = 1/240 s
+    // is quantised to 3.7e-3 m/s per substep, against a speed gain of only
+    // a·h ≈ 0.013 m/s on the slope; its products round toward −∞, so the
+    // error is biased and adds up (measured: the slide is 12 % slow, and 7 %
+    // slow without friction, while free fall is exact). Q16 gets 15 %;
+    // f32 and Q32.32 (measured within 1 %) get 2 %.
+    let table = [
+        ("f32", contact_figures::<f32>(), 1e-3, 0.02),
+        ("Q32", contact_figures::<smolpbd::Q32>(), 1e-3, 0.02),
+        ("Q16", contact_figures::<smolpbd::Q16>(), 1e-3, 0.15),
+    ];
+    for (name, (pen, rebound, accel), pen_tol, rel_tol) in table {
+        assert!(pen < pen_tol, "{name}: penetration {pen} m");
+        assert!((rebound - 1.0).abs() < rel_tol, "{name}: rebound {rebound} of e² h");
+        assert!((accel - 1.0).abs() < rel_tol, "{name}: slope acceleration {accel} of g(sin θ − μ cos θ)");
+        eprintln!("{name}: penetration {pen:.2e} m, rebound {rebound:.4} of e²h, slide {accel:.4} of a t");
+    }
+}
