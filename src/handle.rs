@@ -48,6 +48,14 @@ handle_type!(
     /// A static collider in a [`crate::World`].
     ColliderHandle
 );
+handle_type!(
+    /// A rigid body in a [`crate::World`].
+    BodyHandle
+);
+handle_type!(
+    /// A joint in a [`crate::World`].
+    JointHandle
+);
 
 /// One slot: the item (if alive) and its generation.
 #[derive(Clone, Debug)]

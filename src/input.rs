@@ -192,7 +192,17 @@ impl<R: Real> Input<R> {
     }
 }
 
-impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> World<R, P, C, K, S> {
+impl<
+        R: Real,
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > World<R, P, C, K, S, B, J, BK>
+{
     /// Applies one input through the matching API call (validated there; on
     /// `Err` the world is unchanged).
     pub fn apply(&mut self, input: &Input<R>) -> Result<Applied> {

@@ -54,9 +54,6 @@ pub mod error;
 pub mod fixed;
 pub mod handle;
 pub mod input;
-// Joints are exercised by their unit tests; the world wires them into its
-// step together with body storage (issue 3).
-#[allow(dead_code)]
 pub mod joint;
 pub mod math;
 pub mod particle;
@@ -68,14 +65,16 @@ pub mod stats;
 mod step;
 pub mod world;
 
-pub use body::{BodyDesc, MassProperties};
+pub use body::api::{JointDesc, JointKind};
+pub use body::{BodyDesc, BodyShape, MassProperties};
 pub use collision::{Collider, Shape};
 pub use config::WorldConfig;
 pub use constraint::{Constraint, DistanceKind, Stiffness};
 pub use error::{Error, Result};
 pub use fixed::{Q16, Q32};
-pub use handle::{ColliderHandle, ConstraintHandle, ParticleHandle};
+pub use handle::{BodyHandle, ColliderHandle, ConstraintHandle, JointHandle, ParticleHandle};
 pub use input::{Applied, Input};
+pub use joint::{Frame, Motor, SliderMotor};
 pub use math::{Mat3, Quat, Vec3};
 pub use particle::ParticleDesc;
 pub use real::{Real, ScalarKind};

@@ -17,14 +17,14 @@
 //! | 11 | 1 | reserved, 0 |
 //! | 12 | 6 | crate version major, minor, patch (`u16` each) |
 //! | 18 | 2 | reserved, 0 |
-//! | 20 | 16 | capacities `PARTICLES`, `CONSTRAINTS`, `CONTACTS`, `COLLIDERS` |
-//! | 36 | 4 | body length `n` |
-//! | 40 | n | body: the canonical state stream of `World::write_state` |
-//! | 40 + n | 4 | CRC-32 (IEEE) of bytes `0 .. 40 + n` |
+//! | 20 | 28 | capacities `PARTICLES`, `CONSTRAINTS`, `CONTACTS`, `COLLIDERS`, `BODIES`, `JOINTS`, `BODY_CONTACTS` |
+//! | 48 | 4 | body length `n` |
+//! | 52 | n | body: the canonical state stream of `World::write_state` |
+//! | 52 + n | 4 | CRC-32 (IEEE) of bytes `0 .. 52 + n` |
 //!
 //! The body is exactly what [`crate::World::state_hash`] hashes (one
 //! traversal, in `src/state.rs`), so a snapshot saves precisely the state that
-//! influences the future. Bytes 8..36 are the layout fingerprint: a snapshot
+//! influences the future. Bytes 8..48 are the layout fingerprint: a snapshot
 //! restores only into a world of the same scalar, features, capacities and
 //! crate version (the determinism contract is per crate version). Rigid
 //! bodies and other future state get a new format version.
@@ -48,7 +48,7 @@ pub const FORMAT_VERSION: u32 = 1;
 /// The four magic bytes a snapshot starts with.
 pub const MAGIC: [u8; 4] = *b"SPBD";
 /// Bytes before the body.
-pub const HEADER_BYTES: usize = 40;
+pub const HEADER_BYTES: usize = 52;
 /// Bytes after the body (the CRC-32).
 pub const TRAILER_BYTES: usize = 4;
 
@@ -104,6 +104,9 @@ pub enum RestoreError {
     IndexOutOfRange,
     /// A constraint names a removed (dead) particle.
     DeadParticle,
+    /// A joint names a removed (dead) body, or a body slot beyond the
+    /// stored bodies.
+    DeadBody,
     /// A dead particle slot carries state (removal zeroes it).
     DeadSlotNotEmpty,
     /// A value fails the check the API applies to it (mass, size,
@@ -125,6 +128,7 @@ impl fmt::Display for RestoreError {
             RestoreError::CapacityExceeded => "more slots than the world's capacity",
             RestoreError::IndexOutOfRange => "a constraint names a particle slot out of range",
             RestoreError::DeadParticle => "a constraint names a removed particle",
+            RestoreError::DeadBody => "a joint names a removed or missing body",
             RestoreError::DeadSlotNotEmpty => "a removed particle slot carries state",
             RestoreError::Invalid(e) => return write!(f, "invalid value: {e}"),
         };
@@ -204,7 +208,17 @@ impl StateSink for SliceSink<'_> {
     }
 }
 
-impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> World<R, P, C, K, S> {
+impl<
+        R: Real,
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > World<R, P, C, K, S, B, J, BK>
+{
     /// An upper bound of [`World::snapshot`]'s size for this world type, in
     /// bytes: reached when every slot is used by the largest kind. A
     /// `static` buffer of this size always suffices:
@@ -226,13 +240,13 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         for (i, v) in VERSION.iter().enumerate() {
             h[12 + 2 * i..14 + 2 * i].copy_from_slice(&v.to_le_bytes());
         }
-        for (i, cap) in [P, C, K, S].iter().enumerate() {
+        for (i, cap) in [P, C, K, S, B, J, BK].iter().enumerate() {
             // Capacities beyond u32 cannot be restored on a 32-bit target
             // anyway; saturate rather than wrap.
             let c = u32::try_from(*cap).unwrap_or(u32::MAX);
             h[20 + 4 * i..24 + 4 * i].copy_from_slice(&c.to_le_bytes());
         }
-        h[36..40].copy_from_slice(&body_len.to_le_bytes());
+        h[48..52].copy_from_slice(&body_len.to_le_bytes());
         h
     }
 
@@ -271,10 +285,10 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             return Err(RestoreError::UnsupportedVersion);
         }
         let expect = Self::header(0);
-        if buf[8..36] != expect[8..36] {
+        if buf[8..48] != expect[8..48] {
             return Err(RestoreError::LayoutMismatch);
         }
-        let body_len = u32::from_le_bytes([buf[36], buf[37], buf[38], buf[39]]) as usize;
+        let body_len = u32::from_le_bytes([buf[48], buf[49], buf[50], buf[51]]) as usize;
         let total = HEADER_BYTES.saturating_add(body_len).saturating_add(TRAILER_BYTES);
         if buf.len() < total {
             return Err(RestoreError::Truncated);

@@ -1,5 +1,6 @@
 //! The step: Algorithm 1 of [PBD07] with substeps [SMALL].
 
+use crate::body::contact as body_contact;
 use crate::collision;
 use crate::constraint::{Constraint, Outcome, SolveCtx};
 use crate::damping;
@@ -10,21 +11,37 @@ use crate::real::{per_pass_stiffness, Real};
 use crate::stats::StepStats;
 use crate::world::World;
 
-impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> World<R, P, C, K, S> {
+impl<
+        R: Real,
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > World<R, P, C, K, S, B, J, BK>
+{
     /// Advances the world by `config.dt`.
     ///
     /// With `h = dt / substeps`, every substep runs these stages in order:
     /// 1. external forces and gravity into velocity: `v += h (g + w f)`;
     /// 2. damping: global, then rigid-mode per group [PBD07 §3.5];
-    /// 3. prediction `p = x + h v` (kinematic particles move toward their target);
-    /// 4. collision constraint generation for `x → p`;
+    /// 3. prediction `p = x + h v` (kinematic particles move toward their
+    ///    target); bodies integrate `v`, `x`, `ω` (with the gyroscopic term)
+    ///    and `q` (PHYSICS.md §2);
+    /// 4. collision constraint generation for `x → p` (particles and bodies
+    ///    against the static colliders, particle pairs);
     /// 5. `iterations` Gauss-Seidel passes: every constraint in slot order,
-    ///    then every contact in generation order;
-    /// 6. `v = (p − x)/h`, speed clamp; `x = p`, bounds clamp;
-    /// 7. velocity pass over the contacts found: dynamic friction, restitution;
-    ///    speed clamp again.
+    ///    every joint in slot order, then every particle contact and every
+    ///    body contact in generation order;
+    /// 6. `v = (p − x)/h`, speed clamp; `x = p`, bounds clamp; bodies
+    ///    `v = (x − x_prev)/h` and `ω` from `q q_prev⁻¹`;
+    /// 7. velocity pass: dynamic friction and restitution of the contacts
+    ///    found, then joint motors and damping in slot order; particle speed
+    ///    clamp again.
     ///
-    /// Afterwards pending forces and kinematic targets are cleared.
+    /// Afterwards pending forces, torques and kinematic targets are cleared.
     ///
     /// Never panics and never produces NaN or infinity for a world built
     /// through the API. Returns [`crate::Error::InvalidConfig`] (or
@@ -48,8 +65,9 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             // 2. Damping.
             damping::global(&mut self.particles, damp);
             damping::rigid_modes(&mut self.particles, &group_damp);
-            // 3. Prediction.
+            // 3. Prediction (particles), integration (bodies, PHYSICS.md §2).
             self.predict(h, n - sub, &mut stats);
+            self.bodies.integrate(h, self.config.gravity, n - sub);
             // 4. Collision constraints for x → p.
             collision::generate(
                 &self.particles,
@@ -60,22 +78,31 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 h,
                 &mut stats,
             );
+            body_contact::generate(&self.bodies, &self.colliders, &self.config, &mut self.body_contacts, h, &mut stats);
             // 5. Gauss-Seidel passes.
             self.reset_multipliers();
             for _ in 0..self.config.iterations {
                 self.project_constraints(&ctx, &mut stats);
+                self.project_joints(&ctx, &mut stats);
                 collision::project(&mut self.contacts, &mut self.particles, &mut stats);
+                body_contact::project(&mut self.body_contacts, &mut self.bodies, &mut stats);
             }
             // 6. Velocity and position update.
             self.update_velocities(h, inv_h, &mut stats);
-            // 7. Friction and restitution.
+            self.bodies.update_velocities(inv_h);
+            // 7. Friction and restitution; joint motors and damping.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
+            body_contact::velocity_pass(&self.body_contacts, &mut self.bodies, h);
+            for j in self.joints.iter_mut() {
+                j.velocity(&mut self.bodies, h);
+            }
             // Restitution and contact exchanges can raise a speed above the
             // stage-6 clamp; the config promises `|v| ≤ max_speed` after every
             // substep (found by the `world_ops` fuzz target).
             self.clamp_speeds(&mut stats);
         }
         self.clear_inputs();
+        self.bodies.clear_inputs();
         self.frame = self.frame.wrapping_add(1);
         self.last_stats = stats;
         Ok(stats)
@@ -134,6 +161,19 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         #[cfg(feature = "xpbd")]
         for c in self.constraints.iter_mut() {
             c.solve_mut().reset_lambda();
+        }
+        // (A no-op without `xpbd`, like the constraints' multipliers.)
+        for j in self.joints.iter_mut() {
+            j.reset_lambda();
+        }
+    }
+
+    /// One Gauss-Seidel pass over all joints in slot order.
+    fn project_joints(&mut self, ctx: &SolveCtx<R>, stats: &mut StepStats) {
+        let p = &mut self.particles.p[..];
+        let w = &self.particles.w[..];
+        for j in self.joints.iter_mut() {
+            stats.degenerate_skipped += j.project(&mut self.bodies, p, w, ctx.inv_h2);
         }
     }
 

@@ -4,12 +4,15 @@
 //! anything, so on `Err` the world (and its [`World::state_hash`]) is
 //! unchanged.
 
+use crate::body::contact::BodyContacts;
+use crate::body::Bodies;
 use crate::collision::{Broadphase, Collider, ContactInfo, Contacts};
 use crate::config::WorldConfig;
 use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
 use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, ReadCtx, Stiffness, Volume};
 use crate::error::{Error, Result};
 use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, Slots};
+use crate::joint::Joint;
 use crate::math::Vec3;
 use crate::particle::{ParticleDesc, Particles, ALIVE, HAS_TARGET};
 use crate::real::Real;
@@ -29,8 +32,11 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
 }
 
 /// A simulation world with fixed capacities:
-/// `PARTICLES` particles, `CONSTRAINTS` constraints, `CONTACTS` contacts per
-/// substep and `COLLIDERS` static colliders (default 8).
+/// `PARTICLES` particles, `CONSTRAINTS` constraints, `CONTACTS` particle
+/// contacts per substep, `COLLIDERS` static colliders (default 8), and for
+/// rigid bodies `BODIES` bodies, `JOINTS` joints and `BODY_CONTACTS` body
+/// contacts per substep (all default 0, so a particle-only world pays nothing
+/// for them).
 ///
 /// `World::new` is a `const fn`, so a world can live in a `static` (wrapped
 /// in whatever cell your platform uses) with no allocation. Its size is about
@@ -43,12 +49,18 @@ pub struct World<
     const CONSTRAINTS: usize,
     const CONTACTS: usize,
     const COLLIDERS: usize = 8,
+    const BODIES: usize = 0,
+    const JOINTS: usize = 0,
+    const BODY_CONTACTS: usize = 0,
 > {
     pub(crate) config: WorldConfig<R>,
     pub(crate) particles: Particles<R, PARTICLES>,
     pub(crate) constraints: Slots<Constraint<R>, CONSTRAINTS>,
     pub(crate) colliders: Slots<Collider<R>, COLLIDERS>,
     pub(crate) contacts: Contacts<R, CONTACTS>,
+    pub(crate) bodies: Bodies<R, BODIES>,
+    pub(crate) joints: Slots<Joint<R>, JOINTS>,
+    pub(crate) body_contacts: BodyContacts<R, BODY_CONTACTS>,
     /// Broadphase scratch (not state: rebuilt every substep).
     pub(crate) broadphase: Broadphase<PARTICLES>,
     /// Rigid-mode damping coefficient of groups `1..=16` (index `g − 1`).
@@ -60,7 +72,17 @@ pub struct World<
     pub(crate) last_stats: StepStats,
 }
 
-impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> World<R, P, C, K, S> {
+impl<
+        R: Real,
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > World<R, P, C, K, S, B, J, BK>
+{
     /// An empty world. `const`, so it can initialise a `static`. The config
     /// is checked by [`World::step`] (which returns [`Error::InvalidConfig`]
     /// and does nothing if it is out of range); [`World::try_new`] checks it
@@ -75,6 +97,9 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             constraints: Slots::new(),
             colliders: Slots::new(),
             contacts: Contacts::new(),
+            bodies: Bodies::new(),
+            joints: Slots::new(),
+            body_contacts: BodyContacts::new(),
             broadphase: Broadphase::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
@@ -116,6 +141,9 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             for c in self.constraints.iter_mut() {
                 c.solve_mut().refresh(passes);
             }
+            for j in self.joints.iter_mut() {
+                j.refresh(passes);
+            }
         }
     }
     /// Sets the rigid-mode damping of group `group ∈ 1..=16` to `k ∈ [0, 1]`
@@ -153,9 +181,9 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         let (index, generation) = self.particles.insert(&desc)?;
         Ok(ParticleHandle { index, generation })
     }
-    /// Removes a particle and every constraint that uses it (so no
-    /// constraint ever points at a removed particle). Returns how many
-    /// constraints were removed with it. The slot is reused by a later
+    /// Removes a particle and every constraint (and particle attachment)
+    /// that uses it (so nothing ever points at a removed particle). Returns
+    /// how many constraints and attachments were removed with it. The slot is reused by a later
     /// `add_particle` with a new generation.
     pub fn remove_particle(&mut self, h: ParticleHandle) -> Result<u32> {
         let i = self.particles.check(h.index, h.generation)?;
@@ -169,6 +197,12 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
                 None => false,
             };
             if uses && self.constraints.remove_at(slot).is_some() {
+                removed += 1;
+            }
+        }
+        for slot in 0..self.joints.slots().len() {
+            let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| j.particle() == Some(i as u32));
+            if uses && self.joints.remove_at(slot).is_some() {
                 removed += 1;
             }
         }
@@ -458,6 +492,15 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         for k in self.group_damping {
             s.put_real(k);
         }
+        self.bodies.write_state(s);
+        s.put_u32(self.joints.slots().len() as u32);
+        for slot in self.joints.slots() {
+            s.put_u32(slot.generation);
+            match &slot.item {
+                None => s.put_u8(0),
+                Some(j) => j.write_state(s),
+            }
+        }
     }
     /// Bytes [`World::write_state`] writes at most (keep in sync with it).
     pub(crate) const STATE_MAX_BYTES: usize = 8
@@ -467,7 +510,10 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
         + C * (4 + Constraint::<R>::MAX_STATE_BYTES)
         + 4
         + S * (4 + Collider::<R>::MAX_STATE_BYTES)
-        + DAMPING_GROUPS * R::BYTES;
+        + DAMPING_GROUPS * R::BYTES
+        + Bodies::<R, B>::MAX_STATE_BYTES
+        + 4
+        + J * (4 + Joint::<R>::MAX_STATE_BYTES);
 
     /// Reads what [`World::write_state`] wrote, in the same order, and
     /// validates all of it; with `out`, also stores it there.
@@ -556,6 +602,42 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Wo
             }
             if let Some(w) = out.as_deref_mut() {
                 w.group_damping[g] = k;
+            }
+        }
+        let body_section = r.pos();
+        let nb = Bodies::read_state(r, out.as_deref_mut().map(|w| &mut w.bodies))?;
+        let slots = r.get_u32()?;
+        if slots as usize > J {
+            return Err(RestoreError::CapacityExceeded);
+        }
+        if let Some(w) = out.as_deref_mut() {
+            w.joints.clear();
+            w.body_contacts.list.clear();
+        }
+        let body_ok = |b: u32| b == crate::joint::WORLD || Bodies::<R, B>::alive_in_stream(stream, body_section, nb, b);
+        for _ in 0..slots {
+            let generation = r.get_u32()?;
+            let item = if r.peek_u8()? == 0 {
+                r.get_u8()?;
+                None
+            } else {
+                let j = Joint::read_state(r, passes)?;
+                let (b1, b2) = j.bodies();
+                if !body_ok(b1) || !body_ok(b2) {
+                    return Err(RestoreError::DeadBody);
+                }
+                if let Some(i) = j.particle() {
+                    if i >= n {
+                        return Err(RestoreError::IndexOutOfRange);
+                    }
+                    if !Particles::<R, P>::alive_in_stream(stream, section, n, i) {
+                        return Err(RestoreError::DeadParticle);
+                    }
+                }
+                Some(j)
+            };
+            if let Some(w) = out.as_deref_mut() {
+                w.joints.push_slot(generation, item).map_err(|_| RestoreError::CapacityExceeded)?;
             }
         }
         Ok(())

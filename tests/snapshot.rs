@@ -293,7 +293,7 @@ fn every_truncation_is_rejected_and_leaves_the_world_unchanged() {
 fn reseal(b: &mut [u8]) {
     let n = b.len();
     let body = (n - HEADER_BYTES - TRAILER_BYTES) as u32;
-    b[36..40].copy_from_slice(&body.to_le_bytes());
+    b[HEADER_BYTES - 4..HEADER_BYTES].copy_from_slice(&body.to_le_bytes());
     let crc = crc32(&b[..n - TRAILER_BYTES]);
     b[n - TRAILER_BYTES..].copy_from_slice(&crc.to_le_bytes());
 }

@@ -5,22 +5,26 @@
 //! so its body-frame inertia is diagonal and stored as the inverse moments.
 //! Orientation is a unit quaternion `q` (body → world).
 
-// The storage and corrections are exercised by unit tests now; the world wires
-// them into its step with the rigid-body joints (issue 3).
-#[allow(dead_code)]
+pub(crate) mod api;
+pub(crate) mod contact;
 pub mod correction;
 pub mod mass;
+pub mod shape;
 
 pub use mass::{principal_axes, MassProperties};
+pub use shape::BodyShape;
 
 use crate::error::{Error, Result};
 use crate::math::{Quat, Vec3};
 use crate::real::Real;
-use crate::state::StateSink;
+use crate::snapshot::RestoreError;
+use crate::state::{StateReader, StateSink};
 use heapless::Vec;
 
 /// Flag: the slot holds a live body.
 pub(crate) const ALIVE: u8 = 1;
+/// Flag: a kinematic target pose was set for the coming step.
+pub(crate) const HAS_TARGET: u8 = 2;
 
 /// What a new body looks like; validated on insertion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,6 +45,8 @@ pub struct BodyDesc<R> {
     /// Inverse principal moments of inertia, 1/(kg·m²) (`0` on all three
     /// axes for a body that must not rotate under forces).
     pub inv_inertia: Vec3<R>,
+    /// Collision shape (`None`: the body does not collide).
+    pub shape: Option<BodyShape<R>>,
 }
 
 impl<R: Real> BodyDesc<R> {
@@ -54,6 +60,7 @@ impl<R: Real> BodyDesc<R> {
             angular_velocity: Vec3::ZERO,
             inv_mass: R::ZERO,
             inv_inertia: Vec3::ZERO,
+            shape: None,
         }
     }
     /// A dynamic body with the given mass properties.
@@ -64,6 +71,27 @@ impl<R: Real> BodyDesc<R> {
             inv_inertia: Vec3::new(props.inertia.x.recip(), props.inertia.y.recip(), props.inertia.z.recip()),
             ..Self::fixed(position)
         }
+    }
+    /// Sets the collision shape.
+    #[must_use]
+    pub fn with_shape(mut self, shape: BodyShape<R>) -> Self {
+        self.shape = Some(shape);
+        self
+    }
+    /// A dynamic sphere of `radius` and `density` (kg/m³) with its shape.
+    pub fn sphere(position: Vec3<R>, radius: R, density: R) -> crate::error::Result<Self> {
+        let props = MassProperties::sphere(radius, density)?;
+        Ok(Self::dynamic(position, props).with_shape(BodyShape::Sphere { radius }))
+    }
+    /// A dynamic box of `half_extents` and `density` (kg/m³) with its shape.
+    pub fn cuboid(position: Vec3<R>, half_extents: Vec3<R>, density: R) -> crate::error::Result<Self> {
+        let props = MassProperties::cuboid(half_extents, density)?;
+        Ok(Self::dynamic(position, props).with_shape(BodyShape::Cuboid { half_extents }))
+    }
+    /// A dynamic capsule (axis along body y) with its shape.
+    pub fn capsule(position: Vec3<R>, radius: R, half_height: R, density: R) -> crate::error::Result<Self> {
+        let props = MassProperties::capsule(radius, half_height, density)?;
+        Ok(Self::dynamic(position, props).with_shape(BodyShape::Capsule { radius, half_height }))
     }
     /// Sets the orientation.
     #[must_use]
@@ -107,6 +135,9 @@ impl<R: Real> BodyDesc<R> {
             return Err(Error::InvalidSize);
         }
         self.orientation = self.orientation.normalize();
+        if let Some(shape) = self.shape {
+            self.shape = Some(shape.validated()?);
+        }
         Ok(self)
     }
 }
@@ -126,12 +157,15 @@ pub(crate) struct Bodies<R, const B: usize> {
     pub(crate) inv_inertia: Vec<Vec3<R>, B>,
     pub(crate) force: Vec<Vec3<R>, B>,
     pub(crate) torque: Vec<Vec3<R>, B>,
+    pub(crate) shape: Vec<Option<BodyShape<R>>, B>,
+    /// Kinematic target pose for the coming step (valid with `HAS_TARGET`).
+    pub(crate) target_x: Vec<Vec3<R>, B>,
+    pub(crate) target_q: Vec<Quat<R>, B>,
     pub(crate) generation: Vec<u32, B>,
     pub(crate) flags: Vec<u8, B>,
     pub(crate) live: u32,
 }
 
-#[allow(dead_code)] // see the note on `correction`
 impl<R: Real, const B: usize> Bodies<R, B> {
     pub(crate) const fn new() -> Self {
         Self {
@@ -145,6 +179,9 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             inv_inertia: Vec::new(),
             force: Vec::new(),
             torque: Vec::new(),
+            shape: Vec::new(),
+            target_x: Vec::new(),
+            target_q: Vec::new(),
             generation: Vec::new(),
             flags: Vec::new(),
             live: 0,
@@ -176,6 +213,9 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             self.inv_inertia.push(d.inv_inertia).map_err(|_| Error::CapacityFull)?;
             self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
             self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
+            self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
             self.generation.push(0).map_err(|_| Error::CapacityFull)?;
             self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
         } else {
@@ -189,6 +229,9 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             self.inv_inertia[i] = d.inv_inertia;
             self.force[i] = Vec3::ZERO;
             self.torque[i] = Vec3::ZERO;
+            self.shape[i] = d.shape;
+            self.target_x[i] = d.position;
+            self.target_q[i] = d.orientation;
             self.flags[i] = ALIVE;
         }
         self.live += 1;
@@ -204,6 +247,38 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             return Err(Error::StaleHandle);
         }
         Ok(i)
+    }
+
+    /// Kills slot `i`: zeroes its state so dead slots hash canonically.
+    pub(crate) fn kill(&mut self, i: usize) {
+        self.x[i] = Vec3::ZERO;
+        self.q[i] = Quat::IDENTITY;
+        self.v[i] = Vec3::ZERO;
+        self.omega[i] = Vec3::ZERO;
+        self.x_prev[i] = Vec3::ZERO;
+        self.q_prev[i] = Quat::IDENTITY;
+        self.inv_mass[i] = R::ZERO;
+        self.inv_inertia[i] = Vec3::ZERO;
+        self.force[i] = Vec3::ZERO;
+        self.torque[i] = Vec3::ZERO;
+        self.shape[i] = None;
+        self.target_x[i] = Vec3::ZERO;
+        self.target_q[i] = Quat::IDENTITY;
+        self.flags[i] = 0;
+        self.generation[i] = self.generation[i].wrapping_add(1);
+        self.live -= 1;
+    }
+    /// Pending forces, torques and kinematic targets apply to one step only.
+    pub(crate) fn clear_inputs(&mut self) {
+        for i in 0..self.len() {
+            self.force[i] = Vec3::ZERO;
+            self.torque[i] = Vec3::ZERO;
+            if self.flags[i] & HAS_TARGET != 0 {
+                self.flags[i] &= !HAS_TARGET;
+                self.target_x[i] = Vec3::ZERO;
+                self.target_q[i] = Quat::IDENTITY;
+            }
+        }
     }
 
     /// World-frame `I⁻¹ a` for body `i`: `R (I_b⁻¹ ⊙ (Rᵀ a))`.
@@ -225,12 +300,34 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// `ω += h I⁻¹(τ − ω × (I ω))` with the world inertia `I = R I_b Rᵀ`
     /// (evaluated in body axes: `ω_b = Rᵀω`, `ω̇_b = I_b⁻¹(τ_b − ω_b × I_b ω_b)`),
     /// `q += h/2 [ω, 0] ⊗ q`, normalise. Stores `x_prev`, `q_prev`.
-    pub(crate) fn integrate(&mut self, h: R, gravity: Vec3<R>) {
+    ///
+    /// A kinematic body with a target pose instead covers `1/remaining` of
+    /// the way to it (position linearly, orientation by normalised linear
+    /// interpolation along the shorter arc), landing on it exactly at the
+    /// last substep; its velocities follow from the motion.
+    pub(crate) fn integrate(&mut self, h: R, gravity: Vec3<R>, remaining: u32) {
         let half_h = h * R::HALF;
         for i in 0..self.len() {
             self.x_prev[i] = self.x[i];
             self.q_prev[i] = self.q[i];
             if self.flags[i] & ALIVE == 0 {
+                continue;
+            }
+            if self.flags[i] & HAS_TARGET != 0 {
+                if remaining <= 1 {
+                    self.x[i] = self.target_x[i];
+                    self.q[i] = self.target_q[i];
+                } else {
+                    let f = R::from_int(remaining as i32).recip();
+                    let mut tq = self.target_q[i];
+                    if tq.dot(self.q[i]) < R::ZERO {
+                        tq = tq.scale(-R::ONE);
+                    }
+                    let q = self.q[i];
+                    let x = self.x[i];
+                    self.x[i] = x + (self.target_x[i] - x) * f;
+                    self.q[i] = (q + (tq + q.scale(-R::ONE)).scale(f)).normalize();
+                }
                 continue;
             }
             let w = self.inv_mass[i];
@@ -286,7 +383,6 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     }
 
     /// Writes the state of every slot, in slot order.
-    #[allow(dead_code)] // wired into the world's state stream with the world's body storage
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         s.put_u32(self.len() as u32);
         for i in 0..self.len() {
@@ -300,7 +396,146 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             s.put_vec3(self.inv_inertia[i]);
             s.put_vec3(self.force[i]);
             s.put_vec3(self.torque[i]);
+            // Fixed-size record: the shape is a tag and three reals (unused
+            // ones zero), so a body's liveness can be read at a known offset.
+            let (tag, a, b, c) = match self.shape[i] {
+                None => (0, R::ZERO, R::ZERO, R::ZERO),
+                Some(BodyShape::Sphere { radius }) => (1, radius, R::ZERO, R::ZERO),
+                Some(BodyShape::Cuboid { half_extents: e }) => (2, e.x, e.y, e.z),
+                Some(BodyShape::Capsule { radius, half_height }) => (3, radius, half_height, R::ZERO),
+            };
+            s.put_u8(tag);
+            s.put_real(a);
+            s.put_real(b);
+            s.put_real(c);
+            s.put_vec3(self.target_x[i]);
+            s.put_quat(self.target_q[i]);
         }
+    }
+}
+
+impl<R: Real, const B: usize> Bodies<R, B> {
+    /// Bytes [`Bodies::write_state`] writes per slot (keep in sync with it).
+    pub(crate) const SLOT_BYTES: usize = 4 + 1 + 1 + 33 * R::BYTES;
+    const FLAGS_OFFSET: usize = 4;
+    /// Bytes of the whole section at full capacity.
+    pub(crate) const MAX_STATE_BYTES: usize = 4 + B * Self::SLOT_BYTES;
+
+    /// Reads what [`Bodies::write_state`] wrote, validating every slot the
+    /// way [`crate::World::add_body`] validates a description (a live
+    /// body's orientation and target must be unit quaternions within 1e-5,
+    /// kept bit for bit); a dead slot must be as [`Bodies::kill`] leaves it.
+    /// With `out`, the slots replace its contents. Returns the slot count.
+    pub(crate) fn read_state(
+        r: &mut StateReader<'_>,
+        mut out: Option<&mut Self>,
+    ) -> core::result::Result<u32, RestoreError> {
+        let n = r.get_u32()?;
+        if n as usize > B {
+            return Err(RestoreError::CapacityExceeded);
+        }
+        if let Some(b) = out.as_deref_mut() {
+            b.x.clear();
+            b.q.clear();
+            b.v.clear();
+            b.omega.clear();
+            b.x_prev.clear();
+            b.q_prev.clear();
+            b.inv_mass.clear();
+            b.inv_inertia.clear();
+            b.force.clear();
+            b.torque.clear();
+            b.shape.clear();
+            b.target_x.clear();
+            b.target_q.clear();
+            b.generation.clear();
+            b.flags.clear();
+            b.live = 0;
+        }
+        // 1e-5, or 16 LSB for fixed point (whose normalisation is coarser).
+        let tol = R::from_ratio(1, 100_000).max(R::EPSILON * R::from_int(16));
+        let unit = |q: Quat<R>| (q.length_squared() - R::ONE).abs() <= tol;
+        for _ in 0..n {
+            let generation = r.get_u32()?;
+            let flags = r.get_u8()?;
+            let x = r.get_vec3::<R>()?;
+            let q = r.get_quat::<R>()?;
+            let v = r.get_vec3::<R>()?;
+            let omega = r.get_vec3::<R>()?;
+            let inv_mass = r.get_real::<R>()?;
+            let inv_inertia = r.get_vec3::<R>()?;
+            let force = r.get_vec3::<R>()?;
+            let torque = r.get_vec3::<R>()?;
+            let tag = r.get_u8()?;
+            let (a, b, c) = (r.get_real::<R>()?, r.get_real::<R>()?, r.get_real::<R>()?);
+            let target_x = r.get_vec3::<R>()?;
+            let target_q = r.get_quat::<R>()?;
+            if flags & !(ALIVE | HAS_TARGET) != 0 {
+                return Err(RestoreError::InvalidTag);
+            }
+            let z = R::ZERO;
+            let shape = match tag {
+                0 if (a, b, c) == (z, z, z) => None,
+                1 if (b, c) == (z, z) => Some(BodyShape::Sphere { radius: a }),
+                2 => Some(BodyShape::Cuboid { half_extents: Vec3::new(a, b, c) }),
+                3 if c == z => Some(BodyShape::Capsule { radius: a, half_height: b }),
+                _ => return Err(RestoreError::InvalidTag),
+            };
+            if flags & ALIVE != 0 {
+                if inv_mass < z || inv_inertia.x < z || inv_inertia.y < z || inv_inertia.z < z {
+                    return Err(RestoreError::Invalid(Error::InvalidMass));
+                }
+                if !unit(q) || !unit(target_q) {
+                    return Err(RestoreError::Invalid(Error::InvalidSize));
+                }
+                if let Some(sh) = shape {
+                    sh.validated().map_err(RestoreError::Invalid)?;
+                }
+            } else {
+                let zero = Vec3::ZERO;
+                let id = Quat::IDENTITY;
+                let empty = flags == 0
+                    && shape.is_none()
+                    && inv_mass == z
+                    && [x, v, omega, inv_inertia, force, torque, target_x] == [zero; 7]
+                    && q == id
+                    && target_q == id;
+                if !empty {
+                    return Err(RestoreError::DeadSlotNotEmpty);
+                }
+            }
+            if let Some(bs) = out.as_deref_mut() {
+                let full = bs.x.push(x).is_err()
+                    | bs.q.push(q).is_err()
+                    | bs.v.push(v).is_err()
+                    | bs.omega.push(omega).is_err()
+                    | bs.x_prev.push(x).is_err()
+                    | bs.q_prev.push(q).is_err()
+                    | bs.inv_mass.push(inv_mass).is_err()
+                    | bs.inv_inertia.push(inv_inertia).is_err()
+                    | bs.force.push(force).is_err()
+                    | bs.torque.push(torque).is_err()
+                    | bs.shape.push(shape).is_err()
+                    | bs.target_x.push(target_x).is_err()
+                    | bs.target_q.push(target_q).is_err()
+                    | bs.generation.push(generation).is_err()
+                    | bs.flags.push(flags).is_err();
+                if full {
+                    return Err(RestoreError::CapacityExceeded);
+                }
+                bs.live += u32::from(flags & ALIVE != 0);
+            }
+        }
+        Ok(n)
+    }
+    /// Whether slot `i` of a body section starting at `section` in `stream`
+    /// (already validated, `n` slots) is alive.
+    pub(crate) fn alive_in_stream(stream: &[u8], section: usize, n: u32, i: u32) -> bool {
+        if i >= n {
+            return false;
+        }
+        let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
+        stream.get(at).is_some_and(|f| f & ALIVE != 0)
     }
 }
 

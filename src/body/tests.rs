@@ -27,7 +27,7 @@ fn kinetic_energy(b: &Bs, i: usize) -> f32 {
 fn spin(b: &mut Bs, steps: usize, substeps: usize) {
     let h = 1.0 / 60.0 / substeps as f32;
     for _ in 0..steps * substeps {
-        b.integrate(h, Vec3::ZERO);
+        b.integrate(h, Vec3::ZERO, 1);
         b.update_velocities(1.0 / h);
     }
 }
@@ -58,7 +58,7 @@ fn quaternion_norm_stays_unit_over_1e5_steps() {
     let h = 1.0 / 240.0;
     let mut worst = 0.0f32;
     for _ in 0..100_000 {
-        b.integrate(h, Vec3::ZERO);
+        b.integrate(h, Vec3::ZERO, 1);
         b.update_velocities(1.0 / h);
         worst = worst.max((b.q[0].length() - 1.0).abs());
     }

@@ -93,6 +93,15 @@ impl<R: Real> Solve<R> {
         s.refresh(passes);
         Ok(s)
     }
+    /// Rigid PBD (`k = k' = 1`), for contacts.
+    pub(crate) const fn rigid() -> Self {
+        Self {
+            model: Stiffness::Pbd(R::ONE),
+            k_pass: R::ONE,
+            #[cfg(feature = "xpbd")]
+            lambda: R::ZERO,
+        }
+    }
     /// Recomputes `k'` for `passes` projection passes per step.
     pub(crate) fn refresh(&mut self, passes: u32) {
         self.k_pass = match self.model {

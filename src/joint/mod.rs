@@ -14,13 +14,16 @@ pub mod ball;
 pub mod distance;
 pub mod fixed;
 pub mod hinge;
+pub mod particle;
 pub mod prismatic;
+mod state;
 
 pub use ball::Ball;
 pub use distance::BodyDistance;
 pub use fixed::Fixed;
-pub use hinge::Hinge;
-pub use prismatic::Prismatic;
+pub use hinge::{Hinge, Motor};
+pub use particle::ParticleAttach;
+pub use prismatic::{Prismatic, SliderMotor};
 
 use crate::body::correction::{self, Side};
 use crate::body::Bodies;
@@ -311,38 +314,63 @@ pub enum Joint<R> {
     Prismatic(Prismatic<R>),
     /// See [`BodyDistance`].
     Distance(BodyDistance<R>),
+    /// See [`ParticleAttach`].
+    Particle(ParticleAttach<R>),
 }
 
 impl<R: Real> Joint<R> {
-    /// The shared part.
+    /// The shared part of a body–body joint (`None` for a particle attachment).
     #[must_use]
-    pub fn base(&self) -> &JointBase<R> {
+    pub fn base(&self) -> Option<&JointBase<R>> {
         match self {
-            Joint::Ball(j) => &j.base,
-            Joint::Hinge(j) => &j.base,
-            Joint::Fixed(j) => &j.base,
-            Joint::Prismatic(j) => &j.base,
-            Joint::Distance(j) => &j.base,
+            Joint::Ball(j) => Some(&j.base),
+            Joint::Hinge(j) => Some(&j.base),
+            Joint::Fixed(j) => Some(&j.base),
+            Joint::Prismatic(j) => Some(&j.base),
+            Joint::Distance(j) => Some(&j.base),
+            Joint::Particle(_) => None,
         }
     }
-    pub(crate) fn base_mut(&mut self) -> &mut JointBase<R> {
+    pub(crate) fn base_mut(&mut self) -> Option<&mut JointBase<R>> {
         match self {
-            Joint::Ball(j) => &mut j.base,
-            Joint::Hinge(j) => &mut j.base,
-            Joint::Fixed(j) => &mut j.base,
-            Joint::Prismatic(j) => &mut j.base,
-            Joint::Distance(j) => &mut j.base,
+            Joint::Ball(j) => Some(&mut j.base),
+            Joint::Hinge(j) => Some(&mut j.base),
+            Joint::Fixed(j) => Some(&mut j.base),
+            Joint::Prismatic(j) => Some(&mut j.base),
+            Joint::Distance(j) => Some(&mut j.base),
+            Joint::Particle(_) => None,
         }
     }
-    /// One projection of the joint on the bodies' predicted poses. Returns
-    /// the number of degenerate (skipped) corrections.
-    pub(crate) fn project<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, inv_h2: R) -> u32 {
+    /// The body slots the joint uses (`WORLD` for the static world).
+    pub(crate) fn bodies(&self) -> (u32, u32) {
+        match self {
+            Joint::Particle(j) => (j.body, WORLD),
+            _ => self.base().map_or((WORLD, WORLD), |b| (b.b1, b.b2)),
+        }
+    }
+    /// The particle slot a particle attachment uses.
+    pub(crate) fn particle(&self) -> Option<u32> {
+        match self {
+            Joint::Particle(j) => Some(j.particle),
+            _ => None,
+        }
+    }
+    /// One projection of the joint on the bodies' (and particles')
+    /// predicted poses. Returns the number of degenerate (skipped) corrections.
+    pub(crate) fn project<const B: usize>(
+        &mut self,
+        bodies: &mut Bodies<R, B>,
+        p: &mut [Vec3<R>],
+        w: &[R],
+        inv_h2: R,
+    ) -> u32 {
         match self {
             Joint::Ball(j) => j.project(bodies, inv_h2),
             Joint::Hinge(j) => j.project(bodies, inv_h2),
             Joint::Fixed(j) => j.project(bodies, inv_h2),
             Joint::Prismatic(j) => j.project(bodies, inv_h2),
             Joint::Distance(j) => j.project(bodies, inv_h2),
+            Joint::Particle(j) => j.project(bodies, p, w, inv_h2),
         }
     }
     /// Velocity pass: motors and damping.
@@ -352,23 +380,31 @@ impl<R: Real> Joint<R> {
             Joint::Prismatic(j) => j.velocity(bodies, h),
             _ => {}
         }
-        self.base().damp(bodies, h);
+        if let Some(b) = self.base() {
+            b.damp(bodies, h);
+        }
     }
     pub(crate) fn refresh(&mut self, passes: u32) {
-        self.base_mut().refresh(passes);
+        if let Some(b) = self.base_mut() {
+            b.refresh(passes);
+        }
         match self {
             Joint::Hinge(j) => j.refresh(passes),
             Joint::Prismatic(j) => j.refresh(passes),
             Joint::Ball(j) => j.refresh(passes),
+            Joint::Particle(j) => j.solve.refresh(passes),
             _ => {}
         }
     }
     pub(crate) fn reset_lambda(&mut self) {
-        self.base_mut().reset_lambda();
+        if let Some(b) = self.base_mut() {
+            b.reset_lambda();
+        }
         match self {
             Joint::Hinge(j) => j.reset_lambda(),
             Joint::Prismatic(j) => j.reset_lambda(),
             Joint::Ball(j) => j.reset_lambda(),
+            Joint::Particle(j) => j.solve.reset_lambda(),
             _ => {}
         }
     }

@@ -17,10 +17,10 @@ fn run_g(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: us
     let h = 1.0 / 60.0 / substeps as f32;
     let mut bad = 0;
     for _ in 0..frames * substeps {
-        bodies.integrate(h, g);
+        bodies.integrate(h, g, 1);
         for j in joints.iter_mut() {
             j.reset_lambda();
-            bad += j.project(bodies, 1.0 / (h * h));
+            bad += j.project(bodies, &mut [], &[], 1.0 / (h * h));
         }
         bodies.update_velocities(1.0 / h);
         for j in joints.iter_mut() {
@@ -58,7 +58,7 @@ fn ball_joint_chain_keeps_its_links_attached() {
     let bad = run(&mut b, &mut joints, 180, 16);
     assert_eq!(bad, 0);
     for j in &joints {
-        let (a, c) = j.base().poses(&b);
+        let (a, c) = j.base().unwrap().poses(&b);
         assert!((a.p - c.p).length() < 0.005, "joint error {}", (a.p - c.p).length());
     }
     assert!(b.x.iter().all(|x| x.is_finite()));
@@ -273,7 +273,7 @@ fn chain_with_1000_to_1_mass_ratio_stays_stable_with_substeps() {
         assert!(b.x.iter().all(|x| x.is_finite()) && b.q.iter().all(|q| q.is_finite()));
     }
     for j in &joints {
-        let (a, c) = j.base().poses(&b);
+        let (a, c) = j.base().unwrap().poses(&b);
         assert!((a.p - c.p).length() < 0.025, "joint error {}", (a.p - c.p).length());
     }
 }

@@ -1,0 +1,400 @@
+//! The world's rigid-body and joint API.
+//!
+//! Like the particle API, every call validates all of its input first: on
+//! `Err` the world is unchanged.
+
+use super::{BodyDesc, BodyShape, ALIVE, HAS_TARGET};
+use crate::constraint::{DistanceKind, Stiffness};
+use crate::error::{Error, Result};
+use crate::handle::{BodyHandle, JointHandle, ParticleHandle};
+use crate::joint::{
+    Ball, BodyDistance, Fixed, Frame, Hinge, Joint, Motor, ParticleAttach, Prismatic, SliderMotor, WORLD,
+};
+use crate::math::{Quat, Vec3};
+use crate::real::Real;
+use crate::world::World;
+
+/// What kind of joint to add, with its kind-specific settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind<R> {
+    /// Spherical joint; optional swing cone (rad) and twist range (rad).
+    Ball {
+        /// Largest angle between the frames' x axes, `(0, π]`.
+        swing: Option<R>,
+        /// Twist range about the x axes, within `[−π, π]`.
+        twist: Option<(R, R)>,
+    },
+    /// Revolute joint about the frames' x axis.
+    Hinge {
+        /// Angle range, rad, within `[−π, π]`.
+        limits: Option<(R, R)>,
+        /// Drive.
+        motor: Motor<R>,
+    },
+    /// Weld.
+    Fixed,
+    /// Slider along frame 1's x axis.
+    Prismatic {
+        /// Position range, m.
+        limits: Option<(R, R)>,
+        /// Drive.
+        motor: SliderMotor<R>,
+    },
+    /// Distance between the two anchors.
+    Distance {
+        /// Rest length, m (`≥ 0`).
+        rest: R,
+        /// Which side is enforced.
+        kind: DistanceKind,
+    },
+}
+
+/// A joint between body 1 and body 2 (`None` = the static world, whose
+/// frame is then given in world coordinates).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointDesc<R> {
+    /// The kind and its settings.
+    pub kind: JointKind<R>,
+    /// First body (`None`: the world).
+    pub body1: Option<BodyHandle>,
+    /// Second body (`None`: the world).
+    pub body2: Option<BodyHandle>,
+    /// Frame on body 1.
+    pub frame1: Frame<R>,
+    /// Frame on body 2.
+    pub frame2: Frame<R>,
+    /// Stiffness of the attachment and orientation parts (rigid by default).
+    pub stiffness: Stiffness<R>,
+    /// Linear and angular damping of the relative motion, 1/s (`≥ 0`).
+    pub damping: (R, R),
+}
+
+impl<R: Real> JointDesc<R> {
+    /// A rigid, undamped joint of `kind` between the two bodies' frames.
+    #[must_use]
+    pub fn new(
+        kind: JointKind<R>,
+        body1: Option<BodyHandle>,
+        frame1: Frame<R>,
+        body2: Option<BodyHandle>,
+        frame2: Frame<R>,
+    ) -> Self {
+        Self { kind, body1, body2, frame1, frame2, stiffness: Stiffness::RIGID, damping: (R::ZERO, R::ZERO) }
+    }
+    /// Sets the stiffness.
+    #[must_use]
+    pub fn with_stiffness(mut self, k: Stiffness<R>) -> Self {
+        self.stiffness = k;
+        self
+    }
+    /// Sets the linear and angular damping, 1/s.
+    #[must_use]
+    pub fn with_damping(mut self, linear: R, angular: R) -> Self {
+        self.damping = (linear, angular);
+        self
+    }
+}
+
+impl<
+        R: Real,
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > World<R, P, C, K, S, B, J, BK>
+{
+    fn bidx(&self, h: BodyHandle) -> Result<usize> {
+        self.bodies.check(h.index, h.generation)
+    }
+
+    /// Adds a rigid body (validated: finite values, non-negative inverse
+    /// mass and inertia, a unit orientation within 1e-3, a valid shape).
+    pub fn add_body(&mut self, desc: BodyDesc<R>) -> Result<BodyHandle> {
+        let d = desc.validated()?;
+        let (index, generation) = self.bodies.insert(&d)?;
+        Ok(BodyHandle { index, generation })
+    }
+    /// Removes a body and every joint that uses it; returns how many joints
+    /// went with it.
+    pub fn remove_body(&mut self, h: BodyHandle) -> Result<u32> {
+        let i = self.bidx(h)? as u32;
+        let mut removed = 0;
+        for slot in 0..self.joints.slots().len() {
+            let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| {
+                let (a, b) = j.bodies();
+                a == i || b == i
+            });
+            if uses && self.joints.remove_at(slot).is_some() {
+                removed += 1;
+            }
+        }
+        self.bodies.kill(i as usize);
+        Ok(removed)
+    }
+    /// Live bodies.
+    #[must_use]
+    pub fn body_count(&self) -> usize {
+        self.bodies.live as usize
+    }
+    /// Live bodies in slot order: handle, position, orientation, shape.
+    pub fn bodies(&self) -> impl Iterator<Item = (BodyHandle, Vec3<R>, Quat<R>, Option<BodyShape<R>>)> + '_ {
+        let b = &self.bodies;
+        (0..b.len())
+            .filter(move |&i| b.flags[i] & ALIVE != 0)
+            .map(move |i| (BodyHandle { index: i as u32, generation: b.generation[i] }, b.x[i], b.q[i], b.shape[i]))
+    }
+    /// Position of the centre of mass, m.
+    pub fn body_position(&self, h: BodyHandle) -> Result<Vec3<R>> {
+        Ok(self.bodies.x[self.bidx(h)?])
+    }
+    /// Orientation (body → world).
+    pub fn body_orientation(&self, h: BodyHandle) -> Result<Quat<R>> {
+        Ok(self.bodies.q[self.bidx(h)?])
+    }
+    /// Linear velocity, m/s.
+    pub fn body_velocity(&self, h: BodyHandle) -> Result<Vec3<R>> {
+        Ok(self.bodies.v[self.bidx(h)?])
+    }
+    /// Angular velocity (world axes), rad/s.
+    pub fn body_angular_velocity(&self, h: BodyHandle) -> Result<Vec3<R>> {
+        Ok(self.bodies.omega[self.bidx(h)?])
+    }
+    /// Inverse mass, 1/kg.
+    pub fn body_inv_mass(&self, h: BodyHandle) -> Result<R> {
+        Ok(self.bodies.inv_mass[self.bidx(h)?])
+    }
+    /// Inverse principal moments of inertia (body axes).
+    pub fn body_inv_inertia(&self, h: BodyHandle) -> Result<Vec3<R>> {
+        Ok(self.bodies.inv_inertia[self.bidx(h)?])
+    }
+    /// World angular momentum about the centre of mass, `L = R I_b Rᵀ ω`
+    /// (zero for an axis with infinite inertia).
+    pub fn body_angular_momentum(&self, h: BodyHandle) -> Result<Vec3<R>> {
+        let i = self.bidx(h)?;
+        let q = self.bodies.q[i];
+        let wb = q.conjugate().mul_vec3(self.bodies.omega[i]);
+        let ii = self.bodies.inv_inertia[i];
+        let inv = |x: R| if x == R::ZERO { R::ZERO } else { x.recip() };
+        Ok(q.mul_vec3(wb.mul_elem(Vec3::new(inv(ii.x), inv(ii.y), inv(ii.z)))))
+    }
+    /// Teleports a body (velocities unchanged). The orientation must be a
+    /// unit quaternion within 1e-3 (it is normalised).
+    pub fn set_body_pose(&mut self, h: BodyHandle, x: Vec3<R>, q: Quat<R>) -> Result<()> {
+        let i = self.bidx(h)?;
+        let d = BodyDesc { position: x, orientation: q, ..BodyDesc::fixed(x) }.validated()?;
+        self.bodies.x[i] = d.position;
+        self.bodies.q[i] = d.orientation;
+        self.bodies.x_prev[i] = d.position;
+        self.bodies.q_prev[i] = d.orientation;
+        Ok(())
+    }
+    /// Sets the linear (m/s) and angular (rad/s, world axes) velocity.
+    pub fn set_body_velocity(&mut self, h: BodyHandle, v: Vec3<R>, omega: Vec3<R>) -> Result<()> {
+        let i = self.bidx(h)?;
+        if !v.is_finite() || !omega.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        self.bodies.v[i] = v;
+        self.bodies.omega[i] = omega;
+        Ok(())
+    }
+    /// Adds a force (N) at the centre of mass for the next step.
+    pub fn apply_body_force(&mut self, h: BodyHandle, f: Vec3<R>) -> Result<()> {
+        self.apply_body_force_torque(h, f, Vec3::ZERO)
+    }
+    /// Adds a torque (N·m, world axes) for the next step.
+    pub fn apply_body_torque(&mut self, h: BodyHandle, t: Vec3<R>) -> Result<()> {
+        self.apply_body_force_torque(h, Vec3::ZERO, t)
+    }
+    /// Adds a force (N) acting at a world point for the next step: the force
+    /// at the centre of mass plus the torque `(p − x) × f`.
+    pub fn apply_body_force_at(&mut self, h: BodyHandle, f: Vec3<R>, point: Vec3<R>) -> Result<()> {
+        let i = self.bidx(h)?;
+        if !f.is_finite() || !point.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        let t = (point - self.bodies.x[i]).cross(f);
+        self.apply_body_force_torque(h, f, t)
+    }
+    fn apply_body_force_torque(&mut self, h: BodyHandle, f: Vec3<R>, t: Vec3<R>) -> Result<()> {
+        let i = self.bidx(h)?;
+        let (nf, nt) = (self.bodies.force[i] + f, self.bodies.torque[i] + t);
+        if !nf.is_finite() || !nt.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        self.bodies.force[i] = nf;
+        self.bodies.torque[i] = nt;
+        Ok(())
+    }
+    /// Applies an impulse (N·s) at a world point now:
+    /// `v += j/m`, `ω += I⁻¹ ((p − x) × j)`.
+    pub fn apply_body_impulse(&mut self, h: BodyHandle, j: Vec3<R>, point: Vec3<R>) -> Result<()> {
+        let i = self.bidx(h)?;
+        if !j.is_finite() || !point.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        let dv = j * self.bodies.inv_mass[i];
+        let dw = self.bodies.inv_inertia_mul(i, (point - self.bodies.x[i]).cross(j));
+        let (v, w) = (self.bodies.v[i] + dv, self.bodies.omega[i] + dw);
+        if !v.is_finite() || !w.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        self.bodies.v[i] = v;
+        self.bodies.omega[i] = w;
+        Ok(())
+    }
+    /// Moves a kinematic body (inverse mass and inertia zero) to the pose
+    /// `(x, q)` over the next step; it pushes what it touches and drags what
+    /// is jointed to it. A dynamic body is rejected with [`Error::WrongKind`].
+    pub fn set_body_kinematic_target(&mut self, h: BodyHandle, x: Vec3<R>, q: Quat<R>) -> Result<()> {
+        let i = self.bidx(h)?;
+        if self.bodies.inv_mass[i] != R::ZERO || self.bodies.inv_inertia[i] != Vec3::ZERO {
+            return Err(Error::WrongKind);
+        }
+        let d = BodyDesc { position: x, orientation: q, ..BodyDesc::fixed(x) }.validated()?;
+        self.bodies.target_x[i] = d.position;
+        self.bodies.target_q[i] = d.orientation;
+        self.bodies.flags[i] |= HAS_TARGET;
+        Ok(())
+    }
+
+    // ----- joints ----------------------------------------------------------
+
+    fn side(&self, b: Option<BodyHandle>) -> Result<u32> {
+        match b {
+            None => Ok(WORLD),
+            Some(h) => Ok(self.bidx(h)? as u32),
+        }
+    }
+    /// Adds a joint (validated: live bodies, not a body with itself, unit
+    /// frame rotations, limits in range, finite values).
+    pub fn add_joint(&mut self, desc: JointDesc<R>) -> Result<JointHandle> {
+        let (b1, b2) = (self.side(desc.body1)?, self.side(desc.body2)?);
+        let (lin, ang) = desc.damping;
+        if !lin.is_finite() || !ang.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        if lin < R::ZERO || ang < R::ZERO {
+            return Err(Error::InvalidStiffness);
+        }
+        let passes = self.config.passes();
+        let (f1, f2, k) = (desc.frame1, desc.frame2, desc.stiffness);
+        let mut joint = match desc.kind {
+            JointKind::Ball { swing, twist } => {
+                let mut j = Ball::new(b1, b2, f1, f2, k, passes)?;
+                j.set_limits(swing, twist)?;
+                Joint::Ball(j)
+            }
+            JointKind::Hinge { limits, motor } => {
+                let mut j = Hinge::new(b1, b2, f1, f2, k, passes)?;
+                j.set_limits(limits)?;
+                j.set_motor(motor, passes)?;
+                Joint::Hinge(j)
+            }
+            JointKind::Fixed => Joint::Fixed(Fixed::new(b1, b2, f1, f2, k, passes)?),
+            JointKind::Prismatic { limits, motor } => {
+                let mut j = Prismatic::new(b1, b2, f1, f2, k, passes)?;
+                j.set_limits(limits)?;
+                j.set_motor(motor, passes)?;
+                Joint::Prismatic(j)
+            }
+            JointKind::Distance { rest, kind } => {
+                Joint::Distance(BodyDistance::new(b1, b2, f1, f2, rest, kind, k, passes)?)
+            }
+        };
+        if let Some(base) = joint.base_mut() {
+            base.damping = desc.damping;
+        }
+        let (index, generation) = self.joints.insert(joint)?;
+        Ok(JointHandle { index, generation })
+    }
+    /// Pins a particle to the body point `anchor` (body coordinates).
+    pub fn add_particle_attachment(
+        &mut self,
+        particle: ParticleHandle,
+        body: BodyHandle,
+        anchor: Vec3<R>,
+        stiffness: Stiffness<R>,
+    ) -> Result<JointHandle> {
+        let p = self.particles.check(particle.index, particle.generation)? as u32;
+        let b = self.bidx(body)? as u32;
+        let j = ParticleAttach::new(p, b, anchor, stiffness, self.config.passes())?;
+        let (index, generation) = self.joints.insert(Joint::Particle(j))?;
+        Ok(JointHandle { index, generation })
+    }
+    /// Removes a joint.
+    pub fn remove_joint(&mut self, h: JointHandle) -> Result<()> {
+        self.joints.remove(h.index, h.generation).map(|_| ())
+    }
+    /// A joint, read-only.
+    pub fn joint(&self, h: JointHandle) -> Result<&Joint<R>> {
+        self.joints.get(h.index, h.generation)
+    }
+    /// Joints stored.
+    #[must_use]
+    pub fn joint_count(&self) -> usize {
+        self.joints.len()
+    }
+    /// Replaces a hinge's motor.
+    pub fn set_hinge_motor(&mut self, h: JointHandle, motor: Motor<R>) -> Result<()> {
+        let passes = self.config.passes();
+        match self.joints.get_mut(h.index, h.generation)? {
+            Joint::Hinge(j) => {
+                let mut copy = *j;
+                copy.set_motor(motor, passes)?;
+                *j = copy;
+                Ok(())
+            }
+            _ => Err(Error::WrongKind),
+        }
+    }
+    /// Replaces a slider's motor.
+    pub fn set_slider_motor(&mut self, h: JointHandle, motor: SliderMotor<R>) -> Result<()> {
+        let passes = self.config.passes();
+        match self.joints.get_mut(h.index, h.generation)? {
+            Joint::Prismatic(j) => {
+                let mut copy = *j;
+                copy.set_motor(motor, passes)?;
+                *j = copy;
+                Ok(())
+            }
+            _ => Err(Error::WrongKind),
+        }
+    }
+    /// The current angle of a hinge, rad.
+    pub fn hinge_angle(&self, h: JointHandle) -> Result<R> {
+        match self.joints.get(h.index, h.generation)? {
+            Joint::Hinge(j) => Ok(j.angle(&self.bodies)),
+            _ => Err(Error::WrongKind),
+        }
+    }
+    /// The current position of a slider, m.
+    pub fn slider_position(&self, h: JointHandle) -> Result<R> {
+        match self.joints.get(h.index, h.generation)? {
+            Joint::Prismatic(j) => Ok(j.position(&self.bodies)),
+            _ => Err(Error::WrongKind),
+        }
+    }
+    /// The world positions of a joint's two anchors (for drawing and for
+    /// measuring its error); a particle attachment gives the particle and
+    /// the body point.
+    pub fn joint_anchors(&self, h: JointHandle) -> Result<(Vec3<R>, Vec3<R>)> {
+        let j = self.joints.get(h.index, h.generation)?;
+        Ok(match j {
+            Joint::Particle(a) => {
+                let b = a.body as usize;
+                (self.particles.x[a.particle as usize], self.bodies.x[b] + self.bodies.q[b].mul_vec3(a.anchor))
+            }
+            _ => match j.base() {
+                Some(base) => {
+                    let (p1, p2) = base.poses(&self.bodies);
+                    (p1.p, p2.p)
+                }
+                None => (Vec3::ZERO, Vec3::ZERO),
+            },
+        })
+    }
+}

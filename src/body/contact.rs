@@ -1,0 +1,206 @@
+//! Contacts of rigid bodies with the static colliders [RIGID §3.5]
+//! (PHYSICS.md §6).
+//!
+//! Generation (once per substep, after integration): every body sample
+//! point (see [`super::shape::BodyShape::samples`]) against every collider,
+//! in (body slot, sample, collider slot) order; the collider's closest
+//! feature at the point's start-of-substep position gives the half-space
+//! `n·p ≥ d` (`d` includes the sample radius). A contact is kept when the
+//! predicted point is within a small margin of it. The array holds `K`
+//! contacts; the rest (the last in that order) are dropped and counted.
+//!
+//! Projection: `C = n·p − d ≥ 0` by a positional correction at the contact
+//! point with the generalised inverse mass `1/m + (r×n)ᵀI⁻¹(r×n)`; the
+//! multipliers are accumulated into `λ_n`. Static friction: if the contact
+//! point's tangential motion over the substep is below `μ_s λ_n w_n` (as a
+//! distance), it is undone (the point sticks).
+//!
+//! Velocity pass: at the contact point `v_p = v + ω × r`, dynamic friction
+//! `Δv = −v_t/|v_t| min(μ_d λ_n w_n / h, |v_t|)` (that is `h μ_d f_n` with
+//! `f_n = λ_n/h²`, as a velocity) and restitution
+//! `Δv_n = −v_n + max(−e v̄_n, 0)`, `e = 0` when `|v̄_n| ≤ 2|g|h`; the change
+//! is applied as an impulse `Δv / w` along its direction.
+
+use super::correction::{self, positional_weight};
+use super::Bodies;
+use crate::collision::Collider;
+use crate::config::WorldConfig;
+use crate::constants::degenerate_length;
+use crate::constraint::Solve;
+use crate::handle::Slots;
+use crate::math::Vec3;
+use crate::real::Real;
+use crate::stats::StepStats;
+use heapless::Vec;
+
+/// One body–collider contact (76 bytes for `f32`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BodyContact<R> {
+    pub(crate) body: u32,
+    /// Contact point in body coordinates (the sample point moved by its
+    /// radius toward the collider).
+    pub(crate) local: Vec3<R>,
+    /// Outward normal of the collider.
+    pub(crate) normal: Vec3<R>,
+    /// Half-space offset: the point must satisfy `n·p ≥ d`.
+    pub(crate) d: R,
+    /// Normal velocity of the point before the solve.
+    pub(crate) vn_bar: R,
+    /// Accumulated normal multiplier of this substep.
+    pub(crate) lambda_n: R,
+    pub(crate) static_friction: R,
+    pub(crate) dynamic_friction: R,
+    pub(crate) restitution: R,
+}
+
+/// The body contacts of the current substep.
+#[derive(Clone, Debug)]
+pub(crate) struct BodyContacts<R, const K: usize> {
+    pub(crate) list: Vec<BodyContact<R>, K>,
+}
+
+impl<R: Real, const K: usize> BodyContacts<R, K> {
+    pub(crate) const fn new() -> Self {
+        Self { list: Vec::new() }
+    }
+}
+
+/// Fills `contacts` for the bodies' motion `x_prev → x` of this substep.
+pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
+    bodies: &Bodies<R, B>,
+    colliders: &Slots<Collider<R>, S>,
+    config: &WorldConfig<R>,
+    contacts: &mut BodyContacts<R, K>,
+    h: R,
+    stats: &mut StepStats,
+) {
+    contacts.list.clear();
+    let g = config.gravity.length();
+    let up = if g > degenerate_length::<R>() { -config.gravity * g.recip() } else { Vec3::Y };
+    let threshold = R::TWO * g * h;
+    let inv_h = h.recip();
+    let mut dropped = 0u32;
+    for i in 0..bodies.len() {
+        let Some(shape) = bodies.shape[i] else { continue };
+        if !bodies.is_alive(i) || (bodies.inv_mass[i] == R::ZERO && bodies.inv_inertia[i] == Vec3::ZERO) {
+            continue;
+        }
+        let (pts, n_pts, radius) = shape.samples();
+        let margin = shape.bounding_radius() * R::from_ratio(1, 8) + radius;
+        for &local in pts.iter().take(n_pts) {
+            let start = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(local);
+            let now = bodies.x[i] + bodies.q[i].mul_vec3(local);
+            for s in colliders.slots() {
+                let Some(col) = s.item.as_ref() else { continue };
+                let f = col.closest(start, up);
+                let n = f.normal;
+                // Half-space through the surface point, pushed out by the radius.
+                let d = n.dot(start) - f.distance + radius;
+                if n.dot(now) - d >= margin {
+                    continue;
+                }
+                let vn = n.dot(now - start) * inv_h;
+                let e = col.restitution.unwrap_or(config.restitution);
+                let c = BodyContact {
+                    body: i as u32,
+                    local: local - bodies.q[i].conjugate().mul_vec3(n) * radius,
+                    normal: n,
+                    d: d - radius,
+                    vn_bar: vn,
+                    lambda_n: R::ZERO,
+                    static_friction: col.static_friction.unwrap_or(config.static_friction),
+                    dynamic_friction: col.dynamic_friction.unwrap_or(config.dynamic_friction),
+                    restitution: if vn.abs() <= threshold { R::ZERO } else { e },
+                };
+                if contacts.list.push(c).is_err() {
+                    dropped += 1;
+                }
+            }
+        }
+    }
+    stats.contacts_found += contacts.list.len() as u32;
+    stats.contacts_dropped += dropped;
+}
+
+/// One Gauss-Seidel pass over the body contacts (rigid: `k = 1`).
+pub(crate) fn project<R: Real, const B: usize, const K: usize>(
+    contacts: &mut BodyContacts<R, K>,
+    bodies: &mut Bodies<R, B>,
+    stats: &mut StepStats,
+) {
+    let mut solve = Solve::rigid();
+    for c in contacts.list.iter_mut() {
+        let i = c.body as usize;
+        let r = bodies.q[i].mul_vec3(c.local);
+        let p = bodies.x[i] + r;
+        let n = c.normal;
+        let depth = n.dot(p) - c.d;
+        if depth >= R::ZERO {
+            continue;
+        }
+        // Reduce `p − (point on the surface)` along n by `depth` (< 0):
+        // pushes the point out along +n.
+        match correction::positional(bodies, &mut solve, R::ZERO, Some(i), None, r, Vec3::ZERO, n, depth) {
+            Some(dl) => c.lambda_n += dl,
+            None => {
+                stats.degenerate_skipped += 1;
+                continue;
+            }
+        }
+        // Static friction: undo the tangential slip of the point over the
+        // substep if it is within the friction cone μ_s λ_n (as a distance).
+        let r = bodies.q[i].mul_vec3(c.local);
+        let p = bodies.x[i] + r;
+        let p_prev = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(c.local);
+        let dp = p - p_prev;
+        let dt = dp - n * n.dot(dp);
+        let slip = dt.length();
+        if slip <= R::TINY {
+            continue;
+        }
+        let t = dt * slip.recip();
+        let wn = positional_weight(bodies, Some(i), r, n);
+        if slip < c.static_friction * c.lambda_n * wn {
+            let _ = correction::positional(bodies, &mut solve, R::ZERO, Some(i), None, r, Vec3::ZERO, t, slip);
+        }
+    }
+}
+
+/// Dynamic friction and restitution after the velocity update.
+pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
+    contacts: &BodyContacts<R, K>,
+    bodies: &mut Bodies<R, B>,
+    h: R,
+) {
+    let inv_h = h.recip();
+    for c in contacts.list.iter() {
+        if c.lambda_n <= R::ZERO {
+            continue;
+        }
+        let i = c.body as usize;
+        let r = bodies.q[i].mul_vec3(c.local);
+        let n = c.normal;
+        let v = bodies.v[i] + bodies.omega[i].cross(r);
+        let vn = n.dot(v);
+        let vt = v - n * vn;
+        let vt_len = vt.length();
+        let mut dv = Vec3::ZERO;
+        if vt_len > R::TINY {
+            let wn = positional_weight(bodies, Some(i), r, n);
+            let max = c.dynamic_friction * c.lambda_n * wn * inv_h;
+            dv -= vt * (max.min(vt_len) / vt_len);
+        }
+        let target = (-c.restitution * c.vn_bar).max(R::ZERO);
+        dv += n * (target - vn);
+        let len = dv.length();
+        if len <= R::TINY {
+            continue;
+        }
+        let dir = dv * len.recip();
+        let w = positional_weight(bodies, Some(i), r, dir);
+        if w <= R::TINY {
+            continue;
+        }
+        correction::velocity_impulse(bodies, Some(i), None, r, Vec3::ZERO, dir * (len / w));
+    }
+}

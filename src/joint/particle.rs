@@ -1,0 +1,56 @@
+//! Particle–body attachment: a particle pinned to a point on a rigid body,
+//! so cloth hangs from a moving bar or a rope from a swinging crate.
+//!
+//! `C = |p − (x_b + R_b r)|` with the particle's inverse mass `w_p` and the
+//! body's generalised inverse mass `1/m + (r×n)ᵀI⁻¹(r×n)` at the anchor
+//! [RIGID §3.3]; the particle moves by `w_p Δλ n` and the body receives the
+//! opposite impulse, so momentum is conserved.
+
+use crate::body::correction::{self, positional_weight};
+use crate::body::Bodies;
+use crate::constraint::{Solve, Stiffness};
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use crate::real::Real;
+
+/// Pins a particle to a body point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleAttach<R> {
+    pub(crate) particle: u32,
+    pub(crate) body: u32,
+    /// Anchor in body coordinates, m.
+    pub(crate) anchor: Vec3<R>,
+    pub(crate) solve: Solve<R>,
+}
+
+impl<R: Real> ParticleAttach<R> {
+    pub(crate) fn new(particle: u32, body: u32, anchor: Vec3<R>, k: Stiffness<R>, passes: u32) -> Result<Self> {
+        if !anchor.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        Ok(Self { particle, body, anchor, solve: Solve::new(k, passes)? })
+    }
+    pub(crate) fn project<const B: usize>(
+        &mut self,
+        bodies: &mut Bodies<R, B>,
+        p: &mut [Vec3<R>],
+        w: &[R],
+        inv_h2: R,
+    ) -> u32 {
+        let (i, b) = (self.particle as usize, self.body as usize);
+        let (Some(&wp), Some(&xp)) = (w.get(i), p.get(i)) else { return 1 };
+        let r = bodies.q[b].mul_vec3(self.anchor);
+        let d = xp - (bodies.x[b] + r);
+        let c = d.length();
+        if c <= R::TINY {
+            return 0;
+        }
+        let n = d * c.recip();
+        let wb = positional_weight(bodies, Some(b), r, n);
+        let Some(s) = self.solve.multiplier(c, wp + wb, inv_h2) else { return 1 };
+        let dl = -s;
+        p[i] += n * (dl * wp);
+        correction::apply_positional_impulse(bodies, None, Some(b), Vec3::ZERO, r, n * dl);
+        0
+    }
+}
