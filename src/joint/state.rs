@@ -9,7 +9,7 @@
 use super::hinge::Motor;
 use super::prismatic::SliderMotor;
 use super::{Ball, BodyDistance, Fixed, Frame, Hinge, Joint, JointBase, ParticleAttach, Prismatic};
-use crate::constraint::{DistanceKind, Solve};
+use crate::constraint::{DistanceKind, ReadCtx, Solve};
 use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
@@ -51,7 +51,7 @@ impl<R: Real> JointBase<R> {
     fn read_state(r: &mut StateReader<'_>, passes: u32) -> Res<Self> {
         let (b1, b2) = (r.get_u32()?, r.get_u32()?);
         let (f1, f2) = (get_frame(r)?, get_frame(r)?);
-        let pos = Solve::read_state(r, passes)?;
+        let pos = Solve::read_state(r, &mut ReadCtx::new(passes))?;
         let damping = (r.get_real::<R>()?, r.get_real::<R>()?);
         let mut base = JointBase::new(b1, b2, f1, f2, pos.model, passes).map_err(RestoreError::Invalid)?;
         // Frames are kept bit for bit (the constructor normalised them; a
@@ -157,7 +157,7 @@ impl<R: Real> Joint<R> {
                     0 => Motor::Off,
                     1 => {
                         let target = r.get_real()?;
-                        Motor::Angle { target, stiffness: Solve::<R>::read_state(r, passes)?.model }
+                        Motor::Angle { target, stiffness: Solve::<R>::read_state(r, &mut ReadCtx::new(passes))?.model }
                     }
                     2 => Motor::Velocity { speed: r.get_real()?, max_torque: r.get_real()? },
                     _ => return Err(RestoreError::InvalidTag),
@@ -181,7 +181,10 @@ impl<R: Real> Joint<R> {
                     0 => SliderMotor::Off,
                     1 => {
                         let target = r.get_real()?;
-                        SliderMotor::Position { target, stiffness: Solve::<R>::read_state(r, passes)?.model }
+                        SliderMotor::Position {
+                            target,
+                            stiffness: Solve::<R>::read_state(r, &mut ReadCtx::new(passes))?.model,
+                        }
                     }
                     2 => SliderMotor::Velocity { speed: r.get_real()?, max_force: r.get_real()? },
                     _ => return Err(RestoreError::InvalidTag),
@@ -209,7 +212,7 @@ impl<R: Real> Joint<R> {
             6 => {
                 let (particle, body) = (r.get_u32()?, r.get_u32()?);
                 let anchor = r.get_vec3()?;
-                let solve = Solve::<R>::read_state(r, passes)?;
+                let solve = Solve::<R>::read_state(r, &mut ReadCtx::new(passes))?;
                 Joint::Particle(ParticleAttach::new(particle, body, anchor, solve.model, passes).map_err(inv)?)
             }
             _ => return Err(RestoreError::InvalidTag),
