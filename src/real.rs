@@ -215,6 +215,32 @@ pub fn per_pass_stiffness<R: Real>(k: R, n: u32) -> R {
     (R::ONE - (lo + hi) * R::HALF).clamp(R::ZERO, R::ONE)
 }
 
+/// `√x` for `x > 0` (feature `micromath`): micromath's bit-trick estimate
+/// (exponent halved in the bit pattern, ~6 % error) refined by one Newton
+/// step `y' = (y + x/y)/2`, which squares the relative error (≤ ~2·10⁻³,
+/// always from above). Only IEEE `+ × ÷` and integer bit operations, so it is
+/// deterministic; but it is not libm's correctly rounded result, so it
+/// changes every f32 golden hash. The estimate is a positive normal number
+/// for every positive `x`, so `x / y` is finite. The bit trick reads a
+/// subnormal's pattern as if it were normal (4× off at 1e-40), so subnormals
+/// are scaled by 2²⁴ first and the root by 2⁻¹² after (both exact).
+#[cfg(feature = "micromath")]
+#[inline]
+#[must_use]
+pub fn sqrt_micromath(x: f32) -> f32 {
+    if x < f32::MIN_POSITIVE {
+        return sqrt_micromath_normal(x * 16_777_216.0) * (1.0 / 4096.0);
+    }
+    sqrt_micromath_normal(x)
+}
+
+#[cfg(feature = "micromath")]
+#[inline]
+fn sqrt_micromath_normal(x: f32) -> f32 {
+    let y = micromath::F32(x).sqrt().0;
+    0.5 * (y + x / y)
+}
+
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
@@ -262,7 +288,14 @@ impl Real for f32 {
     #[inline]
     fn sqrt(self) -> Self {
         if self > 0.0 {
-            libm::sqrtf(self)
+            #[cfg(not(feature = "micromath"))]
+            {
+                libm::sqrtf(self)
+            }
+            #[cfg(feature = "micromath")]
+            {
+                sqrt_micromath(self)
+            }
         } else {
             0.0
         }

@@ -80,10 +80,14 @@ fn chain_keeps_link_length_and_energy_and_tracks_f32_in_every_scalar() {
     // 0.35 % longer than 1/480 s, so its clock runs ahead (measured
     // 2.4e-2 m after 1 s, 8.1e-2 m after 5 s, ~2/3 of which an f32 run with
     // Q16's h reproduces).
+    // With the `micromath` feature the f32 reference itself uses an
+    // approximate sqrt (≤ 1.7e-3 relative): measured Q32-vs-f32 deviation
+    // 7.3e-3 / 2.0e-2 m, so the bounds for the fixed-point rows widen.
+    let (d1, d5) = if cfg!(feature = "micromath") { (0.05, 0.1) } else { (1e-3, 1e-3) };
     let table: [(&str, &Run, f64, f64, f64, f64); 3] = [
         ("f32", &reference, 3e-3, 1e-3, 0.0, 0.0),
         ("Q16.16", &q16, 4e-3, 1e-2, 0.1, 0.3),
-        ("Q32.32", &q32, 3e-3, 1e-3, 1e-3, 1e-3),
+        ("Q32.32", &q32, 3e-3, 1e-3, d1, d5),
     ];
     println!("scalar  max link error (m)  energy start -> end (J)  last-particle deviation from f32: 1 s / 5 s (m)");
     for (name, run, link_tol, energy_tol, dev1_tol, dev5_tol) in table {

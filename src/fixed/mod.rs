@@ -15,9 +15,12 @@
 //! Integer overflow panics in debug builds and wraps in release, which would
 //! split the two profiles (and a wrap is a teleport). So nothing here uses the
 //! plain integer operators on values:
-//! - `+ − ×` saturate at [`Real::MAX`] / `MIN` (the `fixed` crate's
-//!   `saturating_*`); `×` rounds toward −∞, `÷` toward zero (the `fixed` crate's
-//!   rounding), the same on every target;
+//! - `+ −` are the `fixed` crate's `saturating_add` / `saturating_sub`;
+//! - `× ÷` are computed exactly on the raw bits in the double-width integer
+//!   (`i64` / `i128`), rounded to nearest and saturated to `[MIN, MAX]`. Not
+//!   the `fixed` crate's `saturating_mul` / `saturating_div`: those round
+//!   toward −∞ / toward zero, and the −½ lsb bias of every product made the
+//!   5 s Q16 chain *gain* 17 J (measured; it loses 0.9 J now, like f32);
 //! - `x / 0` is `MAX` for `x > 0`, `−MAX` for `x < 0` and `0` for `0 / 0`;
 //!   `recip(0)` is `MAX`;
 //! - unary `−` and `abs` saturate (`−MIN = MAX`);
