@@ -39,9 +39,10 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
 /// for them).
 ///
 /// `World::new` is a `const fn`, so a world can live in a `static` (wrapped
-/// in whatever cell your platform uses) with no allocation. Its size is about
-/// `PARTICLES × 100 + CONSTRAINTS × 44 + CONTACTS × size_of::<Contact>()`
-/// bytes for `f32` (see the README's size table).
+/// in whatever cell your platform uses) with no allocation. Its size for
+/// `f32` is `312 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 × CONTACTS +
+/// 72 × COLLIDERS` bytes, up to alignment padding (`tests/sizes.rs`,
+/// `docs/BENCHMARKS.md`).
 #[derive(Clone, Debug)]
 pub struct World<
     R: Real,

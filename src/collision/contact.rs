@@ -57,8 +57,8 @@ use heapless::Vec;
 /// Bit of [`Contact::b`] marking a collider (the low bits are its slot).
 const STATIC: u32 = 1 << 31;
 
-/// One contact constraint: 40 bytes for `f32` and Q16.16, 64 for Q32.32
-/// (checked by a `size_of` test).
+/// One contact constraint: 40 bytes for `f32` and Q16.16, 72 for Q32.32
+/// (checked by `size_of` tests here and in `tests/sizes.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Contact<R> {
     /// Particle slot.

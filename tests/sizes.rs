@@ -1,0 +1,90 @@
+//! Memory layout figures documented in docs/BENCHMARKS.md (and the README).
+//! A failing assertion means a layout changed: update the documented table
+//! in the same commit, saying why.
+//!
+//! Per-slot sizes are measured through the public `World` type: the size
+//! difference of two worlds whose capacity differs by 8 slots, divided by 8
+//! (a step of 8 avoids counting the alignment padding of heapless arrays of
+//! `u8` / 12-byte elements, which a step of 1 would).
+
+use core::mem::size_of;
+use smolpbd::constraint::{Attachment, Bending, Distance, Volume};
+use smolpbd::scenes::ChainWorld;
+use smolpbd::{Collider, Constraint, World, Q16, Q32};
+
+/// Bytes per slot of each capacity parameter of `World<R, ..>`:
+/// (particle, constraint, contact, collider).
+fn per_slot<R: smolpbd::Real>() -> (usize, usize, usize, usize) {
+    let base = size_of::<World<R, 64, 64, 64, 8>>();
+    (
+        (size_of::<World<R, 72, 64, 64, 8>>() - base) / 8,
+        (size_of::<World<R, 64, 72, 64, 8>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 72, 8>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 64, 16>>() - base) / 8,
+    )
+}
+
+#[test]
+fn constraint_kinds_and_collider_have_the_documented_sizes() {
+    // (name, actual f32 / Q16.16 / Q32.32, documented f32 / Q16.16 / Q32.32), bytes.
+    let table = [
+        (
+            "Distance",
+            [size_of::<Distance<f32>>(), size_of::<Distance<Q16>>(), size_of::<Distance<Q32>>()],
+            [24, 24, 40],
+        ),
+        (
+            "Attachment",
+            [size_of::<Attachment<f32>>(), size_of::<Attachment<Q16>>(), size_of::<Attachment<Q32>>()],
+            [24, 24, 48],
+        ),
+        ("Bending", [size_of::<Bending<f32>>(), size_of::<Bending<Q16>>(), size_of::<Bending<Q32>>()], [40, 40, 64]),
+        ("Volume", [size_of::<Volume<f32>>(), size_of::<Volume<Q16>>(), size_of::<Volume<Q32>>()], [28, 28, 40]),
+        (
+            "Constraint",
+            [size_of::<Constraint<f32>>(), size_of::<Constraint<Q16>>(), size_of::<Constraint<Q32>>()],
+            [44, 44, 72],
+        ),
+        (
+            "Collider",
+            [size_of::<Collider<f32>>(), size_of::<Collider<Q16>>(), size_of::<Collider<Q32>>()],
+            [68, 68, 136],
+        ),
+    ];
+    for (name, actual, documented) in table {
+        assert_eq!(actual, documented, "size_of::<{name}<f32 / Q16 / Q32>>() changed: update docs/BENCHMARKS.md");
+    }
+}
+
+#[test]
+fn world_storage_per_slot_has_the_documented_size() {
+    // (scalar, actual, documented (particle, constraint, contact, collider)), bytes per slot.
+    // Particle: x, p, v, force, target (5 × Vec3), w, radius, generation,
+    // flags, group, plus the broadphase's cell key (u64) and 3 u32 lists.
+    let table = [
+        ("f32", per_slot::<f32>(), (94, 48, 40, 72)),
+        ("Q16", per_slot::<Q16>(), (94, 48, 40, 72)),
+        ("Q32", per_slot::<Q32>(), (162, 80, 72, 144)),
+    ];
+    for (scalar, actual, documented) in table {
+        assert_eq!(actual, documented, "World<{scalar}> bytes per slot changed: update docs/BENCHMARKS.md");
+    }
+}
+
+#[test]
+fn scene_worlds_have_the_documented_sizes() {
+    // The whole world is a fixed 312-byte header (config, counters, damping
+    // groups, stats; f32) plus the per-slot sizes above: for the chain,
+    // 312 + 32·94 + 31·48 + 1·40 + 1·72 = 4920 bytes.
+    let (p, c, k, s) = per_slot::<f32>();
+    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 312, "empty f32 world header");
+    assert_eq!(size_of::<ChainWorld<f32>>(), 312 + 32 * p + 31 * c + k + s, "the chain is header + slots");
+    // (world, actual, documented), bytes.
+    let table = [
+        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 4920),
+        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8296),
+    ];
+    for (name, actual, documented) in table {
+        assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");
+    }
+}
