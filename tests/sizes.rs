@@ -12,16 +12,19 @@ use smolpbd::constraint::{Attachment, Bending, Distance, Volume};
 use smolpbd::scenes::ChainWorld;
 use smolpbd::{Collider, Constraint, World, Q16, Q32};
 
-/// Bytes per slot of each capacity parameter of `World<R, ..>`:
-/// (particle, constraint, contact, collider).
-fn per_slot<R: smolpbd::Real>() -> (usize, usize, usize, usize) {
-    let base = size_of::<World<R, 64, 64, 64, 8>>();
-    (
-        (size_of::<World<R, 72, 64, 64, 8>>() - base) / 8,
-        (size_of::<World<R, 64, 72, 64, 8>>() - base) / 8,
-        (size_of::<World<R, 64, 64, 72, 8>>() - base) / 8,
-        (size_of::<World<R, 64, 64, 64, 16>>() - base) / 8,
-    )
+/// Bytes per slot of each capacity parameter of `World<R, ..>`, in order:
+/// particle, constraint, contact, collider, body, joint, body contact.
+fn per_slot<R: smolpbd::Real>() -> [usize; 7] {
+    let base = size_of::<World<R, 64, 64, 64, 8, 64, 64, 64>>();
+    [
+        (size_of::<World<R, 72, 64, 64, 8, 64, 64, 64>>() - base) / 8,
+        (size_of::<World<R, 64, 72, 64, 8, 64, 64, 64>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 72, 8, 64, 64, 64>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 64, 16, 64, 64, 64>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 64, 8, 72, 64, 64>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 64, 8, 64, 72, 64>>() - base) / 8,
+        (size_of::<World<R, 64, 64, 64, 8, 64, 64, 72>>() - base) / 8,
+    ]
 }
 
 #[test]
@@ -58,13 +61,13 @@ fn constraint_kinds_and_collider_have_the_documented_sizes() {
 
 #[test]
 fn world_storage_per_slot_has_the_documented_size() {
-    // (scalar, actual, documented (particle, constraint, contact, collider)), bytes per slot.
+    // (scalar, actual, documented), bytes per slot in `per_slot` order.
     // Particle: x, p, v, force, target (5 × Vec3), w, radius, generation,
     // flags, group, plus the broadphase's cell key (u64) and 3 u32 lists.
     let table = [
-        ("f32", per_slot::<f32>(), (94, 48, 40, 72)),
-        ("Q16", per_slot::<Q16>(), (94, 48, 40, 72)),
-        ("Q32", per_slot::<Q32>(), (162, 80, 72, 144)),
+        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 169, 136, 52]),
+        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 169, 136, 52]),
+        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 333, 264, 104]),
     ];
     for (scalar, actual, documented) in table {
         assert_eq!(actual, documented, "World<{scalar}> bytes per slot changed: update docs/BENCHMARKS.md");
@@ -73,16 +76,16 @@ fn world_storage_per_slot_has_the_documented_size() {
 
 #[test]
 fn scene_worlds_have_the_documented_sizes() {
-    // The whole world is a fixed 312-byte header (config, counters, damping
-    // groups, stats; f32) plus the per-slot sizes above: for the chain,
-    // 312 + 32·94 + 31·48 + 1·40 + 1·72 = 4920 bytes.
-    let (p, c, k, s) = per_slot::<f32>();
-    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 312, "empty f32 world header");
-    assert_eq!(size_of::<ChainWorld<f32>>(), 312 + 32 * p + 31 * c + k + s, "the chain is header + slots");
+    // The whole world is a fixed header (config, counters, damping groups,
+    // stats, empty body storage: 464 bytes for f32) plus the per-slot sizes
+    // above: for the chain, 464 + 32·94 + 31·48 + 1·40 + 1·72 = 5072 bytes.
+    let [p, c, k, s, ..] = per_slot::<f32>();
+    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 464, "empty f32 world header");
+    assert_eq!(size_of::<ChainWorld<f32>>(), 464 + 32 * p + 31 * c + k + s, "the chain is header + slots");
     // (world, actual, documented), bytes.
     let table = [
-        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 4920),
-        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8296),
+        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5072),
+        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8448),
     ];
     for (name, actual, documented) in table {
         assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");
