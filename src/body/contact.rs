@@ -122,7 +122,16 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
     stats.contacts_dropped += dropped;
 }
 
-/// One Gauss-Seidel pass over the body contacts (rigid: `k = 1`).
+/// One Gauss-Seidel pass over the body contacts (rigid: `k = 1`): first the
+/// normal corrections of every contact, then the static friction of every
+/// contact that pushed.
+///
+/// Why two sweeps: a box resting on four corners gets its normal pushes one
+/// corner at a time, and each push tilts it a little; undoing a corner's
+/// tangential slip right after its own push (one sweep) then locks in the
+/// tilt of the corners not yet visited, and with one iteration per substep
+/// that residual has the same sign every substep — the box walks (measured:
+/// 3 mm/s). Friction after all the pushes sees the settled pose.
 pub(crate) fn project<R: Real, const B: usize, const K: usize>(
     contacts: &mut BodyContacts<R, K>,
     bodies: &mut Bodies<R, B>,
@@ -142,13 +151,17 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
         // pushes the point out along +n.
         match correction::positional(bodies, &mut solve, R::ZERO, Some(i), None, r, Vec3::ZERO, n, depth) {
             Some(dl) => c.lambda_n += dl,
-            None => {
-                stats.degenerate_skipped += 1;
-                continue;
-            }
+            None => stats.degenerate_skipped += 1,
+        }
+    }
+    for c in contacts.list.iter() {
+        if c.lambda_n <= R::ZERO {
+            continue;
         }
         // Static friction: undo the tangential slip of the point over the
         // substep if it is within the friction cone μ_s λ_n (as a distance).
+        let i = c.body as usize;
+        let n = c.normal;
         let r = bodies.q[i].mul_vec3(c.local);
         let p = bodies.x[i] + r;
         let p_prev = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(c.local);
