@@ -220,16 +220,21 @@ impl<R: Real, const P: usize> Particles<R, P> {
     /// Writes the state of every slot, in slot order.
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         s.put_u32(self.len() as u32);
-        for i in 0..self.len() {
-            s.put_u32(self.generation[i]);
-            s.put_u8(self.flags[i]);
-            s.put_u8(self.group[i]);
-            s.put_vec3(self.x[i]);
-            s.put_vec3(self.v[i]);
-            s.put_real(self.w[i]);
-            s.put_real(self.radius[i]);
-            s.put_vec3(self.force[i]);
-            s.put_vec3(self.target[i]);
+        // Zipped rather than indexed: all arrays have `len()` elements, but
+        // the optimiser cannot prove it, and indexing would leave a panic
+        // path in `snapshot` (see `panic-never/`). Same bytes.
+        let cold = self.generation.iter().zip(&self.flags).zip(&self.group);
+        let hot = self.x.iter().zip(&self.v).zip(&self.w).zip(&self.radius).zip(&self.force).zip(&self.target);
+        for (((&generation, &flags), &group), (((((&x, &v), &w), &radius), &force), &target)) in cold.zip(hot) {
+            s.put_u32(generation);
+            s.put_u8(flags);
+            s.put_u8(group);
+            s.put_vec3(x);
+            s.put_vec3(v);
+            s.put_real(w);
+            s.put_real(radius);
+            s.put_vec3(force);
+            s.put_vec3(target);
         }
     }
     /// Bytes [`Particles::write_state`] writes per slot (keep in sync with it).

@@ -255,53 +255,54 @@ impl<
     /// [`crate::snapshot`]. The world is not changed; on
     /// [`SnapshotError::BufferTooSmall`] the buffer's contents are unspecified.
     pub fn snapshot(&self, buf: &mut [u8]) -> Result<usize, SnapshotError> {
-        let start = HEADER_BYTES.min(buf.len());
-        let mut sink = SliceSink { buf: &mut buf[start..], len: 0 };
+        let mut sink = SliceSink { buf: buf.get_mut(HEADER_BYTES..).unwrap_or_default(), len: 0 };
         self.write_state(&mut sink);
         let body = sink.len;
         let total = HEADER_BYTES + body + TRAILER_BYTES;
-        let body_len = u32::try_from(body).map_err(|_| SnapshotError::BufferTooSmall { needed: total })?;
-        if buf.len() < total {
-            return Err(SnapshotError::BufferTooSmall { needed: total });
-        }
-        buf[..HEADER_BYTES].copy_from_slice(&Self::header(body_len));
-        let crc = crc32(&buf[..HEADER_BYTES + body]);
-        buf[HEADER_BYTES + body..total].copy_from_slice(&crc.to_le_bytes());
+        let too_small = SnapshotError::BufferTooSmall { needed: total };
+        let body_len = u32::try_from(body).map_err(|_| too_small)?;
+        let (sealed, trailer) = buf.split_at_mut_checked(HEADER_BYTES + body).ok_or(too_small)?;
+        let trailer = trailer.get_mut(..TRAILER_BYTES).ok_or(too_small)?;
+        let header = sealed.get_mut(..HEADER_BYTES).ok_or(too_small)?;
+        header.copy_from_slice(&Self::header(body_len));
+        trailer.copy_from_slice(&crc32(sealed).to_le_bytes());
         Ok(total)
     }
 
     /// Checks a snapshot completely (header, fingerprint, checksum, and every
     /// value of the body) without touching any world, and returns its body.
+    ///
+    /// Written with `get`, `split_at_checked` and fixed-size arrays (no
+    /// indexing that could fail), so untrusted bytes have no panic path.
     fn checked_body(buf: &[u8]) -> Result<&[u8], RestoreError> {
-        if buf.len() < HEADER_BYTES {
+        let Some((header, rest)) = buf.split_at_checked(HEADER_BYTES) else {
             // A prefix of the magic is still a (short) snapshot; anything else is not.
             let n = buf.len().min(4);
-            return Err(if buf[..n] == MAGIC[..n] { RestoreError::Truncated } else { RestoreError::BadMagic });
-        }
-        if buf[0..4] != MAGIC {
+            let short = buf.get(..n) == MAGIC.get(..n);
+            return Err(if short { RestoreError::Truncated } else { RestoreError::BadMagic });
+        };
+        let h: &[u8; HEADER_BYTES] = header.try_into().map_err(|_| RestoreError::Truncated)?;
+        if h[0..4] != MAGIC {
             return Err(RestoreError::BadMagic);
         }
-        if buf[4..8] != FORMAT_VERSION.to_le_bytes() {
+        if h[4..8] != FORMAT_VERSION.to_le_bytes() {
             return Err(RestoreError::UnsupportedVersion);
         }
         let expect = Self::header(0);
-        if buf[8..48] != expect[8..48] {
+        if h[8..48] != expect[8..48] {
             return Err(RestoreError::LayoutMismatch);
         }
-        let body_len = u32::from_le_bytes([buf[48], buf[49], buf[50], buf[51]]) as usize;
-        let total = HEADER_BYTES.saturating_add(body_len).saturating_add(TRAILER_BYTES);
-        if buf.len() < total {
-            return Err(RestoreError::Truncated);
-        }
-        if buf.len() > total {
-            return Err(RestoreError::TrailingBytes);
-        }
-        let end = HEADER_BYTES + body_len;
-        let crc = u32::from_le_bytes([buf[end], buf[end + 1], buf[end + 2], buf[end + 3]]);
-        if crc32(&buf[..end]) != crc {
+        let body_len = u32::from_le_bytes([h[48], h[49], h[50], h[51]]) as usize;
+        let (body, crc) = rest.split_at_checked(body_len).ok_or(RestoreError::Truncated)?;
+        let crc: [u8; TRAILER_BYTES] = match crc.len() {
+            TRAILER_BYTES => crc.try_into().map_err(|_| RestoreError::Truncated)?,
+            n if n < TRAILER_BYTES => return Err(RestoreError::Truncated),
+            _ => return Err(RestoreError::TrailingBytes),
+        };
+        let sealed = buf.get(..HEADER_BYTES + body_len).ok_or(RestoreError::Truncated)?;
+        if crc32(sealed) != u32::from_le_bytes(crc) {
             return Err(RestoreError::ChecksumMismatch);
         }
-        let body = &buf[HEADER_BYTES..end];
         let mut r = StateReader::new(body);
         Self::read_state(&mut r, None)?;
         if r.remaining() != 0 {

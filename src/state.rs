@@ -71,36 +71,35 @@ impl<'a> StateReader<'a> {
     }
     /// Bytes not yet consumed.
     pub(crate) fn remaining(&self) -> usize {
-        self.buf.len() - self.pos
+        self.buf.len().saturating_sub(self.pos)
     }
     /// The whole stream (for random access to fixed-size records).
     pub(crate) fn stream(&self) -> &'a [u8] {
         self.buf
     }
+    // Written with `get` and `try_into` only (no indexing), so restoring
+    // untrusted bytes has no panic path (checked by `panic-never/`).
     pub(crate) fn get_bytes(&mut self, n: usize) -> Result<&'a [u8], RestoreError> {
-        if self.remaining() < n {
-            return Err(RestoreError::Truncated);
-        }
-        let b = &self.buf[self.pos..self.pos + n];
-        self.pos += n;
+        let b = self.buf.get(self.pos..).and_then(|rest| rest.get(..n)).ok_or(RestoreError::Truncated)?;
+        self.pos += b.len();
         Ok(b)
+    }
+    fn get_array<const N: usize>(&mut self) -> Result<[u8; N], RestoreError> {
+        self.get_bytes(N)?.try_into().map_err(|_| RestoreError::Truncated)
     }
     /// The next byte, not consumed.
     pub(crate) fn peek_u8(&self) -> Result<u8, RestoreError> {
         self.buf.get(self.pos).copied().ok_or(RestoreError::Truncated)
     }
     pub(crate) fn get_u8(&mut self) -> Result<u8, RestoreError> {
-        Ok(self.get_bytes(1)?[0])
+        let [b] = self.get_array::<1>()?;
+        Ok(b)
     }
     pub(crate) fn get_u32(&mut self) -> Result<u32, RestoreError> {
-        let b = self.get_bytes(4)?;
-        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        Ok(u32::from_le_bytes(self.get_array()?))
     }
     pub(crate) fn get_u64(&mut self) -> Result<u64, RestoreError> {
-        let b = self.get_bytes(8)?;
-        let mut a = [0u8; 8];
-        a.copy_from_slice(b);
-        Ok(u64::from_le_bytes(a))
+        Ok(u64::from_le_bytes(self.get_array()?))
     }
     /// A `0`/`1` byte; anything else is [`RestoreError::InvalidTag`].
     pub(crate) fn get_bool(&mut self) -> Result<bool, RestoreError> {
@@ -114,10 +113,11 @@ impl<'a> StateReader<'a> {
     /// as `+0` (the writer never emits `−0`, so this only matters for
     /// hand-made streams, which then still re-serialise canonically).
     pub(crate) fn get_real<R: Real>(&mut self) -> Result<R, RestoreError> {
-        let b = self.get_bytes(R::BYTES)?;
-        let mut a = [0u8; 8];
-        a[..R::BYTES].copy_from_slice(b);
-        let x = R::from_bits(u64::from_le_bytes(a)).ok_or(RestoreError::NonFinite)?;
+        let mut bits = 0u64;
+        for (i, &b) in self.get_bytes(R::BYTES)?.iter().take(8).enumerate() {
+            bits |= u64::from(b) << (8 * i);
+        }
+        let x = R::from_bits(bits).ok_or(RestoreError::NonFinite)?;
         Ok(x + R::ZERO)
     }
     pub(crate) fn get_vec3<R: Real>(&mut self) -> Result<Vec3<R>, RestoreError> {
