@@ -2,7 +2,7 @@
 //! and step on with the same bits (Box2D v3's `b2World_Snapshot`, Jolt's
 //! `StateRecorder` with validation).
 //!
-//! # Format (version 1)
+//! # Format (version 2)
 //! All integers are fixed-width little-endian; reals are their canonical bit
 //! patterns (`−0` written as `+0`), `R::BYTES` bytes each; counts and indices
 //! are `u32`, never `usize`.
@@ -44,7 +44,9 @@ use crate::world::World;
 use core::fmt;
 
 /// The snapshot format version this crate writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version 1 (never released) fingerprinted four capacities; version 2 added
+/// `BODIES`, `JOINTS`, `BODY_CONTACTS` and the bodies and joints in the body.
+pub const FORMAT_VERSION: u32 = 2;
 /// The four magic bytes a snapshot starts with.
 pub const MAGIC: [u8; 4] = *b"SPBD";
 /// Bytes before the body.

@@ -3,7 +3,7 @@
 //! unchanged.
 
 use smolpbd::scenes::{self, Scene, SceneVisitor};
-use smolpbd::snapshot::{crc32, HEADER_BYTES, TRAILER_BYTES};
+use smolpbd::snapshot::{crc32, FORMAT_VERSION, HEADER_BYTES, TRAILER_BYTES};
 use smolpbd::{
     Collider, DistanceKind, Error, ParticleDesc, Quat, Real, RestoreError, Shape, SnapshotError, Stiffness, Vec3,
     World, WorldConfig, Q16, Q32,
@@ -318,9 +318,10 @@ fn header_damage_is_reported_as_magic_version_or_layout_error() {
     let mut w = target();
     let before = w.state_hash();
     type Edit = fn(&mut Vec<u8>);
-    let table: [(&str, Edit, RestoreError); 6] = [
+    let table: [(&str, Edit, RestoreError); 7] = [
         ("magic", |b| b[0] = b'X', RestoreError::BadMagic),
-        ("format version 2", |b| put_u32(b, 4, 2), RestoreError::UnsupportedVersion),
+        ("next format version", |b| put_u32(b, 4, FORMAT_VERSION + 1), RestoreError::UnsupportedVersion),
+        ("previous format version", |b| put_u32(b, 4, FORMAT_VERSION - 1), RestoreError::UnsupportedVersion),
         ("scalar kind", |b| b[8] = 2, RestoreError::LayoutMismatch),
         ("feature bits", |b| b[10] ^= 1, RestoreError::LayoutMismatch),
         ("crate version", |b| b[12] ^= 1, RestoreError::LayoutMismatch),
