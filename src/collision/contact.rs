@@ -157,7 +157,10 @@ pub(crate) fn generate<R: Real, const P: usize, const S: usize, const K: usize>(
     let threshold = R::TWO * g * h;
     let eighth = R::from_ratio(1, 8);
     let mut dropped = 0u32;
-    for i in 0..ps.len() {
+    // Without colliders the particle loop finds nothing (a rope or a cloth
+    // in free space); skipping it saves a pass over every particle per substep.
+    let particle_count = if colliders.len() == 0 { 0 } else { ps.len() };
+    for i in 0..particle_count {
         if ps.flags[i] & ALIVE == 0 || ps.w[i] == R::ZERO {
             continue;
         }
