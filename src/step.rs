@@ -92,7 +92,7 @@ impl<
             self.bodies.update_velocities(inv_h);
             // 7. Friction and restitution; joint motors and damping.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
-            body_contact::velocity_pass(&self.body_contacts, &mut self.bodies, h);
+            body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, h);
             for j in self.joints.iter_mut() {
                 j.velocity(&mut self.bodies, h);
             }

@@ -16,8 +16,9 @@
 //! distance), it is undone (the point sticks).
 //!
 //! Velocity pass: at the contact point `v_p = v + ω × r`, dynamic friction
-//! `Δv = −v_t/|v_t| min(μ_d λ_n w_n / h, |v_t|)` (that is `h μ_d f_n` with
-//! `f_n = λ_n/h²`, as a velocity) and restitution
+//! `Δv = −v_t/|v_t| min(μ_d J_n w_t, |v_t|)` (PHYSICS.md's `h μ_d f_n` as a
+//! velocity, with the normal impulse `J_n` measured on the body, see
+//! [`velocity_pass`]) and restitution
 //! `Δv_n = −v_n + max(−e v̄_n, 0)`, `e = 0` when `|v̄_n| ≤ 2|g|h`; the change
 //! is applied as an impulse `Δv / w` along its direction.
 
@@ -48,6 +49,12 @@ pub(crate) struct BodyContact<R> {
     pub(crate) vn_bar: R,
     /// Accumulated normal multiplier of this substep.
     pub(crate) lambda_n: R,
+    /// Normal velocity of the body's centre of mass after integration,
+    /// before the solve (for the normal impulse of the friction bound).
+    pub(crate) vn_com: R,
+    /// This contact's share of the body's normal impulse over the substep,
+    /// N·s (computed at the start of the velocity pass).
+    pub(crate) jn: R,
     pub(crate) static_friction: R,
     pub(crate) dynamic_friction: R,
     pub(crate) restitution: R,
@@ -108,6 +115,8 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
                     d: d - radius,
                     vn_bar: vn,
                     lambda_n: R::ZERO,
+                    vn_com: n.dot(bodies.v[i]),
+                    jn: R::ZERO,
                     static_friction: col.static_friction.unwrap_or(config.static_friction),
                     dynamic_friction: col.dynamic_friction.unwrap_or(config.dynamic_friction),
                     restitution: if vn.abs() <= threshold { R::ZERO } else { e },
@@ -160,6 +169,9 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
         }
         // Static friction: undo the tangential slip of the point over the
         // substep if it is within the friction cone μ_s λ_n (as a distance).
+        // (Measuring the normal impulse on the body, as the velocity pass
+        // does, made resting on a slope worse: 44 mm of creep in 3 s instead
+        // of 7.6 mm with one iteration, 0.2 mm with four.)
         let i = c.body as usize;
         let n = c.normal;
         let r = bodies.q[i].mul_vec3(c.local);
@@ -179,14 +191,55 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
     }
 }
 
+/// Contact `k`'s share `λ_k / Σλ` of its body's normal impulse, over the
+/// body's contacts with the same normal (`None` if it did not push, or the
+/// body has infinite mass).
+fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: &Bodies<R, B>) -> Option<R> {
+    let c = &list[k];
+    if c.lambda_n <= R::ZERO || bodies.inv_mass[c.body as usize] == R::ZERO {
+        return None;
+    }
+    let mut group = R::ZERO;
+    for o in list {
+        if o.body == c.body && o.normal == c.normal && o.lambda_n > R::ZERO {
+            group += o.lambda_n;
+        }
+    }
+    if group > R::ZERO {
+        Some(c.lambda_n / group)
+    } else {
+        None
+    }
+}
+
 /// Dynamic friction and restitution after the velocity update.
+///
+/// The Coulomb bound needs the normal impulse each contact carried. The
+/// accumulated multipliers `λ_n` overstate it for a body on several contacts:
+/// with one Gauss-Seidel pass the corners of a box push against each other's
+/// tilt, and their `λ` sum to several times the impulse that actually stopped
+/// the body (measured: a box sliding down a 30° slope with μ = 0.2 accelerated
+/// at 0.44 m/s² instead of 3.2). So the body's normal impulse is taken from
+/// what happened to its centre of mass — `J = m (n·v − n·v̄)`, the normal
+/// velocity after the solve minus the one before — and shared among the
+/// body's contacts with the same normal in proportion to their `λ_n`.
+/// Each contact's tangential velocity change is then bounded by
+/// `μ_d J_i w_t` (`w_t` the generalised inverse mass along the slip).
 pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
-    contacts: &BodyContacts<R, K>,
+    contacts: &mut BodyContacts<R, K>,
     bodies: &mut Bodies<R, B>,
-    h: R,
+    _h: R,
 ) {
-    let inv_h = h.recip();
-    for c in contacts.list.iter() {
+    let list = &mut contacts.list[..];
+    for k in 0..list.len() {
+        let c = list[k];
+        let i = c.body as usize;
+        list[k].jn = match share_of(list, k, bodies) {
+            Some(share) => (c.normal.dot(bodies.v[i]) - c.vn_com).max(R::ZERO) / bodies.inv_mass[i] * share,
+            None => R::ZERO,
+        };
+    }
+    for c in list.iter() {
         if c.lambda_n <= R::ZERO {
             continue;
         }
@@ -199,8 +252,8 @@ pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
         let vt_len = vt.length();
         let mut dv = Vec3::ZERO;
         if vt_len > R::TINY {
-            let wn = positional_weight(bodies, Some(i), r, n);
-            let max = c.dynamic_friction * c.lambda_n * wn * inv_h;
+            let wt = positional_weight(bodies, Some(i), r, vt * vt_len.recip());
+            let max = c.dynamic_friction * c.jn * wt;
             dv -= vt * (max.min(vt_len) / vt_len);
         }
         let target = (-c.restitution * c.vn_bar).max(R::ZERO);
