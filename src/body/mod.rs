@@ -298,7 +298,9 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// Symplectic Euler over one substep `h` (PHYSICS.md §2):
     /// `v += h (g + f/m)`, `x += h v`,
     /// `ω += h I⁻¹(τ − ω × (I ω))` with the world inertia `I = R I_b Rᵀ`
-    /// (evaluated in body axes: `ω_b = Rᵀω`, `ω̇_b = I_b⁻¹(τ_b − ω_b × I_b ω_b)`),
+    /// (evaluated in body axes: `ω_b = Rᵀω`, `ω̇_b = I_b⁻¹(τ_b − ω_b × I_b ω_b)`;
+    /// the torque explicitly, the gyroscopic term by the implicit midpoint
+    /// rule of [`gyroscopic_step`], which keeps `|L|` and the kinetic energy),
     /// `q += h/2 [ω, 0] ⊗ q`, normalise. Stores `x_prev`, `q_prev`.
     ///
     /// A kinematic body with a target pose instead covers `1/remaining` of
@@ -342,9 +344,9 @@ impl<R: Real, const B: usize> Bodies<R, B> {
                 let wb = qc.mul_vec3(self.omega[i]);
                 let tb = qc.mul_vec3(self.torque[i]);
                 let inertia = Vec3::new(safe_recip(inv_i.x), safe_recip(inv_i.y), safe_recip(inv_i.z));
-                let gyro = wb.cross(wb.mul_elem(inertia));
-                let dwb = (tb - gyro).mul_elem(inv_i);
-                self.omega[i] += q.mul_vec3(dwb) * h;
+                let l = wb.mul_elem(inertia);
+                let dl = gyroscopic_step(l, inv_i, h) - l + tb * h;
+                self.omega[i] += q.mul_vec3(dl.mul_elem(inv_i));
             }
             let o = self.omega[i];
             let dq = Quat::from_xyzw(o.x, o.y, o.z, R::ZERO) * self.q[i];
@@ -537,6 +539,35 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
         stream.get(at).is_some_and(|f| f & ALIVE != 0)
     }
+}
+
+/// The body-frame angular momentum after one torque-free substep of
+/// Euler's equation `dL_b/dt = −ω_b × L_b` (`ω_b = I_b⁻¹ L_b`).
+///
+/// The notes' explicit step `L' = L − h ω × L` is a first-order rotation of
+/// `L` and lengthens it by `√(1 + h²|ω × L|²/|L|²)` every substep: a box
+/// precessing at 4 rad/s (h = 1/240 s) gained 17 % angular momentum and 13 %
+/// kinetic energy in 10 s (`tests/rigid.rs`, tilted spin). Instead we take
+/// the implicit midpoint rule, `L' = L − h ω_m × L_m` with
+/// `L_m = (L + L')/2`, which conserves both quadratic invariants `|L|²` and
+/// `2E = L·I⁻¹L` of the free rigid body exactly (Hairer, Lubich & Wanner,
+/// *Geometric Numerical Integration*, §IV.2 and §VII.5), solved by three
+/// fixed-point iterations (contraction `h|ω|`, so the residual is
+/// `O((h|ω|)⁴)`), and then restore `|L'| = |L|` exactly. A fixed iteration
+/// count and only `+ − × ÷ √` keep it deterministic. An axis of infinite
+/// inertia (`I⁻¹ = 0`, `L = 0` on it) takes no part.
+#[inline]
+fn gyroscopic_step<R: Real>(l: Vec3<R>, inv_i: Vec3<R>, h: R) -> Vec3<R> {
+    let mut next = l;
+    for _ in 0..3 {
+        let mid = (l + next) * R::HALF;
+        next = l - mid.mul_elem(inv_i).cross(mid) * h;
+    }
+    let (n0, n1) = (l.length(), next.length());
+    if n1 > R::TINY && n0 > R::TINY {
+        next *= n0 / n1;
+    }
+    next
 }
 
 /// `1/x`, or 0 for `x = 0` (an axis with infinite inertia has no gyroscopic

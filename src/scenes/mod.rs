@@ -5,6 +5,11 @@
 //! has a fixed frame count and a golden final hash per scalar.
 
 mod chain;
+pub mod rigid_capsule_chain;
+pub mod rigid_cloth_bar;
+pub mod rigid_door;
+pub mod rigid_drop;
+pub mod rigid_spin;
 
 use crate::error::Result;
 use crate::real::{Real, ScalarKind};
