@@ -367,22 +367,22 @@ fn box_on_slope(mu_s: f32, mu_d: f32, frames: usize) -> Vec<f32> {
 }
 
 #[test]
-#[ignore = "known failing (body contact friction): with μ_s = 0.7 the box creeps 6 cm in 3 s; with μ = 0.2 it \
-            slides at 2.07 m/s² instead of 3.21. See the comment in the test."]
+#[ignore = "known failing (body contact friction): with μ_s = 0.7 the box creeps 6.8 cm in 3 s; with μ = 0.2 \
+            it slides at 2.89 m/s² instead of 3.21 (−10 %). See the comment in the test."]
 fn box_on_a_30_degree_slope_sticks_with_high_friction_and_slides_at_the_coulomb_rate_with_low() {
     // μ_s = 0.7 > tan 30° = 0.577: over 3 s the box moves less than 1 mm.
     //
-    // Fails today (8 substeps; 32 substeps or 4 iterations change little):
+    // Fails on main at 24a517f (8 substeps), which already bounds dynamic
+    // friction by the measured normal impulse (before it: 2.07 m/s²):
     // - static friction is all-or-nothing per contact (`slip < μ_s λ_n w_n`),
     //   but each of the four corners holds only its share of λ_n while its
     //   slip is the whole body's, so no corner can hold the box alone;
     // - the velocity pass also removes *separating* normal velocity at each
     //   corner (`Δv_n = −v_n + …` for v_n > 0), which the Gauss-Seidel
-    //   overshoot of the corner corrections creates every substep; gravity
-    //   must then be re-balanced by extra λ_n, and dynamic friction, which
-    //   scales with λ_n, comes out 1.7× too strong. Removing only approaching
-    //   normal velocity gives 3.04 m/s² (−5 %) but then static friction never
-    //   engages (0.89 m/s after 1 s with μ_s = 0.7).
+    //   overshoot of the corner corrections creates every substep, so
+    //   gravity is re-balanced by extra λ_n (before 24a517f, removing only
+    //   approaching normal velocity gave 3.04 m/s² but static friction then
+    //   never engaged: 0.89 m/s after 1 s with μ_s = 0.7).
     let s = box_on_slope(0.7, 0.5, 180);
     let stuck = s.iter().fold(0.0f32, |m, &d| m.max(d.abs()));
     // μ = 0.2: it slides with a = g (sin θ − μ cos θ) = 3.206 m/s², measured
