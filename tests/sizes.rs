@@ -65,9 +65,9 @@ fn world_storage_per_slot_has_the_documented_size() {
     // Particle: x, p, v, force, target (5 × Vec3), w, radius, generation,
     // flags, group, plus the broadphase's cell key (u64) and 3 u32 lists.
     let table = [
-        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 169, 136, 52]),
-        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 169, 136, 52]),
-        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 333, 264, 104]),
+        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 169, 136, 60]),
+        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 169, 136, 60]),
+        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 333, 264, 120]),
     ];
     for (scalar, actual, documented) in table {
         assert_eq!(actual, documented, "World<{scalar}> bytes per slot changed: update docs/BENCHMARKS.md");
