@@ -41,7 +41,7 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
 /// `World::new` is a `const fn`, so a world can live in a `static` (wrapped
 /// in whatever cell your platform uses) with no allocation. Its size for
 /// `f32` is `464 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 × CONTACTS +
-/// 72 × COLLIDERS + 169 × BODIES + 136 × JOINTS + 52 × BODY_CONTACTS` bytes,
+/// 72 × COLLIDERS + 169 × BODIES + 136 × JOINTS + 60 × BODY_CONTACTS` bytes,
 /// up to alignment padding (`tests/sizes.rs`, `docs/BENCHMARKS.md`).
 #[derive(Clone, Debug)]
 pub struct World<
