@@ -1,0 +1,124 @@
+//! (b) A 32×32 cloth, 5 cm between neighbours, pinned at the two corners of
+//! one edge, falls onto a sphere, drapes over it and onto the floor plane.
+//!
+//! Constraints, in solve order: structural distances (the grid edges), shear
+//! distances (both diagonals of every cell), then isometric bending
+//! [Bergou 2006] across every interior edge of the triangulation (each cell
+//! split along its `(i, j)–(i+1, j+1)` diagonal). Particles have a 1 cm
+//! radius so they rest on the sphere and the plane; self-collision is off.
+//!
+//! Stack: [`ClothWorld<f32>`] is the largest scene world, 431 816 bytes
+//! (`core::mem::size_of::<ClothWorld<f32>>()`, printed by the harness's
+//! `sizes` command). [`super::run`] builds it in place: measured, running
+//! the cloth needs under 512 KiB of stack in a release build and under
+//! 1.5 MiB in a debug build (where `World::new` moves its parts).
+
+use crate::collision::{Collider, Shape};
+use crate::config::WorldConfig;
+use crate::constraint::{DistanceKind, Stiffness};
+use crate::error::Result;
+use crate::handle::ParticleHandle;
+use crate::math::Vec3;
+use crate::particle::ParticleDesc;
+use crate::real::Real;
+use crate::world::World;
+use heapless::Vec;
+
+use super::push;
+
+/// Particles along each side.
+pub const N: usize = 32;
+/// Frames of the canonical run (4 s at 60 Hz).
+pub const FRAMES: u32 = 240;
+/// Structural (grid-edge) distance constraints.
+const STRUCTURAL: usize = 2 * N * (N - 1);
+/// Shear distance constraints: both diagonals of every cell.
+const SHEAR: usize = 2 * (N - 1) * (N - 1);
+/// Bending constraints: one per interior edge of the triangulated grid
+/// (the cell diagonals, and the grid edges not on the border).
+const BENDING: usize = (N - 1) * (N - 1) + 2 * (N - 1) * (N - 2);
+/// Every constraint of the cloth.
+pub const CONSTRAINTS: usize = STRUCTURAL + SHEAR + BENDING;
+/// Contacts per substep: each particle touches at most the sphere and the
+/// floor.
+pub const CONTACTS: usize = 2 * N * N;
+
+/// The cloth's world type: 1024 particles, 6727 constraints, 2048 contacts,
+/// 2 colliders.
+pub type ClothWorld<R> = World<R, { N * N }, CONSTRAINTS, CONTACTS, 2>;
+
+/// The scene's world configuration.
+pub fn config<R: Real>() -> WorldConfig<R> {
+    WorldConfig { substeps: 8, iterations: 1, particle_collisions: false, ..WorldConfig::default() }
+}
+
+/// Fills the empty world `w` (made with [`config`]) with the scene.
+pub fn populate<R: Real>(w: &mut ClothWorld<R>) -> Result<()> {
+    // Floor at y = 0; a 30 cm sphere just behind the cloth's centre.
+    w.add_collider(Collider::new(Shape::Plane { normal: Vec3::new(R::ZERO, R::ONE, R::ZERO), offset: R::ZERO }))?;
+    w.add_collider(Collider::new(Shape::Sphere {
+        center: Vec3::new(R::ZERO, R::from_ratio(3, 10), R::from_ratio(3, 20)),
+        radius: R::from_ratio(3, 10),
+    }))?;
+
+    // The cloth lies flat at y = 0.8 m, centred on the y axis; particle
+    // (i, j) sits at x = (i − 15.5)·5 cm, z = (j − 15.5)·5 cm. The corners
+    // of the j = 0 edge are pinned.
+    let spacing = R::from_ratio(1, 20);
+    let half = R::from_ratio((N as i32 - 1) * 5, 200);
+    let y = R::from_ratio(4, 5);
+    let mut h: Vec<ParticleHandle, { N * N }> = Vec::new();
+    for j in 0..N {
+        for i in 0..N {
+            let x = Vec3::new(spacing * R::from_int(i as i32) - half, y, spacing * R::from_int(j as i32) - half);
+            let mut d = ParticleDesc::new(x).with_mass(R::from_ratio(1, 100)).with_radius(R::from_ratio(1, 100));
+            if j == 0 && (i == 0 || i == N - 1) {
+                d = d.fixed();
+            }
+            push(&mut h, w.add_particle(d)?)?;
+        }
+    }
+    let at = |i: usize, j: usize| h[j * N + i];
+
+    let rigid = Stiffness::RIGID;
+    // Structural: along x, then along z.
+    for j in 0..N {
+        for i in 0..N - 1 {
+            w.add_distance(at(i, j), at(i + 1, j), DistanceKind::Equal, rigid)?;
+        }
+    }
+    for j in 0..N - 1 {
+        for i in 0..N {
+            w.add_distance(at(i, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
+        }
+    }
+    // Shear: both diagonals of every cell.
+    for j in 0..N - 1 {
+        for i in 0..N - 1 {
+            w.add_distance(at(i, j), at(i + 1, j + 1), DistanceKind::Equal, rigid)?;
+            w.add_distance(at(i + 1, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
+        }
+    }
+    // Bending across every interior edge. Cell (i, j) is split into the
+    // triangles (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1).
+    let bend = Stiffness::Pbd(R::from_ratio(1, 20));
+    for j in 0..N - 1 {
+        for i in 0..N - 1 {
+            // The cell's diagonal, between its two triangles.
+            w.add_bending(at(i, j), at(i + 1, j + 1), at(i + 1, j), at(i, j + 1), bend)?;
+        }
+    }
+    for j in 1..N - 1 {
+        for i in 0..N - 1 {
+            // Grid edge along x between the cells (i, j−1) and (i, j).
+            w.add_bending(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j - 1), bend)?;
+        }
+    }
+    for j in 0..N - 1 {
+        for i in 1..N - 1 {
+            // Grid edge along z between the cells (i−1, j) and (i, j).
+            w.add_bending(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i - 1, j), bend)?;
+        }
+    }
+    Ok(())
+}
