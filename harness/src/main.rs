@@ -20,8 +20,8 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 /// Stack for the worker thread that runs the scenes: `scenes::run` builds
-/// each world on the stack, and the cloth world is ~0.5 MiB (twice that in a
-/// debug build); 64 MiB leaves ample room for larger capacities.
+/// each world on the stack, and the cloth world is ~0.5 MiB (up to 2 MiB of
+/// stack in a debug build); 64 MiB leaves ample room for larger capacities.
 const STACK: usize = 64 << 20;
 
 #[derive(Parser, Debug)]
@@ -317,20 +317,20 @@ fn dispatch(cli: Cli) -> Result<bool, String> {
     let out_dir = cli.out_dir.clone().unwrap_or_else(default_out_dir);
     let s = cli.scalar;
     match cli.command.unwrap_or(Command::Check) {
-        Command::Check => with_scalar!(s, check(s, &out_dir))?,
+        Command::Check => with_scalar!(s, check(s, &out_dir)),
         Command::Run { scene, frames } => {
             let sc = scene_arg(&scene)?;
-            with_scalar!(s, run_one(sc, frames.unwrap_or(sc.frames())))?
+            with_scalar!(s, run_one(sc, frames.unwrap_or(sc.frames())))
         }
         Command::Hashes { scene, every, frames } => {
             let sc = scene.as_deref().map(scene_arg).transpose()?;
-            with_scalar!(s, hashes(sc, every, frames))?
+            with_scalar!(s, hashes(sc, every, frames))
         }
         Command::Render { scene, frames, out } => {
             let sc = scene_arg(&scene)?;
-            with_scalar!(s, render_one(sc, frames.unwrap_or(sc.frames()), &out))?
+            with_scalar!(s, render_one(sc, frames.unwrap_or(sc.frames()), &out))
         }
-        Command::Goldens => with_scalar!(s, goldens())?,
+        Command::Goldens => with_scalar!(s, goldens()),
         Command::Sizes => sizes(),
         // Normally intercepted in `main` before clap parses; kept here so
         // `--help` lists them.

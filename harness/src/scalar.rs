@@ -7,9 +7,9 @@ use clap::ValueEnum;
 pub enum ScalarArg {
     /// IEEE-754 binary32 through libm.
     F32,
-    /// Q16.16 fixed point (not in the core yet).
+    /// Q16.16 fixed point (`smolpbd::Q16`).
     Q16,
-    /// Q32.32 fixed point (not in the core yet).
+    /// Q32.32 fixed point (`smolpbd::Q32`).
     Q32,
 }
 
@@ -24,16 +24,15 @@ impl ScalarArg {
     }
 }
 
-/// Calls `$f::<R>($args...)` with the Rust scalar type for `$scalar`, or
-/// evaluates to an `Err(String)` for a scalar the core does not have yet.
-/// To wire in a new scalar, replace its `Err` arm with a call like the f32
-/// one (e.g. `ScalarArg::Q16 => Ok($f::<smolpbd::Q16>($($args),*))`).
+/// Calls `$f::<R>($args...)` with the Rust scalar type for `$scalar`
+/// (a new scalar gets one more arm here and in [`ScalarArg`]).
 #[macro_export]
 macro_rules! with_scalar {
     ($scalar:expr, $f:ident ( $($args:expr),* )) => {
         match $scalar {
-            $crate::scalar::ScalarArg::F32 => Ok($f::<f32>($($args),*)),
-            other => Err(format!("scalar {} is not available in this build of smolpbd yet", other.label())),
+            $crate::scalar::ScalarArg::F32 => $f::<f32>($($args),*),
+            $crate::scalar::ScalarArg::Q16 => $f::<smolpbd::Q16>($($args),*),
+            $crate::scalar::ScalarArg::Q32 => $f::<smolpbd::Q32>($($args),*),
         }
     };
 }

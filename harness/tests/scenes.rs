@@ -1,6 +1,6 @@
 //! Contract tests of the canonical scenes. They run on a thread with a
 //! large stack because `scenes::run` builds each world on the stack (the
-//! cloth needs ~1.5 MiB in a debug build, close to a test thread's 2 MiB).
+//! cloth needs up to 2 MiB in a debug build, a test thread's default).
 
 use smolpbd::scenes::{self, Scene};
 

@@ -1,7 +1,7 @@
 //! (a) A hanging chain: 32 particles 0.1 m apart, pinned at the top end,
 //! released from a straight line at 45° below the horizontal.
 //!
-//! Stack: [`ChainWorld<f32>`] is 4 200 bytes.
+//! Stack: [`ChainWorld<f32>`] is 4 920 bytes.
 
 use crate::config::WorldConfig;
 use crate::constraint::{DistanceKind, Stiffness};

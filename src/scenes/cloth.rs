@@ -7,11 +7,11 @@
 //! split along its `(i, j)–(i+1, j+1)` diagonal). Particles have a 1 cm
 //! radius so they rest on the sphere and the plane; self-collision is off.
 //!
-//! Stack: [`ClothWorld<f32>`] is the largest scene world, 431 816 bytes
+//! Stack: [`ClothWorld<f32>`] is the largest scene world, 501 528 bytes
 //! (`core::mem::size_of::<ClothWorld<f32>>()`, printed by the harness's
 //! `sizes` command). [`super::run`] builds it in place: measured, running
-//! the cloth needs under 512 KiB of stack in a release build and under
-//! 1.5 MiB in a debug build (where `World::new` moves its parts).
+//! the cloth needs under 576 KiB of stack in a release build and under
+//! 2 MiB in a debug build (where `World::new` moves its parts).
 
 use crate::collision::{Collider, Shape};
 use crate::config::WorldConfig;

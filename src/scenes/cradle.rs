@@ -4,7 +4,7 @@
 //! (14.6 cm above the others), so the momentum should travel along the row
 //! and lift the last ball.
 //!
-//! Stack: [`CradleWorld<f32>`] is 1 576 bytes.
+//! Stack: [`CradleWorld<f32>`] is 2 216 bytes.
 
 use crate::config::WorldConfig;
 use crate::constraint::{DistanceKind, Stiffness};

@@ -10,8 +10,8 @@
 //! [`run`] builds the scene's world **on the stack** of the calling thread,
 //! in place (each scene module has a `config` and a `populate` that fills an
 //! empty world, so no `Result<World>` is moved around). Each scene's module
-//! says how large its world is; the cloth is the largest (~420 KiB for
-//! `f32`: under 512 KiB of stack in release, under 1.5 MiB in debug).
+//! says how large its world is; the cloth is the largest (~490 KiB for
+//! `f32`: under 576 KiB of stack in release, under 2 MiB in debug).
 
 mod chain;
 mod cloth;

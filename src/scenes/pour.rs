@@ -9,7 +9,7 @@
 //! perfect columns. 32 layers are poured over 96 frames, then the pile
 //! settles.
 //!
-//! Stack: [`PourWorld<f32>`] is 103 944 bytes
+//! Stack: [`PourWorld<f32>`] is 212 640 bytes
 //! (`core::mem::size_of::<PourWorld<f32>>()`, printed by the harness's
 //! `sizes` command).
 

@@ -1,5 +1,5 @@
 //! (d) A soft block of 4×4×4 cubic cells (10 cm each, 5×5×5 = 125
-//! particles) dropped on a plane, tilted so it lands on an edge.
+//! particles) dropped on a plane, tilted so that a corner lands first.
 //!
 //! Every cube is split into five tetrahedra: a central one on four
 //! alternate corners and one at each of the other four corners. The
@@ -10,7 +10,7 @@
 //! (k = 1/2), each tetrahedron a rigid volume constraint [PBD07 §4.4], so
 //! the block squashes on impact but keeps its volume and springs back.
 //!
-//! Stack: [`SoftBlockWorld<f32>`] is 52 944 bytes
+//! Stack: [`SoftBlockWorld<f32>`] is 58 584 bytes
 //! (`core::mem::size_of::<SoftBlockWorld<f32>>()`, printed by the harness's
 //! `sizes` command).
 
@@ -62,13 +62,14 @@ pub fn config<R: Real>() -> WorldConfig<R> {
 pub fn populate<R: Real>(w: &mut SoftBlockWorld<R>) -> Result<()> {
     w.add_collider(Collider::new(Shape::Plane { normal: Vec3::new(R::ZERO, R::ONE, R::ZERO), offset: R::ZERO }))?;
 
-    // The block's centre is 0.9 m up; it is turned 0.4 rad about z, then
-    // 0.3 rad about x, so that it falls onto an edge.
+    // The block's centre is 0.7 m up (its lowest corner 0.45 m); it is
+    // turned 0.2 rad about z, then 0.1 rad about x, so that a corner lands
+    // first and the block rocks onto its face.
     let cell = R::from_ratio(1, 10);
     let half = cell * R::from_int(CELLS as i32) * R::HALF;
-    let centre = Vec3::new(R::ZERO, R::from_ratio(9, 10), R::ZERO);
-    let turn = Quat::from_axis_angle(Vec3::new(R::ONE, R::ZERO, R::ZERO), R::from_ratio(3, 10)).normalize();
-    let tilt = Quat::from_axis_angle(Vec3::new(R::ZERO, R::ZERO, R::ONE), R::from_ratio(2, 5)).normalize();
+    let centre = Vec3::new(R::ZERO, R::from_ratio(7, 10), R::ZERO);
+    let turn = Quat::from_axis_angle(Vec3::new(R::ONE, R::ZERO, R::ZERO), R::from_ratio(1, 10)).normalize();
+    let tilt = Quat::from_axis_angle(Vec3::new(R::ZERO, R::ZERO, R::ONE), R::from_ratio(1, 5)).normalize();
     let mut h: Vec<ParticleHandle, PARTICLES> = Vec::new();
     for k in 0..SIDE {
         for j in 0..SIDE {
