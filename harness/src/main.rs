@@ -14,7 +14,7 @@ use clap::{Parser, Subcommand};
 use render::Snapshot;
 use scalar::ScalarArg;
 use smolpbd::scenes::{self, Scene, SceneView};
-use smolpbd::Real;
+use smolpbd::{Real, ScalarKind};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -281,7 +281,12 @@ fn render_one<R: Real>(scene: Scene, frames: u32, out: &Path) -> Result<bool, St
 }
 
 fn goldens<R: Real>() -> Result<bool, String> {
-    println!("    // Recorded with `cargo run --release -- goldens --scalar {:?}`.", R::KIND);
+    let label = match R::KIND {
+        ScalarKind::F32 => "f32",
+        ScalarKind::Q16_16 => "q16",
+        _ => "q32",
+    };
+    println!("    // Recorded with `cargo run --release -- goldens --scalar {label}`.");
     println!("    match (scene, scalar) {{");
     for &s in Scene::ALL {
         let h =

@@ -64,3 +64,22 @@ fn scene_names_round_trip() {
     }
     assert_eq!(Scene::from_name("no-such-scene"), None);
 }
+
+/// Every scene, run for its canonical frame count on f32, ends on its
+/// recorded golden hash (bit-exact; a missing golden fails too). The same
+/// hashes in debug and release is part of the determinism contract.
+#[test]
+fn every_scene_matches_its_f32_golden_hash() {
+    on_big_stack(|| {
+        for &scene in Scene::ALL {
+            let h = scenes::run::<f32>(scene, scene.frames(), &mut |_, _| {}).expect("scene runs");
+            let golden = scenes::golden(scene, smolpbd::ScalarKind::F32);
+            assert_eq!(
+                golden,
+                Some(h),
+                "{}: regenerate with `cargo run --release -- goldens` if intended",
+                scene.name()
+            );
+        }
+    });
+}

@@ -97,8 +97,17 @@ impl Scene {
 /// after an *intended* behaviour change, and say why in the commit message.
 #[must_use]
 pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
-    let _ = (scene, scalar);
-    None
+    // Recorded with `cargo run --release -- goldens --scalar f32` on main
+    // e60d496 (collisions, Q16/Q32 and these scenes landed); checked equal
+    // in a debug build. Fixed point has no goldens yet.
+    match (scene, scalar) {
+        (Scene::Chain, ScalarKind::F32) => Some(0x7c65_afc1_68a2_49e7),
+        (Scene::Cloth, ScalarKind::F32) => Some(0x7335_88d6_708f_68a7),
+        (Scene::Pour, ScalarKind::F32) => Some(0x4183_9a12_c97e_6766),
+        (Scene::SoftBlock, ScalarKind::F32) => Some(0xa1d6_0d74_d093_54e7),
+        (Scene::Cradle, ScalarKind::F32) => Some(0x543d_d68e_3de6_9d0e),
+        _ => None,
+    }
 }
 
 /// A read-only view of a scene's world between frames, for drawing and
