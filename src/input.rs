@@ -13,9 +13,12 @@
 //! `R::BYTES` each; a description is position, velocity, inverse mass,
 //! radius, group (`u8`).
 
+use crate::body::{BodyDesc, BodyShape};
+use crate::constraint::Stiffness;
 use crate::error::Result;
-use crate::handle::{ConstraintHandle, ParticleHandle};
-use crate::math::Vec3;
+use crate::handle::{BodyHandle, ConstraintHandle, JointHandle, ParticleHandle};
+use crate::joint::{Motor, SliderMotor};
+use crate::math::{Quat, Vec3};
 use crate::particle::ParticleDesc;
 use crate::real::Real;
 use crate::snapshot::{RestoreError, SnapshotError};
@@ -61,6 +64,43 @@ pub enum Input<R> {
     AddParticle(ParticleDesc<R>),
     /// [`World::remove_particle`]: removes a particle and its constraints.
     RemoveParticle(ParticleHandle),
+    /// [`World::apply_body_impulse`]: an impulse, N·s, at a world point.
+    BodyImpulse {
+        /// The body.
+        body: BodyHandle,
+        /// Impulse, N·s.
+        impulse: Vec3<R>,
+        /// Where it acts (world space), m.
+        point: Vec3<R>,
+    },
+    /// [`World::set_body_kinematic_target`]: the pose a kinematic body
+    /// reaches at the end of the next step.
+    BodyKinematicTarget {
+        /// The (infinite-mass) body.
+        body: BodyHandle,
+        /// Target position, m.
+        position: Vec3<R>,
+        /// Target orientation.
+        orientation: Quat<R>,
+    },
+    /// [`World::set_hinge_motor`]: a hinge's motor (angle or speed target).
+    HingeMotor {
+        /// The hinge joint.
+        joint: JointHandle,
+        /// The new motor.
+        motor: Motor<R>,
+    },
+    /// [`World::set_slider_motor`]: a prismatic joint's motor.
+    SliderMotor {
+        /// The prismatic joint.
+        joint: JointHandle,
+        /// The new motor.
+        motor: SliderMotor<R>,
+    },
+    /// [`World::add_body`]: spawns a rigid body (a prefab instance).
+    AddBody(BodyDesc<R>),
+    /// [`World::remove_body`]: removes a body and the joints that use it.
+    RemoveBody(BodyHandle),
 }
 
 /// What [`World::apply`] did.
@@ -77,6 +117,13 @@ pub enum Applied {
         /// Constraints removed with it.
         constraints: u32,
     },
+    /// A body was added, with this handle.
+    AddedBody(BodyHandle),
+    /// A body was removed, with this many joints.
+    RemovedBody {
+        /// Joints removed with it.
+        joints: u32,
+    },
 }
 
 const TAG_IMPULSE: u8 = 1;
@@ -85,6 +132,12 @@ const TAG_ATTACHMENT_TARGET: u8 = 3;
 const TAG_KINEMATIC_TARGET: u8 = 4;
 const TAG_ADD_PARTICLE: u8 = 5;
 const TAG_REMOVE_PARTICLE: u8 = 6;
+const TAG_BODY_IMPULSE: u8 = 7;
+const TAG_BODY_KINEMATIC_TARGET: u8 = 8;
+const TAG_HINGE_MOTOR: u8 = 9;
+const TAG_SLIDER_MOTOR: u8 = 10;
+const TAG_ADD_BODY: u8 = 11;
+const TAG_REMOVE_BODY: u8 = 12;
 
 /// A byte sink that writes into a slice and counts past its end.
 struct Sink<'a> {
@@ -107,9 +160,69 @@ fn put_handle<S: StateSink>(s: &mut S, index: u32, generation: u32) {
     s.put_u32(generation);
 }
 
+fn get_handle(r: &mut StateReader<'_>) -> core::result::Result<(u32, u32), RestoreError> {
+    Ok((r.get_u32()?, r.get_u32()?))
+}
+
+/// A stiffness: tag (`0` PBD, `1` XPBD compliance) and its value.
+fn put_stiffness<R: Real, S: StateSink>(s: &mut S, k: Stiffness<R>) {
+    match k {
+        Stiffness::Pbd(k) => {
+            s.put_u8(0);
+            s.put_real(k);
+        }
+        #[cfg(feature = "xpbd")]
+        Stiffness::Compliance(a) => {
+            s.put_u8(1);
+            s.put_real(a);
+        }
+    }
+}
+
+fn get_stiffness<R: Real>(r: &mut StateReader<'_>) -> core::result::Result<Stiffness<R>, RestoreError> {
+    match r.get_u8()? {
+        0 => Ok(Stiffness::Pbd(r.get_real()?)),
+        #[cfg(feature = "xpbd")]
+        1 => Ok(Stiffness::Compliance(r.get_real()?)),
+        _ => Err(RestoreError::InvalidTag),
+    }
+}
+
+/// A motor: tag (`0` off, `1` position target, `2` velocity), then its
+/// values (target and stiffness, or speed and limit). Hinge and slider
+/// motors have the same shape.
+fn put_motor<R: Real, S: StateSink>(s: &mut S, m: Option<(R, Stiffness<R>)>, v: Option<(R, R)>) {
+    match (m, v) {
+        (Some((target, k)), _) => {
+            s.put_u8(1);
+            s.put_real(target);
+            put_stiffness(s, k);
+        }
+        (None, Some((speed, limit))) => {
+            s.put_u8(2);
+            s.put_real(speed);
+            s.put_real(limit);
+        }
+        (None, None) => s.put_u8(0),
+    }
+}
+
+type MotorParts<R> = (Option<(R, Stiffness<R>)>, Option<(R, R)>);
+
+fn get_motor<R: Real>(r: &mut StateReader<'_>) -> core::result::Result<MotorParts<R>, RestoreError> {
+    match r.get_u8()? {
+        0 => Ok((None, None)),
+        1 => Ok((Some((r.get_real()?, get_stiffness(r)?)), None)),
+        2 => Ok((None, Some((r.get_real()?, r.get_real()?)))),
+        _ => Err(RestoreError::InvalidTag),
+    }
+}
+
 impl<R: Real> Input<R> {
-    /// The most bytes [`Input::encode`] writes (an `AddParticle`).
-    pub const MAX_ENCODED_BYTES: usize = 2 + 8 * R::BYTES;
+    /// The most bytes [`Input::encode`] writes (an `AddBody` with a cuboid:
+    /// tag, 17 reals of pose, velocities and inverse mass and inertia, shape
+    /// tag, 3 reals of half extents).
+    pub const MAX_ENCODED_BYTES: usize = 2 + 20 * R::BYTES;
 
     fn write<S: StateSink>(&self, s: &mut S) {
         match *self {
@@ -138,6 +251,65 @@ impl<R: Real> Input<R> {
             }
             Input::RemoveParticle(h) => {
                 s.put_u8(TAG_REMOVE_PARTICLE);
+                put_handle(s, h.index, h.generation);
+            }
+            Input::BodyImpulse { body: h, impulse, point } => {
+                s.put_u8(TAG_BODY_IMPULSE);
+                put_handle(s, h.index, h.generation);
+                s.put_vec3(impulse);
+                s.put_vec3(point);
+            }
+            Input::BodyKinematicTarget { body: h, position, orientation } => {
+                s.put_u8(TAG_BODY_KINEMATIC_TARGET);
+                put_handle(s, h.index, h.generation);
+                s.put_vec3(position);
+                s.put_quat(orientation);
+            }
+            Input::HingeMotor { joint: h, motor } => {
+                s.put_u8(TAG_HINGE_MOTOR);
+                put_handle(s, h.index, h.generation);
+                match motor {
+                    Motor::Off => put_motor::<R, S>(s, None, None),
+                    Motor::Angle { target, stiffness } => put_motor(s, Some((target, stiffness)), None),
+                    Motor::Velocity { speed, max_torque } => put_motor(s, None, Some((speed, max_torque))),
+                }
+            }
+            Input::SliderMotor { joint: h, motor } => {
+                s.put_u8(TAG_SLIDER_MOTOR);
+                put_handle(s, h.index, h.generation);
+                match motor {
+                    SliderMotor::Off => put_motor::<R, S>(s, None, None),
+                    SliderMotor::Position { target, stiffness } => put_motor(s, Some((target, stiffness)), None),
+                    SliderMotor::Velocity { speed, max_force } => put_motor(s, None, Some((speed, max_force))),
+                }
+            }
+            Input::AddBody(d) => {
+                s.put_u8(TAG_ADD_BODY);
+                s.put_vec3(d.position);
+                s.put_quat(d.orientation);
+                s.put_vec3(d.velocity);
+                s.put_vec3(d.angular_velocity);
+                s.put_real(d.inv_mass);
+                s.put_vec3(d.inv_inertia);
+                match d.shape {
+                    None => s.put_u8(0),
+                    Some(BodyShape::Sphere { radius }) => {
+                        s.put_u8(1);
+                        s.put_real(radius);
+                    }
+                    Some(BodyShape::Cuboid { half_extents }) => {
+                        s.put_u8(2);
+                        s.put_vec3(half_extents);
+                    }
+                    Some(BodyShape::Capsule { radius, half_height }) => {
+                        s.put_u8(3);
+                        s.put_real(radius);
+                        s.put_real(half_height);
+                    }
+                }
+            }
+            Input::RemoveBody(h) => {
+                s.put_u8(TAG_REMOVE_BODY);
                 put_handle(s, h.index, h.generation);
             }
         }
@@ -186,6 +358,65 @@ impl<R: Real> Input<R> {
             TAG_REMOVE_PARTICLE => {
                 Input::RemoveParticle(ParticleHandle { index: r.get_u32()?, generation: r.get_u32()? })
             }
+            TAG_BODY_IMPULSE => {
+                let (index, generation) = get_handle(&mut r)?;
+                Input::BodyImpulse {
+                    body: BodyHandle { index, generation },
+                    impulse: r.get_vec3()?,
+                    point: r.get_vec3()?,
+                }
+            }
+            TAG_BODY_KINEMATIC_TARGET => {
+                let (index, generation) = get_handle(&mut r)?;
+                let body = BodyHandle { index, generation };
+                Input::BodyKinematicTarget { body, position: r.get_vec3()?, orientation: r.get_quat()? }
+            }
+            TAG_HINGE_MOTOR => {
+                let (index, generation) = get_handle(&mut r)?;
+                let motor = match get_motor(&mut r)? {
+                    (Some((target, stiffness)), _) => Motor::Angle { target, stiffness },
+                    (None, Some((speed, max_torque))) => Motor::Velocity { speed, max_torque },
+                    (None, None) => Motor::Off,
+                };
+                Input::HingeMotor { joint: JointHandle { index, generation }, motor }
+            }
+            TAG_SLIDER_MOTOR => {
+                let (index, generation) = get_handle(&mut r)?;
+                let motor = match get_motor(&mut r)? {
+                    (Some((target, stiffness)), _) => SliderMotor::Position { target, stiffness },
+                    (None, Some((speed, max_force))) => SliderMotor::Velocity { speed, max_force },
+                    (None, None) => SliderMotor::Off,
+                };
+                Input::SliderMotor { joint: JointHandle { index, generation }, motor }
+            }
+            TAG_ADD_BODY => {
+                let position = r.get_vec3()?;
+                let orientation = r.get_quat()?;
+                let velocity = r.get_vec3()?;
+                let angular_velocity = r.get_vec3()?;
+                let inv_mass = r.get_real()?;
+                let inv_inertia = r.get_vec3()?;
+                let shape = match r.get_u8()? {
+                    0 => None,
+                    1 => Some(BodyShape::Sphere { radius: r.get_real()? }),
+                    2 => Some(BodyShape::Cuboid { half_extents: r.get_vec3()? }),
+                    3 => Some(BodyShape::Capsule { radius: r.get_real()?, half_height: r.get_real()? }),
+                    _ => return Err(RestoreError::InvalidTag),
+                };
+                Input::AddBody(BodyDesc {
+                    position,
+                    orientation,
+                    velocity,
+                    angular_velocity,
+                    inv_mass,
+                    inv_inertia,
+                    shape,
+                })
+            }
+            TAG_REMOVE_BODY => {
+                let (index, generation) = get_handle(&mut r)?;
+                Input::RemoveBody(BodyHandle { index, generation })
+            }
             _ => return Err(RestoreError::InvalidTag),
         };
         Ok((input, r.pos()))
@@ -217,6 +448,16 @@ impl<
             }
             Input::AddParticle(desc) => self.add_particle(desc).map(Applied::Added),
             Input::RemoveParticle(h) => self.remove_particle(h).map(|constraints| Applied::Removed { constraints }),
+            Input::BodyImpulse { body, impulse, point } => {
+                self.apply_body_impulse(body, impulse, point).map(|()| Applied::Done)
+            }
+            Input::BodyKinematicTarget { body, position, orientation } => {
+                self.set_body_kinematic_target(body, position, orientation).map(|()| Applied::Done)
+            }
+            Input::HingeMotor { joint, motor } => self.set_hinge_motor(joint, motor).map(|()| Applied::Done),
+            Input::SliderMotor { joint, motor } => self.set_slider_motor(joint, motor).map(|()| Applied::Done),
+            Input::AddBody(desc) => self.add_body(desc).map(Applied::AddedBody),
+            Input::RemoveBody(h) => self.remove_body(h).map(|joints| Applied::RemovedBody { joints }),
         }
     }
 }
@@ -228,10 +469,22 @@ mod tests {
     use crate::constraint::Stiffness;
     use crate::error::Error;
 
-    fn samples() -> [Input<f32>; 6] {
+    fn samples() -> [Input<f32>; 14] {
         let p = ParticleHandle { index: 3, generation: 0x0102_0304 };
         let c = ConstraintHandle { index: 7, generation: 9 };
+        let b = BodyHandle { index: 2, generation: 5 };
+        let j = JointHandle { index: 1, generation: 0 };
         let v = Vec3::new(1.5, -2.25, 1e-40); // a subnormal survives the round trip
+        let q = Quat { x: 0.0, y: 0.6, z: 0.0, w: 0.8 };
+        let body = BodyDesc {
+            position: v,
+            orientation: q,
+            velocity: -v,
+            angular_velocity: Vec3::new(0.0, 3.0, 0.0),
+            inv_mass: 0.5,
+            inv_inertia: Vec3::new(1.0, 2.0, 3.0),
+            shape: Some(BodyShape::Cuboid { half_extents: Vec3::new(0.1, 0.2, 0.3) }),
+        };
         [
             Input::Impulse { particle: p, impulse: v },
             Input::Force { particle: p, force: v },
@@ -239,14 +492,24 @@ mod tests {
             Input::KinematicTarget { particle: p, target: v },
             Input::AddParticle(ParticleDesc::new(v).with_velocity(-v).with_radius(0.5).with_group(16)),
             Input::RemoveParticle(p),
+            Input::BodyImpulse { body: b, impulse: v, point: -v },
+            Input::BodyKinematicTarget { body: b, position: v, orientation: q },
+            Input::HingeMotor { joint: j, motor: Motor::Angle { target: 0.5, stiffness: Stiffness::Pbd(0.25) } },
+            Input::HingeMotor { joint: j, motor: Motor::Off },
+            Input::SliderMotor { joint: j, motor: SliderMotor::Velocity { speed: -1.0, max_force: 20.0 } },
+            Input::AddBody(body),
+            Input::AddBody(BodyDesc { shape: Some(BodyShape::Capsule { radius: 0.1, half_height: 0.4 }), ..body }),
+            Input::RemoveBody(b),
         ]
     }
 
     #[test]
     fn every_input_kind_decodes_to_itself_and_takes_its_encoded_length() {
         // (input, encoded size for f32): tag + handle 8 + vector 12, or tag +
-        // 8 reals + group, or tag + handle.
-        let sizes = [21, 21, 21, 21, 34, 9];
+        // 8 reals + group, or tag + handle; bodies: tag + handle + 6 or 7
+        // reals; motors: tag + handle + motor tag + 2 reals (+ stiffness tag);
+        // a body: tag + 17 reals + shape tag + 3 (cuboid) or 2 (capsule) reals.
+        let sizes = [21, 21, 21, 21, 34, 9, 33, 37, 19, 10, 18, 82, 78, 9];
         for (input, want) in samples().into_iter().zip(sizes) {
             let mut buf = [0u8; Input::<f32>::MAX_ENCODED_BYTES + 3];
             let n = input.encode(&mut buf).unwrap();
@@ -268,7 +531,7 @@ mod tests {
             }
             assert_eq!(input.encode(&mut buf[..n - 1]), Err(SnapshotError::BufferTooSmall { needed: n }));
         }
-        for tag in [0u8, 7, 255] {
+        for tag in [0u8, 13, 255] {
             assert_eq!(Input::<f32>::decode(&[tag; 40]), Err(RestoreError::InvalidTag), "tag {tag}");
         }
         let p = ParticleHandle { index: 0, generation: 0 };
@@ -312,5 +575,43 @@ mod tests {
             assert_eq!(w.state_hash(), before, "{i:?}");
         }
         assert_eq!(w.apply(&Input::RemoveParticle(a)), Ok(Applied::Removed { constraints: 1 }));
+    }
+
+    #[test]
+    fn body_and_motor_inputs_reach_the_body_api() {
+        use crate::body::api::{JointDesc, JointKind};
+        use crate::body::MassProperties;
+        use crate::joint::Frame;
+        let mut w: World<f32, 1, 1, 1, 1, 4, 2, 4> = World::new(WorldConfig::default());
+        let ball = BodyDesc::dynamic(Vec3::ZERO, MassProperties::sphere(0.5, 1000.0).unwrap());
+        let Ok(Applied::AddedBody(dynamic)) = w.apply(&Input::AddBody(ball)) else { panic!("add body") };
+        let Ok(Applied::AddedBody(kinematic)) = w.apply(&Input::AddBody(BodyDesc::fixed(Vec3::Y))) else {
+            panic!("add body")
+        };
+        let hinge = JointKind::Hinge { limits: None, motor: Motor::Off };
+        let joint = JointDesc::new(hinge, Some(dynamic), Frame::at(Vec3::ZERO), None, Frame::at(Vec3::ZERO));
+        let joint = w.add_joint(joint).unwrap();
+        let motor = Motor::Velocity { speed: 1.0, max_torque: 5.0 };
+        let ok = [
+            Input::BodyImpulse { body: dynamic, impulse: Vec3::X, point: Vec3::ZERO },
+            Input::BodyKinematicTarget { body: kinematic, position: Vec3::Z, orientation: Quat::IDENTITY },
+            Input::HingeMotor { joint, motor },
+        ];
+        for i in ok {
+            assert_eq!(w.apply(&i), Ok(Applied::Done), "{i:?}");
+        }
+        let before = w.state_hash();
+        let bad: [(Input<f32>, Error); 2] = [
+            (Input::SliderMotor { joint, motor: SliderMotor::Off }, Error::WrongKind),
+            (
+                Input::BodyKinematicTarget { body: dynamic, position: Vec3::Z, orientation: Quat::IDENTITY },
+                Error::WrongKind,
+            ),
+        ];
+        for (i, e) in bad {
+            assert_eq!(w.apply(&i), Err(e), "{i:?}");
+            assert_eq!(w.state_hash(), before, "{i:?}");
+        }
+        assert_eq!(w.apply(&Input::RemoveBody(dynamic)), Ok(Applied::RemovedBody { joints: 1 }));
     }
 }
