@@ -9,8 +9,10 @@ use smolpbd::{
     World, WorldConfig, Q16, Q32,
 };
 
-/// Steps compared after a restore (the 600).
-const STEPS: usize = 600;
+/// Steps compared after a restore: the 600 in release; 60 in debug,
+/// where the large scenes (1024-particle cloth, 512-particle pour) in three
+/// scalars would take many minutes. CI runs both profiles.
+const STEPS: usize = if cfg!(debug_assertions) { 60 } else { 600 };
 
 fn snap<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(w: &World<R, P, C, K, S>) -> Vec<u8> {
     let mut buf = vec![0u8; World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES];
@@ -34,29 +36,35 @@ fn restored_copy<R: Real, const P: usize, const C: usize, const K: usize, const 
     copy
 }
 
-/// Steps `original` for `STEPS` steps; a copy restored from its snapshot at
-/// step 0 and another restored at step `STEPS / 2` (mid-motion: velocities,
-/// contacts) step alongside, and their hash must equal the original's after
-/// every step.
+/// Steps `original` for `STEPS` steps, recording its hash after each; then
+/// a copy restored from its snapshot at step 0 must reproduce every hash,
+/// and the same copy restored from the snapshot taken at step `STEPS / 2`
+/// (mid-motion: velocities, contacts) must reproduce the second half.
 fn check_round_trip_and_continuation<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
     original: &mut World<R, P, C, K, S>,
     what: &str,
 ) {
-    let mut early = restored_copy(original, &format!("{what} @0"));
-    let mut late = None;
+    let mut copy = restored_copy(original, &format!("{what} @0"));
+    let at_start = snap(original);
+    let mut hashes = Vec::with_capacity(STEPS);
+    let mut mid = Vec::new();
     for step in 1..=STEPS {
-        if step == STEPS / 2 {
-            late = Some(restored_copy(original, &format!("{what} @{}", step - 1)));
+        if step == STEPS / 2 + 1 {
+            mid = snap(original);
         }
         original.step().unwrap();
-        early.step().unwrap();
-        assert_eq!(early.state_hash(), original.state_hash(), "{what}: copy from step 0 diverged at step {step}");
-        if let Some(late) = late.as_mut() {
-            late.step().unwrap();
-            assert_eq!(late.state_hash(), original.state_hash(), "{what}: copy from mid-run diverged at step {step}");
-        }
+        hashes.push(original.state_hash());
     }
-    assert_eq!(snap(&early), snap(original), "{what}: final snapshots differ");
+    let last = snap(original);
+    for (from, bytes) in [(0, &at_start), (STEPS / 2, &mid)] {
+        copy.restore(bytes).unwrap();
+        assert_eq!(snap(&copy), *bytes, "{what} @{from}: restored world re-serialises to different bytes");
+        for (step, &want) in hashes.iter().enumerate().skip(from) {
+            copy.step().unwrap();
+            assert_eq!(copy.state_hash(), want, "{what}: copy restored at step {from} diverged at step {}", step + 1);
+        }
+        assert_eq!(snap(&copy), last, "{what} @{from}: final snapshots differ");
+    }
 }
 
 struct RoundTrip(Scene);
