@@ -367,28 +367,24 @@ fn box_on_slope(mu_s: f32, mu_d: f32, frames: usize) -> Vec<f32> {
 }
 
 #[test]
-#[ignore = "known failing (body contact friction): with μ_s = 0.7 the box creeps 6.8 cm in 3 s; with μ = 0.2 \
-            it slides at 2.89 m/s² instead of 3.21 (−10 %). See the comment in the test."]
 fn box_on_a_30_degree_slope_sticks_with_high_friction_and_slides_at_the_coulomb_rate_with_low() {
-    // μ_s = 0.7 > tan 30° = 0.577: over 3 s the box moves less than 1 mm.
+    // μ_s = 0.7 > tan 30° = 0.577: over 3 s the box moves less than 1 mm
+    // (measured 2.9e-5 m at 8 substeps × 1 iteration).
     //
-    // Fails on main at 24a517f (8 substeps), which already bounds dynamic
-    // friction by the measured normal impulse (before it: 2.07 m/s²):
-    // - static friction is all-or-nothing per contact (`slip < μ_s λ_n w_n`),
-    //   but each of the four corners holds only its share of λ_n while its
-    //   slip is the whole body's, so no corner can hold the box alone;
-    // - the velocity pass also removes *separating* normal velocity at each
-    //   corner (`Δv_n = −v_n + …` for v_n > 0), which the Gauss-Seidel
-    //   overshoot of the corner corrections creates every substep, so
-    //   gravity is re-balanced by extra λ_n (before 24a517f, removing only
-    //   approaching normal velocity gave 3.04 m/s² but static friction then
-    //   never engaged: 0.89 m/s after 1 s with μ_s = 0.7).
+    // History: failed before static friction was solved per manifold (the
+    // body's contacts with one collider together, at their λ-weighted mean
+    // point with their summed λ_n): each corner holds only its share of λ_n
+    // but sees the whole body's slip, so no corner could hold the box alone
+    // (crept 6.8 cm in 3 s); and before the velocity pass settled every
+    // normal velocity before measuring the normal impulse for dynamic
+    // friction (the corners' Gauss-Seidel overshoot counted as impulse:
+    // 2.89 m/s² instead of 3.21).
     let s = box_on_slope(0.7, 0.5, 180);
     let stuck = s.iter().fold(0.0f32, |m, &d| m.max(d.abs()));
     // μ = 0.2: it slides with a = g (sin θ − μ cos θ) = 3.206 m/s², measured
     // from the displacement between 0.5 s and 1.5 s as a least-squares fit of
     // s = s₀ + v₀ t + a t²/2 (here a = 2 × the quadratic coefficient
-    // through three points), within 5 % (issue 3).
+    // through three points), within 5 % (issue 3). Measured 3.198 m/s².
     let s = box_on_slope(0.2, 0.2, 90);
     let t = |f: usize| (f + 1) as f32 / 60.0;
     let (f0, f1, f2) = (29, 59, 89);
@@ -804,4 +800,61 @@ fn cloth_pinned_to_a_swinging_bar_stays_attached_and_the_hinge_keeps_its_axis() 
     assert!(worst_pin < 1e-2, "a pin opened by {worst_pin} m (tolerance 1 cm)");
     assert!(worst_axis < 1e-3, "bar axis off by {worst_axis} rad (tolerance 1e-3)");
     assert!(crossed, "the bar never swung through the vertical");
+}
+
+#[test]
+fn box_sliding_on_level_ground_stops_within_the_coulomb_distance() {
+    // A 0.4 m box on level ground (μ_d = 0.4) launched at 3 m/s along x
+    // decelerates at μ_d g = 3.92 m/s² (static μ_s = 0.5 holds it once it
+    // stops): it stops after v²/(2 μ_d g) = 1.147 m, within 5 %, and does not
+    // move afterwards (less than 1 mm over the last second). Measured 1.149 m.
+    let mut w = ground(Vec3::Y, 0.5, 0.4);
+    let b = w
+        .add_body(
+            BodyDesc::cuboid(Vec3::new(0.0, 0.2, 0.0), Vec3::splat(0.2), 500.0)
+                .unwrap()
+                .with_velocity(Vec3::new(3.0, 0.0, 0.0)),
+        )
+        .unwrap();
+    let mut xs = Vec::new();
+    for _ in 0..180 {
+        w.step().unwrap();
+        xs.push(w.body_position(b).unwrap().x);
+    }
+    let want = 9.0 / (2.0 * 0.4 * 9.81);
+    let end = xs[179];
+    let late = (xs[179] - xs[119]).abs();
+    eprintln!("sliding box: stopped at {end} m (want {want}), moved {late:.2e} m in the last second");
+    assert!((end - want).abs() < 0.05 * want, "stopping distance {end} m, want {want} ± 5 %");
+    assert!(late < 1e-3, "box still moving after it stopped: {late} m in 1 s (tolerance 1 mm)");
+}
+
+#[test]
+fn box_spinning_on_level_ground_is_stopped_by_friction() {
+    // A 0.4 m box resting on level ground (μ_d = 0.4) spun at 5 rad/s about
+    // the vertical. Friction at its four bottom corners (a quarter of m g
+    // each, at a√2 from the axis) gives the torque μ_d m g a√2 and, with
+    // I = (2/3) m a², the deceleration 1.5√2 μ_d g / a = 41.6 rad/s²: it
+    // stops after 0.12 s. Checked: after 0.5 s its spin is below 0.01 rad/s,
+    // and the spin after 0.05 s is 5 − 41.6·0.05 = 2.92 rad/s within 5 %
+    // (measured 2.912).
+    let mut w = ground(Vec3::Y, 0.5, 0.4);
+    let b = w
+        .add_body(
+            BodyDesc::cuboid(Vec3::new(0.0, 0.2, 0.0), Vec3::splat(0.2), 500.0)
+                .unwrap()
+                .with_angular_velocity(Vec3::new(0.0, 5.0, 0.0)),
+        )
+        .unwrap();
+    let mut spins = Vec::new();
+    for _ in 0..30 {
+        w.step().unwrap();
+        spins.push(w.body_angular_velocity(b).unwrap().y);
+    }
+    let early = spins[2];
+    let want = 5.0 - 1.5 * 2f32.sqrt() * 0.4 * 9.81 / 0.2 * 0.05;
+    let end = w.body_angular_velocity(b).unwrap().length();
+    eprintln!("spinning box: {early} rad/s after 0.05 s (want {want}), {end:.2e} rad/s after 0.5 s");
+    assert!((early - want).abs() < 0.05 * want, "spin after 0.05 s {early} rad/s, want {want} ± 5 %");
+    assert!(end < 1e-2, "box still spinning at {end} rad/s after 0.5 s");
 }

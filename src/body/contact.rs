@@ -11,16 +11,18 @@
 //!
 //! Projection: `C = n·p − d ≥ 0` by a positional correction at the contact
 //! point with the generalised inverse mass `1/m + (r×n)ᵀI⁻¹(r×n)`; the
-//! multipliers are accumulated into `λ_n`. Static friction: if the contact
-//! point's tangential motion over the substep is below `μ_s λ_n w_n` (as a
-//! distance), it is undone (the point sticks).
+//! multipliers are accumulated into `λ_n`. Static friction, after all the
+//! normal pushes, per manifold (a body's pushing contacts with one
+//! collider): if undoing the tangential slip of the manifold's mean point
+//! over the substep takes a multiplier within `μ_s Σλ_n`, it is undone (the
+//! body sticks) [RIGID §3.5].
 //!
-//! Velocity pass: at the contact point `v_p = v + ω × r`, dynamic friction
-//! `Δv = −v_t/|v_t| min(μ_d J_n w_t, |v_t|)` (PHYSICS.md's `h μ_d f_n` as a
-//! velocity, with the normal impulse `J_n` measured on the body, see
-//! [`velocity_pass`]) and restitution
-//! `Δv_n = −v_n + max(−e v̄_n, 0)`, `e = 0` when `|v̄_n| ≤ 2|g|h`; the change
-//! is applied as an impulse `Δv / w` along its direction.
+//! Velocity pass: first every contact that pushed gets its normal velocity
+//! `Δv_n = −v_n + max(−e v̄_n, 0)` (`e = 0` when `|v̄_n| ≤ 2|g|h`) as an
+//! impulse along `n`; then at each contact point `v_p = v + ω × r`, dynamic
+//! friction `Δv_t = −v_t/|v_t| min(μ_d J_n w_t, |v_t|)` (PHYSICS.md's
+//! `h μ_d f_n` as a velocity, with the normal impulse `J_n` measured on the
+//! body, see [`velocity_pass`]) as an impulse `Δv_t / w_t` along `v_t`.
 
 use super::correction::{self, positional_weight};
 use super::Bodies;
@@ -34,7 +36,7 @@ use crate::real::Real;
 use crate::stats::StepStats;
 use heapless::Vec;
 
-/// One body–collider contact (76 bytes for `f32`).
+/// One body–collider contact (60 bytes for `f32`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct BodyContact<R> {
     pub(crate) body: u32,
@@ -133,7 +135,7 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
 
 /// One Gauss-Seidel pass over the body contacts (rigid: `k = 1`): first the
 /// normal corrections of every contact, then the static friction of every
-/// contact that pushed.
+/// manifold (see [`stick`]).
 ///
 /// Why two sweeps: a box resting on four corners gets its normal pushes one
 /// corner at a time, and each push tilts it a little; undoing a corner's
@@ -163,32 +165,74 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
             None => stats.degenerate_skipped += 1,
         }
     }
-    for c in contacts.list.iter() {
-        if c.lambda_n <= R::ZERO {
-            continue;
-        }
-        // Static friction: undo the tangential slip of the point over the
-        // substep if it is within the friction cone μ_s λ_n (as a distance).
-        // (Measuring the normal impulse on the body, as the velocity pass
-        // does, made resting on a slope worse: 44 mm of creep in 3 s instead
-        // of 7.6 mm with one iteration, 0.2 mm with four.)
-        let i = c.body as usize;
-        let n = c.normal;
-        let r = bodies.q[i].mul_vec3(c.local);
-        let p = bodies.x[i] + r;
-        let p_prev = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(c.local);
-        let dp = p - p_prev;
-        let dt = dp - n * n.dot(dp);
-        let slip = dt.length();
-        if slip <= R::TINY {
-            continue;
-        }
-        let t = dt * slip.recip();
-        let wn = positional_weight(bodies, Some(i), r, n);
-        if slip < c.static_friction * c.lambda_n * wn {
-            let _ = correction::positional(bodies, &mut solve, R::ZERO, Some(i), None, r, Vec3::ZERO, t, slip);
+    let list = &contacts.list[..];
+    for k in 0..list.len() {
+        if let Some(m) = manifold(list, k) {
+            if !stick(bodies, &mut solve, &m, list[k].static_friction) {
+                stats.degenerate_skipped += 1;
+            }
         }
     }
+}
+
+/// A body's pushing contacts against one collider (the same normal), as one
+/// contact at their `λ`-weighted mean point carrying their summed `λ_n`.
+struct Manifold<R> {
+    body: usize,
+    normal: Vec3<R>,
+    /// Mean contact point, body coordinates.
+    local: Vec3<R>,
+    lambda_n: R,
+}
+
+/// The manifold whose first pushing contact is `k` (`None` if `k` did not
+/// push, or an earlier contact of the same body and normal did). A body's
+/// contacts are contiguous in the list (generation is in body order).
+fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
+    let c = &list[k];
+    if c.lambda_n <= R::ZERO {
+        return None;
+    }
+    let same = |o: &BodyContact<R>| o.body == c.body && o.normal == c.normal && o.lambda_n > R::ZERO;
+    if list[..k].iter().rev().take_while(|o| o.body == c.body).any(same) {
+        return None;
+    }
+    let members = || list[k..].iter().take_while(|o| o.body == c.body).filter(|o| same(o));
+    let sum = members().fold(R::ZERO, |s, o| s + o.lambda_n);
+    // Weights λ_k/Σλ ≤ 1 rather than `Σ λ_k p_k / Σλ`: in Q16.16 the
+    // reciprocal of a tiny Σλ saturates.
+    let local = members().fold(Vec3::ZERO, |m, o| m + o.local * (o.lambda_n / sum));
+    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum })
+}
+
+/// Static friction of one manifold [RIGID §3.5]: the tangential slip `Δp_t`
+/// of its point over the substep is undone if the multiplier that takes,
+/// `|Δp_t| / w_t`, is within the cone `μ_s λ_n`.
+///
+/// Why per manifold and not per contact: each corner of a box on a slope
+/// carries a quarter of the normal multiplier but sees the whole body's
+/// slip, so no corner alone could hold it and the box crept (6.8 cm in 3 s
+/// at μ_s = 0.7 on 30°); the body's contacts with one collider hold it
+/// together, with their summed `λ_n`, at their mean point.
+/// Returns `false` if the correction was degenerate (and skipped).
+fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R) -> bool {
+    let i = m.body;
+    let n = m.normal;
+    let r = bodies.q[i].mul_vec3(m.local);
+    let p = bodies.x[i] + r;
+    let p_prev = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(m.local);
+    let dp = p - p_prev;
+    let dt = dp - n * n.dot(dp);
+    let slip = dt.length();
+    if slip <= R::TINY {
+        return true;
+    }
+    let t = dt * slip.recip();
+    let wt = positional_weight(bodies, Some(i), r, t);
+    if slip >= mu_s * m.lambda_n * wt {
+        return true;
+    }
+    correction::positional(bodies, solve, R::ZERO, Some(i), None, r, Vec3::ZERO, t, slip).is_some()
 }
 
 /// Contact `k`'s share `λ_k / Σλ` of its body's normal impulse, over the
@@ -212,7 +256,7 @@ fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: 
     }
 }
 
-/// Dynamic friction and restitution after the velocity update.
+/// Restitution, then dynamic friction, after the velocity update.
 ///
 /// The Coulomb bound needs the normal impulse each contact carried. The
 /// accumulated multipliers `λ_n` overstate it for a body on several contacts:
@@ -221,16 +265,38 @@ fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: 
 /// the body (measured: a box sliding down a 30° slope with μ = 0.2 accelerated
 /// at 0.44 m/s² instead of 3.2). So the body's normal impulse is taken from
 /// what happened to its centre of mass — `J = m (n·v − n·v̄)`, the normal
-/// velocity after the solve minus the one before — and shared among the
-/// body's contacts with the same normal in proportion to their `λ_n`.
-/// Each contact's tangential velocity change is then bounded by
-/// `μ_d J_i w_t` (`w_t` the generalised inverse mass along the slip).
+/// velocity after the solve *and the normal velocity sweep* minus the one
+/// before the solve — and shared among the body's contacts with the same
+/// normal in proportion to their `λ_n`. Measuring before the normal sweep
+/// counted the positional overshoot (separating velocity that the sweep then
+/// removes) as impulse: 2.89 m/s² instead of 3.21; now 3.198. Each contact's
+/// tangential velocity change is then bounded by `μ_d J_i w_t` (`w_t` the
+/// generalised inverse mass along the slip); friction is a separate impulse
+/// along `v_t`, so the coupling of `w` between `n` and `t` does not scale it.
 pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
     contacts: &mut BodyContacts<R, K>,
     bodies: &mut Bodies<R, B>,
     _h: R,
 ) {
     let list = &mut contacts.list[..];
+    // Normal velocities (restitution, or stop) first, at every contact that pushed.
+    for c in list.iter() {
+        if c.lambda_n <= R::ZERO {
+            continue;
+        }
+        let i = c.body as usize;
+        let r = bodies.q[i].mul_vec3(c.local);
+        let n = c.normal;
+        let vn = n.dot(bodies.v[i] + bodies.omega[i].cross(r));
+        let target = (-c.restitution * c.vn_bar).max(R::ZERO);
+        let dvn = target - vn;
+        let w = positional_weight(bodies, Some(i), r, n);
+        if dvn.abs() <= R::TINY || w <= R::TINY {
+            continue;
+        }
+        correction::velocity_impulse(bodies, Some(i), None, r, Vec3::ZERO, n * (dvn / w));
+    }
+    // The normal impulse each contact carried, now that the normal velocity is final.
     for k in 0..list.len() {
         let c = list[k];
         let i = c.body as usize;
@@ -240,33 +306,24 @@ pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
         };
     }
     for c in list.iter() {
-        if c.lambda_n <= R::ZERO {
+        if c.jn <= R::ZERO {
             continue;
         }
         let i = c.body as usize;
         let r = bodies.q[i].mul_vec3(c.local);
         let n = c.normal;
         let v = bodies.v[i] + bodies.omega[i].cross(r);
-        let vn = n.dot(v);
-        let vt = v - n * vn;
+        let vt = v - n * n.dot(v);
         let vt_len = vt.length();
-        let mut dv = Vec3::ZERO;
-        if vt_len > R::TINY {
-            let wt = positional_weight(bodies, Some(i), r, vt * vt_len.recip());
-            let max = c.dynamic_friction * c.jn * wt;
-            dv -= vt * (max.min(vt_len) / vt_len);
-        }
-        let target = (-c.restitution * c.vn_bar).max(R::ZERO);
-        dv += n * (target - vn);
-        let len = dv.length();
-        if len <= R::TINY {
+        if vt_len <= R::TINY {
             continue;
         }
-        let dir = dv * len.recip();
-        let w = positional_weight(bodies, Some(i), r, dir);
-        if w <= R::TINY {
+        let t = vt * vt_len.recip();
+        let wt = positional_weight(bodies, Some(i), r, t);
+        if wt <= R::TINY {
             continue;
         }
-        correction::velocity_impulse(bodies, Some(i), None, r, Vec3::ZERO, dir * (len / w));
+        let dv = (c.dynamic_friction * c.jn * wt).min(vt_len);
+        correction::velocity_impulse(bodies, Some(i), None, r, Vec3::ZERO, t * -(dv / wt));
     }
 }
