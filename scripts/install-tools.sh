@@ -5,7 +5,8 @@
 #   rustup targets  thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
 #                   riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu
 #   rustup          llvm-tools (llvm-size for the footprint check)
-#   apt             qemu-user (qemu-aarch64), gcc-aarch64-linux-gnu (linker + sysroot)
+#   apt             qemu-user (qemu-aarch64), gcc-aarch64-linux-gnu (linker + sysroot); nodejs
+#                   and python3 only if the machine has no node / python3
 #   .tools/qemu     qemu-system-arm and qemu-system-riscv32, unpacked from Debian's .debs
 #
 # Why .tools/qemu: Debian 12's qemu-system-{arm,misc} (7.2) cannot be installed next to the
@@ -47,6 +48,8 @@ else step "rustup llvm-tools present"; fi
 apt_updated=0
 apt_update() { if ((apt_updated == 0)); then step "apt-get update"; quiet apt-get update; apt_updated=1; fi; }
 need=()
+command -v node >/dev/null || APT_PKGS+=(nodejs)
+command -v python3 >/dev/null || APT_PKGS+=(python3)
 for p in "${APT_PKGS[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || need+=("$p"); done
 if ((${#need[@]})); then
     apt_update
@@ -84,5 +87,6 @@ check aarch64-linux-gnu-gcc aarch64-linux-gnu-gcc --version
 "$ROOT/scripts/qemu-system-arm" -machine help | grep -q '^mps2-an386 ' || { echo "install-tools: qemu-system-arm lacks mps2-an386" >&2; exit 1; }
 "$ROOT/scripts/qemu-system-arm" -machine help | grep -q '^mps2-an385 ' || { echo "install-tools: qemu-system-arm lacks mps2-an385" >&2; exit 1; }
 "$ROOT/scripts/qemu-system-riscv32" -machine help | grep -q '^virt ' || { echo "install-tools: qemu-system-riscv32 lacks virt" >&2; exit 1; }
-command -v node >/dev/null || echo "install-tools: warning: node not found (needed for the wasm32 run)" >&2
+check node node --version
+check python3 python3 --version
 step "ok: $("$ROOT/scripts/qemu-system-arm" --version | head -1); $(qemu-aarch64 --version | head -1)"

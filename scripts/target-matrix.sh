@@ -8,11 +8,24 @@
 # usage: scripts/target-matrix.sh [options]
 #   --targets LIST      comma-separated subset of: x86_64,aarch64,wasm32,cortex-m4f,cortex-m0,riscv32
 #                       (default: all; x86_64 is always run, it is the reference)
-#   --profile P         release (default), dev, or both (dev = debug assertions + overflow checks)
+#   --profile P         release (default), dev, small, both (release + dev) or all (release, dev,
+#                       small). dev = debug assertions + overflow checks (the firmware crates build
+#                       dev at opt-level 1: opt-level 0 is far too slow under qemu); small =
+#                       opt-level "z" + LTO, host targets only (x86_64, aarch64; the firmware's
+#                       release profile already is opt-level "s" + LTO). Every column of every
+#                       profile is compared with x86_64 release (when it runs).
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
+#   --self-test         only check the check: build the x86_64 runner a second time with the
+#                       chain's gravity one ulp stronger (feature perturb-gravity), and patch one
+#                       mid-run hash line of a correct run; the comparison must report each as a
+#                       mismatch (exit status 0 when it does, 1 when it does not)
 #   --timeout SECS      per run (default 900)
 #   -h, --help          this text
+#
+# Columns: the six targets, plus cortex-m4f-cc in release: the Cortex-M4F firmware restricted to
+# the chain and the cloth in f32 (feature chain-cloth), whose flash (text + data) must stay within
+# 48 KiB (FLASH_BUDGET below).
 #
 # Needs (scripts/install-tools.sh installs all of it, as root, on Debian 12):
 #   x86_64      the host toolchain
@@ -22,29 +35,35 @@
 #   cortex-m4f  rustup target thumbv7em-none-eabihf; qemu-system-arm (mps2-an386) in .tools/qemu
 #   cortex-m0   rustup target thumbv6m-none-eabi; qemu-system-arm (mps2-an385) in .tools/qemu
 #   riscv32     rustup target riscv32imac-unknown-none-elf; qemu-system-riscv32 (virt) in .tools/qemu
-#   footprint   rustup component llvm-tools (llvm-size)
-# Output of each run: out/targets/<target>.<profile>.txt (line format: firmware/README.md).
+#   footprint   rustup component llvm-tools (llvm-size, llvm-objdump); python3
+# Output of each run: out/targets/<column>.<profile>.txt (line format: firmware/README.md).
 # The crates' own Cargo.lock files are updated by the build when the core's dependencies change:
 # commit them (the libm pin check compares each with the root Cargo.lock).
-# Exit status: 0 all equal; 1 a mismatch, difference, error, failed build/run or footprint growth.
+# Exit status: 0 all equal; 1 a mismatch, difference, error, failed build/run, footprint growth
+# or a blown flash budget.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ALL_TARGETS=(x86_64 aarch64 wasm32 cortex-m4f cortex-m0 riscv32)
+HOST_TARGETS=(x86_64 aarch64)
+FLASH_BUDGET=49152   # bytes: cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
 core_tests=0
 update_footprint=0
+self_test=0
 timeout_s=900
 
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 while (($#)); do
     case "$1" in
         --targets) IFS=, read -r -a targets <<<"$2"; shift 2 ;;
-        --profile) case "$2" in release|dev) profiles=("$2") ;; both) profiles=(release dev) ;;
-                   *) echo "target-matrix: --profile release|dev|both" >&2; exit 2 ;; esac; shift 2 ;;
+        --profile) case "$2" in release|dev|small) profiles=("$2") ;; both) profiles=(release dev) ;;
+                   all) profiles=(release dev small) ;;
+                   *) echo "target-matrix: --profile release|dev|small|both|all" >&2; exit 2 ;; esac; shift 2 ;;
         --core-tests) core_tests=1; shift ;;
         --update-footprint) update_footprint=1; shift ;;
+        --self-test) self_test=1; shift ;;
         --timeout) timeout_s="$2"; shift 2 ;;
         -h|--help) usage; exit 0 ;;
         *) echo "target-matrix: unknown option $1 (see --help)" >&2; exit 2 ;;
@@ -56,48 +75,55 @@ done
 [[ " ${targets[*]} " == *" x86_64 "* ]] || targets=(x86_64 "${targets[@]}")
 
 OUT="$ROOT/out/targets"
+((self_test)) && OUT="$ROOT/out/targets-self-test"
 mkdir -p "$OUT"
-rm -f "$OUT"/*.txt "$OUT"/*.rc "$OUT"/*.size
+rm -f "$OUT"/*.txt "$OUT"/*.rc "$OUT"/*.size "$OUT"/*.stderr "$OUT"/*.log
 # One target dir for all the crates (each is its own workspace; cargo keeps triples apart).
+# Variant builds (other features, same binary name) get a directory of their own.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}/matrix"
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu"
-LLVM_SIZE="$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin/llvm-size"
+LLVM_BIN="$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin"
+LLVM_SIZE="$LLVM_BIN/llvm-size"
 failures=()
 start_all=$SECONDS
 
 note() { echo "target-matrix: $*" >&2; }
-profile_dir() { [[ $1 == dev ]] && echo debug || echo release; }
-profile_flag() { [[ $1 == dev ]] && echo "" || echo "--release"; }
+profile_dir() { case "$1" in dev) echo debug ;; *) echo "$1" ;; esac; }
+profile_flag() { case "$1" in dev) echo "" ;; release) echo "--release" ;; *) echo "--profile $1" ;; esac; }
 
+# A column is a target, or a target with a variant suffix (other cargo features).
+base_of() { case "$1" in cortex-m4f-cc) echo cortex-m4f ;; x86_64-perturbed) echo x86_64 ;; *) echo "$1" ;; esac; }
+features_of() { case "$1" in cortex-m4f-cc) echo chain-cloth ;; x86_64-perturbed) echo perturb-gravity ;; esac; }
+tdir_of() { if [[ $1 == "$(base_of "$1")" ]]; then echo "$CARGO_TARGET_DIR"; else echo "$CARGO_TARGET_DIR/variant-$1"; fi; }
 # crate dir, triple, binary name for each target
-crate_of() { case "$1" in x86_64|aarch64) echo firmware/host ;; wasm32) echo wasm ;; *) echo "firmware/$1" ;; esac; }
+crate_of() { case "$(base_of "$1")" in x86_64|aarch64) echo firmware/host ;; wasm32) echo wasm ;; *) echo "firmware/$(base_of "$1")" ;; esac; }
 triple_of() {
-    case "$1" in
+    case "$(base_of "$1")" in
         x86_64) echo x86_64-unknown-linux-gnu ;; aarch64) echo aarch64-unknown-linux-gnu ;;
         wasm32) echo wasm32-unknown-unknown ;; cortex-m4f) echo thumbv7em-none-eabihf ;;
         cortex-m0) echo thumbv6m-none-eabi ;; riscv32) echo riscv32imac-unknown-none-elf ;;
     esac
 }
-bin_of() { case "$1" in x86_64|aarch64) echo smolpbd-fw-host ;; wasm32) echo smolpbd_wasm.wasm ;; *) echo "smolpbd-fw-$1" ;; esac; }
+bin_name_of() { case "$(base_of "$1")" in x86_64|aarch64) echo smolpbd-fw-host ;; wasm32) echo smolpbd_wasm.wasm ;; *) echo "smolpbd-fw-$(base_of "$1")" ;; esac; }
+bin_of() { echo "$(tdir_of "$1")/$(triple_of "$1")/$(profile_dir "$2")/$(bin_name_of "$1")"; }
 
-build() { # target profile -> 0/1
-    local t="$1" p="$2" crate triple log
-    crate="$(crate_of "$t")"; triple="$(triple_of "$t")"; log="$OUT/$t.$p.build.log"
+build() { # column profile -> 0/1
+    local c="$1" p="$2" crate triple log feats
+    crate="$(crate_of "$c")"; triple="$(triple_of "$c")"; log="$OUT/$c.$p.build.log"; feats="$(features_of "$c")"
     # shellcheck disable=SC2046
-    if ! (cd "$ROOT/$crate" && cargo build $(profile_flag "$p") --target "$triple") >"$log" 2>&1; then
-        tail -30 "$log" >&2; note "BUILD FAILED: $t ($p), log $log"; return 1
+    if ! (cd "$ROOT/$crate" && CARGO_TARGET_DIR="$(tdir_of "$c")" cargo build $(profile_flag "$p") \
+            --target "$triple" ${feats:+--features "$feats"}) >"$log" 2>&1; then
+        tail -30 "$log" >&2; note "BUILD FAILED: $c ($p), log $log"; return 1
     fi
 }
 
-run() { # target profile -> writes $OUT/$t.$p.txt and .rc
-    local t="$1" p="$2" triple bin rc=0 crate
-    triple="$(triple_of "$t")"; crate="$(crate_of "$t")"
-    bin="$CARGO_TARGET_DIR/$triple/$(profile_dir "$p")/$(bin_of "$t")"
-    local cmd
-    case "$t" in
-        x86_64)  cmd=("$bin" x86_64) ;;
-        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" aarch64) ;;
+run() { # column profile -> writes $OUT/$c.$p.txt and .rc
+    local c="$1" p="$2" bin rc=0 crate cmd
+    crate="$(crate_of "$c")"; bin="$(bin_of "$c" "$p")"
+    case "$(base_of "$c")" in
+        x86_64)  cmd=("$bin" "$c") ;;
+        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" "$c") ;;
         wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin") ;;
         *)       # the runner of the crate's .cargo/config.toml, so there is one source of truth
                  local runner
@@ -105,19 +131,277 @@ run() { # target profile -> writes $OUT/$t.$p.txt and .rc
                  read -r -a cmd <<<"$runner"; cmd[0]="$ROOT/$crate/${cmd[0]}"; cmd+=("$bin") ;;
     esac
     local t0=$SECONDS
-    timeout "$timeout_s" "${cmd[@]}" >"$OUT/$t.$p.txt" 2>"$OUT/$t.$p.stderr" </dev/null || rc=$?
-    echo "$rc" >"$OUT/$t.$p.rc"
-    note "ran $t ($p): exit $rc, $((SECONDS - t0)) s, $(grep -c '^hash ' "$OUT/$t.$p.txt" || true) hash lines"
-    ((rc == 124)) && note "TIMEOUT after ${timeout_s}s: $t ($p)"
+    timeout "$timeout_s" "${cmd[@]}" >"$OUT/$c.$p.txt" 2>"$OUT/$c.$p.stderr" </dev/null || rc=$?
+    echo "$rc" >"$OUT/$c.$p.rc"
+    note "ran $c ($p): exit $rc, $((SECONDS - t0)) s, $(grep -c '^hash ' "$OUT/$c.$p.txt" || true) hash lines"
+    ((rc == 124)) && note "TIMEOUT after ${timeout_s}s: $c ($p)"
     return 0
 }
 
-# --- build and run ------------------------------------------------------------------------------
-for p in "${profiles[@]}"; do
-    for t in "${targets[@]}"; do
-        note "build $t ($p)"
-        if build "$t" "$p"; then run "$t" "$p"; else echo 1 >"$OUT/$t.$p.rc"; : >"$OUT/$t.$p.txt"; failures+=("build $t $p"); fi
+build_and_run() { # column profile
+    note "build $1 ($2)"
+    if build "$1" "$2"; then run "$1" "$2"
+    else echo 1 >"$OUT/$1.$2.rc"; : >"$OUT/$1.$2.txt"; failures+=("build $1 $2"); fi
+}
+
+# --- the comparison (python, below) ------------------------------------------------------------
+# compare SPEC [update_footprint] [prior_failures]: SPEC = "profile=col,col;profile=col,..."
+compare() {
+    python3 - "$OUT" "$ROOT/firmware/footprint.txt" "${2:-0}" "${3:-0}" "$1" "$FLASH_BUDGET" <<'PY'
+import os, sys
+out, fp_path, update_fp, prior_failures, spec, budget = sys.argv[1:7]
+budget = int(budget)
+bad = int(prior_failures)
+groups = [(g.split('=')[0], g.split('=')[1].split(',')) for g in spec.split(';') if g]
+BARE = ('cortex-m4f', 'cortex-m4f-cc', 'cortex-m0', 'riscv32')
+# Columns that run a subset of the (scene, scalar) pairs by design: the rest print '-'.
+SUBSET = {'cortex-m4f-cc': lambda k: k[0] in ('chain', 'cloth') and k[1] == 'f32'}
+# perf lines: clock ticks -> instructions. Cortex-M: SysTick on the mps2 boards' 25 MHz clock
+# under `-icount shift=0` (1 instruction = 1 ns of virtual time, 1 tick = 40 ns). RISC-V: minstret.
+INSN_PER_TICK = {'cortex-m4f': 40, 'cortex-m4f-cc': 40, 'cortex-m0': 40, 'riscv32': 1}
+
+def parse(path):
+    """-> dict with runs[(scene, scalar)] = {...}, done, errors, info, sizes"""
+    d = {'runs': {}, 'done': None, 'errors': [], 'info': {}, 'sizes': []}
+    for line in open(path, errors='replace'):
+        f = line.split()
+        if not f: continue
+        k = f[0]
+        if k in ('hash', 'result', 'skip', 'error', 'stack', 'perf') and len(f) >= 3 and f[1] != '-':
+            r = d['runs'].setdefault((f[1], f[2]), {'hashes': [], 'result': None, 'skip': None,
+                                                    'error': None, 'stack': None, 'perf': None})
+            if k == 'hash': r['hashes'].append((int(f[3]), f[4]))
+            elif k == 'result': r['result'] = f[3:]
+            elif k == 'skip': r['skip'] = ' '.join(f[3:])
+            elif k == 'error': r['error'] = ' '.join(f[3:])
+            elif k == 'stack': r['stack'] = int(f[3])
+            elif k == 'perf': r['perf'] = tuple(map(int, f[3:6]))
+        elif k in ('error', 'panic'): d['errors'].append(line.strip())
+        elif k == 'done': d['done'] = int(f[1])
+        elif k == 'info' and len(f) >= 3: d['info'][f[1]] = ' '.join(f[2:])
+        elif k == 'size': d['sizes'].append(f[1:])
+    return d
+
+data = {}
+for p, cols in groups:
+    for c in cols:
+        path = os.path.join(out, f'{c}.{p}.txt')
+        try: rc = int(open(os.path.join(out, f'{c}.{p}.rc')).read().strip() or 1)
+        except FileNotFoundError: rc = 1
+        d = parse(path) if os.path.exists(path) else parse(os.devnull)
+        d['rc'] = rc
+        data[(c, p)] = d
+        if d['done'] is None:
+            print(f'{c} ({p}): no "done" line (exit {rc}); last lines of {path}:', flush=True)
+            os.system(f"tail -5 '{path}' '{path[:-4]}.stderr' 2>/dev/null")
+            bad += 1
+        for e in d['errors']:
+            print(f'{c} ({p}): {e}'); bad += 1
+        if d['done'] is not None and (rc != 0) != (d['done'] != 0):
+            print(f'{c} ({p}): exit status {rc} disagrees with "done {d["done"]}"'); bad += 1
+
+profiles = [p for p, _ in groups]
+refp = 'release' if 'release' in profiles else profiles[0]
+ref = data[('x86_64', refp)]['runs']
+for p, cols in groups:
+    keys = sorted({k for c in cols for k in data[(c, p)]['runs']},
+                  key=lambda k: [list(ref).index(k) if k in ref else 999, k])
+    w = max([10] + [len(c) for c in cols])
+    print(f'\nprofile {p}: hash sequence (every 60 frames and the last) vs x86_64 {refp}, final hash vs golden')
+    print('  ok = equal to x86_64 and to the golden (smolpbd::scenes::golden); same = equal to x86_64, no golden'
+          ' recorded yet; DIFF@f = first differing frame; MISMATCH = differs from the golden')
+    print(f'{"scene":<12} {"scalar":<7} ' + ' '.join(f'{c:<{w}}' for c in cols) + '  final (x86_64)  golden')
+    for key in keys:
+        cells, final, gold = [], '-', '-'
+        rr = ref.get(key)
+        if rr and rr['result']: final, gold = rr['result'][2], rr['result'][3]
+        for c in cols:
+            r = data[(c, p)]['runs'].get(key)
+            if c in SUBSET and not SUBSET[c](key): c_ = '-'
+            elif r is None: c_ = 'missing'; bad += 1
+            elif r['skip'] is not None: c_ = 'skip'
+            elif r['error'] is not None: c_ = 'ERROR'; bad += 1; print(f'{c} ({p}) {key}: error {r["error"]}')
+            elif r['result'] is None: c_ = 'noresult'; bad += 1
+            else:
+                verdict = r['result'][0]
+                diff = None
+                if rr is None or rr['result'] is None:
+                    if (c, p) != ('x86_64', refp): diff = 'ref'
+                elif (c, p) != ('x86_64', refp):
+                    a, b = dict(rr['hashes']), dict(r['hashes'])
+                    for fr in sorted(set(a) | set(b)):
+                        if a.get(fr) != b.get(fr): diff = fr; break
+                if verdict == 'mismatch': c_ = 'MISMATCH'; bad += 1
+                elif diff is not None: c_ = f'DIFF@{diff}'; bad += 1
+                elif verdict == 'ok': c_ = 'ok'
+                else: c_ = 'same'
+            cells.append(c_)
+        print(f'{key[0]:<12} {key[1]:<7} ' + ' '.join(f'{x:<{w}}' for x in cells) + f'  {final}  {gold}')
+    skips = sorted({(c, k, data[(c, p)]['runs'][k]['skip']) for c in cols for k in data[(c, p)]['runs']
+                    if data[(c, p)]['runs'][k]['skip']})
+    for why in sorted({s[2] for s in skips}):
+        who = sorted({s[0] for s in skips if s[2] == why})
+        print(f'  skip: {why} ({sum(1 for s in skips if s[2] == why)} cells: {", ".join(who)})')
+
+# stack: the stated rule, and the numbers
+for p, cols in groups:
+    bare = [c for c in cols if c in BARE]
+    if p != 'release' or not bare: continue
+    print('\nstack (bytes, release): the worlds live on the stack. Rule (firmware/common STACK_NEED): a'
+          ' bare-metal target skips a scene when its measured need + 25 % exceeds the stack region;'
+          ' an overflow is an error')
+    print(f'{"scene":<12} {"scalar":<7} ' + ' '.join(f'{c:>14}' for c in bare))
+    print(f'{"(region)":<20} ' + ' '.join(f'{data[(c, p)]["info"].get("stack_bytes", "?"):>14}' for c in bare))
+    keys = sorted({k for c in bare for k in data[(c, p)]['runs']}, key=lambda k: [list(ref).index(k) if k in ref else 999, k])
+    for key in keys:
+        row = []
+        for c in bare:
+            r = data[(c, p)]['runs'].get(key)
+            row.append('-' if r is None else ('skip' if r['skip'] else str(r['stack'] if r['stack'] is not None else '?')))
+        if any(x not in ('-', 'skip') for x in row):
+            print(f'{key[0]:<12} {key[1]:<7} ' + ' '.join(f'{x:>14}' for x in row))
+
+# instructions per frame on the bare-metal targets
+for p, cols in groups:
+    bare = [c for c in cols if c in BARE]
+    if p != 'release' or not bare: continue
+    rows = []
+    for c in bare:
+        for key, r in data[(c, p)]['runs'].items():
+            if r['perf'] and r['perf'][0] > 1:
+                frames, s, mx = r['perf']
+                k = INSN_PER_TICK[c]
+                rows.append((key, c, s * k / (frames - 1), mx * k))
+    if rows:
+        print('\ninstructions per frame (release; step + state_hash, frames 2..N; Cortex-M: SysTick at 25 MHz'
+              ' under qemu -icount shift=0, 40 instructions per tick; RISC-V: minstret)')
+        print(f'{"scene":<12} {"scalar":<7} {"target":<14} {"mean":>12} {"max":>12}')
+        for key, c, mean, mx in sorted(rows, key=lambda x: ([list(ref).index(x[0]) if x[0] in ref else 999], x[1])):
+            print(f'{key[0]:<12} {key[1]:<7} {c:<14} {mean:>12.0f} {mx:>12}')
+
+# RAM of the world types (size_of on each target: usize fields and alignment differ between the
+# 64-bit hosts and the 32-bit firmware)
+for p, cols in groups:
+    if p != refp: continue
+    have = [c for c in cols if data[(c, p)]['sizes'] and c != 'cortex-m4f-cc']
+    rows = {}
+    for c in have:
+        for f in data[(c, p)]['sizes']:
+            rows.setdefault((f[0], f[1]), {})[c] = f[2]
+    if rows:
+        print(f'\nRAM of the world types (size_of, bytes, {p}; world_<scene> = that scene\'s whole world)')
+        print(f'{"what":<18} {"scalar":<7} ' + ' '.join(f'{c:>11}' for c in have))
+        for (what, scalar), v in rows.items():
+            print(f'{what:<18} {scalar:<7} ' + ' '.join(f'{v.get(c, "-"):>11}' for c in have))
+
+# STACK_NEED (firmware/common/src/lib.rs) against the measured stack lines: a warning, not a failure
+# (the table only decides skips; an overflow is caught as an error either way)
+import re
+src = open(os.path.join(os.path.dirname(fp_path), 'common/src/lib.rs')).read()
+table = re.search(r'pub const STACK_NEED[^=]*= &\[(.*?)\];', src, re.S)
+need = {n: int(b.replace('_', '')) for n, b in re.findall(r'\("(\w+)",\s*([0-9_]+)\)', table.group(1))} if table else {}
+for p, cols in groups:
+    if p != 'release': continue
+    meas = {}
+    for c in cols:
+        if c not in BARE: continue
+        for (scene, _), r in data[(c, p)]['runs'].items():
+            if r['stack'] is not None: meas[scene] = max(meas.get(scene, 0), r['stack'])
+    for scene, m in meas.items():
+        if m > need.get(scene, 0):
+            print(f'warning: STACK_NEED of {scene} is {need.get(scene, "not listed")}, measured {m}:'
+                  ' update firmware/common/src/lib.rs')
+
+# footprint: text and static RAM (data + bss); fail on > 10 % growth (with 64 bytes of slack
+# so tiny sections do not trip it); the flash budget of cortex-m4f-cc
+sizes = {}
+for p, cols in groups:
+    for c in cols:
+        f = os.path.join(out, f'{c}.size')
+        if os.path.exists(f):
+            n, text, data_, bss = open(f).read().split()
+            sizes[n] = (int(text), int(data_), int(bss))
+if sizes:
+    old = {}
+    if os.path.exists(fp_path):
+        for line in open(fp_path):
+            f = line.split()
+            if f and not f[0].startswith('#'): old[f[0]] = tuple(map(int, f[1:4]))
+    print('\nfootprint (bytes; llvm-size -A of the release ELF, wasm32 = .wasm file size; flash = text + data,'
+          ' static RAM = data + bss; the stack is extra, see above)')
+    print(f'{"target":<14} {"text":>8} {"data":>7} {"bss":>7} {"flash":>8}   checked-in text/data/bss')
+    for t, (text, d, b) in sizes.items():
+        o = old.get(t)
+        verdict = ''
+        if o and update_fp != '1':
+            grew = [(name, new, was) for name, new, was in (('text', text, o[0]), ('ram', d + b, o[1] + o[2]))
+                    if new > was * 1.10 and new - was > 64]
+            if grew:
+                verdict = '  GREW >10%: ' + ', '.join(f'{n} {w}->{v}' for n, v, w in grew); bad += 1
+        elif not o and update_fp != '1':
+            verdict = '  NOT IN footprint.txt: run with --update-footprint'; bad += 1
+        if t == 'cortex-m4f-cc':
+            if text + d > budget: verdict += f'  OVER THE {budget // 1024} KiB FLASH BUDGET'; bad += 1
+            else: verdict += f'  within the {budget // 1024} KiB flash budget'
+        ostr = '/'.join(map(str, o)) if o else '-'
+        print(f'{t:<14} {text:>8} {d:>7} {b:>7} {text + d:>8}   {ostr}{verdict}')
+    if update_fp == '1':
+        old.update(sizes)
+        with open(fp_path, 'w') as fh:
+            fh.write('# Firmware footprint in bytes: target text data bss. Written by\n'
+                     '# `scripts/target-matrix.sh --update-footprint` (llvm-size -A of the release ELF, sections summed;\n'
+                     '# wasm32: the .wasm file size as text). The matrix fails if text or data+bss grows by\n'
+                     '# more than 10 % (and 64 bytes): update this file in the commit that explains why.\n')
+            for t in sorted(old): fh.write(f'{t} {old[t][0]} {old[t][1]} {old[t][2]}\n')
+        print(f'wrote {fp_path}')
+print(f'\n{"PASS" if bad == 0 else "FAIL"}: {bad} problem(s)')
+sys.exit(0 if bad == 0 else 1)
+PY
+}
+
+# --- self-test: the check must be able to fail ---------------------------------------------------
+if ((self_test)); then
+    build_and_run x86_64 release
+    build_and_run x86_64-perturbed release
+    # A correct run with one hash line changed in the middle of the chain's sequence (the final
+    # hash untouched): a difference only the sequence comparison can see.
+    awk '!done && $1 == "hash" && $2 == "chain" && $3 == "f32" && $4 == 120 {
+             $5 = substr($5, 1, 15) (substr($5, 16, 1) == "0" ? "1" : "0"); done = 1 } { print }' \
+        "$OUT/x86_64.release.txt" >"$OUT/x86_64-patched.release.txt"
+    cp "$OUT/x86_64.release.rc" "$OUT/x86_64-patched.release.rc"
+    ok=1
+    for col in x86_64-perturbed x86_64-patched; do
+        set +e; compare "release=x86_64,$col" >"$OUT/self-test-$col.log" 2>&1; rc=$?; set -e
+        row="$(awk '$1 == "chain" && $2 == "f32" {print $4; exit}' "$OUT/self-test-$col.log")"
+        if ((rc == 1)) && [[ $row == DIFF@* || $row == MISMATCH ]]; then
+            note "self-test: $col caught: chain f32 -> $row, matrix exit 1"
+        else
+            note "self-test: $col NOT caught (matrix exit $rc, chain f32 cell '$row'); log:"
+            cat "$OUT/self-test-$col.log" >&2; ok=0
+        fi
     done
+    # The control: the same comparison of the correct run with itself must pass.
+    cp "$OUT/x86_64.release.txt" "$OUT/x86_64-copy.release.txt"; cp "$OUT/x86_64.release.rc" "$OUT/x86_64-copy.release.rc"
+    set +e; compare "release=x86_64,x86_64-copy" >"$OUT/self-test-control.log" 2>&1; rc=$?; set -e
+    if ((rc == 0)); then note "self-test: control (x86_64 against itself) passes"
+    else note "self-test: control FAILED (exit $rc)"; cat "$OUT/self-test-control.log" >&2; ok=0; fi
+    if ((ok)); then echo "self-test: 3 passed, 0 failed"; exit 0; else echo "self-test: FAILED"; exit 1; fi
+fi
+
+# --- build and run ------------------------------------------------------------------------------
+columns_of() { # profile -> the columns that profile runs
+    local t
+    for t in "${targets[@]}"; do
+        if [[ $1 == small && " ${HOST_TARGETS[*]} " != *" $t "* ]]; then continue; fi
+        echo "$t"
+        if [[ $1 == release && $t == cortex-m4f ]]; then echo cortex-m4f-cc; fi
+    done
+}
+spec=""
+for p in "${profiles[@]}"; do
+    mapfile -t cols < <(columns_of "$p")
+    for c in "${cols[@]}"; do build_and_run "$c" "$p"; done
+    spec+="${spec:+;}$p=$(IFS=,; echo "${cols[*]}")"
 done
 
 # --- libm pin (checked after the builds, which may have updated the lock files) ---------------
@@ -134,46 +418,48 @@ done
 
 # --- footprint (release builds of the bare-metal firmware and the wasm module) -------------------
 if [[ " ${profiles[*]} " == *" release "* ]]; then
-    for t in "${targets[@]}"; do
-        case "$t" in x86_64|aarch64) continue ;; esac
-        bin="$CARGO_TARGET_DIR/$(triple_of "$t")/release/$(bin_of "$t")"
+    mapfile -t cols < <(columns_of release)
+    for c in "${cols[@]}"; do
+        case "$c" in x86_64|aarch64) continue ;; esac
+        bin="$(bin_of "$c" release)"
         [[ -f $bin ]] || continue
-        if [[ $t == wasm32 ]]; then
-            echo "$t $(stat -c %s "$bin") 0 0" >"$OUT/$t.size"   # whole module as "text"
+        if [[ $c == wasm32 ]]; then
+            echo "$c $(stat -c %s "$bin") 0 0" >"$OUT/$c.size"   # whole module as "text"
         else
             # sysv sections: text = what is loaded and read-only (vectors, code, rodata, eh_frame),
             # data = .data/.sdata, bss = .bss/.sbss/.uninit. Not counted: riscv-rt's .stack and
             # .heap (NOLOAD placeholders for "the rest of RAM"), debug info and attributes.
-            "$LLVM_SIZE" -A "$bin" | awk -v t="$t" '
+            "$LLVM_SIZE" -A "$bin" | awk -v t="$c" '
                 NR <= 2 || $1 == "Total" || NF < 3 { next }
                 $1 ~ /^\.(debug|comment|ARM\.attributes|riscv\.attributes|stack|heap)/ { next }
                 $1 ~ /^\.(s?data)/ { d += $2; next }
                 $1 ~ /^\.(s?bss|uninit)/ { b += $2; next }
                 { x += $2 }
-                END { print t, x + 0, d + 0, b + 0 }' >"$OUT/$t.size"
+                END { print t, x + 0, d + 0, b + 0 }' >"$OUT/$c.size"
         fi
     done
 fi
 
 # --- no fused multiply-add in the machine code (DETERMINISM.md: "No fused multiply-add") --------
 # VMLA/VMLS (Cortex-M4F) are not fused: they round the product, like VMUL then VADD.
-OBJDUMP="$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin/llvm-objdump"
+OBJDUMP="$LLVM_BIN/llvm-objdump"
 fma_pattern() {
-    case "$1" in
+    case "$(base_of "$1")" in
         cortex-m4f) printf '%s' '\bv(fma|fms|fnma|fnms)\.f' ;;
         aarch64) printf '%s' '\b(fmadd|fmsub|fnmadd|fnmsub|fmla|fmls)\b' ;;
         x86_64) printf '%s' '\bv?f(n?m(add|sub))[0-9]{3}' ;;
     esac
 }
 for p in "${profiles[@]}"; do
-    for t in "${targets[@]}"; do
-        pat="$(fma_pattern "$t")"; [[ -n $pat ]] || continue
-        bin="$CARGO_TARGET_DIR/$(triple_of "$t")/$(profile_dir "$p")/$(bin_of "$t")"
+    mapfile -t cols < <(columns_of "$p")
+    for c in "${cols[@]}"; do
+        pat="$(fma_pattern "$c")"; [[ -n $pat ]] || continue
+        bin="$(bin_of "$c" "$p")"
         [[ -f $bin ]] || continue
         n="$("$OBJDUMP" -d --no-show-raw-insn "$bin" | grep -cE "$pat" || true)"
         if ((n > 0)); then
-            note "FUSED MULTIPLY-ADD: $n instructions matching /$pat/ in $t ($p)"
-            failures+=("fma $t $p")
+            note "FUSED MULTIPLY-ADD: $n instructions matching /$pat/ in $c ($p)"
+            failures+=("fma $c $p")
         fi
     done
 done
@@ -191,130 +477,7 @@ fi
 
 # --- matrix ---------------------------------------------------------------------------------------
 set +e
-python3 - "$OUT" "$ROOT/firmware/footprint.txt" "$update_footprint" "${#failures[@]}" \
-         "$(IFS=,; echo "${profiles[*]}")" "$(IFS=,; echo "${targets[*]}")" <<'PY'
-import os, sys
-out, fp_path, update_fp, prior_failures, profiles, targets = sys.argv[1:7]
-profiles, targets = profiles.split(','), targets.split(',')
-bad = int(prior_failures)
-
-def parse(path):
-    """-> (runs, done, errors): runs[(scene, scalar)] = {'hashes': [(frame, hex)], 'result': ..., 'skip': ...}"""
-    runs, done, errors = {}, None, []
-    for line in open(path, errors='replace'):
-        f = line.split()
-        if not f: continue
-        k = f[0]
-        if k in ('hash', 'result', 'skip', 'error', 'stack') and len(f) >= 3 and f[1] != '-':
-            r = runs.setdefault((f[1], f[2]), {'hashes': [], 'result': None, 'skip': None, 'error': None})
-            if k == 'hash': r['hashes'].append((int(f[3]), f[4]))
-            elif k == 'result': r['result'] = f[3:]
-            elif k == 'skip': r['skip'] = ' '.join(f[3:])
-            elif k == 'error': r['error'] = ' '.join(f[3:])
-        elif k == 'error' or k == 'panic': errors.append(line.strip())
-        elif k == 'done': done = int(f[1])
-    return runs, done, errors
-
-refs = {}
-for p in profiles:
-    data = {}
-    for t in targets:
-        path = os.path.join(out, f'{t}.{p}.txt')
-        rc = int(open(os.path.join(out, f'{t}.{p}.rc')).read().strip() or 1)
-        runs, done, errors = parse(path) if os.path.exists(path) else ({}, None, [])
-        data[t] = (rc, runs, done, errors)
-        if done is None:
-            print(f'{t} ({p}): no "done" line (exit {rc}); last lines of {path}:')
-            os.system(f"tail -5 '{path}' '{path[:-4]}.stderr' 2>/dev/null")
-            bad += 1
-        for e in errors:
-            print(f'{t} ({p}): {e}'); bad += 1
-        if done is not None and (rc != 0) != (done != 0):
-            print(f'{t} ({p}): exit status {rc} disagrees with "done {done}"'); bad += 1
-    ref = data['x86_64'][1]
-    refs[p] = ref
-    keys = sorted({k for t in targets for k in data[t][1]}, key=lambda k: [list(ref).index(k) if k in ref else 999, k])
-    w = max([10] + [len(t) for t in targets])
-    print(f'\nprofile {p}: hash sequence vs x86_64, final hash vs golden '
-          '(ok = golden matches; same = equal to x86_64, no golden recorded)')
-    print(f'{"scene":<12} {"scalar":<7} ' + ' '.join(f'{t:<{w}}' for t in targets) + '  final (x86_64)')
-    for key in keys:
-        cells, final = [], '-'
-        rr = ref.get(key)
-        if rr and rr['result']: final = rr['result'][2]
-        for t in targets:
-            r = data[t][1].get(key)
-            if r is None: c = 'missing'; bad += 1
-            elif r['skip'] is not None: c = 'skip'
-            elif r['error'] is not None: c = 'ERROR'; bad += 1; print(f'{t} {key}: error {r["error"]}')
-            elif r['result'] is None: c = 'noresult'; bad += 1
-            else:
-                verdict = r['result'][0]
-                diff = None
-                if rr is not None and rr['result'] is not None and t != 'x86_64':
-                    a, b = dict(rr['hashes']), dict(r['hashes'])
-                    for fr in sorted(set(a) | set(b)):
-                        if a.get(fr) != b.get(fr): diff = fr; break
-                if verdict == 'mismatch': c = 'MISMATCH'; bad += 1
-                elif diff is not None: c = f'DIFF@{diff}'; bad += 1
-                elif verdict == 'ok': c = 'ok'
-                else: c = 'same'
-            cells.append(c)
-        print(f'{key[0]:<12} {key[1]:<7} ' + ' '.join(f'{c:<{w}}' for c in cells) + f'  {final}')
-    skips = sorted({(t, k, data[t][1][k]['skip']) for t in targets for k in data[t][1] if data[t][1][k]['skip']})
-    reasons = sorted({s[2] for s in skips})
-    for why in reasons:
-        print(f'  skip: {why} ({sum(1 for s in skips if s[2] == why)} cells)')
-
-# debug and release must agree too (the contract covers both profiles)
-if len(refs) == 2:
-    a, b = refs['release'], refs['dev']
-    differ = [k for k in sorted(set(a) & set(b)) if a[k]['hashes'] != b[k]['hashes']]
-    for key in differ:
-        print(f'x86_64 {key[0]} {key[1]}: dev and release hash sequences differ')
-    bad += len(differ)
-    print('\nx86_64 dev vs release: ' + ('identical' if not differ else f'{len(differ)} differ'))
-
-# footprint: text and static RAM (data + bss); fail on > 10 % growth (with 64 bytes of slack
-# so tiny sections do not trip it)
-sizes = {}
-for t in targets:
-    f = os.path.join(out, f'{t}.size')
-    if os.path.exists(f):
-        n, text, data_, bss = open(f).read().split()
-        sizes[n] = (int(text), int(data_), int(bss))
-if sizes:
-    old = {}
-    if os.path.exists(fp_path):
-        for line in open(fp_path):
-            f = line.split()
-            if f and not f[0].startswith('#'): old[f[0]] = tuple(map(int, f[1:4]))
-    print('\nfootprint (bytes; llvm-size -A of the release ELF, wasm32 = .wasm file size)')
-    print(f'{"target":<12} {"text":>8} {"data":>7} {"bss":>7}   checked-in text/data/bss')
-    for t, (text, d, b) in sizes.items():
-        o = old.get(t)
-        verdict = ''
-        if o and update_fp != '1':
-            grew = [(name, new, was) for name, new, was in (('text', text, o[0]), ('ram', d + b, o[1] + o[2]))
-                    if new > was * 1.10 and new - was > 64]
-            if grew:
-                verdict = '  GREW >10%: ' + ', '.join(f'{n} {w}->{v}' for n, v, w in grew); bad += 1
-        elif not o and update_fp != '1':
-            verdict = '  (not in footprint.txt: run with --update-footprint)'
-        ostr = '/'.join(map(str, o)) if o else '-'
-        print(f'{t:<12} {text:>8} {d:>7} {b:>7}   {ostr}{verdict}')
-    if update_fp == '1':
-        old.update(sizes)
-        with open(fp_path, 'w') as fh:
-            fh.write('# Firmware footprint in bytes: target text data bss. Written by\n'
-                     '# `scripts/target-matrix.sh --update-footprint` (llvm-size -A of the release ELF, sections summed;\n'
-                     '# wasm32: the .wasm file size as text). The matrix fails if text or data+bss grows by\n'
-                     '# more than 10 % (and 64 bytes): update this file in the commit that explains why.\n')
-            for t in sorted(old): fh.write(f'{t} {old[t][0]} {old[t][1]} {old[t][2]}\n')
-        print(f'wrote {fp_path}')
-print(f'\n{"PASS" if bad == 0 else "FAIL"}: {bad} problem(s)')
-sys.exit(0 if bad == 0 else 1)
-PY
+compare "$spec" "$update_footprint" "${#failures[@]}"
 rc=$?
 for f in "${failures[@]}"; do note "failed: $f"; done
 note "total $((SECONDS - start_all)) s"

@@ -111,7 +111,7 @@ pub extern "C" fn smolpbd_scene_name_len(id: u32) -> u32 {
 
 #[no_mangle]
 pub extern "C" fn smolpbd_scalar_available(kind: u32) -> i32 {
-    i32::from(matches!(scalar(kind), Some(ScalarKind::F32)))
+    i32::from(matches!(scalar(kind), Some(ScalarKind::F32 | ScalarKind::Q16_16 | ScalarKind::Q32_32)))
 }
 
 fn golden(id: u32, kind: u32) -> Result<Option<u64>, i32> {
@@ -150,8 +150,8 @@ pub extern "C" fn smolpbd_run(id: u32, kind: u32, frames: u32) -> i32 {
     };
     let result = match k {
         ScalarKind::F32 => scenes::run::<f32>(s, frames, &mut record),
-        // Add each fixed-point type here as it lands (and in smolpbd_scalar_available).
-        ScalarKind::Q16_16 | ScalarKind::Q32_32 => return ERR_UNAVAILABLE,
+        ScalarKind::Q16_16 => scenes::run::<smolpbd::Q16>(s, frames, &mut record),
+        ScalarKind::Q32_32 => scenes::run::<smolpbd::Q32>(s, frames, &mut record),
     };
     match result {
         Ok(h) => {

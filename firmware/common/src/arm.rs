@@ -31,7 +31,40 @@ pub fn target(name: &'static str) -> BareMetal {
     }
     // Only the addresses of the linker symbols are taken, never their contents.
     let (top, bottom) = (&raw const _stack_start as usize, &raw const _stack_end as usize);
-    BareMetal { name, stack: stack::Region { bottom, top }, sp: || cortex_m::register::msp::read() as usize }
+    start_systick();
+    BareMetal {
+        name,
+        stack: stack::Region { bottom, top },
+        sp: || cortex_m::register::msp::read() as usize,
+        ticks: Some(systick_up),
+        tick_mask: SYST_MAX,
+    }
+}
+
+const SYST_CSR: usize = 0xE000_E010;
+const SYST_RVR: usize = 0xE000_E014;
+const SYST_CVR: usize = 0xE000_E018;
+/// SysTick is a 24-bit down-counter.
+const SYST_MAX: u32 = 0x00FF_FFFF;
+
+/// Starts SysTick free-running on the processor clock, no interrupt (CSR: ENABLE | CLKSOURCE).
+/// Under `qemu-system-arm -icount shift=N` the clock follows the instruction count: the mps2
+/// boards' 25 MHz clock makes one tick 40 ns, and each instruction takes 2^N ns of virtual time,
+/// so instructions = ticks × 40 / 2^N (the matrix does that sum).
+fn start_systick() {
+    // SAFETY: the architectural SysTick registers; nothing else in this program uses SysTick.
+    unsafe {
+        core::ptr::write_volatile(SYST_CSR as *mut u32, 0);
+        core::ptr::write_volatile(SYST_RVR as *mut u32, SYST_MAX);
+        core::ptr::write_volatile(SYST_CVR as *mut u32, 0);
+        core::ptr::write_volatile(SYST_CSR as *mut u32, 0b101);
+    }
+}
+
+/// SysTick as an up-counter (mod 2^24).
+fn systick_up() -> u32 {
+    // SAFETY: reading the current value register has no side effect.
+    SYST_MAX - unsafe { core::ptr::read_volatile(SYST_CVR as *const u32) }
 }
 
 /// Prints the panic and exits with status 1.

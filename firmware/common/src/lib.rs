@@ -14,8 +14,18 @@
 //! stack <scene> <scalar> <bytes>                  stack high-water mark of that run (where measured)
 //! skip <scene> <scalar> <reason with spaces>      not run, and why (see `Target::fits`)
 //! error <scene> <scalar> <what>                   the run returned an error (counted as a mismatch)
+//! perf <scene> <scalar> <frames> <sum> <max>      clock ticks over frames 2..=frames (sum, and the
+//!                                                 largest one frame took); frame 1 is left out (it
+//!                                                 includes building the world). Where measured.
+//! size <what> <scalar> <bytes>                    RAM of the world types (`size_of`), where printed
 //! done <n_mismatch>                               last line: mismatches + errors; 0 = pass
 //! ```
+//!
+//! # Features
+//!
+//! - `chain-cloth`: run only the chain and the cloth, in f32 (the 48 KiB flash budget build).
+//! - `perturb-gravity`: the chain's gravity one ulp stronger (f32), so that
+//!   `scripts/target-matrix.sh --self-test` can check that the matrix catches a changed build.
 //!
 //! `<scene>` is `Scene::name()`, `<scalar>` is one of `f32`, `q16_16`, `q32_32`.
 //! Hashes are lower-case hex, zero-padded to 16 digits. `scripts/target-matrix.sh` parses this.
@@ -64,7 +74,7 @@ pub enum Fit {
 /// has M`. A scene not listed here is run; if it overflows, the guard word at the bottom of the
 /// region (or a HardFault / trap) turns it into an `error` line, never silent corruption.
 /// Update from the matrix's `stack` lines when scenes change.
-pub const STACK_NEED: &[(&str, u32)] = &[("chain", 13_948)];
+pub const STACK_NEED: &[(&str, u32)] = &[("chain", 32_388)];
 
 /// The measured stack need of `scene` (see [`STACK_NEED`]).
 #[must_use]
@@ -87,6 +97,15 @@ pub trait Target {
     fn after_run(&mut self) -> Option<StackUse> {
         None
     }
+    /// A free-running clock (SysTick on Cortex-M, `instret` on RISC-V), read after each frame
+    /// for the `perf` line; it wraps at [`Target::tick_mask`]. `None`: not measured here.
+    fn ticks(&mut self) -> Option<u32> {
+        None
+    }
+    /// The clock's counter mask (its width): a frame's ticks are `(now - before) & mask`.
+    fn tick_mask(&self) -> u32 {
+        u32::MAX
+    }
 }
 
 /// A measured stack use.
@@ -102,7 +121,7 @@ pub struct StackUse {
 /// stated skip (`skip <scene> <scalar> scalar type not in smolpbd yet`).
 #[must_use]
 pub fn scalar_available(scalar: ScalarKind) -> bool {
-    matches!(scalar, ScalarKind::F32)
+    matches!(scalar, ScalarKind::F32 | ScalarKind::Q16_16 | ScalarKind::Q32_32)
 }
 
 /// Runs `scene` on the `Real` type of `scalar` (only called when [`scalar_available`]).
@@ -113,9 +132,11 @@ fn run_scalar(
     on_frame: &mut dyn FnMut(u32, u64),
 ) -> Result<u64, RunError> {
     match scalar {
+        #[cfg(feature = "perturb-gravity")]
+        ScalarKind::F32 if scene.name() == "chain" => perturbed::run(scene, frames, on_frame).map_err(RunError::Core),
         ScalarKind::F32 => run::<f32>(scene, frames, on_frame).map_err(RunError::Core),
-        // Add a line here as each fixed-point type lands (and update `scalar_available`).
-        ScalarKind::Q16_16 | ScalarKind::Q32_32 => Err(RunError::Unavailable),
+        ScalarKind::Q16_16 => run::<smolpbd::Q16>(scene, frames, on_frame).map_err(RunError::Core),
+        ScalarKind::Q32_32 => run::<smolpbd::Q32>(scene, frames, on_frame).map_err(RunError::Core),
     }
 }
 
@@ -123,8 +144,6 @@ fn run_scalar(
 enum RunError {
     /// The core crate returned an error (printed with its `Debug` form).
     Core(smolpbd::Error),
-    /// No `Real` type for the scalar (guarded by `scalar_available`).
-    Unavailable,
 }
 
 /// Prints the first line, `target <name>`; `info` lines may follow, then [`run_all`].
@@ -134,11 +153,25 @@ pub fn begin(target: &dyn Target, out: &mut dyn Write) {
 
 /// Runs every scene with every scalar, printing the lines above to `out` (after [`begin`]).
 /// Returns the number of mismatches (a golden that differs, or a run that errored).
+#[cfg(not(feature = "chain-cloth"))]
 pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
     let mut bad = 0u32;
     for &scene in Scene::ALL {
         for &scalar in SCALARS {
             bad += run_one(target, out, scene, scalar);
+        }
+    }
+    let _ = writeln!(out, "done {bad}");
+    bad
+}
+
+/// The `chain-cloth` build: only the chain and the cloth, only f32 (the flash budget build).
+#[cfg(feature = "chain-cloth")]
+pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
+    let mut bad = 0u32;
+    for &scene in Scene::ALL {
+        if matches!(scene.name(), "chain" | "cloth") {
+            bad += run_one(target, out, scene, ScalarKind::F32);
         }
     }
     let _ = writeln!(out, "done {bad}");
@@ -165,11 +198,22 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
     }
     let frames = scene.frames();
     target.before_run();
+    let mask = target.tick_mask();
+    let (mut last, mut sum, mut max) = (target.ticks(), 0u64, 0u32);
     let result = {
         let mut on_frame = |frame: u32, hash: u64| {
+            // The clock is read first, so the frame's ticks cover step + state_hash only.
+            if let (Some(before), Some(now)) = (last, target.ticks()) {
+                let d = now.wrapping_sub(before) & mask;
+                if frame > 1 {
+                    sum += u64::from(d);
+                    max = max.max(d);
+                }
+            }
             if frame.is_multiple_of(HASH_EVERY) || frame == frames {
                 let _ = writeln!(out, "hash {sn} {kn} {frame} {hash:016x}");
             }
+            last = target.ticks();
         };
         run_scalar(scene, scalar, frames, &mut on_frame)
     };
@@ -177,14 +221,13 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
     if let Some(s) = stack {
         let _ = writeln!(out, "stack {sn} {kn} {}", s.bytes);
     }
+    if last.is_some() && frames > 1 {
+        let _ = writeln!(out, "perf {sn} {kn} {frames} {sum} {max}");
+    }
     let gold = golden(scene, scalar);
     match result {
         Err(RunError::Core(e)) => {
             let _ = writeln!(out, "error {sn} {kn} {e:?}");
-            1
-        }
-        Err(RunError::Unavailable) => {
-            let _ = writeln!(out, "error {sn} {kn} no Real type for this scalar");
             1
         }
         Ok(_) if stack.is_some_and(|s| s.overflowed) => {
@@ -304,6 +347,99 @@ pub mod stack {
     }
 }
 
+/// The `perturb-gravity` build: the chain with gravity one ulp stronger, stepped like
+/// `scenes::run` does (the self-test's deliberately wrong build).
+#[cfg(feature = "perturb-gravity")]
+mod perturbed {
+    use smolpbd::scenes::{self, Scene, SceneVisitor};
+    use smolpbd::World;
+
+    struct Perturb<'a> {
+        frames: u32,
+        on_frame: &'a mut dyn FnMut(u32, u64),
+    }
+
+    impl SceneVisitor<f32> for Perturb<'_> {
+        type Output = smolpbd::Result<u64>;
+        fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+            self,
+            w: &mut World<f32, P, C, K, S>,
+        ) -> Self::Output {
+            let mut config = *w.config();
+            // -9.81 → the next f32 away from zero: one ulp more gravity.
+            config.gravity.y = f32::from_bits(config.gravity.y.to_bits() + 1);
+            w.set_config(config)?;
+            let mut h = w.state_hash();
+            for f in 1..=self.frames {
+                w.step()?;
+                h = w.state_hash();
+                (self.on_frame)(f, h);
+            }
+            Ok(h)
+        }
+    }
+
+    pub fn run(scene: Scene, frames: u32, on_frame: &mut dyn FnMut(u32, u64)) -> smolpbd::Result<u64> {
+        scenes::visit::<f32, _>(scene, Perturb { frames, on_frame })?
+    }
+}
+
+/// RAM of the world types on this target, from `size_of`: `size <what> <scalar> <bytes>` for the
+/// fixed part of a world and per particle, constraint, contact and collider slot (the
+/// difference of two capacities 64 apart, divided by 64, so padding does not count).
+/// Compile-time constants: no code beyond the printing.
+pub fn print_sizes(out: &mut dyn Write) {
+    fn rows<R: smolpbd::Real>(out: &mut dyn Write, scalar: &str) {
+        use core::mem::size_of;
+        use smolpbd::World;
+        let base = size_of::<World<R, 0, 0, 0, 0>>();
+        let per = |n: usize| (n - base) / 64;
+        let rows = [
+            ("world_fixed", base),
+            ("per_particle", per(size_of::<World<R, 64, 0, 0, 0>>())),
+            ("per_constraint", per(size_of::<World<R, 0, 64, 0, 0>>())),
+            ("per_contact", per(size_of::<World<R, 0, 0, 64, 0>>())),
+            ("per_collider", per(size_of::<World<R, 0, 0, 0, 64>>())),
+        ];
+        for (what, bytes) in rows {
+            let _ = writeln!(out, "size {what} {scalar} {bytes}");
+        }
+    }
+    rows::<f32>(out, "f32");
+    #[cfg(not(feature = "chain-cloth"))]
+    {
+        rows::<smolpbd::Q16>(out, "q16_16");
+        rows::<smolpbd::Q32>(out, "q32_32");
+    }
+}
+
+/// The whole world of each scene, f32: `size world_<scene> f32 <bytes> particles P constraints C
+/// contacts K colliders S` (builds each scene once, on the stack: hosted targets only).
+pub fn print_world_sizes(out: &mut dyn Write) {
+    use core::mem::size_of;
+    use smolpbd::scenes::{self, SceneVisitor};
+    use smolpbd::World;
+    struct SizeOf;
+    impl SceneVisitor<f32> for SizeOf {
+        type Output = (usize, [usize; 4]);
+        fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+            self,
+            _: &mut World<f32, P, C, K, S>,
+        ) -> Self::Output {
+            (size_of::<World<f32, P, C, K, S>>(), [P, C, K, S])
+        }
+    }
+    for &scene in Scene::ALL {
+        if let Ok((bytes, [p, c, k, s])) = scenes::visit::<f32, _>(scene, SizeOf) {
+            let _ = writeln!(
+                out,
+                "size world_{} f32 {bytes} particles {p} constraints {c} contacts {k} colliders {s}",
+                scene.name()
+            );
+        }
+    }
+}
+
 #[cfg(feature = "cortex-m")]
 pub mod arm;
 #[cfg(feature = "riscv-virt")]
@@ -318,6 +454,10 @@ pub struct BareMetal {
     pub stack: stack::Region,
     /// Reads the current stack pointer.
     pub sp: fn() -> usize,
+    /// Reads the free-running clock for the `perf` lines (see [`Target::ticks`]).
+    pub ticks: Option<fn() -> u32>,
+    /// Its counter mask.
+    pub tick_mask: u32,
 }
 
 impl Target for BareMetal {
@@ -339,5 +479,11 @@ impl Target for BareMetal {
     fn after_run(&mut self) -> Option<StackUse> {
         // SAFETY: as above; painted in before_run.
         Some(unsafe { self.stack.measure() })
+    }
+    fn ticks(&mut self) -> Option<u32> {
+        self.ticks.map(|f| f())
+    }
+    fn tick_mask(&self) -> u32 {
+        self.tick_mask
     }
 }

@@ -52,7 +52,16 @@ pub fn target(name: &'static str) -> BareMetal {
     }
     // Only the addresses of the linker symbols are taken, never their contents.
     let (top, bottom) = (&raw const _stack_start as usize, &raw const __estack as usize);
-    BareMetal { name, stack: stack::Region { bottom, top }, sp }
+    BareMetal { name, stack: stack::Region { bottom, top }, sp, ticks: Some(instret), tick_mask: u32::MAX }
+}
+
+/// The retired-instruction counter (low 32 bits of `minstret`). QEMU counts it exactly only
+/// with `-icount` (otherwise it follows host time).
+fn instret() -> u32 {
+    let n: usize;
+    // SAFETY: reads a machine-mode CSR, nothing else.
+    unsafe { core::arch::asm!("csrr {}, minstret", out(reg) n) };
+    n as u32
 }
 
 /// Prints the panic and exits with status 1.

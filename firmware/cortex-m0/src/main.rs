@@ -15,6 +15,7 @@ fn main() -> ! {
     begin(&target, &mut out);
     let _ = writeln!(out, "info float soft");
     let _ = writeln!(out, "info stack_bytes {}", target.stack.size());
+    smolpbd_targets::print_sizes(&mut out);
     let bad = run_all(&mut target, &mut out);
     arm::exit(bad)
 }

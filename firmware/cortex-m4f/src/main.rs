@@ -25,6 +25,7 @@ fn main() -> ! {
         arm::exit(1);
     }
     let _ = writeln!(out, "info stack_bytes {}", target.stack.size());
+    smolpbd_targets::print_sizes(&mut out);
     let bad = run_all(&mut target, &mut out);
     arm::exit(bad)
 }

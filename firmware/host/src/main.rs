@@ -37,6 +37,8 @@ fn main() {
             let mut target = Host(name);
             let mut out = Stdout(std::io::stdout().lock());
             smolpbd_targets::begin(&target, &mut out);
+            smolpbd_targets::print_sizes(&mut out);
+            smolpbd_targets::print_world_sizes(&mut out);
             smolpbd_targets::run_all(&mut target, &mut out)
         })
         .expect("spawn runner thread")
