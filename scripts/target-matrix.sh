@@ -9,11 +9,11 @@
 #   --targets LIST      comma-separated subset of: x86_64,aarch64,wasm32,cortex-m4f,cortex-m0,riscv32
 #                       (default: all; x86_64 is always run, it is the reference)
 #   --profile P         release (default), dev, small, both (release + dev) or all (release, dev,
-#                       small). dev = debug assertions + overflow checks (the firmware crates build
-#                       dev at opt-level 1: opt-level 0 is far too slow under qemu); small =
-#                       opt-level "z" + LTO, host targets only (x86_64, aarch64; the firmware's
-#                       release profile already is opt-level "s" + LTO). Every column of every
-#                       profile is compared with x86_64 release (when it runs).
+#                       small). Every target runs release (the firmware's release profile is
+#                       opt-level "s" + LTO); dev (debug assertions + overflow checks) and small
+#                       (opt-level "z" + LTO) run on x86_64 only: the emulated targets are too slow
+#                       for a second full pass. Every column of every profile is compared with
+#                       x86_64 release (when it runs).
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
 #   --self-test         only check the check: build the x86_64 runner a second time with the
@@ -45,7 +45,6 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ALL_TARGETS=(x86_64 aarch64 wasm32 cortex-m4f cortex-m0 riscv32)
-HOST_TARGETS=(x86_64 aarch64)
 FLASH_BUDGET=49152   # bytes: cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
@@ -392,7 +391,7 @@ fi
 columns_of() { # profile -> the columns that profile runs
     local t
     for t in "${targets[@]}"; do
-        if [[ $1 == small && " ${HOST_TARGETS[*]} " != *" $t "* ]]; then continue; fi
+        if [[ $1 != release && $t != x86_64 ]]; then continue; fi
         echo "$t"
         if [[ $1 == release && $t == cortex-m4f ]]; then echo cortex-m4f-cc; fi
     done

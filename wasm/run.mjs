@@ -13,7 +13,7 @@ const path = process.argv[2] ?? join(here, 'target/wasm32-unknown-unknown/releas
 const { instance } = await WebAssembly.instantiate(await readFile(path), {});
 const x = instance.exports;
 
-const ABI_VERSION = 1;
+const ABI_VERSION = 2;
 const SCALARS = [[1, 'f32'], [2, 'q16_16'], [3, 'q32_32']]; // ScalarKind discriminants
 const hex = (hi, lo) => ((BigInt(hi >>> 0) << 32n) | BigInt(lo >>> 0)).toString(16).padStart(16, '0');
 const out = [];
@@ -48,6 +48,35 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
       if (verdict === 'mismatch') bad++;
     }
     say(`result ${name} ${kn} ${verdict} ${frames} ${h} ${g}`);
+  }
+}
+// The stepping API must reach the same states as a whole run: every scene in f32, stepped
+// 1 frame, then 59 (frame 60), then to the end; each hash is compared with the run's trace.
+for (let id = 0; id < x.smolpbd_scene_count(); id++) {
+  const name = new TextDecoder().decode(
+    new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
+  const frames = x.smolpbd_scene_frames(id);
+  if (x.smolpbd_run(id, 1, frames) !== 0) continue; // already reported above
+  const want = new Map();
+  for (let i = 0; i < x.smolpbd_trace_len(); i++) want.set(x.smolpbd_trace_frame(i), hex(x.smolpbd_trace_hi(i), x.smolpbd_trace_lo(i)));
+  let status = x.smolpbd_scene_create(id, 1);
+  let checked = 0;
+  for (const n of [1, 59, frames - 60]) {
+    if (status !== 0) break;
+    status = x.smolpbd_scene_step(n);
+    const f = x.smolpbd_scene_frame();
+    const h = hex(x.smolpbd_scene_hash_hi(), x.smolpbd_scene_hash_lo());
+    if (want.has(f)) {
+      checked++;
+      if (want.get(f) !== h) { say(`error ${name} f32 stepping API: frame ${f} hash ${h}, run gave ${want.get(f)}`); bad++; }
+    }
+  }
+  const count = x.smolpbd_particle_count();
+  const xyzr = new Float32Array(x.memory.buffer, x.smolpbd_particles_ptr(), 4 * count);
+  if (status !== 0 || checked !== 2 || count === 0 || !xyzr.every(Number.isFinite)) {
+    say(`error ${name} f32 stepping API: status ${status}, ${checked} hashes checked, ${count} particles`); bad++;
+  } else {
+    say(`info stepping ${name} f32 frames ${x.smolpbd_scene_frame()} particles ${count} ok`);
   }
 }
 say(`done ${bad}`);

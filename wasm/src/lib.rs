@@ -20,6 +20,23 @@
 //! | `smolpbd_trace_frame(i) -> u32` | frame number of entry `i` (1-based frames) |
 //! | `smolpbd_trace_lo/hi(i) -> u32` | state hash after that frame |
 //!
+//!
+//! Stepping (for drawing, ABI 2): one current scene at a time.
+//!
+//! | export | meaning |
+//! |---|---|
+//! | `smolpbd_scene_create(scene, scalar) -> i32` | make `scene` current, at frame 0; status |
+//! | `smolpbd_scene_step(n) -> i32` | advance the current scene `n` frames; status |
+//! | `smolpbd_scene_frame() -> u32` | frames stepped so far |
+//! | `smolpbd_scene_hash_lo/hi() -> u32` | state hash at the current frame |
+//! | `smolpbd_particle_count() -> u32` | live particles at the current frame (at most [`MAX_DRAW`]) |
+//! | `smolpbd_particles_ptr() -> u32` | address of `count` × `[x, y, z, radius]` little-endian `f32` |
+//!
+//! The core does not hand out a scene's world to keep between calls yet (`scenes` builds it on
+//! the stack inside `run_view`), so `smolpbd_scene_step` replays the scene from frame 0 to the new
+//! frame: O(frame) per call, fine for the short canonical scenes, not for an endless demo. When
+//! the scenes module offers a world that outlives the call, the same exports step it in place.
+//!
 //! `scalar` is the `ScalarKind` discriminant: 1 = f32, 2 = Q16.16, 3 = Q32.32.
 //! Status: [`OK`] 0, [`ERR_SCENE`] -1 bad scene id, [`ERR_SCALAR`] -2 bad scalar,
 //! [`ERR_UNAVAILABLE`] -3 scalar type not in this build, [`ERR_CORE`] -4 the core returned an
@@ -29,11 +46,13 @@
 
 use core::cell::UnsafeCell;
 
-use smolpbd::scenes::{self, Scene};
-use smolpbd::ScalarKind;
+use smolpbd::scenes::{self, Scene, SceneView};
+use smolpbd::{Real, ScalarKind};
 
-/// Version of this export list; bumped on any incompatible change.
-pub const ABI_VERSION: u32 = 1;
+/// Version of this export list; 2 added the stepping exports.
+pub const ABI_VERSION: u32 = 2;
+/// Most particles `smolpbd_particles_ptr` holds (the cloth has 1024, the pour 512).
+pub const MAX_DRAW: usize = 2048;
 /// Status: success.
 pub const OK: i32 = 0;
 /// Status: scene id out of range.
@@ -63,8 +82,119 @@ struct Global(UnsafeCell<State>);
 // SAFETY: single-threaded target (see above); no reference outlives one export call.
 unsafe impl Sync for Global {}
 
+/// The stepping API's current scene.
+struct Current {
+    scene: Option<(Scene, ScalarKind)>,
+    frame: u32,
+    hash: u64,
+    count: usize,
+    particles: [[f32; 4]; MAX_DRAW],
+}
+
 static STATE: Global =
     Global(UnsafeCell::new(State { hash: 0, last_error: 0, trace_len: 0, trace: [(0, 0); TRACE_CAP] }));
+
+struct GlobalCurrent(UnsafeCell<Current>);
+// SAFETY: as for `Global`.
+unsafe impl Sync for GlobalCurrent {}
+static CURRENT: GlobalCurrent = GlobalCurrent(UnsafeCell::new(Current {
+    scene: None,
+    frame: 0,
+    hash: 0,
+    count: 0,
+    particles: [[0.0; 4]; MAX_DRAW],
+}));
+
+fn current() -> &'static mut Current {
+    // SAFETY: single-threaded, and every export takes this reference once and drops it on return.
+    unsafe { &mut *CURRENT.0.get() }
+}
+
+/// Replays `scene` to `frame` and records the hash and the particles of that frame.
+fn replay<R: Real>(scene: Scene, frame: u32, cur: &mut Current) -> i32 {
+    let (mut hash, mut count) = (0u64, 0usize);
+    let mut particles = [[0.0f32; 4]; MAX_DRAW];
+    let mut grab = |f: u32, w: &dyn SceneView<R>| {
+        if f == frame {
+            hash = w.state_hash();
+            count = 0;
+            w.for_each_particle(&mut |x, r, _| {
+                if count < MAX_DRAW {
+                    // Drawing only: the conversion to f32 is outside the simulation.
+                    particles[count] =
+                        [x.x.to_f64() as f32, x.y.to_f64() as f32, x.z.to_f64() as f32, r.to_f64() as f32];
+                    count += 1;
+                }
+            });
+        }
+    };
+    match scenes::run_view::<R>(scene, frame, &mut grab) {
+        Ok(_) => {
+            cur.frame = frame;
+            cur.hash = hash;
+            cur.count = count;
+            cur.particles = particles;
+            OK
+        }
+        Err(e) => {
+            state().last_error = error_index(e);
+            ERR_CORE
+        }
+    }
+}
+
+fn replay_any(scene: Scene, kind: ScalarKind, frame: u32, cur: &mut Current) -> i32 {
+    match kind {
+        ScalarKind::F32 => replay::<f32>(scene, frame, cur),
+        ScalarKind::Q16_16 => replay::<smolpbd::Q16>(scene, frame, cur),
+        ScalarKind::Q32_32 => replay::<smolpbd::Q32>(scene, frame, cur),
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_scene_create(id: u32, kind: u32) -> i32 {
+    let Some(s) = scene(id) else { return ERR_SCENE };
+    let Some(k) = scalar(kind) else { return ERR_SCALAR };
+    let cur = current();
+    let status = replay_any(s, k, 0, cur);
+    if status == OK {
+        cur.scene = Some((s, k));
+    }
+    status
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_scene_step(n: u32) -> i32 {
+    let cur = current();
+    let Some((s, k)) = cur.scene else { return ERR_SCENE };
+    let Some(frame) = cur.frame.checked_add(n) else { return ERR_SCENE };
+    replay_any(s, k, frame, cur)
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_scene_frame() -> u32 {
+    current().frame
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_scene_hash_lo() -> u32 {
+    current().hash as u32
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_scene_hash_hi() -> u32 {
+    (current().hash >> 32) as u32
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_particle_count() -> u32 {
+    current().count as u32
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_particles_ptr() -> u32 {
+    current().particles.as_ptr() as u32
+}
 
 fn state() -> &'static mut State {
     // SAFETY: single-threaded, and every export takes this reference once and drops it on return.
