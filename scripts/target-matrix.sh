@@ -8,8 +8,8 @@
 # usage: scripts/target-matrix.sh [options]
 #   --targets LIST      comma-separated subset of: x86_64,aarch64,wasm32,cortex-m4f,cortex-m0,riscv32
 #                       (default: all; x86_64 is always run, it is the reference)
-#   --profile P         release (default), dev, small, both (release + dev) or all (release, dev,
-#                       small). Every target runs release (the firmware's release profile is
+#   --profile P         release (default), dev, small, a comma-separated list of them, both
+#                       (release,dev) or all (release,dev,small). Every target runs release (the firmware's release profile is
 #                       opt-level "s" + LTO); dev (debug assertions + overflow checks) and small
 #                       (opt-level "z" + LTO) run on x86_64 only: the emulated targets are too slow
 #                       for a second full pass. Every column of every profile is compared with
@@ -57,9 +57,11 @@ usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 while (($#)); do
     case "$1" in
         --targets) IFS=, read -r -a targets <<<"$2"; shift 2 ;;
-        --profile) case "$2" in release|dev|small) profiles=("$2") ;; both) profiles=(release dev) ;;
-                   all) profiles=(release dev small) ;;
-                   *) echo "target-matrix: --profile release|dev|small|both|all" >&2; exit 2 ;; esac; shift 2 ;;
+        --profile) case "$2" in both) profiles=(release dev) ;; all) profiles=(release dev small) ;;
+                   *) IFS=, read -r -a profiles <<<"$2"
+                      for p in "${profiles[@]}"; do case "$p" in release|dev|small) ;;
+                          *) echo "target-matrix: --profile release|dev|small (comma-separated), both or all" >&2; exit 2 ;;
+                      esac; done ;; esac; shift 2 ;;
         --core-tests) core_tests=1; shift ;;
         --update-footprint) update_footprint=1; shift ;;
         --self-test) self_test=1; shift ;;
