@@ -91,3 +91,33 @@ fn scene_worlds_have_the_documented_sizes() {
         assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");
     }
 }
+
+#[test]
+fn joint_kinds_and_joint_have_the_documented_sizes() {
+    use smolpbd::joint::{Ball, BodyDistance, Fixed, Hinge, Joint, ParticleAttach, Prismatic};
+    // (name, actual f32 / Q16.16 / Q32.32, documented f32 / Q16.16 / Q32.32), bytes.
+    let table = [
+        ("Ball", [size_of::<Ball<f32>>(), size_of::<Ball<Q16>>(), size_of::<Ball<Q32>>()], [116, 116, 224]),
+        ("Hinge", [size_of::<Hinge<f32>>(), size_of::<Hinge<Q16>>(), size_of::<Hinge<Q32>>()], [128, 128, 248]),
+        (
+            "Prismatic",
+            [size_of::<Prismatic<f32>>(), size_of::<Prismatic<Q16>>(), size_of::<Prismatic<Q32>>()],
+            [128, 128, 248],
+        ),
+        ("Fixed", [size_of::<Fixed<f32>>(), size_of::<Fixed<Q16>>(), size_of::<Fixed<Q32>>()], [88, 88, 168]),
+        (
+            "BodyDistance",
+            [size_of::<BodyDistance<f32>>(), size_of::<BodyDistance<Q16>>(), size_of::<BodyDistance<Q32>>()],
+            [96, 96, 184],
+        ),
+        (
+            "ParticleAttach",
+            [size_of::<ParticleAttach<f32>>(), size_of::<ParticleAttach<Q16>>(), size_of::<ParticleAttach<Q32>>()],
+            [28, 28, 48],
+        ),
+        ("Joint", [size_of::<Joint<f32>>(), size_of::<Joint<Q16>>(), size_of::<Joint<Q32>>()], [132, 132, 256]),
+    ];
+    for (name, actual, documented) in table {
+        assert_eq!(actual, documented, "size_of::<{name}<f32 / Q16 / Q32>>() changed: update docs/BENCHMARKS.md");
+    }
+}
