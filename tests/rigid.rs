@@ -369,7 +369,7 @@ fn box_on_slope(mu_s: f32, mu_d: f32, frames: usize) -> Vec<f32> {
 #[test]
 fn box_on_a_30_degree_slope_sticks_with_high_friction_and_slides_at_the_coulomb_rate_with_low() {
     // μ_s = 0.7 > tan 30° = 0.577: over 3 s the box moves less than 1 mm
-    // (measured 2.9e-5 m at 8 substeps × 1 iteration).
+    // (measured 1.4e-8 m at 8 substeps × 1 iteration).
     //
     // History: failed before static friction was solved per manifold (the
     // body's contacts with one collider together, at their λ-weighted mean
@@ -401,21 +401,13 @@ fn box_on_a_30_degree_slope_sticks_with_high_friction_and_slides_at_the_coulomb_
 }
 
 #[test]
-#[ignore = "known failing (static friction too strong): with μ_s = 0.55 < tan 30° and μ_d = 0.4 the box creeps \
-            (2.4 cm in 1.5 s, 4.8 cm in 3 s, a ≈ 0 between 0.5 and 1.5 s; also at μ_s = 0.5 and 0.6); see the test"]
 fn box_on_a_30_degree_slope_keeps_sliding_when_static_friction_is_below_tan_theta() {
     // μ_s = 0.55 < tan 30° = 0.577, μ_d = 0.4: the box must slide with
     // a = g (sin θ − μ_d cos θ) = 1.507 m/s² (between 0.5 s and 1.5 s, as
-    // in the test above, within 5 %).
-    // Fails on main at f24d333: the manifold's static-friction criterion
-    // `|Δp_t| / w_t < μ_s Σλ_n` ([RIGID §3.5] at the manifold's mean point)
-    // is too lenient twice over: w_t at the bottom face's centre of a cube
-    // is 2.5/m (a point impulse there also tilts it), so it holds up to
-    // μ_s ≈ tan θ / 2.5 for an ideal Σλ, and Σλ overstates the normal
-    // impulse while the corners rock. Replacing w_t by 1/m and Σλ by the
-    // normal push measured on the centre of mass (tried, with 4 normal
-    // sweeps per pass) never holds even μ_s = 0.7: the slip of the mean
-    // point includes the tilt the corner pushes give it. Open.
+    // in the test above, within 5 %). Measured 1.505. (With the
+    // static-friction rule at the manifold's mean point, `|Δp_t|/w_t <
+    // μ_s Σλ_n`, it crept 4.8 cm and stuck; μ_s = 0.6 now holds, 4e-9 m
+    // in 3 s.)
     let s = box_on_slope(0.55, 0.4, 90);
     let dt = 0.5f32;
     let a = (s[89] - 2.0 * s[59] + s[29]) / (dt * dt);

@@ -13,9 +13,9 @@
 //! point with the generalised inverse mass `1/m + (r×n)ᵀI⁻¹(r×n)`; the
 //! multipliers are accumulated into `λ_n`. Static friction, after all the
 //! normal pushes, per manifold (a body's pushing contacts with one
-//! collider): if undoing the tangential slip of the manifold's mean point
-//! over the substep takes a multiplier within `μ_s Σλ_n`, it is undone (the
-//! body sticks) [RIGID §3.5].
+//! collider): if the body's tangential translation over the substep is
+//! within `μ_s` times the normal push its contacts gave it, it is undone
+//! (the body sticks; see [`stick`] for why not [RIGID §3.5]'s per-point rule).
 //!
 //! Velocity pass: first every contact that pushed gets its normal velocity
 //! `Δv_n = −v_n + max(−e v̄_n, 0)` (`e = 0` when `|v̄_n| ≤ 2|g|h`) as an
@@ -51,9 +51,10 @@ pub(crate) struct BodyContact<R> {
     pub(crate) vn_bar: R,
     /// Accumulated normal multiplier of this substep.
     pub(crate) lambda_n: R,
-    /// Normal velocity of the body's centre of mass after integration,
-    /// before the solve (for the normal impulse of the friction bound).
-    pub(crate) vn_com: R,
+    /// Normal displacement of the body's centre of mass over the substep
+    /// after integration, before the solve, `n·(x̃ − x_prev)` (for the normal
+    /// push of static friction and the normal impulse of the friction bound).
+    pub(crate) dn_com: R,
     /// This contact's share of the body's normal impulse over the substep,
     /// N·s (computed at the start of the velocity pass).
     pub(crate) jn: R,
@@ -117,7 +118,7 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
                     d: d - radius,
                     vn_bar: vn,
                     lambda_n: R::ZERO,
-                    vn_com: n.dot(bodies.v[i]),
+                    dn_com: n.dot(bodies.x[i] - bodies.x_prev[i]),
                     jn: R::ZERO,
                     static_friction: col.static_friction.unwrap_or(config.static_friction),
                     dynamic_friction: col.dynamic_friction.unwrap_or(config.dynamic_friction),
@@ -183,6 +184,9 @@ struct Manifold<R> {
     /// Mean contact point, body coordinates.
     local: Vec3<R>,
     lambda_n: R,
+    /// Normal displacement of the body's centre of mass over the substep
+    /// before the solve (`n·(x̃ − x_prev)`).
+    dn_com: R,
 }
 
 /// The manifold whose first pushing contact is `k` (`None` if `k` did not
@@ -202,22 +206,45 @@ fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
     // Weights λ_k/Σλ ≤ 1 rather than `Σ λ_k p_k / Σλ`: in Q16.16 the
     // reciprocal of a tiny Σλ saturates.
     let local = members().fold(Vec3::ZERO, |m, o| m + o.local * (o.lambda_n / sum));
-    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum })
+    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum, dn_com: c.dn_com })
 }
 
-/// Static friction of one manifold [RIGID §3.5]: the tangential slip `Δp_t`
-/// of its point over the substep is undone if the multiplier that takes,
-/// `|Δp_t| / w_t`, is within the cone `μ_s λ_n`.
+/// Static friction of one manifold: the body's tangential translation over
+/// the substep is undone if it is within `μ_s` times the normal push its
+/// contacts gave it in this pass — `|Δx_t| < μ_s (n·(x − x_prev) − n·(x̃ − x_prev))`,
+/// `x̃` the predicted position — i.e. the Coulomb cone `|f_t| ≤ μ_s f_n` for
+/// the net contact force on the centre of mass, both as distances (`f h²/m`).
 ///
-/// Why per manifold and not per contact: each corner of a box on a slope
-/// carries a quarter of the normal multiplier but sees the whole body's
-/// slip, so no corner alone could hold it and the box crept (6.8 cm in 3 s
-/// at μ_s = 0.7 on 30°); the body's contacts with one collider hold it
-/// together, with their summed `λ_n`, at their mean point.
-/// Returns `false` if the correction was degenerate (and skipped).
+/// Why not the per-contact rule of [RIGID §3.5] (`|Δp_t|/w_t < μ_s λ_n` at
+/// each contact point): each corner of a box on a slope carries a quarter of
+/// the normal multiplier but sees the whole body's slip, so no corner could
+/// hold it (crept 6.8 cm in 3 s at μ_s = 0.7 on 30°). Taken at the
+/// manifold's mean point with the summed `λ_n`, it held too well: `w_t` at
+/// the centre of a cube's face is 2.5/m (an impulse there also tilts the
+/// box) and `Σλ_n` overstates the push while the corners rock, so a box
+/// with μ_s = 0.55 < tan 30° stuck. Measuring both sides on the centre of
+/// mass puts the threshold at tan θ (μ_s = 0.55 slides at the μ_d rate,
+/// 0.6 holds to 4e-9 m in 3 s). The correction is a pure translation; the
+/// tilt it would otherwise leave is the normal contacts' to fix.
+///
+/// A body with infinite mass but finite inertia falls back to the point
+/// rule at the mean point. Returns `false` if the correction was degenerate
+/// (and skipped).
 fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R) -> bool {
     let i = m.body;
     let n = m.normal;
+    if bodies.inv_mass[i] > R::ZERO {
+        let dx = bodies.x[i] - bodies.x_prev[i];
+        let pushed = n.dot(dx) - m.dn_com;
+        let dxt = dx - n * n.dot(dx);
+        let slip = dxt.length();
+        if slip <= R::TINY || slip >= mu_s * pushed.max(R::ZERO) {
+            return true;
+        }
+        let t = dxt * slip.recip();
+        return correction::positional(bodies, solve, R::ZERO, Some(i), None, Vec3::ZERO, Vec3::ZERO, t, slip)
+            .is_some();
+    }
     let r = bodies.q[i].mul_vec3(m.local);
     let p = bodies.x[i] + r;
     let p_prev = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(m.local);
@@ -228,8 +255,7 @@ fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R
         return true;
     }
     let t = dt * slip.recip();
-    let wt = positional_weight(bodies, Some(i), r, t);
-    if slip >= mu_s * m.lambda_n * wt {
+    if slip >= mu_s * m.lambda_n * positional_weight(bodies, Some(i), r, t) {
         return true;
     }
     correction::positional(bodies, solve, R::ZERO, Some(i), None, r, Vec3::ZERO, t, slip).is_some()
@@ -276,7 +302,7 @@ fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: 
 pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
     contacts: &mut BodyContacts<R, K>,
     bodies: &mut Bodies<R, B>,
-    _h: R,
+    h: R,
 ) {
     let list = &mut contacts.list[..];
     // Normal velocities (restitution, or stop) first, at every contact that pushed.
@@ -301,7 +327,7 @@ pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
         let c = list[k];
         let i = c.body as usize;
         list[k].jn = match share_of(list, k, bodies) {
-            Some(share) => (c.normal.dot(bodies.v[i]) - c.vn_com).max(R::ZERO) / bodies.inv_mass[i] * share,
+            Some(share) => (c.normal.dot(bodies.v[i]) - c.dn_com / h).max(R::ZERO) / bodies.inv_mass[i] * share,
             None => R::ZERO,
         };
     }
