@@ -14,7 +14,8 @@ if [ "${1:-}" = "--locate" ]; then
   bin=target/thumbv7em-none-eabihf/release/smolpbd-panic-never
   objdump=$(command -v llvm-objdump || echo "$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin/llvm-objdump")
   "$objdump" -d -C -l --no-show-raw-insn "$bin" > target/panic-never.asm
-  python3 locate.py target/panic-never.asm "$(cd .. && pwd)/"
+  a2l=$(command -v addr2line || command -v llvm-addr2line)
+  python3 locate.py target/panic-never.asm "$(cd .. && pwd)/" "$bin" "$a2l"
   exit 0
 fi
 if cargo build --release 2>target/panic-never.log; then

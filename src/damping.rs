@@ -12,9 +12,9 @@ pub(crate) fn global<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: R) {
         return;
     }
     let s = R::ONE - k;
-    for i in 0..ps.len() {
-        if ps.w[i] != R::ZERO {
-            ps.v[i] *= s;
+    for (v, &w) in ps.v.iter_mut().zip(&ps.w) {
+        if w != R::ZERO {
+            *v *= s;
         }
     }
 }
@@ -31,19 +31,18 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
             continue;
         }
         let g = gi as u8 + 1;
-        let member =
-            |ps: &Particles<R, P>, i: usize| ps.flags[i] & ALIVE != 0 && ps.group[i] == g && ps.w[i] != R::ZERO;
+        // Members as zipped SoA slices (slot order, no bounds-check panic
+        // path): (inverse mass, position, velocity) of each member.
+        let member = |(&f, &gr): (&u8, &u8), w: R| f & ALIVE != 0 && gr == g && w != R::ZERO;
         // Centre of mass and its velocity.
         let mut m_sum = R::ZERO;
         let mut x_cm = Vec3::ZERO;
         let mut v_cm = Vec3::ZERO;
-        for i in 0..ps.len() {
-            if member(ps, i) {
-                let m = ps.w[i].recip();
-                m_sum += m;
-                x_cm += ps.x[i] * m;
-                v_cm += ps.v[i] * m;
-            }
+        for (w, x, v) in members(ps, g) {
+            let m = w.recip();
+            m_sum += m;
+            x_cm += x * m;
+            v_cm += v * m;
         }
         if m_sum <= R::ZERO {
             continue;
@@ -60,14 +59,12 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
         // Angular momentum and inertia about the centre of mass.
         let mut l = Vec3::ZERO;
         let mut inertia = Mat3::ZERO;
-        for i in 0..ps.len() {
-            if member(ps, i) {
-                let m = ps.w[i].recip();
-                let r = ps.x[i] - x_cm;
-                l += r.cross(ps.v[i] * m);
-                let rt = Mat3::skew(r);
-                inertia = inertia + rt.mul_mat3(&rt.transpose()).mul_scalar(m);
-            }
+        for (w, x, v) in members(ps, g) {
+            let m = w.recip();
+            let r = x - x_cm;
+            l += r.cross(v * m);
+            let rt = Mat3::skew(r);
+            inertia = inertia + rt.mul_mat3(&rt.transpose()).mul_scalar(m);
         }
         // A collinear (or single-particle) group has a singular inertia:
         // then only the translation is preserved.
@@ -78,15 +75,25 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
         if !omega.is_finite() {
             continue;
         }
-        for i in 0..ps.len() {
-            if member(ps, i) {
-                let r = ps.x[i] - x_cm;
-                let dv = v_cm + omega.cross(r) - ps.v[i];
-                let v = ps.v[i] + dv * kg;
+        let tags = ps.flags.iter().zip(&ps.group);
+        for (t, (&w, (&x, vi))) in tags.zip(ps.w.iter().zip(ps.x.iter().zip(ps.v.iter_mut()))) {
+            if member(t, w) {
+                let r = x - x_cm;
+                let dv = v_cm + omega.cross(r) - *vi;
+                let v = *vi + dv * kg;
                 if v.is_finite() {
-                    ps.v[i] = v;
+                    *vi = v;
                 }
             }
         }
     }
+}
+
+/// (inverse mass, position, velocity) of the live, finite-mass particles of
+/// group `g`, in slot order.
+fn members<R: Real, const P: usize>(ps: &Particles<R, P>, g: u8) -> impl Iterator<Item = (R, Vec3<R>, Vec3<R>)> + '_ {
+    let tags = ps.flags.iter().zip(&ps.group);
+    tags.zip(ps.w.iter().zip(ps.x.iter().zip(&ps.v)))
+        .filter(move |&((&f, &gr), (&w, _))| f & ALIVE != 0 && gr == g && w != R::ZERO)
+        .map(|(_, (&w, (&x, &v)))| (w, x, v))
 }

@@ -59,6 +59,7 @@ pub mod math;
 pub mod particle;
 pub mod real;
 pub mod scenes;
+mod slice;
 pub mod snapshot;
 pub(crate) mod state;
 pub mod stats;

@@ -182,7 +182,7 @@ impl<
         // Both arrays hold one entry per particle slot; cutting them to one
         // length lets the compiler prove `i < w.len()` from `i < p.len()`,
         // so each index is bounds-checked once, not once per array.
-        let n = self.particles.p.len();
+        let n = self.particles.p.len().min(self.particles.w.len());
         let p = &mut self.particles.p[..n];
         let w = &self.particles.w[..n];
         for slot in self.constraints.slots_mut() {

@@ -1,5 +1,6 @@
-//! The "panic-never" proof: this binary calls `World::step` and
-//! `World::restore` of the canonical world types, and its `#[panic_handler]`
+//! The "panic-never" proof: this binary calls `World::step`,
+//! `World::restore` and `World::snapshot` of the canonical world types
+//! (`ChainWorld<f32>` and a world type with every feature), and its `#[panic_handler]`
 //! calls a function that is declared but defined nowhere. After optimisation
 //! (LTO, `opt-level = 3`) the linker keeps the panic handler only if some
 //! panic path survived, so the link fails exactly when one remains: every
@@ -14,6 +15,12 @@
 
 use core::hint::black_box;
 use smolpbd::scenes::ChainWorld;
+use smolpbd::World;
+
+/// A world type with every feature: particles, constraints of every kind,
+/// particle contacts, colliders, rigid bodies, joints and body contacts
+/// (every capacity non-zero, so no stage is compiled out).
+type FullWorld = World<f32, 16, 16, 16, 4, 4, 4, 8>;
 
 extern "Rust" {
     /// Defined nowhere: referencing it makes the link fail.
@@ -54,6 +61,13 @@ pub extern "C" fn _start() -> ! {
     let _ = black_box(w.restore(buf));
     let mut out = [0u8; 64];
     let _ = black_box(w.snapshot(black_box(&mut out[..])));
+    // The same three calls on the every-feature world. Its contents are
+    // opaque too: whatever a user or a restore put in it, no panic path.
+    let mut f: FullWorld = FullWorld::new(smolpbd::WorldConfig::default());
+    let f = black_box(&mut f);
+    let _ = black_box(f.step());
+    let _ = black_box(f.restore(black_box(&SNAPSHOT)));
+    let _ = black_box(f.snapshot(black_box(&mut out[..])));
     loop {
         core::hint::spin_loop();
     }

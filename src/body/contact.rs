@@ -91,15 +91,19 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
     let inv_h = h.recip();
     let mut dropped = 0u32;
     for i in 0..bodies.len() {
-        let Some(shape) = bodies.shape[i] else { continue };
-        if !bodies.is_alive(i) || (bodies.inv_mass[i] == R::ZERO && bodies.inv_inertia[i] == Vec3::ZERO) {
+        // `get` and `pose` throughout: body slots are in range by
+        // construction, and this keeps the optimiser from having to prove it
+        // (no bounds-check panic path, panic-never/README.md).
+        let Some(&Some(shape)) = bodies.shape.get(i) else { continue };
+        if !bodies.is_alive(i) || (bodies.inv_mass_of(i) == R::ZERO && bodies.inv_inertia.get(i) == Some(&Vec3::ZERO)) {
             continue;
         }
+        let Some((x, q, x_prev, q_prev)) = bodies.pose(i) else { continue };
         let (pts, n_pts, radius) = shape.samples();
         let margin = shape.bounding_radius() * R::from_ratio(1, 8) + radius;
         for &local in pts.iter().take(n_pts) {
-            let start = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(local);
-            let now = bodies.x[i] + bodies.q[i].mul_vec3(local);
+            let start = x_prev + q_prev.mul_vec3(local);
+            let now = x + q.mul_vec3(local);
             for s in colliders.slots() {
                 let Some(col) = s.item.as_ref() else { continue };
                 let f = col.closest(start, up);
@@ -113,12 +117,12 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
                 let e = col.restitution.unwrap_or(config.restitution);
                 let c = BodyContact {
                     body: i as u32,
-                    local: local - bodies.q[i].conjugate().mul_vec3(n) * radius,
+                    local: local - q.conjugate().mul_vec3(n) * radius,
                     normal: n,
                     d: d - radius,
                     vn_bar: vn,
                     lambda_n: R::ZERO,
-                    dn_com: n.dot(bodies.x[i] - bodies.x_prev[i]),
+                    dn_com: n.dot(x - x_prev),
                     jn: R::ZERO,
                     static_friction: col.static_friction.unwrap_or(config.static_friction),
                     dynamic_friction: col.dynamic_friction.unwrap_or(config.dynamic_friction),
@@ -152,8 +156,12 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
     let mut solve = Solve::rigid();
     for c in contacts.list.iter_mut() {
         let i = c.body as usize;
-        let r = bodies.q[i].mul_vec3(c.local);
-        let p = bodies.x[i] + r;
+        let Some((x, q, _, _)) = bodies.pose(i) else {
+            stats.degenerate_skipped += 1;
+            continue;
+        };
+        let r = q.mul_vec3(c.local);
+        let p = x + r;
         let n = c.normal;
         let depth = n.dot(p) - c.d;
         if depth >= R::ZERO {
@@ -168,8 +176,8 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
     }
     let list = &contacts.list[..];
     for k in 0..list.len() {
-        if let Some(m) = manifold(list, k) {
-            if !stick(bodies, &mut solve, &m, list[k].static_friction) {
+        if let (Some(m), Some(c)) = (manifold(list, k), list.get(k)) {
+            if !stick(bodies, &mut solve, &m, c.static_friction) {
                 stats.degenerate_skipped += 1;
             }
         }
@@ -193,15 +201,16 @@ struct Manifold<R> {
 /// push, or an earlier contact of the same body and normal did). A body's
 /// contacts are contiguous in the list (generation is in body order).
 fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
-    let c = &list[k];
+    let (before, from_k) = list.split_at_checked(k)?;
+    let c = from_k.first()?;
     if c.lambda_n <= R::ZERO {
         return None;
     }
     let same = |o: &BodyContact<R>| o.body == c.body && o.normal == c.normal && o.lambda_n > R::ZERO;
-    if list[..k].iter().rev().take_while(|o| o.body == c.body).any(same) {
+    if before.iter().rev().take_while(|o| o.body == c.body).any(same) {
         return None;
     }
-    let members = || list[k..].iter().take_while(|o| o.body == c.body).filter(|o| same(o));
+    let members = || from_k.iter().take_while(|o| o.body == c.body).filter(|o| same(o));
     let sum = members().fold(R::ZERO, |s, o| s + o.lambda_n);
     // Weights λ_k/Σλ ≤ 1 rather than `Σ λ_k p_k / Σλ`: in Q16.16 the
     // reciprocal of a tiny Σλ saturates.
@@ -233,8 +242,9 @@ fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
 fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R) -> bool {
     let i = m.body;
     let n = m.normal;
-    if bodies.inv_mass[i] > R::ZERO {
-        let dx = bodies.x[i] - bodies.x_prev[i];
+    let Some((x, q, x_prev, q_prev)) = bodies.pose(i) else { return false };
+    if bodies.inv_mass_of(i) > R::ZERO {
+        let dx = x - x_prev;
         let pushed = n.dot(dx) - m.dn_com;
         let dxt = dx - n * n.dot(dx);
         let slip = dxt.length();
@@ -245,9 +255,9 @@ fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R
         return correction::positional(bodies, solve, R::ZERO, Some(i), None, Vec3::ZERO, Vec3::ZERO, t, slip)
             .is_some();
     }
-    let r = bodies.q[i].mul_vec3(m.local);
-    let p = bodies.x[i] + r;
-    let p_prev = bodies.x_prev[i] + bodies.q_prev[i].mul_vec3(m.local);
+    let r = q.mul_vec3(m.local);
+    let p = x + r;
+    let p_prev = x_prev + q_prev.mul_vec3(m.local);
     let dp = p - p_prev;
     let dt = dp - n * n.dot(dp);
     let slip = dt.length();
@@ -265,8 +275,8 @@ fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R
 /// body's contacts with the same normal (`None` if it did not push, or the
 /// body has infinite mass).
 fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: &Bodies<R, B>) -> Option<R> {
-    let c = &list[k];
-    if c.lambda_n <= R::ZERO || bodies.inv_mass[c.body as usize] == R::ZERO {
+    let c = list.get(k)?;
+    if c.lambda_n <= R::ZERO || bodies.inv_mass_of(c.body as usize) == R::ZERO {
         return None;
     }
     let mut group = R::ZERO;
@@ -311,9 +321,12 @@ pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
             continue;
         }
         let i = c.body as usize;
-        let r = bodies.q[i].mul_vec3(c.local);
+        let (Some(&q), Some(&v), Some(&omega)) = (bodies.q.get(i), bodies.v.get(i), bodies.omega.get(i)) else {
+            continue;
+        };
+        let r = q.mul_vec3(c.local);
         let n = c.normal;
-        let vn = n.dot(bodies.v[i] + bodies.omega[i].cross(r));
+        let vn = n.dot(v + omega.cross(r));
         let target = (-c.restitution * c.vn_bar).max(R::ZERO);
         let dvn = target - vn;
         let w = positional_weight(bodies, Some(i), r, n);
@@ -324,21 +337,27 @@ pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
     }
     // The normal impulse each contact carried, now that the normal velocity is final.
     for k in 0..list.len() {
-        let c = list[k];
+        let Some(&c) = list.get(k) else { continue };
         let i = c.body as usize;
-        list[k].jn = match share_of(list, k, bodies) {
-            Some(share) => (c.normal.dot(bodies.v[i]) - c.dn_com / h).max(R::ZERO) / bodies.inv_mass[i] * share,
-            None => R::ZERO,
+        let jn = match (share_of(list, k, bodies), bodies.v.get(i)) {
+            (Some(share), Some(&v)) => (c.normal.dot(v) - c.dn_com / h).max(R::ZERO) / bodies.inv_mass_of(i) * share,
+            _ => R::ZERO,
         };
+        if let Some(ck) = list.get_mut(k) {
+            ck.jn = jn;
+        }
     }
     for c in list.iter() {
         if c.jn <= R::ZERO {
             continue;
         }
         let i = c.body as usize;
-        let r = bodies.q[i].mul_vec3(c.local);
+        let (Some(&q), Some(&v), Some(&omega)) = (bodies.q.get(i), bodies.v.get(i), bodies.omega.get(i)) else {
+            continue;
+        };
+        let r = q.mul_vec3(c.local);
         let n = c.normal;
-        let v = bodies.v[i] + bodies.omega[i].cross(r);
+        let v = v + omega.cross(r);
         let vt = v - n * n.dot(v);
         let vt_len = vt.length();
         if vt_len <= R::TINY {

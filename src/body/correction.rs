@@ -5,6 +5,10 @@
 //! offsets from the centres of mass) along `n` by a constraint value `c`; an
 //! angular correction rotates the bodies about `n` by `c` radians. Body `None`
 //! stands for the static world (infinite mass).
+//!
+//! Body slots are validated when a joint or contact is made; here a slot
+//! that does not exist reads as infinite mass and is not moved (`get`, no
+//! bounds-check panic path: panic-never/README.md).
 
 use super::Bodies;
 use crate::constraint::Solve;
@@ -20,7 +24,7 @@ pub(crate) type Side = Option<usize>;
 pub(crate) fn positional_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, r: Vec3<R>, n: Vec3<R>) -> R {
     match side {
         None => R::ZERO,
-        Some(i) => b.inv_mass[i] + b.inv_inertia_quadratic(i, r.cross(n)),
+        Some(i) => b.inv_mass_of(i) + b.inv_inertia_quadratic(i, r.cross(n)),
     }
 }
 
@@ -52,14 +56,20 @@ pub(crate) fn apply_positional_impulse<R: Real, const B: usize>(
     p: Vec3<R>,
 ) {
     if let Some(i) = s1 {
-        b.x[i] += p * b.inv_mass[i];
         let a = b.inv_inertia_mul(i, r1.cross(p));
-        b.q[i] = rotate_by(b.q[i], a);
+        let w = b.inv_mass_of(i);
+        if let (Some(x), Some(q)) = (b.x.get_mut(i), b.q.get_mut(i)) {
+            *x += p * w;
+            *q = rotate_by(*q, a);
+        }
     }
     if let Some(j) = s2 {
-        b.x[j] -= p * b.inv_mass[j];
         let a = b.inv_inertia_mul(j, r2.cross(p));
-        b.q[j] = rotate_by(b.q[j], -a);
+        let w = b.inv_mass_of(j);
+        if let (Some(x), Some(q)) = (b.x.get_mut(j), b.q.get_mut(j)) {
+            *x -= p * w;
+            *q = rotate_by(*q, -a);
+        }
     }
 }
 
@@ -107,11 +117,15 @@ pub(crate) fn angular<R: Real, const B: usize>(
     let p = n * -s;
     if let Some(i) = s1 {
         let a = b.inv_inertia_mul(i, p);
-        b.q[i] = rotate_by(b.q[i], a);
+        if let Some(q) = b.q.get_mut(i) {
+            *q = rotate_by(*q, a);
+        }
     }
     if let Some(j) = s2 {
         let a = b.inv_inertia_mul(j, p);
-        b.q[j] = rotate_by(b.q[j], -a);
+        if let Some(q) = b.q.get_mut(j) {
+            *q = rotate_by(*q, -a);
+        }
     }
     Some(-s)
 }
@@ -127,14 +141,20 @@ pub(crate) fn velocity_impulse<R: Real, const B: usize>(
     p: Vec3<R>,
 ) {
     if let Some(i) = s1 {
-        b.v[i] += p * b.inv_mass[i];
         let dw = b.inv_inertia_mul(i, r1.cross(p));
-        b.omega[i] += dw;
+        let w = b.inv_mass_of(i);
+        if let (Some(v), Some(omega)) = (b.v.get_mut(i), b.omega.get_mut(i)) {
+            *v += p * w;
+            *omega += dw;
+        }
     }
     if let Some(j) = s2 {
-        b.v[j] -= p * b.inv_mass[j];
         let dw = b.inv_inertia_mul(j, r2.cross(p));
-        b.omega[j] -= dw;
+        let w = b.inv_mass_of(j);
+        if let (Some(v), Some(omega)) = (b.v.get_mut(j), b.omega.get_mut(j)) {
+            *v -= p * w;
+            *omega -= dw;
+        }
     }
 }
 
@@ -142,10 +162,14 @@ pub(crate) fn velocity_impulse<R: Real, const B: usize>(
 pub(crate) fn angular_velocity_impulse<R: Real, const B: usize>(b: &mut Bodies<R, B>, s1: Side, s2: Side, l: Vec3<R>) {
     if let Some(i) = s1 {
         let dw = b.inv_inertia_mul(i, l);
-        b.omega[i] += dw;
+        if let Some(omega) = b.omega.get_mut(i) {
+            *omega += dw;
+        }
     }
     if let Some(j) = s2 {
         let dw = b.inv_inertia_mul(j, l);
-        b.omega[j] -= dw;
+        if let Some(omega) = b.omega.get_mut(j) {
+            *omega -= dw;
+        }
     }
 }

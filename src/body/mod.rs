@@ -191,8 +191,9 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     pub(crate) fn len(&self) -> usize {
         self.x.len()
     }
+    /// Whether slot `i` exists and holds a live body.
     pub(crate) fn is_alive(&self, i: usize) -> bool {
-        self.flags[i] & ALIVE != 0
+        self.flags.get(i).is_some_and(|f| f & ALIVE != 0)
     }
     /// Inserts a validated description into the lowest free slot.
     pub(crate) fn insert(&mut self, d: &BodyDesc<R>) -> Result<(u32, u32)> {
@@ -270,29 +271,50 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     }
     /// Pending forces, torques and kinematic targets apply to one step only.
     pub(crate) fn clear_inputs(&mut self) {
-        for i in 0..self.len() {
-            self.force[i] = Vec3::ZERO;
-            self.torque[i] = Vec3::ZERO;
-            if self.flags[i] & HAS_TARGET != 0 {
-                self.flags[i] &= !HAS_TARGET;
-                self.target_x[i] = Vec3::ZERO;
-                self.target_q[i] = Quat::IDENTITY;
+        // Zipped / `get` access here and in the stages below: every array
+        // has `len()` entries, but the optimiser cannot see that across
+        // calls, and an index would leave a panic path (panic-never/README.md).
+        self.force.fill(Vec3::ZERO);
+        self.torque.fill(Vec3::ZERO);
+        let targets = self.target_x.iter_mut().zip(self.target_q.iter_mut());
+        for (f, (tx, tq)) in self.flags.iter_mut().zip(targets) {
+            if *f & HAS_TARGET != 0 {
+                *f &= !HAS_TARGET;
+                *tx = Vec3::ZERO;
+                *tq = Quat::IDENTITY;
             }
         }
     }
 
     /// World-frame `I⁻¹ a` for body `i`: `R (I_b⁻¹ ⊙ (Rᵀ a))`.
     #[inline]
+    /// A slot that does not exist has no inertia (zero).
     pub(crate) fn inv_inertia_mul(&self, i: usize, a: Vec3<R>) -> Vec3<R> {
-        let q = self.q[i];
+        let (Some(&q), Some(&inv_i)) = (self.q.get(i), self.inv_inertia.get(i)) else {
+            return Vec3::ZERO;
+        };
         let local = q.conjugate().mul_vec3(a);
-        q.mul_vec3(local.mul_elem(self.inv_inertia[i]))
+        q.mul_vec3(local.mul_elem(inv_i))
     }
-    /// `aᵀ I⁻¹ a` (world frame) for body `i`.
+    /// `aᵀ I⁻¹ a` (world frame) for body `i` (zero for a slot that does not exist).
     #[inline]
     pub(crate) fn inv_inertia_quadratic(&self, i: usize, a: Vec3<R>) -> R {
-        let local = self.q[i].conjugate().mul_vec3(a);
-        local.mul_elem(local).dot(self.inv_inertia[i])
+        let (Some(&q), Some(&inv_i)) = (self.q.get(i), self.inv_inertia.get(i)) else {
+            return R::ZERO;
+        };
+        let local = q.conjugate().mul_vec3(a);
+        local.mul_elem(local).dot(inv_i)
+    }
+    /// `(x, q, x_prev, q_prev)` of slot `i`, if it exists.
+    #[inline]
+    #[allow(clippy::type_complexity)] // a plain 4-tuple, destructured at every call
+    pub(crate) fn pose(&self, i: usize) -> Option<(Vec3<R>, Quat<R>, Vec3<R>, Quat<R>)> {
+        Some((*self.x.get(i)?, *self.q.get(i)?, *self.x_prev.get(i)?, *self.q_prev.get(i)?))
+    }
+    /// The inverse mass of slot `i` (zero for a slot that does not exist).
+    #[inline]
+    pub(crate) fn inv_mass_of(&self, i: usize) -> R {
+        self.inv_mass.get(i).copied().unwrap_or(R::ZERO)
     }
 
     /// Symplectic Euler over one substep `h` (PHYSICS.md §2):
@@ -310,47 +332,67 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     pub(crate) fn integrate(&mut self, h: R, gravity: Vec3<R>, remaining: u32) {
         let half_h = h * R::HALF;
         for i in 0..self.len() {
-            self.x_prev[i] = self.x[i];
-            self.q_prev[i] = self.q[i];
-            if self.flags[i] & ALIVE == 0 {
+            let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
+                self.x.get_mut(i),
+                self.q.get_mut(i),
+                self.x_prev.get_mut(i),
+                self.q_prev.get_mut(i),
+                self.flags.get(i),
+            ) else {
+                continue;
+            };
+            *x_prev_i = *x_i;
+            *q_prev_i = *q_i;
+            if flags & ALIVE == 0 {
                 continue;
             }
-            if self.flags[i] & HAS_TARGET != 0 {
+            if flags & HAS_TARGET != 0 {
+                let (Some(&target_x), Some(&target_q)) = (self.target_x.get(i), self.target_q.get(i)) else {
+                    continue;
+                };
                 if remaining <= 1 {
-                    self.x[i] = self.target_x[i];
-                    self.q[i] = self.target_q[i];
+                    *x_i = target_x;
+                    *q_i = target_q;
                 } else {
                     let f = R::from_int(remaining as i32).recip();
-                    let mut tq = self.target_q[i];
-                    if tq.dot(self.q[i]) < R::ZERO {
+                    let mut tq = target_q;
+                    if tq.dot(*q_i) < R::ZERO {
                         tq = tq.scale(-R::ONE);
                     }
-                    let q = self.q[i];
-                    let x = self.x[i];
-                    self.x[i] = x + (self.target_x[i] - x) * f;
-                    self.q[i] = (q + (tq + q.scale(-R::ONE)).scale(f)).normalize();
+                    let q = *q_i;
+                    let x = *x_i;
+                    *x_i = x + (target_x - x) * f;
+                    *q_i = (q + (tq + q.scale(-R::ONE)).scale(f)).normalize();
                 }
                 continue;
             }
-            let w = self.inv_mass[i];
+            let (Some(&w), Some(v_i), Some(&force), Some(&inv_i), Some(omega_i), Some(&torque)) = (
+                self.inv_mass.get(i),
+                self.v.get_mut(i),
+                self.force.get(i),
+                self.inv_inertia.get(i),
+                self.omega.get_mut(i),
+                self.torque.get(i),
+            ) else {
+                continue;
+            };
             if w != R::ZERO {
-                self.v[i] += (gravity + self.force[i] * w) * h;
+                *v_i += (gravity + force * w) * h;
             }
-            self.x[i] += self.v[i] * h;
-            let inv_i = self.inv_inertia[i];
+            *x_i += *v_i * h;
             if inv_i != Vec3::ZERO {
-                let q = self.q[i];
+                let q = *q_i;
                 let qc = q.conjugate();
-                let wb = qc.mul_vec3(self.omega[i]);
-                let tb = qc.mul_vec3(self.torque[i]);
+                let wb = qc.mul_vec3(*omega_i);
+                let tb = qc.mul_vec3(torque);
                 let inertia = Vec3::new(safe_recip(inv_i.x), safe_recip(inv_i.y), safe_recip(inv_i.z));
                 let l = wb.mul_elem(inertia);
                 let dl = gyroscopic_step(l, inv_i, h) - l + tb * h;
-                self.omega[i] += q.mul_vec3(dl.mul_elem(inv_i));
+                *omega_i += q.mul_vec3(dl.mul_elem(inv_i));
             }
-            let o = self.omega[i];
-            let dq = Quat::from_xyzw(o.x, o.y, o.z, R::ZERO) * self.q[i];
-            self.q[i] = (self.q[i] + dq.scale(half_h)).normalize();
+            let o = *omega_i;
+            let dq = Quat::from_xyzw(o.x, o.y, o.z, R::ZERO) * *q_i;
+            *q_i = (*q_i + dq.scale(half_h)).normalize();
         }
     }
 
@@ -367,14 +409,16 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// in one substep (`|Δq_w| < 1/2`) we fall back to the notes' formula,
     /// which stays bounded.
     pub(crate) fn update_velocities(&mut self, inv_h: R) {
-        for i in 0..self.len() {
-            if self.flags[i] & ALIVE == 0 {
+        let pose = self.x.iter().zip(&self.x_prev).zip(self.q.iter().zip(&self.q_prev));
+        let vel = self.v.iter_mut().zip(self.omega.iter_mut());
+        for ((&flags, ((&x, &x_prev), (&q, &q_prev))), (v_i, omega_i)) in self.flags.iter().zip(pose).zip(vel) {
+            if flags & ALIVE == 0 {
                 continue;
             }
-            self.v[i] = (self.x[i] - self.x_prev[i]) * inv_h;
-            let dq = self.q[i] * self.q_prev[i].conjugate();
+            *v_i = (x - x_prev) * inv_h;
+            let dq = q * q_prev.conjugate();
             let two_inv_h = R::TWO * inv_h;
-            self.omega[i] = if dq.w.abs() >= R::HALF {
+            *omega_i = if dq.w.abs() >= R::HALF {
                 dq.xyz() * (two_inv_h / dq.w)
             } else if dq.w < R::ZERO {
                 -(dq.xyz() * two_inv_h)
@@ -388,19 +432,40 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
         s.put_u32(self.len() as u32);
         for i in 0..self.len() {
-            s.put_u32(self.generation[i]);
-            s.put_u8(self.flags[i]);
-            s.put_vec3(self.x[i]);
-            s.put_quat(self.q[i]);
-            s.put_vec3(self.v[i]);
-            s.put_vec3(self.omega[i]);
-            s.put_real(self.inv_mass[i]);
-            s.put_vec3(self.inv_inertia[i]);
-            s.put_vec3(self.force[i]);
-            s.put_vec3(self.torque[i]);
+            let (Some(&generation), Some(&flags), Some(&x), Some(&q), Some(&v), Some(&omega), Some(&inv_mass)) = (
+                self.generation.get(i),
+                self.flags.get(i),
+                self.x.get(i),
+                self.q.get(i),
+                self.v.get(i),
+                self.omega.get(i),
+                self.inv_mass.get(i),
+            ) else {
+                continue;
+            };
+            let (Some(&inv_inertia), Some(&force), Some(&torque), Some(&shape), Some(&target_x), Some(&target_q)) = (
+                self.inv_inertia.get(i),
+                self.force.get(i),
+                self.torque.get(i),
+                self.shape.get(i),
+                self.target_x.get(i),
+                self.target_q.get(i),
+            ) else {
+                continue;
+            };
+            s.put_u32(generation);
+            s.put_u8(flags);
+            s.put_vec3(x);
+            s.put_quat(q);
+            s.put_vec3(v);
+            s.put_vec3(omega);
+            s.put_real(inv_mass);
+            s.put_vec3(inv_inertia);
+            s.put_vec3(force);
+            s.put_vec3(torque);
             // Fixed-size record: the shape is a tag and three reals (unused
             // ones zero), so a body's liveness can be read at a known offset.
-            let (tag, a, b, c) = match self.shape[i] {
+            let (tag, a, b, c) = match shape {
                 None => (0, R::ZERO, R::ZERO, R::ZERO),
                 Some(BodyShape::Sphere { radius }) => (1, radius, R::ZERO, R::ZERO),
                 Some(BodyShape::Cuboid { half_extents: e }) => (2, e.x, e.y, e.z),
@@ -410,8 +475,8 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             s.put_real(a);
             s.put_real(b);
             s.put_real(c);
-            s.put_vec3(self.target_x[i]);
-            s.put_quat(self.target_q[i]);
+            s.put_vec3(target_x);
+            s.put_quat(target_q);
         }
     }
 }

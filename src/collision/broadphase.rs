@@ -81,11 +81,15 @@ impl<const P: usize> Broadphase<P> {
         let mut hi = Vec3::splat(-R::MAX);
         let mut r_max = R::ZERO;
         let mut any = false;
-        for i in 0..n {
-            if flags[i] & ALIVE != 0 && radius[i] > R::ZERO {
-                lo = lo.min(p[i]);
-                hi = hi.max(p[i]);
-                r_max = r_max.max(radius[i]);
+        // Zipped slices and `get` throughout: the slot indices are in range
+        // by construction, and this keeps the optimiser from having to prove
+        // it (no bounds-check panic path, panic-never/README.md).
+        let eligible = |f: u8, r: R| f & ALIVE != 0 && r > R::ZERO;
+        for ((&pi, &ri), &fi) in p.iter().zip(radius).zip(flags).take(n) {
+            if eligible(fi, ri) {
+                lo = lo.min(pi);
+                hi = hi.max(pi);
+                r_max = r_max.max(ri);
                 any = true;
             }
         }
@@ -115,12 +119,14 @@ impl<const P: usize> Broadphase<P> {
         for _ in 0..table {
             let _ = self.start.push(0);
         }
-        for i in 0..n {
-            let key = if flags[i] & ALIVE != 0 && radius[i] > R::ZERO {
+        for ((&pi, &ri), &fi) in p.iter().zip(radius).zip(flags).take(n) {
+            let key = if eligible(fi, ri) {
                 // Coordinates start at 1, so every neighbour is ≥ 0.
-                let d = (p[i] - lo) * inv + Vec3::ONE;
+                let d = (pi - lo) * inv + Vec3::ONE;
                 let c = [coord(d.x, bits), coord(d.y, bits), coord(d.z, bits)];
-                self.start[bucket(c, mask)] += 1;
+                if let Some(s) = self.start.get_mut(bucket(c, mask)) {
+                    *s += 1;
+                }
                 pack(c)
             } else {
                 u64::MAX
@@ -138,27 +144,27 @@ impl<const P: usize> Broadphase<P> {
         }
         // Fill in reverse slot order, so that after the decrements start[b]
         // is the bucket's first entry and each bucket is ascending.
-        for i in (0..n).rev() {
-            let key = self.cell[i];
+        for (i, &key) in self.cell.iter().enumerate().rev() {
             if key != u64::MAX {
-                let b = bucket(unpack(key), mask);
-                self.start[b] -= 1;
-                self.entries[self.start[b] as usize] = i as u32;
+                if let Some(s) = self.start.get_mut(bucket(unpack(key), mask)) {
+                    *s -= 1;
+                    if let Some(e) = self.entries.get_mut(*s as usize) {
+                        *e = i as u32;
+                    }
+                }
             }
         }
         // Queries in slot order over the 27 neighbouring cells. A bucket
         // shared by two cells (hash collision) may be scanned twice; the
         // cell-key test keeps every candidate to its own cell, so it is
         // found once.
-        let (cells, start, entries) = (&self.cell[..n], &self.start[..], &self.entries[..]);
-        for i in 0..n {
-            let key = cells[i];
+        let (cells, start, entries) = (&self.cell[..], &self.start[..], &self.entries[..]);
+        for (i, (((&key, &pi), &ri), &wi)) in cells.iter().zip(p).zip(radius).zip(w).enumerate() {
             if key == u64::MAX {
                 continue;
             }
             let c = unpack(key);
             self.cand.clear();
-            let (pi, ri, wi) = (p[i], radius[i], w[i]);
             let axis = |v: i32, k: u32| [hash_axis(v - 1, k), hash_axis(v, k), hash_axis(v + 1, k)];
             let (hx, hy, hz) = (axis(c[0], 0), axis(c[1], 1), axis(c[2], 2));
             // Key of the neighbour (−1, −1, −1); the others are offsets.
@@ -169,14 +175,21 @@ impl<const P: usize> Broadphase<P> {
                     for (xi, &x) in hx.iter().enumerate() {
                         let qkey = row + xi as u64;
                         let b = ((x ^ y ^ z) as usize) & mask;
-                        let end = if b < mask { start[b + 1] } else { total };
-                        for &j in &entries[start[b] as usize..end as usize] {
+                        let first = start.get(b).copied().unwrap_or(total);
+                        let end = if b < mask { start.get(b + 1).copied().unwrap_or(total) } else { total };
+                        let bucket = entries.get(first as usize..end as usize).unwrap_or(&[]);
+                        for &j in bucket {
                             let j = j as usize;
-                            if j <= i || cells[j] != qkey || (wi == R::ZERO && w[j] == R::ZERO) {
+                            let (Some(&cj), Some(&wj), Some(&rj), Some(&pj)) =
+                                (cells.get(j), w.get(j), radius.get(j), p.get(j))
+                            else {
+                                continue;
+                            };
+                            if j <= i || cj != qkey || (wi == R::ZERO && wj == R::ZERO) {
                                 continue;
                             }
-                            let reach = pair_reach(ri, radius[j]);
-                            if (pi - p[j]).length_squared() < reach * reach {
+                            let reach = pair_reach(ri, rj);
+                            if (pi - pj).length_squared() < reach * reach {
                                 // Each slot is in one cell, so at most P candidates.
                                 let _ = self.cand.push(j as u32);
                             }
@@ -184,10 +197,30 @@ impl<const P: usize> Broadphase<P> {
                     }
                 }
             }
-            self.cand.sort_unstable();
+            insertion_sort(&mut self.cand);
             for &j in self.cand.iter() {
                 emit(i, j as usize);
             }
+        }
+    }
+}
+
+/// Ascending sort of the candidates of one particle. `sort_unstable` keeps
+/// a panic path (its order-violation check) that the optimiser cannot
+/// remove; insertion sort has none, is deterministic, and the candidate
+/// lists are short (the neighbours of one particle).
+#[inline]
+fn insertion_sort(v: &mut [u32]) {
+    for k in 1..v.len() {
+        // Sink v[k] into the sorted prefix v[..k] by swapping the last pair
+        // of v[..j] (slice patterns: no index, so no bounds check).
+        let mut j = k + 1;
+        while let Some([a, b]) = v.get_mut(..j).and_then(|s| s.last_chunk_mut::<2>()) {
+            if *a <= *b {
+                break;
+            }
+            core::mem::swap(a, b);
+            j -= 1;
         }
     }
 }
@@ -238,4 +271,27 @@ fn hash_axis(v: i32, axis: u32) -> u32 {
 #[inline]
 fn bucket(c: [i32; 3], mask: usize) -> usize {
     ((hash_axis(c[0], 0) ^ hash_axis(c[1], 1) ^ hash_axis(c[2], 2)) as usize) & mask
+}
+
+#[cfg(test)]
+mod tests {
+    use super::insertion_sort;
+
+    #[test]
+    fn insertion_sort_orders_candidates_ascending() {
+        // (input, sorted): empty, one, sorted, reversed, duplicates, extremes.
+        let table: [(&[u32], &[u32]); 6] = [
+            (&[], &[]),
+            (&[7], &[7]),
+            (&[1, 2, 3], &[1, 2, 3]),
+            (&[5, 4, 3, 2, 1, 0], &[0, 1, 2, 3, 4, 5]),
+            (&[3, 1, 3, 0, 1], &[0, 1, 1, 3, 3]),
+            (&[u32::MAX, 0, 17, u32::MAX - 1], &[0, 17, u32::MAX - 1, u32::MAX]),
+        ];
+        for (input, want) in table {
+            let mut v = input.to_vec();
+            insertion_sort(&mut v);
+            assert_eq!(v, want, "insertion_sort({input:?})");
+        }
+    }
 }

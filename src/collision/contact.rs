@@ -51,6 +51,7 @@ use crate::handle::Slots;
 use crate::math::Vec3;
 use crate::particle::{Particles, ALIVE};
 use crate::real::Real;
+use crate::slice::pair_mut;
 use crate::stats::StepStats;
 use heapless::Vec;
 
@@ -160,11 +161,12 @@ pub(crate) fn generate<R: Real, const P: usize, const S: usize, const K: usize>(
     // Without colliders the particle loop finds nothing (a rope or a cloth
     // in free space); skipping it saves a pass over every particle per substep.
     let particle_count = if colliders.len() == 0 { 0 } else { ps.len() };
-    for i in 0..particle_count {
-        if ps.flags[i] & ALIVE == 0 || ps.w[i] == R::ZERO {
+    // Zipped SoA slices: slot order, and no bounds-check panic path.
+    let slots = ps.flags.iter().zip(&ps.w).zip(ps.x.iter().zip(&ps.p)).zip(&ps.radius);
+    for (i, (((&flags, &w), (&x, &p)), &r)) in slots.enumerate().take(particle_count) {
+        if flags & ALIVE == 0 || w == R::ZERO {
             continue;
         }
-        let (x, p, r) = (ps.x[i], ps.p[i], ps.radius[i]);
         for (slot, s) in colliders.slots().iter().enumerate() {
             let Some(col) = s.item.as_ref() else { continue };
             let f = col.closest(x, up);
@@ -193,22 +195,29 @@ pub(crate) fn generate<R: Real, const P: usize, const S: usize, const K: usize>(
         let (mu_s, mu_d, e) = (config.static_friction, config.dynamic_friction, config.restitution);
         let list = &mut contacts.list;
         broadphase.pairs(&ps.p, &ps.radius, &ps.w, &ps.flags, |i, j| {
+            // The broadphase only emits slots of these arrays; `get` keeps
+            // that invariant from being a panic path.
+            let (Some(&pi), Some(&pj), Some(&xi), Some(&xj), Some(&ri), Some(&rj)) =
+                (ps.p.get(i), ps.p.get(j), ps.x.get(i), ps.x.get(j), ps.radius.get(i), ps.radius.get(j))
+            else {
+                return;
+            };
             // Normal from b to a at p; coincident at p: at x; coincident at
             // both: `up` (any unit vector keeps the projection finite).
-            let mut n = (ps.p[i] - ps.p[j]).normalize_or_zero();
+            let mut n = (pi - pj).normalize_or_zero();
             if n == Vec3::ZERO {
-                n = (ps.x[i] - ps.x[j]).normalize_or_zero();
+                n = (xi - xj).normalize_or_zero();
             }
             if n == Vec3::ZERO {
                 n = up;
             }
-            let dv = (ps.p[i] - ps.x[i]) - (ps.p[j] - ps.x[j]);
+            let dv = (pi - xi) - (pj - xj);
             let vn_bar = n.dot(dv) * inv_h;
             let c = Contact {
                 a: i as u32,
                 b: j as u32,
                 normal: n,
-                dist: ps.radius[i] + ps.radius[j],
+                dist: ri + rj,
                 lambda: R::ZERO,
                 bounce: bounce(e, vn_bar, threshold),
                 mu_s,
@@ -235,31 +244,44 @@ pub(crate) fn project<R: Real, const P: usize, const K: usize>(
     let tiny = degenerate_length::<R>();
     for c in contacts.list.iter_mut() {
         let a = c.a as usize;
+        // Contact indices are slots of these arrays (made by `generate` this
+        // substep); `get`/`pair_mut` keep that from being a panic path.
         if c.b & STATIC != 0 {
+            let (Some(pa), Some(&xa)) = (p.get_mut(a), x.get(a)) else {
+                stats.degenerate_skipped += 1;
+                continue;
+            };
             let n = c.normal;
-            let cv = n.dot(p[a]) - c.dist;
+            let cv = n.dot(*pa) - c.dist;
             if cv < R::ZERO {
-                p[a] -= n * cv;
+                *pa -= n * cv;
                 c.lambda -= cv;
             }
             if c.lambda > R::ZERO {
-                let dx = p[a] - x[a];
+                let dx = *pa - xa;
                 let dxt = dx - n * n.dot(dx);
                 let lim = c.mu_s * c.lambda;
                 if dxt.length_squared() < lim * lim {
-                    p[a] -= dxt;
+                    *pa -= dxt;
                 }
             }
         } else {
             let b = c.b as usize;
-            let (wa, wb) = (w[a], w[b]);
+            let (Some(&wa), Some(&wb), Some(&xa), Some(&xb)) = (w.get(a), w.get(b), x.get(a), x.get(b)) else {
+                stats.degenerate_skipped += 1;
+                continue;
+            };
             let wsum = wa + wb;
             if wsum <= min_denominator::<R>() {
                 stats.degenerate_skipped += 1;
                 continue;
             }
+            let Some((pa, pb)) = pair_mut(p, a, b) else {
+                stats.degenerate_skipped += 1;
+                continue;
+            };
             let inv_w = wsum.recip();
-            let d = p[a] - p[b];
+            let d = *pa - *pb;
             let len2 = d.length_squared();
             if len2 < c.dist * c.dist {
                 let len = len2.sqrt();
@@ -270,18 +292,18 @@ pub(crate) fn project<R: Real, const P: usize, const K: usize>(
                 let n = c.normal;
                 let cv = len - c.dist;
                 let s = cv * inv_w;
-                p[a] -= n * (s * wa);
-                p[b] += n * (s * wb);
+                *pa -= n * (s * wa);
+                *pb += n * (s * wb);
                 c.lambda -= cv;
             }
             if c.lambda > R::ZERO {
                 let n = c.normal;
-                let dx = (p[a] - x[a]) - (p[b] - x[b]);
+                let dx = (*pa - xa) - (*pb - xb);
                 let dxt = dx - n * n.dot(dx);
                 let lim = c.mu_s * c.lambda;
                 if dxt.length_squared() < lim * lim {
-                    p[a] -= dxt * (wa * inv_w);
-                    p[b] += dxt * (wb * inv_w);
+                    *pa -= dxt * (wa * inv_w);
+                    *pb += dxt * (wb * inv_w);
                 }
             }
         }
@@ -320,19 +342,21 @@ pub(crate) fn velocity_pass<R: Real, const P: usize, const K: usize>(
         // h μ_d |f_n| with f_n = λ_n / h².
         let friction = c.mu_d * c.lambda * inv_h;
         if c.b & STATIC != 0 {
-            let dv = response(ps.v[a], c.normal, friction, c.bounce);
-            ps.v[a] += dv;
+            let Some(va) = ps.v.get_mut(a) else { continue };
+            let dv = response(*va, c.normal, friction, c.bounce);
+            *va += dv;
         } else {
             let b = c.b as usize;
-            let (wa, wb) = (ps.w[a], ps.w[b]);
+            let (Some(&wa), Some(&wb)) = (ps.w.get(a), ps.w.get(b)) else { continue };
             let wsum = wa + wb;
             if wsum <= min_denominator::<R>() {
                 continue;
             }
+            let Some((va, vb)) = pair_mut(&mut ps.v, a, b) else { continue };
             let inv_w = wsum.recip();
-            let dv = response(ps.v[a] - ps.v[b], c.normal, friction, c.bounce);
-            ps.v[a] += dv * (wa * inv_w);
-            ps.v[b] -= dv * (wb * inv_w);
+            let dv = response(*va - *vb, c.normal, friction, c.bounce);
+            *va += dv * (wa * inv_w);
+            *vb -= dv * (wb * inv_w);
         }
     }
 }

@@ -37,21 +37,23 @@ impl<R: Real> Attachment<R> {
     #[inline]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
         let _ = ctx; // only XPBD needs h
-        let a = self.a as usize;
-        let wa = w[a];
+                     // `get`: a stale index is a skipped constraint, not a panic path.
+        let (Some(&wa), Some(pa)) = (w.get(self.a as usize), p.get_mut(self.a as usize)) else {
+            return Outcome::Degenerate;
+        };
         if wa == R::ZERO {
             return Outcome::Done;
         }
-        let d = p[a] - self.target;
+        let d = *pa - self.target;
         match self.solve.model {
             Stiffness::Pbd(_) => {
                 // A target far from the particle (both near `R::MAX`) can
                 // overflow; skip rather than write ±∞ (or NaN) into `p`.
-                let q = p[a] - d * self.solve.k_pass;
+                let q = *pa - d * self.solve.k_pass;
                 if !q.is_finite() {
                     return Outcome::Degenerate;
                 }
-                p[a] = q;
+                *pa = q;
                 Outcome::Done
             }
             #[cfg(feature = "xpbd")]
@@ -63,7 +65,7 @@ impl<R: Real> Attachment<R> {
                 let Some(s) = self.solve.multiplier(len, wa, ctx.inv_h2) else {
                     return Outcome::Degenerate;
                 };
-                p[a] -= d * (s * wa / len);
+                *pa -= d * (s * wa / len);
                 Outcome::Done
             }
         }

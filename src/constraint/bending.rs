@@ -78,25 +78,37 @@ impl<R: Real> Bending<R> {
     }
 
     /// The curvature vector `u = Σ Kᵢ xᵢ` (zero when flat), m.
+    /// A stale index (not a slot of `p`) counts as no contribution; the
+    /// projection checks the indices itself.
     #[inline]
     pub(crate) fn curvature(&self, p: &[Vec3<R>]) -> Vec3<R> {
         let mut u = Vec3::ZERO;
-        for i in 0..4 {
-            u += p[self.idx[i] as usize] * self.k[i];
+        for (&j, &k) in self.idx.iter().zip(&self.k) {
+            if let Some(&pj) = p.get(j as usize) {
+                u += pj * k;
+            }
         }
         u
     }
 
     #[inline]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
+        // Indices validated at insertion; re-checked here against one common
+        // length so that the indexing below has no panic path.
+        let n = p.len().min(w.len());
+        let (p, w) = (&mut p[..n], &w[..n]);
+        let idx = self.idx.map(|j| j as usize);
+        if idx.iter().any(|&j| j >= n) {
+            return Outcome::Degenerate;
+        }
         let u = self.curvature(p);
         let len = u.length();
         if len <= degenerate_length::<R>() {
             return Outcome::Done; // flat: nothing to correct
         }
         let mut denom = R::ZERO;
-        for i in 0..4 {
-            denom += w[self.idx[i] as usize] * self.k[i] * self.k[i];
+        for (&j, &k) in idx.iter().zip(&self.k) {
+            denom += w[j] * k * k;
         }
         if denom == R::ZERO {
             return Outcome::Done;
@@ -105,9 +117,8 @@ impl<R: Real> Bending<R> {
             return Outcome::Degenerate;
         };
         let n = u * len.recip();
-        for i in 0..4 {
-            let j = self.idx[i] as usize;
-            p[j] -= n * (s * w[j] * self.k[i]);
+        for (&j, &k) in idx.iter().zip(&self.k) {
+            p[j] -= n * (s * w[j] * k);
         }
         Outcome::Done
     }

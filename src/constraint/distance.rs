@@ -83,6 +83,17 @@ impl<R: Real> Distance<R> {
     #[inline(always)]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
         let (a, b) = (self.a as usize, self.b as usize);
+        // Indices were validated at insertion, but that invariant is not
+        // visible here: this check makes a stale index a skipped
+        // (degenerate) constraint instead of a panic path, at the cost of the
+        // two compares a bounds check costs; the out-of-line cold return
+        // keeps the loop's layout as it was. The caller passes `p` and `w`
+        // cut to one length, so the indexing below is provably in range
+        // (panic-never proof) and `p.len() == w.len()` folds away.
+        let n = w.len();
+        if a >= n || b >= n || p.len() != n {
+            return stale_index();
+        }
         let (wa, wb) = (w[a], w[b]);
         let wsum = wa + wb;
         if wsum == R::ZERO {
@@ -157,4 +168,12 @@ impl<R: Real> Distance<R> {
         s.put_u8(self.kind as u8);
         self.solve.write_state(s);
     }
+}
+
+/// The outcome of a projection whose particle index is not a slot of the
+/// arrays (unreachable through the API; see `Distance::project`).
+#[cold]
+#[inline(never)]
+fn stale_index() -> Outcome {
+    Outcome::Degenerate
 }

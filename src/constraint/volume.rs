@@ -51,7 +51,14 @@ impl<R: Real> Volume<R> {
 
     #[inline]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
+        // Indices validated at insertion; re-checked against one common
+        // length so that the indexing below has no panic path.
+        let n = p.len().min(w.len());
+        let (p, w) = (&mut p[..n], &w[..n]);
         let i = self.idx.map(|j| j as usize);
+        if i.iter().any(|&j| j >= n) {
+            return Outcome::Degenerate;
+        }
         let x = [p[i[0]], p[i[1]], p[i[2]], p[i[3]]];
         let sixth = R::from_ratio(1, 6);
         let c = six_volume(x) * sixth - self.rest;

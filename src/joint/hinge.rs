@@ -134,7 +134,8 @@ impl<R: Real> Hinge<R> {
         if w <= R::TINY {
             return;
         }
-        let om = |s: Option<usize>| s.map_or(crate::math::Vec3::ZERO, |i| bodies.omega[i]);
+        let om =
+            |s: Option<usize>| s.map_or(crate::math::Vec3::ZERO, |i| bodies.omega.get(i).copied().unwrap_or_default());
         let rel = (om(b.side) - om(a.side)).dot(n);
         let limit = max_torque * h;
         // Impulse l on body 1 (+), body 2 (−): Δrel = −w l.

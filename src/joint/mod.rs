@@ -147,11 +147,13 @@ impl<R: Real> JointBase<R> {
     }
     pub(crate) fn pose<const B: usize>(&self, bodies: &Bodies<R, B>, first: bool) -> Pose<R> {
         let (b, f) = if first { (self.b1, &self.f1) } else { (self.b2, &self.f2) };
-        match Self::side(b) {
+        // Joint bodies are validated at insertion; a slot that does not
+        // exist reads as the static world (`get`: no panic path).
+        match Self::side(b).and_then(|i| Some((i, *bodies.x.get(i)?, *bodies.q.get(i)?))) {
             None => Pose { side: None, r: Vec3::ZERO, p: f.anchor, q: f.rotation },
-            Some(i) => {
-                let r = bodies.q[i].mul_vec3(f.anchor);
-                Pose { side: Some(i), r, p: bodies.x[i] + r, q: bodies.q[i] * f.rotation }
+            Some((i, x, q)) => {
+                let r = q.mul_vec3(f.anchor);
+                Pose { side: Some(i), r, p: x + r, q: q * f.rotation }
             }
         }
     }
@@ -177,9 +179,12 @@ impl<R: Real> JointBase<R> {
             return;
         }
         let (a, b) = self.poses(bodies);
-        let vel = |bodies: &Bodies<R, B>, p: &Pose<R>| match p.side {
+        let vel = |bodies: &Bodies<R, B>, p: &Pose<R>| match p
+            .side
+            .and_then(|i| Some((*bodies.v.get(i)?, *bodies.omega.get(i)?)))
+        {
             None => (Vec3::ZERO, Vec3::ZERO),
-            Some(i) => (bodies.v[i] + bodies.omega[i].cross(p.r), bodies.omega[i]),
+            Some((v, omega)) => (v + omega.cross(p.r), omega),
         };
         if lin > R::ZERO {
             let (v1, _) = vel(bodies, &a);

@@ -39,8 +39,9 @@ impl<R: Real> ParticleAttach<R> {
     ) -> u32 {
         let (i, b) = (self.particle as usize, self.body as usize);
         let (Some(&wp), Some(&xp)) = (w.get(i), p.get(i)) else { return 1 };
-        let r = bodies.q[b].mul_vec3(self.anchor);
-        let d = xp - (bodies.x[b] + r);
+        let Some((xb, qb, _, _)) = bodies.pose(b) else { return 1 };
+        let r = qb.mul_vec3(self.anchor);
+        let d = xp - (xb + r);
         let c = d.length();
         if c <= R::TINY {
             return 0;
@@ -49,7 +50,9 @@ impl<R: Real> ParticleAttach<R> {
         let wb = positional_weight(bodies, Some(b), r, n);
         let Some(s) = self.solve.multiplier(c, wp + wb, inv_h2) else { return 1 };
         let dl = -s;
-        p[i] += n * (dl * wp);
+        if let Some(pi) = p.get_mut(i) {
+            *pi += n * (dl * wp);
+        }
         correction::apply_positional_impulse(bodies, None, Some(b), Vec3::ZERO, r, n * dl);
         0
     }

@@ -160,7 +160,10 @@ impl<R: Real> Prismatic<R> {
         if w <= R::TINY {
             return;
         }
-        let vel = |p: &super::Pose<R>| p.side.map_or(Vec3::ZERO, |i| bodies.v[i] + bodies.omega[i].cross(p.r));
+        let vel = |p: &super::Pose<R>| match p.side.and_then(|i| Some((*bodies.v.get(i)?, *bodies.omega.get(i)?))) {
+            Some((v, omega)) => v + omega.cross(p.r),
+            None => Vec3::ZERO,
+        };
         let rel = (vel(&b) - vel(&a)).dot(n);
         let limit = max_force * h;
         let l = ((rel - speed) / w).clamp(-limit, limit);
