@@ -8,6 +8,7 @@ mod camera;
 mod render;
 mod replay;
 mod scalar;
+mod soak;
 
 use camera::Camera;
 use clap::{Parser, Subcommand};
@@ -86,6 +87,13 @@ enum Command {
     /// `replay FILE [--perturb FRAME]`.
     Replay {
         /// Arguments, as above (parsed by harness/src/replay.rs).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+    /// Step every scene for many frames checking energy, finiteness and
+    /// bounds: `soak [--frames N] [--scalar f32|q16|q32] [--scene NAME] [--no-progress]`.
+    Soak {
+        /// Arguments, as above (parsed by harness/src/soak.rs).
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
@@ -341,6 +349,11 @@ fn dispatch(cli: Cli) -> Result<bool, String> {
         // `--help` lists them.
         Command::Record { args } => replay_cmd("record", args),
         Command::Replay { args } => replay_cmd("replay", args),
+        Command::Soak { args } => {
+            let mut argv = vec![String::from("smolpbd-harness"), String::from("soak")];
+            argv.extend(args);
+            Ok(soak::dispatch(&argv) == Some(0))
+        }
     }
 }
 
@@ -354,6 +367,9 @@ fn main() -> ExitCode {
     // `record` and `replay` parse their own arguments (harness/src/replay.rs).
     let args: Vec<String> = std::env::args().collect();
     if let Some(code) = replay::dispatch(&args) {
+        return ExitCode::from(u8::try_from(code).unwrap_or(2));
+    }
+    if let Some(code) = soak::dispatch(&args) {
         return ExitCode::from(u8::try_from(code).unwrap_or(2));
     }
     let cli = Cli::parse();

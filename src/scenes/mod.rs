@@ -25,6 +25,7 @@ pub mod rigid_spin;
 mod soft_block;
 
 use crate::collision::Collider;
+use crate::config::WorldConfig;
 use crate::constraint::Constraint;
 use crate::error::Result;
 use crate::math::Vec3;
@@ -132,6 +133,11 @@ pub trait SceneView<R: Real> {
     fn position_at(&self, index: u32) -> Option<Vec3<R>>;
     /// Calls `f` for every static collider in slot order.
     fn for_each_collider(&self, f: &mut dyn FnMut(&Collider<R>));
+    /// Calls `f(position, velocity, inverse mass)` for every live particle
+    /// in slot order (the harness's soak computes energy from it).
+    fn for_each_particle_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, R));
+    /// [`World::config`].
+    fn config(&self) -> WorldConfig<R>;
 }
 
 impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> SceneView<R> for World<R, P, C, K, S> {
@@ -164,6 +170,14 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Sc
         for (_, c) in self.colliders() {
             f(c);
         }
+    }
+    fn for_each_particle_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, R)) {
+        for (h, x, _) in self.particles() {
+            f(x, self.velocity(h).unwrap_or(Vec3::ZERO), self.inv_mass(h).unwrap_or(R::ZERO));
+        }
+    }
+    fn config(&self) -> WorldConfig<R> {
+        *World::config(self)
     }
 }
 

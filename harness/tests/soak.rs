@@ -1,0 +1,31 @@
+//! `soak` in a fresh process: every scene, every scalar, a short soak that
+//! must pass every check (finite, in bounds, energy gain within the bound).
+
+use std::process::Command;
+
+#[test]
+fn every_scene_soaks_with_energy_bounded_finite_and_in_bounds() {
+    for scalar in ["f32", "q16", "q32"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_smolpbd-harness"))
+            .args(["soak", "--frames", "120", "--scalar", scalar, "--no-progress"])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "soak {scalar}: {text}{}", String::from_utf8_lossy(&out.stderr));
+        for scene in smolpbd::scenes::Scene::ALL {
+            let line = text
+                .lines()
+                .find(|l| l.contains(scene.name()))
+                .unwrap_or_else(|| panic!("no line for {scene:?}: {text}"));
+            assert!(line.contains("frames       120") && line.ends_with("ok"), "{line}");
+        }
+    }
+}
+
+#[test]
+fn soak_rejects_unknown_scene_and_scalar_with_usage_status() {
+    for args in [["soak", "--scene", "nope"], ["soak", "--scalar", "f16"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_smolpbd-harness")).args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+    }
+}
