@@ -16,12 +16,15 @@ total=0
 for t in $targets; do
   scratch=$(mktemp -d)
   echo "=== fuzz $t for ${secs}s"
-  cargo +nightly fuzz run "$t" "$scratch" "corpus/$t" -- -max_total_time="$secs" -print_final_stats=1 \
+  # -timeout: one input taking over 10 s is a finding (restore_bytes must be
+  # linear in the buffer, world_ops bounded by MAX_STEPS).
+  cargo +nightly fuzz run "$t" "$scratch" "corpus/$t" -- -max_total_time="$secs" -timeout=10 -print_final_stats=1 \
     2>&1 | tee "$scratch.log" | grep -E '^(Done|stat::number_of_executed_units|==|thread)' || true
   if grep -q 'panicked\|ERROR: libFuzzer' "$scratch.log"; then
     echo "fuzz target $t crashed: see fuzz/artifacts/$t/"; exit 1
   fi
   n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$scratch.log" | grep -o '[0-9]*$' || echo 0)
+  echo "fuzz $t: $n executions"
   total=$((total + n))
   rm -rf "$scratch" "$scratch.log"
 done

@@ -129,5 +129,27 @@ fn empty_and_tiny_inputs_are_valid_programs() {
     for data in [&[][..], &[0], &[255], &[20, 0, 0, 0], &[0xff; 64]] {
         bodies::world_ops(data);
         bodies::determinism(data);
+        bodies::restore_bytes(data);
+        bodies::scalar(data);
     }
+}
+
+#[test]
+fn restore_bytes_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("restore_bytes", bodies::restore_bytes);
+}
+
+#[test]
+fn restore_bytes_seeded_random_inputs_keep_invariants() {
+    prng_run(0x5eed_0003, 400, 400, bodies::restore_bytes);
+}
+
+#[test]
+fn scalar_corpus_and_regressions_replay_within_documented_error() {
+    replay("scalar", bodies::scalar);
+}
+
+#[test]
+fn scalar_seeded_random_operations_stay_within_documented_error() {
+    prng_run(0x5eed_0004, 2000, 200, bodies::scalar);
 }

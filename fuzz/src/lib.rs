@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use smolpbd::{
     Collider, ColliderHandle, ConstraintHandle, DistanceKind, ParticleDesc, ParticleHandle, Real, Shape, Stiffness,
-    Vec3, World, WorldConfig,
+    Vec3, World, WorldConfig, Q16, Q32,
 };
 
 /// When set, every decoded op and the world after it are printed to stderr
@@ -106,6 +106,18 @@ pub trait FuzzReal: Real {
 impl FuzzReal for f32 {
     fn from_fuzz(x: f64) -> Self {
         x as f32
+    }
+}
+
+impl FuzzReal for Q16 {
+    fn from_fuzz(x: f64) -> Self {
+        Q16::from_f64(x)
+    }
+}
+
+impl FuzzReal for Q32 {
+    fn from_fuzz(x: f64) -> Self {
+        Q32::from_f64(x)
     }
 }
 
@@ -419,9 +431,9 @@ pub fn world_ops_with<R: FuzzReal>(data: &[u8]) {
 }
 
 /// `determinism`: two worlds fed the same calls stay bit-identical, and a
-/// world forked at an arbitrary op (today by `Clone`; by snapshot → restore
-/// into a fresh world once snapshots exist) and continued with the same calls
-/// stays identical to the original, op by op.
+/// world forked at an arbitrary op by snapshot → restore into a fresh world
+/// (what a lockstep peer receives) and continued with the same calls stays
+/// identical to the original, op by op.
 pub fn determinism(data: &[u8]) {
     let fork_at = data.first().copied().unwrap_or(0) as usize % 16;
     let mut b1 = Bytes::new(data.get(1..).unwrap_or(&[]));
@@ -454,7 +466,264 @@ pub fn determinism(data: &[u8]) {
     }
 }
 
-/// A copy of `w` made the way a lockstep peer would receive it.
+/// A copy of `w` made the way a lockstep peer would receive it: its
+/// snapshot restored into a fresh world.
 fn fork(w: &OpsWorld<f32>) -> OpsWorld<f32> {
-    w.clone()
+    let mut buf = vec![0u8; OpsWorld::<f32>::SNAPSHOT_MAX_BYTES];
+    let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
+    let mut f = OpsWorld::<f32>::try_new(WorldConfig::default()).expect("default config is valid");
+    f.restore(&buf[..n]).expect("a world's own snapshot restores");
+    f
+}
+
+/// A world built by running `program` through the `world_ops` decoder
+/// (every op checked as in `world_ops`), at most `max_steps` steps.
+fn world_from<R: FuzzReal>(program: &[u8], max_steps: u32) -> OpsWorld<R> {
+    let mut b = Bytes::new(program);
+    let mut w = OpsWorld::<R>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut pool = Pool::new::<R>();
+    let mut steps = MAX_STEPS.saturating_sub(max_steps);
+    while !b.is_empty() {
+        apply_op(&mut w, &mut pool, &mut b, &mut steps);
+    }
+    w
+}
+
+/// `restore_bytes`: arbitrary bytes fed to `restore` as untrusted network
+/// input. The first byte picks how the bytes are made:
+/// - `0`: the rest of the input, raw;
+/// - `1`: a valid snapshot of a world built from a program, with byte
+///   edits (position, value) applied and the CRC-32 recomputed, so that the
+///   edits reach the body's validation;
+/// - `2`: as `1`, then cut or extended by up to 255 bytes (CRC recomputed
+///   over what is left);
+/// - `3`: as `1` without fixing the CRC (an edited body must then fail).
+///
+/// Invariants: `restore` never panics; on `Err` the destination world (a
+/// non-trivial one, built from a program) is unchanged and
+/// `check_snapshot` gives the same error; on `Ok` `check_snapshot` agrees,
+/// the world re-snapshots to a canonical form (restoring the re-snapshot
+/// into a fresh world gives the same bytes and the same state hash; with no
+/// edits the re-snapshot is the input itself), and it then steps with every
+/// `step_checked` post-condition (finite, in bounds, speeds clamped). Time
+/// is one pass over the buffer, so it is bounded by its length (libFuzzer's
+/// `-timeout` in `scripts/fuzz.sh` would report a slow input).
+pub fn restore_bytes(data: &[u8]) {
+    type W = OpsWorld<f32>;
+    let mut b = Bytes::new(data);
+    let mode = b.u8() % 4;
+    // Program lengths: destination, then source world.
+    let (dst_len, src_len) = (b.u8() as usize % 64, b.u8() as usize);
+    let rest = data.get(3..).unwrap_or(&[]);
+    let (dst_prog, rest) = rest.split_at(dst_len.min(rest.len()));
+    let mut dst = world_from::<f32>(dst_prog, 4);
+    let mut edits = 0;
+    let bytes: Vec<u8> = if mode == 0 {
+        rest.to_vec()
+    } else {
+        let (src_prog, edit_bytes) = rest.split_at(src_len.min(rest.len()));
+        let src = world_from::<f32>(src_prog, 8);
+        let mut buf = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+        let n = src.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
+        buf.truncate(n);
+        let original = buf.clone();
+        let mut e = Bytes::new(edit_bytes);
+        let count = if edit_bytes.is_empty() { 0 } else { 1 + e.u8() % 8 };
+        for _ in 0..count {
+            let pos = e.u16() as usize % buf.len();
+            buf[pos] = e.u8();
+        }
+        if mode == 2 {
+            let d = e.u8() as usize;
+            if e.u8() & 1 == 0 {
+                buf.truncate(buf.len().saturating_sub(d));
+            } else {
+                buf.extend((0..d).map(|i| i as u8));
+            }
+        }
+        // Edits that undo each other leave the snapshot as it was.
+        edits = usize::from(buf != original);
+        if mode != 3 && buf.len() >= smolpbd::snapshot::HEADER_BYTES + 4 {
+            let end = buf.len() - 4;
+            let crc = smolpbd::snapshot::crc32(&buf[..end]);
+            buf[end..].copy_from_slice(&crc.to_le_bytes());
+        }
+        buf
+    };
+    let before = dst.state_hash();
+    let checked = W::check_snapshot(&bytes);
+    match dst.restore(&bytes) {
+        Err(e) => {
+            assert_eq!(dst.state_hash(), before, "restore error {e:?} changed the world");
+            assert_eq!(checked, Err(e), "check_snapshot and restore disagree");
+            assert!(mode != 1 || edits > 0, "an unedited snapshot was rejected: {e:?}");
+        }
+        Ok(()) => {
+            assert_eq!(checked, Ok(()), "check_snapshot rejected what restore accepted");
+            // (A CRC-32 collision of an edited body is possible in principle,
+            // with probability 2⁻³² per input; none has been seen.)
+            assert!(mode != 3 || edits == 0, "an edit with a stale CRC was accepted");
+            let mut again = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+            let n = dst.snapshot(&mut again).expect("SNAPSHOT_MAX_BYTES always suffices");
+            again.truncate(n);
+            if mode == 1 && edits == 0 {
+                assert_eq!(again, bytes, "an unedited snapshot does not re-snapshot to itself");
+            }
+            let mut fresh = W::try_new(WorldConfig::default()).expect("default config is valid");
+            fresh.restore(&again).expect("a re-snapshot restores");
+            let mut third = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+            let m = fresh.snapshot(&mut third).expect("SNAPSHOT_MAX_BYTES always suffices");
+            assert_eq!(&third[..m], &again[..], "re-snapshot is not canonical");
+            assert_eq!(fresh.state_hash(), dst.state_hash(), "restored worlds differ");
+            check_world(&dst, false);
+            for _ in 0..3 {
+                step_checked(&mut dst);
+            }
+        }
+    }
+}
+
+/// One scalar operation's result against its reference: `got` must be
+/// within `tol_lsb` lsb (of a scalar with `frac` fraction bits) of `want`
+/// saturated to `[min, max]`, plus four f64 ulps of the largest of `want`
+/// and the arguments (the f64 reference's own rounding: a Q32.32 value above
+/// 2²¹ does not fit f64's 53 bits exactly).
+#[allow(clippy::too_many_arguments)]
+fn close(op: &str, args: &[f64], got: f64, want: f64, tol_lsb: f64, frac: i32, min: f64, max: f64) {
+    let want = want.clamp(min, max);
+    let lsb = 2f64.powi(-frac);
+    let scale = args.iter().fold(want.abs(), |m, a| m.max(a.abs()));
+    let tol = tol_lsb * lsb + 4.0 * f64::EPSILON * scale;
+    assert!((got - want).abs() <= tol, "{op}{args:?}: got {got}, want {want} (tolerance {tol})");
+}
+
+/// A raw value biased toward the edges: 0, ±1 lsb, ±1, MAX, MIN, small
+/// values, or any raw bits.
+fn raw_q(b: &mut Bytes, bits: u32) -> i64 {
+    let any = if bits == 32 { b.u32() as i32 as i64 } else { (b.u32() as u64 | (b.u32() as u64) << 32) as i64 };
+    let one = 1i64 << (bits / 2);
+    let (max, min) = if bits == 32 { (i32::MAX as i64, i32::MIN as i64) } else { (i64::MAX, i64::MIN) };
+    match b.u8() % 12 {
+        0 => 0,
+        1 => 1,
+        2 => -1,
+        3 => one,
+        4 => -one,
+        5 => max,
+        6 => min,
+        7 => max - b.u8() as i64,
+        8 => min + b.u8() as i64,
+        9 | 10 => (b.u16() as i16 as i64) << (bits / 2 - 8), // ±128 in 1/256 steps
+        _ => any,
+    }
+}
+
+macro_rules! scalar_checks {
+    ($name:ident, $q:ty, $bits:expr) => {
+        /// The documented behaviour of every operation of the scalar, against
+        /// an f64 reference (see `smolpbd::fixed`): `+ − ×` saturate, `×`
+        /// and `÷` round to nearest (½ lsb), `x/0 = ±MAX` (or 0 for `0/0`),
+        /// `recip(0) = MAX`, `−` and `abs` saturate (`−MIN = MAX`), `sqrt`
+        /// rounds to nearest and is 0 for `x ≤ 0`, `length3` is within ½ lsb
+        /// without intermediate saturation, `from_int` saturates,
+        /// `from_ratio` rounds to nearest, `sin_cos` within 1 lsb.
+        fn $name(b: &mut Bytes) {
+            const FRAC: i32 = $bits / 2;
+            let q = |r: i64| <$q>::from_raw(r as _);
+            let (min, max) = (<$q>::MIN.to_f64(), <$q>::MAX.to_f64());
+            let half = 0.5;
+            let (ra, rb, rc) = (raw_q(b, $bits), raw_q(b, $bits), raw_q(b, $bits));
+            let (x, y, z) = (q(ra), q(rb), q(rc));
+            let (fx, fy, fz) = (x.to_f64(), y.to_f64(), z.to_f64());
+            let c2 =
+                |op: &str, got: $q, want: f64, tol: f64| close(op, &[fx, fy], got.to_f64(), want, tol, FRAC, min, max);
+            let c1 = |op: &str, got: $q, want: f64, tol: f64| close(op, &[fx], got.to_f64(), want, tol, FRAC, min, max);
+            match b.u8() % 12 {
+                0 => c2("add", x + y, fx + fy, 0.0),
+                1 => c2("sub", x - y, fx - fy, 0.0),
+                2 => c2("mul", x * y, fx * fy, half),
+                3 => {
+                    if ry_is_zero(rb) {
+                        let want = if fx > 0.0 {
+                            max
+                        } else if fx < 0.0 {
+                            -max
+                        } else {
+                            0.0
+                        };
+                        assert_eq!((x / y).to_f64(), want, "div{:?} by zero", [fx, fy]);
+                    } else {
+                        c2("div", x / y, fx / fy, half);
+                    }
+                }
+                4 => c1("neg", -x, -fx, 0.0),
+                5 => c1("abs", x.abs(), fx.abs(), 0.0),
+                6 => c1("sqrt", x.sqrt(), fx.max(0.0).sqrt(), half),
+                7 => {
+                    if ry_is_zero(ra) {
+                        assert_eq!(x.recip().to_f64(), max, "recip(0)");
+                    } else {
+                        c1("recip", x.recip(), 1.0 / fx, half);
+                    }
+                }
+                8 => {
+                    let l = <$q as Real>::length3(x, y, z);
+                    close(
+                        "length3",
+                        &[fx, fy, fz],
+                        l.to_f64(),
+                        (fx * fx + fy * fy + fz * fz).sqrt(),
+                        half,
+                        FRAC,
+                        min,
+                        max,
+                    );
+                }
+                9 => {
+                    let i = b.u32() as i32;
+                    close("from_int", &[i as f64], <$q>::from_int(i).to_f64(), i as f64, 0.0, FRAC, min, max);
+                }
+                10 => {
+                    let (n, d) = (b.u32() as i32, b.u16() as i16 as i32);
+                    let want = if d == 0 { 0.0 } else { n as f64 / d as f64 };
+                    close(
+                        "from_ratio",
+                        &[n as f64, d as f64],
+                        <$q>::from_ratio(n, d).to_f64(),
+                        want,
+                        half,
+                        FRAC,
+                        min,
+                        max,
+                    );
+                }
+                _ => {
+                    let (s, co) = x.sin_cos();
+                    close("sin", &[fx], s.to_f64(), fx.sin(), 1.0, FRAC, min, max);
+                    close("cos", &[fx], co.to_f64(), fx.cos(), 1.0, FRAC, min, max);
+                }
+            }
+        }
+    };
+}
+
+fn ry_is_zero(r: i64) -> bool {
+    r == 0
+}
+
+scalar_checks!(check_q16, Q16, 32);
+scalar_checks!(check_q32, Q32, 64);
+
+/// `scalar`: the fixed-point operations of [`Q16`] and [`Q32`] against an
+/// f64 reference within their documented error, saturation included (each
+/// record of the input is one operation on one scalar).
+pub fn scalar(data: &[u8]) {
+    let mut b = Bytes::new(data);
+    while !b.is_empty() {
+        if b.u8() & 1 == 0 {
+            check_q16(&mut b);
+        } else {
+            check_q32(&mut b);
+        }
+    }
 }
