@@ -14,8 +14,19 @@ use smolpbd::{
 /// scalars would take many minutes. CI runs both profiles.
 const STEPS: usize = if cfg!(debug_assertions) { 60 } else { 600 };
 
-fn snap<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(w: &World<R, P, C, K, S>) -> Vec<u8> {
-    let mut buf = vec![0u8; World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES];
+fn snap<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<R, P, C, K, S, B, J, BK>,
+) -> Vec<u8> {
+    let mut buf = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
     let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
     buf.truncate(n);
     buf
@@ -23,13 +34,22 @@ fn snap<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>
 
 /// Restores a snapshot into a fresh empty world and checks that the
 /// restored world re-serialises to the same bytes and hashes the same.
-fn restored_copy<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
-    original: &World<R, P, C, K, S>,
+fn restored_copy<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    original: &World<R, P, C, K, S, B, J, BK>,
     what: &str,
-) -> World<R, P, C, K, S> {
+) -> World<R, P, C, K, S, B, J, BK> {
     let bytes = snap(original);
-    assert!(bytes.len() <= World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES, "{what}: size bound");
-    let mut copy = World::<R, P, C, K, S>::new(WorldConfig::default());
+    assert!(bytes.len() <= World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES, "{what}: size bound");
+    let mut copy = World::<R, P, C, K, S, B, J, BK>::new(WorldConfig::default());
     copy.restore(&bytes).unwrap_or_else(|e| panic!("{what}: restore failed: {e}"));
     assert_eq!(snap(&copy), bytes, "{what}: restored world re-serialises to different bytes");
     assert_eq!(copy.state_hash(), original.state_hash(), "{what}: hash after restore");
@@ -40,8 +60,17 @@ fn restored_copy<R: Real, const P: usize, const C: usize, const K: usize, const 
 /// a copy restored from its snapshot at step 0 must reproduce every hash,
 /// and the same copy restored from the snapshot taken at step `STEPS / 2`
 /// (mid-motion: velocities, contacts) must reproduce the second half.
-fn check_round_trip_and_continuation<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
-    original: &mut World<R, P, C, K, S>,
+fn check_round_trip_and_continuation<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    original: &mut World<R, P, C, K, S, B, J, BK>,
     what: &str,
 ) {
     let mut copy = restored_copy(original, &format!("{what} @0"));
@@ -71,7 +100,18 @@ struct RoundTrip(Scene);
 
 impl<R: Real> SceneVisitor<R> for RoundTrip {
     type Output = ();
-    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(self, w: &mut World<R, P, C, K, S>) {
+    fn visit<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    >(
+        self,
+        w: &mut World<R, P, C, K, S, B, J, BK>,
+    ) {
         let name = format!("{} ({:?})", self.0.name(), R::KIND);
         check_round_trip_and_continuation(w, &name);
     }

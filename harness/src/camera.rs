@@ -38,6 +38,21 @@ impl Camera {
             }
             // Side view: the pendulums swing in the x–y plane.
             Scene::Cradle => Camera { yaw: 0.0, pitch: 0.0, center: [0.0, 0.65, 0.0], span: 1.3, plane_half: 1.0 },
+            Scene::Spin => {
+                Camera { yaw: deg(30.0), pitch: deg(20.0), center: [0.0, 1.0, 0.0], span: 1.4, plane_half: 0.5 }
+            }
+            Scene::CapsuleChain => {
+                Camera { yaw: 0.0, pitch: 0.0, center: [0.0, 4.0, 0.0], span: 13.0, plane_half: 3.0 }
+            }
+            Scene::Door => {
+                Camera { yaw: deg(-35.0), pitch: deg(30.0), center: [0.2, 1.0, 0.3], span: 3.2, plane_half: 1.2 }
+            }
+            Scene::Drop => {
+                Camera { yaw: deg(15.0), pitch: deg(15.0), center: [0.0, 0.8, 0.0], span: 2.4, plane_half: 1.2 }
+            }
+            Scene::ClothBar => {
+                Camera { yaw: deg(30.0), pitch: deg(15.0), center: [0.0, 3.4, 0.0], span: 2.0, plane_half: 1.0 }
+            }
         }
     }
     /// World point → view coordinates (x right, y up, z towards the viewer).

@@ -103,6 +103,8 @@ enum Command {
 struct Outcome {
     particles: usize,
     constraints: usize,
+    bodies: usize,
+    joints: usize,
     frames: u32,
     /// Wall time of the steps (and per-frame scene input), excluding the
     /// harness's own per-frame work.
@@ -118,6 +120,8 @@ struct Outcome {
 fn run_scene<R: Real>(scene: Scene, frames: u32, capture: &[u32]) -> Result<Outcome, String> {
     let mut o = Outcome {
         particles: 0,
+        bodies: 0,
+        joints: 0,
         constraints: 0,
         frames,
         step_time: Duration::ZERO,
@@ -140,6 +144,8 @@ fn run_scene<R: Real>(scene: Scene, frames: u32, capture: &[u32]) -> Result<Outc
         }
         o.particles = w.particle_count();
         o.constraints = w.constraint_count();
+        o.bodies = w.body_count();
+        o.joints = w.joint_count();
         if capture.contains(&f) {
             o.snapshots.push(Snapshot::capture(w));
         }
@@ -174,8 +180,18 @@ fn check<R: Real>(scalar: ScalarArg, out_dir: &Path) -> Result<bool, String> {
     println!("smolpbd harness: every scene on {} ({} build)", scalar.label(), build_profile());
     println!();
     println!(
-        "{:<11} {:>9} {:>11} {:>6} {:>9}  {:<18} {:>6} {:>6} {:>9}",
-        "scene", "particles", "constraints", "frames", "ms/frame", "final hash", "golden", "rerun", "dropped"
+        "{:<13} {:>9} {:>11} {:>6} {:>6} {:>6} {:>9}  {:<18} {:>6} {:>6} {:>7}",
+        "scene",
+        "particles",
+        "constraints",
+        "bodies",
+        "joints",
+        "frames",
+        "ms/frame",
+        "final hash",
+        "golden",
+        "rerun",
+        "dropped"
     );
     let mut all_ok = true;
     let mut notes = Vec::new();
@@ -190,10 +206,12 @@ fn check<R: Real>(scalar: ScalarArg, out_dir: &Path) -> Result<bool, String> {
         let rerun_ok = first.hashes == second.hashes && first.final_hash == second.final_hash;
         let ms = first.step_time.as_secs_f64() * 1e3 / f64::from(frames.max(1));
         println!(
-            "{:<11} {:>9} {:>11} {:>6} {:>9.3}  {:#018x} {:>6} {:>6} {:>9}",
+            "{:<13} {:>9} {:>11} {:>6} {:>6} {:>6} {:>9.3}  {:#018x} {:>6} {:>6} {:>7}",
             scene.name(),
             first.particles,
             first.constraints,
+            first.bodies,
+            first.joints,
             first.frames,
             ms,
             first.final_hash,

@@ -2,7 +2,7 @@
 
 use crate::camera::Camera;
 use smolpbd::scenes::SceneView;
-use smolpbd::{Constraint, Real, Shape, Vec3};
+use smolpbd::{BodyShape, Constraint, Real, Shape, Vec3};
 use std::path::Path;
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, PixmapPaint, Stroke, Transform};
 
@@ -18,8 +18,10 @@ pub enum ColliderShape {
     Plane { normal: [f64; 3], offset: f64 },
     /// A sphere.
     Sphere { center: [f64; 3], radius: f64 },
-    /// A shape this harness does not know how to draw yet.
-    Other,
+    /// An oriented box, as its eight corners (x fastest, then y, then z).
+    Cuboid { corners: [[f64; 3]; 8] },
+    /// A capsule: segment and radius.
+    Capsule { a: [f64; 3], b: [f64; 3], radius: f64 },
 }
 
 /// One frame, copied out of the world in `f64` for drawing.
@@ -31,6 +33,20 @@ pub struct Snapshot {
     pub lines: Vec<([f64; 3], [f64; 3])>,
     /// Static colliders.
     pub colliders: Vec<ColliderShape>,
+    /// Rigid bodies (drawn with the same shapes as colliders, in another colour).
+    pub bodies: Vec<ColliderShape>,
+}
+
+/// The eight corners of a box with centre `c`, rotation `q` and half extents `e`.
+fn box_corners<R: Real>(c: Vec3<R>, q: smolpbd::Quat<R>, e: Vec3<R>) -> [[f64; 3]; 8] {
+    let mut out = [[0.0; 3]; 8];
+    for (k, o) in out.iter_mut().enumerate() {
+        let sx = if k & 1 == 0 { -e.x } else { e.x };
+        let sy = if k & 2 == 0 { -e.y } else { e.y };
+        let sz = if k & 4 == 0 { -e.z } else { e.z };
+        *o = v3(c + q.mul_vec3(Vec3::new(sx, sy, sz)));
+    }
+    out
 }
 
 fn v3<R: Real>(v: Vec3<R>) -> [f64; 3] {
@@ -51,15 +67,37 @@ impl Snapshot {
             }
         });
         w.for_each_collider(&mut |c| {
-            #[allow(unreachable_patterns)] // box and capsule are being added to the core
             let shape = match c.shape {
                 Shape::Plane { normal, offset } => ColliderShape::Plane { normal: v3(normal), offset: offset.to_f64() },
                 Shape::Sphere { center, radius } => {
                     ColliderShape::Sphere { center: v3(center), radius: radius.to_f64() }
                 }
-                _ => ColliderShape::Other,
+                Shape::Box { center, rotation, half_extents } => {
+                    ColliderShape::Cuboid { corners: box_corners(center, rotation, half_extents) }
+                }
+                Shape::Capsule { a, b, radius } => {
+                    ColliderShape::Capsule { a: v3(a), b: v3(b), radius: radius.to_f64() }
+                }
             };
             s.colliders.push(shape);
+        });
+        w.for_each_body(&mut |x, q, shape| {
+            let drawn = match shape {
+                Some(BodyShape::Sphere { radius }) => ColliderShape::Sphere { center: v3(x), radius: radius.to_f64() },
+                Some(BodyShape::Cuboid { half_extents }) => {
+                    ColliderShape::Cuboid { corners: box_corners(x, q, half_extents) }
+                }
+                Some(BodyShape::Capsule { radius, half_height }) => {
+                    let d = q.mul_vec3(Vec3::new(R::ZERO, half_height, R::ZERO));
+                    ColliderShape::Capsule { a: v3(x - d), b: v3(x + d), radius: radius.to_f64() }
+                }
+                // A body without a shape: a small marker box.
+                None => {
+                    let e = Vec3::splat(R::from_ratio(1, 20));
+                    ColliderShape::Cuboid { corners: box_corners(x, q, e) }
+                }
+            };
+            s.bodies.push(drawn);
         });
         s
     }
@@ -103,6 +141,76 @@ fn normalize(a: [f64; 3]) -> [f64; 3] {
         scale(a, 1.0 / l)
     } else {
         a
+    }
+}
+
+/// Draws a sphere, box or capsule: a disc; the box's six faces filled
+/// translucently with their edges; a capsule as a round-capped stroke as
+/// wide as its diameter (exact outline for an orthographic camera).
+fn draw_solid(
+    pm: &mut Pixmap,
+    shape: &ColliderShape,
+    to_screen: &dyn Fn([f64; 3]) -> (f32, f32, f64),
+    px: f64,
+    fill: (u8, u8, u8),
+    edge: (u8, u8, u8),
+) {
+    let stroke = Stroke { width: 1.5, ..Stroke::default() };
+    match *shape {
+        ColliderShape::Sphere { center, radius } => {
+            let (x, y, _) = to_screen(center);
+            if let Some(path) = PathBuilder::from_circle(x, y, (radius * px) as f32) {
+                pm.fill_path(
+                    &path,
+                    &paint(fill.0, fill.1, fill.2, 170),
+                    FillRule::Winding,
+                    Transform::identity(),
+                    None,
+                );
+                pm.stroke_path(&path, &paint(edge.0, edge.1, edge.2, 255), &stroke, Transform::identity(), None);
+            }
+        }
+        ColliderShape::Cuboid { corners } => {
+            const FACES: [[usize; 4]; 6] =
+                [[0, 1, 3, 2], [4, 5, 7, 6], [0, 1, 5, 4], [2, 3, 7, 6], [0, 2, 6, 4], [1, 3, 7, 5]];
+            for face in FACES {
+                let mut pb = PathBuilder::new();
+                for (i, &k) in face.iter().enumerate() {
+                    let (x, y, _) = to_screen(corners[k]);
+                    if i == 0 {
+                        pb.move_to(x, y);
+                    } else {
+                        pb.line_to(x, y);
+                    }
+                }
+                pb.close();
+                if let Some(path) = pb.finish() {
+                    pm.fill_path(
+                        &path,
+                        &paint(fill.0, fill.1, fill.2, 60),
+                        FillRule::Winding,
+                        Transform::identity(),
+                        None,
+                    );
+                    pm.stroke_path(&path, &paint(edge.0, edge.1, edge.2, 220), &stroke, Transform::identity(), None);
+                }
+            }
+        }
+        ColliderShape::Capsule { a, b, radius } => {
+            let (ax, ay, _) = to_screen(a);
+            let (bx, by, _) = to_screen(b);
+            let mut pb = PathBuilder::new();
+            pb.move_to(ax, ay);
+            pb.line_to(bx + 0.01, by);
+            if let Some(path) = pb.finish() {
+                let w = (2.0 * radius * px) as f32;
+                let outer = Stroke { width: w + 2.0, line_cap: tiny_skia::LineCap::Round, ..Stroke::default() };
+                let inner = Stroke { width: w, line_cap: tiny_skia::LineCap::Round, ..Stroke::default() };
+                pm.stroke_path(&path, &paint(edge.0, edge.1, edge.2, 255), &outer, Transform::identity(), None);
+                pm.stroke_path(&path, &paint(fill.0, fill.1, fill.2, 255), &inner, Transform::identity(), None);
+            }
+        }
+        ColliderShape::Plane { .. } => {}
     }
 }
 
@@ -152,8 +260,14 @@ pub fn draw_panel(s: &Snapshot, cam: &Camera) -> Pixmap {
                     pm.stroke_path(&path, &paint(70, 90, 130, 255), &stroke, Transform::identity(), None);
                 }
             }
-            ColliderShape::Other => {}
+            ColliderShape::Cuboid { .. } | ColliderShape::Capsule { .. } => {
+                draw_solid(&mut pm, c, &to_screen, px, (150, 170, 200), (70, 90, 130));
+            }
         }
+    }
+    // Rigid bodies.
+    for b in &s.bodies {
+        draw_solid(&mut pm, b, &to_screen, px, (90, 170, 110), (30, 90, 50));
     }
 
     // Distance constraints as thin lines, in one path.

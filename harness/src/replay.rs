@@ -113,9 +113,18 @@ pub fn record(scene: Scene, scalar: ScalarKind, frames: u32) -> Result<Vec<u8>, 
 
 /// The scripted inputs of frame `f` (1-based): every 20 frames, an impulse
 /// of (0, 0.05, 0.02) N·s on one live particle, chosen by the frame number.
-fn script<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
+fn script<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
     f: u32,
-    w: &World<R, P, C, K, S>,
+    w: &World<R, P, C, K, S, B, J, BK>,
 ) -> Vec<Input<R>> {
     let n = w.particle_count();
     if f % 20 != 10 || n == 0 {
@@ -127,10 +136,19 @@ fn script<R: Real, const P: usize, const C: usize, const K: usize, const S: usiz
     vec![Input::Impulse { particle, impulse }]
 }
 
-fn snapshot_vec<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
-    w: &World<R, P, C, K, S>,
+fn snapshot_vec<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<R, P, C, K, S, B, J, BK>,
 ) -> Vec<u8> {
-    let mut b = vec![0u8; World::<R, P, C, K, S>::SNAPSHOT_MAX_BYTES];
+    let mut b = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
     let n = w.snapshot(&mut b).expect("SNAPSHOT_MAX_BYTES suffices");
     b.truncate(n);
     b
@@ -143,9 +161,17 @@ struct Recorder<'a> {
 
 impl<R: Real> SceneVisitor<R> for Recorder<'_> {
     type Output = Result<(), String>;
-    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+    fn visit<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    >(
         self,
-        w: &mut World<R, P, C, K, S>,
+        w: &mut World<R, P, C, K, S, B, J, BK>,
     ) -> Self::Output {
         self.out.extend_from_slice(&w.state_hash().to_le_bytes());
         let mut buf = [0u8; 256];
@@ -236,9 +262,17 @@ struct Replayer<'a> {
 
 impl<R: Real> SceneVisitor<R> for Replayer<'_> {
     type Output = Result<Report, String>;
-    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+    fn visit<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    >(
         mut self,
-        w: &mut World<R, P, C, K, S>,
+        w: &mut World<R, P, C, K, S, B, J, BK>,
     ) -> Self::Output {
         let mut text = String::new();
         let initial = self.c.u64()?;
@@ -277,7 +311,7 @@ impl<R: Real> SceneVisitor<R> for Replayer<'_> {
                 let len = self.c.u32()? as usize;
                 let recorded = self.c.take(len)?;
                 if diverged.is_some() {
-                    let mut other = World::<R, P, C, K, S>::new(WorldConfig::default());
+                    let mut other = World::<R, P, C, K, S, B, J, BK>::new(WorldConfig::default());
                     other.restore(recorded).map_err(|e| format!("recorded snapshot of frame {f}: {e}"))?;
                     let _ = writeln!(text, "field differences at keyframe {f} (recorded vs replayed):");
                     text += &diff(&other, w, 20);
@@ -310,9 +344,18 @@ fn real<R: Real>(x: R) -> String {
 /// Field-level differences between two worlds of the same type, at most
 /// `limit` lines: frame, config, then per particle slot every field, then
 /// constraints and colliders (their `Debug` forms).
-pub fn diff<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
-    a: &World<R, P, C, K, S>,
-    b: &World<R, P, C, K, S>,
+pub fn diff<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    a: &World<R, P, C, K, S, B, J, BK>,
+    b: &World<R, P, C, K, S, B, J, BK>,
     limit: usize,
 ) -> String {
     let mut lines: Vec<String> = Vec::new();

@@ -70,15 +70,30 @@ fn scene_names_round_trip() {
 /// hashes in debug and release is part of the determinism contract.
 #[test]
 fn every_scene_matches_its_f32_golden_hash() {
+    every_scene_matches_its_golden::<f32>();
+}
+
+#[test]
+fn every_scene_matches_its_q16_golden_hash() {
+    every_scene_matches_its_golden::<smolpbd::Q16>();
+}
+
+#[test]
+fn every_scene_matches_its_q32_golden_hash() {
+    every_scene_matches_its_golden::<smolpbd::Q32>();
+}
+
+fn every_scene_matches_its_golden<R: smolpbd::Real>() {
     on_big_stack(|| {
         for &scene in Scene::ALL {
-            let h = scenes::run::<f32>(scene, scene.frames(), &mut |_, _| {}).expect("scene runs");
-            let golden = scenes::golden(scene, smolpbd::ScalarKind::F32);
+            let h = scenes::run::<R>(scene, scene.frames(), &mut |_, _| {}).expect("scene runs");
+            let golden = scenes::golden(scene, R::KIND);
             assert_eq!(
                 golden,
                 Some(h),
-                "{}: regenerate with `cargo run --release -- goldens` if intended",
-                scene.name()
+                "{} ({:?}): regenerate with `cargo run --release -- goldens --scalar ...` if intended",
+                scene.name(),
+                R::KIND
             );
         }
     });

@@ -80,44 +80,74 @@ pub fn populate<R: Real>(w: &mut ClothWorld<R>) -> Result<()> {
     }
     let at = |i: usize, j: usize| h[j * N + i];
 
+    // Constraint order: Gauss-Seidel projects in insertion order, and when
+    // consecutive constraints share a particle each one waits for the
+    // previous one's result (sqrt, division): ~12 ns per projection. Added
+    // colour by colour — edges of one family whose rows (or columns) have the
+    // same parity never share a particle — consecutive projections are
+    // independent and overlap: 4.6 ns (docs/BENCHMARKS.md). Still one fixed,
+    // documented order, so determinism is unaffected.
     let rigid = Stiffness::RIGID;
-    // Structural: along x, then along z.
-    for j in 0..N {
-        for i in 0..N - 1 {
-            w.add_distance(at(i, j), at(i + 1, j), DistanceKind::Equal, rigid)?;
+    // Structural along x, by the parity of i; then along z, by the parity of j.
+    for p in 0..2 {
+        for j in 0..N {
+            for i in (p..N - 1).step_by(2) {
+                w.add_distance(at(i, j), at(i + 1, j), DistanceKind::Equal, rigid)?;
+            }
         }
     }
-    for j in 0..N - 1 {
-        for i in 0..N {
-            w.add_distance(at(i, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
+    for p in 0..2 {
+        for j in (p..N - 1).step_by(2) {
+            for i in 0..N {
+                w.add_distance(at(i, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
+            }
         }
     }
-    // Shear: both diagonals of every cell.
-    for j in 0..N - 1 {
-        for i in 0..N - 1 {
-            w.add_distance(at(i, j), at(i + 1, j + 1), DistanceKind::Equal, rigid)?;
-            w.add_distance(at(i + 1, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
+    // Shear: both diagonals of every cell, each family by the parity of i.
+    for p in 0..2 {
+        for j in 0..N - 1 {
+            for i in (p..N - 1).step_by(2) {
+                w.add_distance(at(i, j), at(i + 1, j + 1), DistanceKind::Equal, rigid)?;
+            }
+        }
+    }
+    for p in 0..2 {
+        for j in 0..N - 1 {
+            for i in (p..N - 1).step_by(2) {
+                w.add_distance(at(i + 1, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
+            }
         }
     }
     // Bending across every interior edge. Cell (i, j) is split into the
-    // triangles (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1).
+    // triangles (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1). Each family
+    // is coloured by (i mod a, j mod b) with a × b its stencil's extent.
     let bend = Stiffness::Pbd(R::from_ratio(1, 20));
-    for j in 0..N - 1 {
-        for i in 0..N - 1 {
-            // The cell's diagonal, between its two triangles.
-            w.add_bending(at(i, j), at(i + 1, j + 1), at(i + 1, j), at(i, j + 1), bend)?;
+    for (pi, pj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+        for j in (pj..N - 1).step_by(2) {
+            for i in (pi..N - 1).step_by(2) {
+                // The cell's diagonal, between its two triangles.
+                w.add_bending(at(i, j), at(i + 1, j + 1), at(i + 1, j), at(i, j + 1), bend)?;
+            }
         }
     }
-    for j in 1..N - 1 {
-        for i in 0..N - 1 {
-            // Grid edge along x between the cells (i, j−1) and (i, j).
-            w.add_bending(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j - 1), bend)?;
+    for pj in 0..3 {
+        for pi in 0..2 {
+            for j in (1 + pj..N - 1).step_by(3) {
+                for i in (pi..N - 1).step_by(2) {
+                    // Grid edge along x between the cells (i, j−1) and (i, j).
+                    w.add_bending(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j - 1), bend)?;
+                }
+            }
         }
     }
-    for j in 0..N - 1 {
-        for i in 1..N - 1 {
-            // Grid edge along z between the cells (i−1, j) and (i, j).
-            w.add_bending(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i - 1, j), bend)?;
+    for pj in 0..2 {
+        for pi in 0..3 {
+            for j in (pj..N - 1).step_by(2) {
+                for i in (1 + pi..N - 1).step_by(3) {
+                    // Grid edge along z between the cells (i−1, j) and (i, j).
+                    w.add_bending(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i - 1, j), bend)?;
+                }
+            }
         }
     }
     Ok(())

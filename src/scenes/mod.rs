@@ -56,11 +56,32 @@ pub enum Scene {
     /// (e) Newton's cradle: five pendulums, restitution 1, the first ball
     /// released from a height.
     Cradle,
+    /// (f) A torque-free asymmetric box spun about its intermediate axis: it flips (Dzhanibekov).
+    Spin,
+    /// (g) 20 capsules on ball joints hanging from a static body.
+    CapsuleChain,
+    /// (h) A hinged door driven by a target-velocity motor, hitting its limit.
+    Door,
+    /// (i) A box and a sphere dropped on the ground plane, coming to rest.
+    Drop,
+    /// (j) A cloth pinned to a rigid bar that swings on a hinge.
+    ClothBar,
 }
 
 impl Scene {
     /// Every scene, in harness order.
-    pub const ALL: &'static [Scene] = &[Scene::Chain, Scene::Cloth, Scene::Pour, Scene::SoftBlock, Scene::Cradle];
+    pub const ALL: &'static [Scene] = &[
+        Scene::Chain,
+        Scene::Cloth,
+        Scene::Pour,
+        Scene::SoftBlock,
+        Scene::Cradle,
+        Scene::Spin,
+        Scene::CapsuleChain,
+        Scene::Door,
+        Scene::Drop,
+        Scene::ClothBar,
+    ];
 
     /// Short name used by the harness and the firmware output.
     #[must_use]
@@ -71,6 +92,11 @@ impl Scene {
             Scene::Pour => "pour",
             Scene::SoftBlock => "soft_block",
             Scene::Cradle => "cradle",
+            Scene::Spin => "spin",
+            Scene::CapsuleChain => "capsule_chain",
+            Scene::Door => "door",
+            Scene::Drop => "drop",
+            Scene::ClothBar => "cloth_bar",
         }
     }
     /// The scene with this name.
@@ -87,27 +113,60 @@ impl Scene {
             Scene::Pour => pour::FRAMES,
             Scene::SoftBlock => soft_block::FRAMES,
             Scene::Cradle => cradle::FRAMES,
+            Scene::Spin => rigid_spin::FRAMES,
+            Scene::CapsuleChain => rigid_capsule_chain::FRAMES,
+            Scene::Door => rigid_door::FRAMES,
+            Scene::Drop => rigid_drop::FRAMES,
+            Scene::ClothBar => rigid_cloth_bar::FRAMES,
         }
     }
 }
 
 /// The golden final hash of `scene` after `scene.frames()` frames with
-/// `scalar`, if one is recorded.
+/// `scalar` (every scene has one for every scalar; `Option` so that a new
+/// scene or scalar can land before its goldens are recorded).
 ///
 /// Regenerate with `cargo run --release -- goldens` (it prints this table)
 /// after an *intended* behaviour change, and say why in the commit message.
 #[must_use]
 pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
-    // Recorded with `cargo run --release -- goldens --scalar f32` on main
-    // e60d496 (collisions, Q16/Q32 and these scenes landed); checked equal
-    // in a debug build. Fixed point has no goldens yet.
+    // Recorded with `cargo run --release -- goldens --scalar f32|q16|q32`
+    // (each checked equal in a debug build). f32: chain, pour, soft_block and
+    // cradle as first recorded on main e60d496; cloth re-recorded because its
+    // constraints are now inserted in colour order (a different Gauss-Seidel
+    // order, 2× faster); the rigid scenes, Q16 and Q32 recorded for the first
+    // time when the rigid scenes joined `Scene`.
     match (scene, scalar) {
-        (Scene::Chain, ScalarKind::F32) => Some(0x7c65_afc1_68a2_49e7),
-        (Scene::Cloth, ScalarKind::F32) => Some(0x7335_88d6_708f_68a7),
-        (Scene::Pour, ScalarKind::F32) => Some(0x4183_9a12_c97e_6766),
-        (Scene::SoftBlock, ScalarKind::F32) => Some(0xa1d6_0d74_d093_54e7),
-        (Scene::Cradle, ScalarKind::F32) => Some(0x543d_d68e_3de6_9d0e),
-        _ => None,
+        (Scene::Chain, ScalarKind::F32) => Some(0x7c65afc168a249e7),
+        (Scene::Cloth, ScalarKind::F32) => Some(0x0834b713cae25463),
+        (Scene::Pour, ScalarKind::F32) => Some(0x41839a12c97e6766),
+        (Scene::SoftBlock, ScalarKind::F32) => Some(0xa1d60d74d09354e7),
+        (Scene::Cradle, ScalarKind::F32) => Some(0x543dd68e3de69d0e),
+        (Scene::Spin, ScalarKind::F32) => Some(0x78fce73f6e98aa24),
+        (Scene::CapsuleChain, ScalarKind::F32) => Some(0x39ae105a8d3811e8),
+        (Scene::Door, ScalarKind::F32) => Some(0xeae122149746d67b),
+        (Scene::Drop, ScalarKind::F32) => Some(0x6a0e8290911b79f0),
+        (Scene::ClothBar, ScalarKind::F32) => Some(0x358de75dad1cecd9),
+        (Scene::Chain, ScalarKind::Q16_16) => Some(0x5a006635f0cdabe0),
+        (Scene::Cloth, ScalarKind::Q16_16) => Some(0x6ec118e53f618569),
+        (Scene::Pour, ScalarKind::Q16_16) => Some(0x84eacea73c8af725),
+        (Scene::SoftBlock, ScalarKind::Q16_16) => Some(0xbb3c9d7593beac5f),
+        (Scene::Cradle, ScalarKind::Q16_16) => Some(0xed1dd5ef84585b37),
+        (Scene::Spin, ScalarKind::Q16_16) => Some(0x0fa787d7cda7032d),
+        (Scene::CapsuleChain, ScalarKind::Q16_16) => Some(0xc8bbb9711b028d63),
+        (Scene::Door, ScalarKind::Q16_16) => Some(0x437b2950604d68d8),
+        (Scene::Drop, ScalarKind::Q16_16) => Some(0x6f4e7c443b3f593e),
+        (Scene::ClothBar, ScalarKind::Q16_16) => Some(0xbf8ad59f1dcbdfef),
+        (Scene::Chain, ScalarKind::Q32_32) => Some(0x2929238d33d8a887),
+        (Scene::Cloth, ScalarKind::Q32_32) => Some(0xcc220dbe0b2c3851),
+        (Scene::Pour, ScalarKind::Q32_32) => Some(0x776b0e402c5904ae),
+        (Scene::SoftBlock, ScalarKind::Q32_32) => Some(0x50d66d8397ba0166),
+        (Scene::Cradle, ScalarKind::Q32_32) => Some(0x93d62b0bb0f7eab3),
+        (Scene::Spin, ScalarKind::Q32_32) => Some(0xa68060a0bf4bc5b9),
+        (Scene::CapsuleChain, ScalarKind::Q32_32) => Some(0xb9874907810abf62),
+        (Scene::Door, ScalarKind::Q32_32) => Some(0x9a7bd2206ef4082d),
+        (Scene::Drop, ScalarKind::Q32_32) => Some(0x85293bb1e539ee25),
+        (Scene::ClothBar, ScalarKind::Q32_32) => Some(0x44970619c746facb),
     }
 }
 
@@ -138,9 +197,25 @@ pub trait SceneView<R: Real> {
     fn for_each_particle_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, R));
     /// [`World::config`].
     fn config(&self) -> WorldConfig<R>;
+    /// Live rigid bodies.
+    fn body_count(&self) -> usize;
+    /// Joints stored.
+    fn joint_count(&self) -> usize;
+    /// Every live body: position, orientation, collision shape.
+    fn for_each_body(&self, f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>));
 }
 
-impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> SceneView<R> for World<R, P, C, K, S> {
+impl<
+        R: Real,
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > SceneView<R> for World<R, P, C, K, S, B, J, BK>
+{
     fn state_hash(&self) -> u64 {
         World::state_hash(self)
     }
@@ -179,6 +254,17 @@ impl<R: Real, const P: usize, const C: usize, const K: usize, const S: usize> Sc
     fn config(&self) -> WorldConfig<R> {
         *World::config(self)
     }
+    fn body_count(&self) -> usize {
+        World::body_count(self)
+    }
+    fn joint_count(&self) -> usize {
+        World::joint_count(self)
+    }
+    fn for_each_body(&self, f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>)) {
+        for (_, x, q, shape) in self.bodies() {
+            f(x, q, shape);
+        }
+    }
 }
 
 /// Receives a freshly built scene world, whatever its capacities (see
@@ -188,9 +274,17 @@ pub trait SceneVisitor<R: Real> {
     /// What the visit returns.
     type Output;
     /// Called once with the scene's world, as built (frame 0).
-    fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+    fn visit<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    >(
         self,
-        world: &mut World<R, P, C, K, S>,
+        world: &mut World<R, P, C, K, S, B, J, BK>,
     ) -> Self::Output;
 }
 
@@ -203,6 +297,25 @@ pub fn visit<R: Real, V: SceneVisitor<R>>(scene: Scene, visitor: V) -> Result<V:
         Scene::Pour => visit_pour(visitor),
         Scene::SoftBlock => visit_soft_block(visitor),
         Scene::Cradle => visit_cradle(visitor),
+        Scene::Spin => visit_rigid(visitor, rigid_spin::config(), |w: &mut rigid_spin::SpinWorld<R>| {
+            rigid_spin::populate(w).map(|_| ())
+        }),
+        Scene::CapsuleChain => {
+            visit_rigid(visitor, rigid_capsule_chain::config(), |w: &mut rigid_capsule_chain::CapsuleChainWorld<R>| {
+                rigid_capsule_chain::populate(w).map(|_| ())
+            })
+        }
+        Scene::Door => visit_rigid(visitor, rigid_door::config(), |w: &mut rigid_door::DoorWorld<R>| {
+            rigid_door::populate(w).map(|_| ())
+        }),
+        Scene::Drop => visit_rigid(visitor, rigid_drop::config(), |w: &mut rigid_drop::DropWorld<R>| {
+            rigid_drop::populate(w).map(|_| ())
+        }),
+        Scene::ClothBar => {
+            visit_rigid(visitor, rigid_cloth_bar::config(), |w: &mut rigid_cloth_bar::ClothBarWorld<R>| {
+                rigid_cloth_bar::populate(w).map(|_| ())
+            })
+        }
     }
 }
 
@@ -262,6 +375,26 @@ pub fn run_view<R: Real>(scene: Scene, frames: u32, on_frame: &mut dyn FnMut(u32
         Scene::Pour => run_pour::<R>(frames, on_frame),
         Scene::SoftBlock => run_soft_block::<R>(frames, on_frame),
         Scene::Cradle => run_cradle::<R>(frames, on_frame),
+        Scene::Spin => run_rigid(frames, on_frame, rigid_spin::config(), |w: &mut rigid_spin::SpinWorld<R>| {
+            rigid_spin::populate(w).map(|_| ())
+        }),
+        Scene::CapsuleChain => run_rigid(
+            frames,
+            on_frame,
+            rigid_capsule_chain::config(),
+            |w: &mut rigid_capsule_chain::CapsuleChainWorld<R>| rigid_capsule_chain::populate(w).map(|_| ()),
+        ),
+        Scene::Door => run_rigid(frames, on_frame, rigid_door::config(), |w: &mut rigid_door::DoorWorld<R>| {
+            rigid_door::populate(w).map(|_| ())
+        }),
+        Scene::Drop => run_rigid(frames, on_frame, rigid_drop::config(), |w: &mut rigid_drop::DropWorld<R>| {
+            rigid_drop::populate(w).map(|_| ())
+        }),
+        Scene::ClothBar => {
+            run_rigid(frames, on_frame, rigid_cloth_bar::config(), |w: &mut rigid_cloth_bar::ClothBarWorld<R>| {
+                rigid_cloth_bar::populate(w).map(|_| ())
+            })
+        }
     }
 }
 
@@ -305,17 +438,70 @@ fn run_cradle<R: Real>(frames: u32, on_frame: &mut dyn FnMut(u32, &dyn SceneView
 
 /// Appends to a scene's local list (the lists are sized for the scene, so
 /// this never fails in practice; it reports `CapacityFull` rather than panic).
+/// Builds a rigid scene's world in place and visits it.
+#[inline(never)]
+fn visit_rigid<
+    R: Real,
+    V: SceneVisitor<R>,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    visitor: V,
+    config: crate::config::WorldConfig<R>,
+    populate: impl FnOnce(&mut World<R, P, C, K, S, B, J, BK>) -> Result<()>,
+) -> Result<V::Output> {
+    let mut w = World::<R, P, C, K, S, B, J, BK>::new(config);
+    populate(&mut w)?;
+    Ok(visitor.visit(&mut w))
+}
+
+/// Builds a rigid scene's world in place and drives it.
+#[inline(never)]
+fn run_rigid<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    frames: u32,
+    on_frame: &mut dyn FnMut(u32, &dyn SceneView<R>),
+    config: crate::config::WorldConfig<R>,
+    populate: impl FnOnce(&mut World<R, P, C, K, S, B, J, BK>) -> Result<()>,
+) -> Result<u64> {
+    let mut w = World::<R, P, C, K, S, B, J, BK>::new(config);
+    populate(&mut w)?;
+    drive(&mut w, frames, on_frame, |_, _| Ok(()))
+}
+
 fn push<T, const N: usize>(v: &mut heapless::Vec<T, N>, item: T) -> Result<()> {
     v.push(item).map_err(|_| crate::error::Error::CapacityFull)
 }
 
 /// Steps `w` `frames` times; `before_step(w, frame)` runs before the step of
 /// frame `frame` (1-based), for scenes that add particles over time.
-fn drive<R: Real, const P: usize, const C: usize, const K: usize, const S: usize>(
-    w: &mut World<R, P, C, K, S>,
+fn drive<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &mut World<R, P, C, K, S, B, J, BK>,
     frames: u32,
     on_frame: &mut dyn FnMut(u32, &dyn SceneView<R>),
-    mut before_step: impl FnMut(&mut World<R, P, C, K, S>, u32) -> Result<()>,
+    mut before_step: impl FnMut(&mut World<R, P, C, K, S, B, J, BK>, u32) -> Result<()>,
 ) -> Result<u64> {
     on_frame(0, w);
     for f in 1..=frames {
