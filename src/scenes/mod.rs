@@ -135,7 +135,9 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
     // cradle as first recorded on main e60d496; cloth re-recorded because its
     // constraints are now inserted in colour order (a different Gauss-Seidel
     // order, 2× faster); the rigid scenes, Q16 and Q32 recorded for the first
-    // time when the rigid scenes joined `Scene`.
+    // time when the rigid scenes joined `Scene`, and re-recorded after the
+    // body-contact static friction became a per-manifold criterion
+    // (f24d333, 89d38a6).
     match (scene, scalar) {
         (Scene::Chain, ScalarKind::F32) => Some(0x7c65afc168a249e7),
         (Scene::Cloth, ScalarKind::F32) => Some(0x0834b713cae25463),
@@ -145,7 +147,7 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Spin, ScalarKind::F32) => Some(0x78fce73f6e98aa24),
         (Scene::CapsuleChain, ScalarKind::F32) => Some(0x39ae105a8d3811e8),
         (Scene::Door, ScalarKind::F32) => Some(0xeae122149746d67b),
-        (Scene::Drop, ScalarKind::F32) => Some(0x6a0e8290911b79f0),
+        (Scene::Drop, ScalarKind::F32) => Some(0x0df855be27144314),
         (Scene::ClothBar, ScalarKind::F32) => Some(0x358de75dad1cecd9),
         (Scene::Chain, ScalarKind::Q16_16) => Some(0x5a006635f0cdabe0),
         (Scene::Cloth, ScalarKind::Q16_16) => Some(0x6ec118e53f618569),
@@ -155,7 +157,7 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Spin, ScalarKind::Q16_16) => Some(0x0fa787d7cda7032d),
         (Scene::CapsuleChain, ScalarKind::Q16_16) => Some(0xc8bbb9711b028d63),
         (Scene::Door, ScalarKind::Q16_16) => Some(0x437b2950604d68d8),
-        (Scene::Drop, ScalarKind::Q16_16) => Some(0x6f4e7c443b3f593e),
+        (Scene::Drop, ScalarKind::Q16_16) => Some(0x981f57ae2d42dbb7),
         (Scene::ClothBar, ScalarKind::Q16_16) => Some(0xbf8ad59f1dcbdfef),
         (Scene::Chain, ScalarKind::Q32_32) => Some(0x2929238d33d8a887),
         (Scene::Cloth, ScalarKind::Q32_32) => Some(0xcc220dbe0b2c3851),
@@ -165,7 +167,7 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Spin, ScalarKind::Q32_32) => Some(0xa68060a0bf4bc5b9),
         (Scene::CapsuleChain, ScalarKind::Q32_32) => Some(0xb9874907810abf62),
         (Scene::Door, ScalarKind::Q32_32) => Some(0x9a7bd2206ef4082d),
-        (Scene::Drop, ScalarKind::Q32_32) => Some(0x85293bb1e539ee25),
+        (Scene::Drop, ScalarKind::Q32_32) => Some(0x5c9aa8c8a1199637),
         (Scene::ClothBar, ScalarKind::Q32_32) => Some(0x44970619c746facb),
     }
 }
