@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use smolpbd::scenes::{self, Scene};
 use smolpbd::{DistanceKind, ParticleDesc, Stiffness, Vec3, World, WorldConfig};
@@ -15,11 +15,12 @@ use smolpbd::{DistanceKind, ParticleDesc, Stiffness, Vec3, World, WorldConfig};
 /// threads may allocate at any time; only ours matters).
 struct Counting;
 
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 static ARMED: AtomicBool = AtomicBool::new(false);
 
 thread_local! {
     static COUNT_HERE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    // Per thread, so tests running in parallel never add to each other's count.
+    static ALLOCS_HERE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 fn counting_here() -> bool {
@@ -30,7 +31,7 @@ fn counting_here() -> bool {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if counting_here() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
+            let _ = ALLOCS_HERE.try_with(|c| c.set(c.get() + 1));
         }
         unsafe { System.alloc(layout) }
     }
@@ -39,7 +40,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         if counting_here() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
+            let _ = ALLOCS_HERE.try_with(|c| c.set(c.get() + 1));
         }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -51,12 +52,12 @@ static GLOBAL: Counting = Counting;
 /// Runs `f` with allocation counting on for this thread; returns the count.
 fn count_allocs(f: impl FnOnce()) -> usize {
     COUNT_HERE.with(|c| c.set(true));
-    ALLOCS.store(0, Ordering::Relaxed);
+    ALLOCS_HERE.with(|c| c.set(0));
     ARMED.store(true, Ordering::SeqCst);
     f();
     ARMED.store(false, Ordering::SeqCst);
     COUNT_HERE.with(|c| c.set(false));
-    ALLOCS.load(Ordering::Relaxed)
+    ALLOCS_HERE.with(|c| c.get())
 }
 
 /// The counter works: a `Vec` allocation inside the window is seen (so a

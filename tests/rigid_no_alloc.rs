@@ -3,15 +3,16 @@
 //! as in `tests/no_alloc.rs`).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 struct Counting;
 
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 static ARMED: AtomicBool = AtomicBool::new(false);
 
 thread_local! {
     static COUNT_HERE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    // Per thread, so tests running in parallel never add to each other's count.
+    static ALLOCS_HERE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 fn counting_here() -> bool {
@@ -22,7 +23,7 @@ fn counting_here() -> bool {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if counting_here() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
+            let _ = ALLOCS_HERE.try_with(|c| c.set(c.get() + 1));
         }
         unsafe { System.alloc(layout) }
     }
@@ -31,7 +32,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         if counting_here() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
+            let _ = ALLOCS_HERE.try_with(|c| c.set(c.get() + 1));
         }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -42,12 +43,12 @@ static GLOBAL: Counting = Counting;
 
 fn count_allocs(f: impl FnOnce()) -> usize {
     COUNT_HERE.with(|c| c.set(true));
-    ALLOCS.store(0, Ordering::Relaxed);
+    ALLOCS_HERE.with(|c| c.set(0));
     ARMED.store(true, Ordering::SeqCst);
     f();
     ARMED.store(false, Ordering::SeqCst);
     COUNT_HERE.with(|c| c.set(false));
-    ALLOCS.load(Ordering::Relaxed)
+    ALLOCS_HERE.with(|c| c.get())
 }
 
 #[test]
