@@ -14,6 +14,11 @@
 #                       (opt-level "z" + LTO) run on x86_64 only: the emulated targets are too slow
 #                       for a second full pass. Every column of every profile is compared with
 #                       x86_64 release (when it runs).
+#   --ci-prefix         build the bare-metal firmware with feature ci-prefix (what CI runs): each
+#                       (scene, scalar) runs min(frames, ci_cap) frames, ~50 M emulated instructions
+#                       at most (firmware/common ci_cap); such a cut run's hashes (frames 1, 10, 60,
+#                       ...) are compared as a prefix of the x86_64 sequence (x86_64 runs full length,
+#                       and full-length runs still compare their final hash with the golden)
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
 #   --self-test         only check the check: build the x86_64 runner a second time with the
@@ -49,6 +54,7 @@ FLASH_BUDGET=49152   # bytes: cortex-m4f-cc text + data (chain + cloth, f32, opt
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
 core_tests=0
+ci_prefix=0
 update_footprint=0
 self_test=0
 timeout_s=900
@@ -63,6 +69,7 @@ while (($#)); do
                           *) echo "target-matrix: --profile release|dev|small (comma-separated), both or all" >&2; exit 2 ;;
                       esac; done ;; esac; shift 2 ;;
         --core-tests) core_tests=1; shift ;;
+        --ci-prefix) ci_prefix=1; shift ;;
         --update-footprint) update_footprint=1; shift ;;
         --self-test) self_test=1; shift ;;
         --timeout) timeout_s="$2"; shift 2 ;;
@@ -95,8 +102,19 @@ profile_flag() { case "$1" in dev) echo "" ;; release) echo "--release" ;; *) ec
 
 # A column is a target, or a target with a variant suffix (other cargo features).
 base_of() { case "$1" in cortex-m4f-cc) echo cortex-m4f ;; x86_64-perturbed) echo x86_64 ;; *) echo "$1" ;; esac; }
-features_of() { case "$1" in cortex-m4f-cc) echo chain-cloth ;; x86_64-perturbed) echo perturb-gravity ;; esac; }
-tdir_of() { if [[ $1 == "$(base_of "$1")" ]]; then echo "$CARGO_TARGET_DIR"; else echo "$CARGO_TARGET_DIR/variant-$1"; fi; }
+is_bare() { case "$(base_of "$1")" in cortex-m4f|cortex-m0|riscv32) return 0 ;; *) return 1 ;; esac; }
+features_of() {
+    local f=""
+    case "$1" in cortex-m4f-cc) f=chain-cloth ;; x86_64-perturbed) f=perturb-gravity ;; esac
+    if ((ci_prefix)) && is_bare "$1"; then f="${f:+$f,}ci-prefix"; fi
+    echo "$f"
+}
+tdir_of() {
+    local d="$CARGO_TARGET_DIR"
+    [[ $1 == "$(base_of "$1")" ]] || d+="/variant-$1"
+    if ((ci_prefix)) && is_bare "$1"; then d+="/ci-prefix"; fi
+    echo "$d"
+}
 # crate dir, triple, binary name for each target
 crate_of() { case "$(base_of "$1")" in x86_64|aarch64) echo firmware/host ;; wasm32) echo wasm ;; *) echo "firmware/$(base_of "$1")" ;; esac; }
 triple_of() {
@@ -210,7 +228,8 @@ for p, cols in groups:
     w = max([10] + [len(c) for c in cols])
     print(f'\nprofile {p}: hash sequence (every 60 frames and the last) vs x86_64 {refp}, final hash vs golden')
     print('  ok = equal to x86_64 and to the golden (smolpbd::scenes::golden); same = equal to x86_64, no golden'
-          ' recorded yet; DIFF@f = first differing frame; MISMATCH = differs from the golden')
+          ' recorded yet; DIFF@f = first differing frame; MISMATCH = differs from the golden;'
+          ' pre@N = cut to N frames (ci-prefix), equal to the first N frames of x86_64')
     print(f'{"scene":<12} {"scalar":<7} ' + ' '.join(f'{c:<{w}}' for c in cols) + '  final (x86_64)  golden')
     for key in keys:
         cells, final, gold = [], '-', '-'
@@ -225,15 +244,22 @@ for p, cols in groups:
             elif r['result'] is None: c_ = 'noresult'; bad += 1
             else:
                 verdict = r['result'][0]
+                # a run cut short (ci-prefix) is compared as a prefix: the x86_64 frames up to its
+                # last one, which x86_64 must have printed too (1, 10 or a multiple of 60)
+                cut = int(r['result'][1]) if verdict == 'prefix' else None
                 diff = None
                 if rr is None or rr['result'] is None:
                     if (c, p) != ('x86_64', refp): diff = 'ref'
                 elif (c, p) != ('x86_64', refp):
                     a, b = dict(rr['hashes']), dict(r['hashes'])
+                    if cut is not None and cut not in a: diff = cut
                     for fr in sorted(set(a) | set(b)):
-                        if a.get(fr) != b.get(fr): diff = fr; break
+                        if diff is not None: break
+                        if cut is not None and fr > cut: continue
+                        if a.get(fr) != b.get(fr): diff = fr
                 if verdict == 'mismatch': c_ = 'MISMATCH'; bad += 1
                 elif diff is not None: c_ = f'DIFF@{diff}'; bad += 1
+                elif verdict == 'prefix': c_ = f'pre@{cut}'
                 elif verdict == 'ok': c_ = 'ok'
                 else: c_ = 'same'
             cells.append(c_)

@@ -51,7 +51,7 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   }
 }
 // The stepping API must reach the same states as a whole run: every scene in f32, stepped
-// 1 frame, then 59 (frame 60), then to the end; each hash is compared with the run's trace.
+// 1 frame, then 59 (frame 60), then to the end; each hash (frames 1, 60, last) is compared with the run's trace.
 for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const name = new TextDecoder().decode(
     new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
@@ -73,7 +73,7 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   }
   const count = x.smolpbd_particle_count();
   const xyzr = new Float32Array(x.memory.buffer, x.smolpbd_particles_ptr(), 4 * count);
-  if (status !== 0 || checked !== 2 || count === 0 || !xyzr.every(Number.isFinite)) {
+  if (status !== 0 || checked !== 3 || count === 0 || !xyzr.every(Number.isFinite)) {
     say(`error ${name} f32 stepping API: status ${status}, ${checked} hashes checked, ${count} particles`); bad++;
   } else {
     say(`info stepping ${name} f32 frames ${x.smolpbd_scene_frame()} particles ${count} ok`);

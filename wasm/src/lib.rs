@@ -16,7 +16,7 @@
 //! | `smolpbd_golden_lo/hi(scene, scalar) -> u32` | its low / high 32 bits (0 if none) |
 //! | `smolpbd_run(scene, scalar, frames) -> i32` | runs `frames` frames from the start; status |
 //! | `smolpbd_hash_lo/hi() -> u32` | final state hash of the last successful run |
-//! | `smolpbd_trace_len() -> u32` | recorded hashes of the last run (frames 60, 120, ... and last) |
+//! | `smolpbd_trace_len() -> u32` | recorded hashes of the last run (frames 1, 10, 60, 120, ... and last) |
 //! | `smolpbd_trace_frame(i) -> u32` | frame number of entry `i` (1-based frames) |
 //! | `smolpbd_trace_lo/hi(i) -> u32` | state hash after that frame |
 //!
@@ -64,7 +64,7 @@ pub const ERR_UNAVAILABLE: i32 = -3;
 /// Status: the core returned an error; see `smolpbd_last_error`.
 pub const ERR_CORE: i32 = -4;
 
-/// A hash is recorded every this many frames (and after the last frame).
+/// A hash is recorded every this many frames (and after frames 1 and 10, and the last frame).
 pub const TRACE_EVERY: u32 = 60;
 /// Capacity of the trace; a longer run keeps the first entries and the final hash.
 pub const TRACE_CAP: usize = 1024;
@@ -273,7 +273,7 @@ pub extern "C" fn smolpbd_run(id: u32, kind: u32, frames: u32) -> i32 {
     let mut trace = [(0u32, 0u64); TRACE_CAP];
     let mut len = 0usize;
     let mut record = |frame: u32, hash: u64| {
-        if (frame.is_multiple_of(TRACE_EVERY) || frame == frames) && len < TRACE_CAP {
+        if (frame == 1 || frame == 10 || frame.is_multiple_of(TRACE_EVERY) || frame == frames) && len < TRACE_CAP {
             trace[len] = (frame, hash);
             len += 1;
         }

@@ -6,11 +6,13 @@
 //! ```text
 //! target <name>                                   first line: which build this is
 //! info <key> <value>                              free-form facts (FPSCR, free stack, ...)
-//! hash <scene> <scalar> <frame> <16 hex digits>   state hash after frame 60, 120, ... and after
-//!                                                 the last frame (frame numbers are 1-based)
+//! hash <scene> <scalar> <frame> <16 hex digits>   state hash after frames 1, 10, 60, 120, ... and
+//!                                                 after the last frame (frame numbers are 1-based)
 //! result <scene> <scalar> <verdict> <frames> <16 hex> <golden 16 hex or ->
 //!                                                 verdict: ok (= golden), mismatch (!= golden),
-//!                                                 nogolden (none recorded), error (run failed)
+//!                                                 nogolden (none recorded), error (run failed),
+//!                                                 prefix (cut short by `ci-prefix`: the hashes are
+//!                                                 a prefix of the full run, no golden applies)
 //! stack <scene> <scalar> <bytes>                  stack high-water mark of that run (where measured)
 //! skip <scene> <scalar> <reason with spaces>      not run, and why (see `Target::fits`)
 //! error <scene> <scalar> <what>                   the run returned an error (counted as a mismatch)
@@ -24,6 +26,10 @@
 //! # Features
 //!
 //! - `chain-cloth`: run only the chain and the cloth, in f32 (the 48 KiB flash budget build).
+//! - `ci-prefix`: run each (scene, scalar) for `min(scene.frames(), ci_cap(scene, scalar))` frames,
+//!   so that each run costs at most ~[`CI_BUDGET`] emulated instructions on the slowest bare-metal
+//!   target (the CI build). A cut run prints `result ... prefix`; the matrix compares its hashes
+//!   as a prefix of the x86_64 sequence.
 //! - `perturb-gravity`: the chain's gravity one ulp stronger (f32), so that
 //!   `scripts/target-matrix.sh --self-test` can check that the matrix catches a changed build.
 //!
@@ -37,8 +43,55 @@ pub use smolpbd::scenes::Scene;
 use smolpbd::scenes::{golden, run};
 pub use smolpbd::ScalarKind;
 
-/// Every how many frames a `hash` line is printed (and after the last frame).
+/// Every how many frames a `hash` line is printed (and after frames 1 and 10, and the last).
 pub const HASH_EVERY: u32 = 60;
+
+/// Whether a `hash` line is printed after `frame` of a run of `frames` frames: frames 1 and 10
+/// (so that a run cut to 1 or 10 frames by `ci-prefix` still compares), every [`HASH_EVERY`]
+/// and the last.
+#[must_use]
+pub fn prints_hash(frame: u32, frames: u32) -> bool {
+    frame == 1 || frame == 10 || frame.is_multiple_of(HASH_EVERY) || frame == frames
+}
+
+/// Emulated instructions a `ci-prefix` run of one (scene, scalar) may cost, roughly, on the
+/// slowest bare-metal target (see [`ci_cap`]).
+pub const CI_BUDGET: u64 = 50_000_000;
+
+/// The frame cap of the `ci-prefix` build: 1, 10 or a multiple of [`HASH_EVERY`] (frames the
+/// full x86_64 run prints a hash for, so the cut run's last hash is compared too), the largest
+/// such that the run stays within ~[`CI_BUDGET`] instructions on the slowest of the Cortex-M4F,
+/// Cortex-M0 and RV32 targets, from the matrix's `instructions per frame` table (max over the
+/// three targets; measured on the full runs). Frame 1 always runs, even when one frame costs
+/// more than the budget (it includes building the world).
+#[must_use]
+pub fn ci_cap(scene: Scene, scalar: ScalarKind) -> u32 {
+    let caps: [u32; 3] = match scene.name() {
+        // instructions per frame, max over M4F / M0 / RV32 (f32, Q16.16, Q32.32), measured with
+        // `scripts/target-matrix.sh --ci-prefix`: chain 2.3 M / 1.0 M / 8.4 M (M0)
+        "chain" => [10, 10, 1],
+        // cradle 1.7 M / 0.82 M (M0) / Q32.32 probed at 10 frames
+        "cradle" => [10, 60, 10],
+        // cloth, pour, soft_block: one frame costs more than the budget on the soft-float targets
+        // (soft_block f32 67 M on the M0; cloth 21 M / 65 M / 400 M already on the M4F)
+        _ => [1, 1, 1],
+    };
+    match scalar {
+        ScalarKind::F32 => caps[0],
+        ScalarKind::Q16_16 => caps[1],
+        ScalarKind::Q32_32 => caps[2],
+    }
+}
+
+/// Frames `scene` runs with `scalar` in this build: `scene.frames()`, or the `ci-prefix` cap.
+#[must_use]
+pub fn frames_of(scene: Scene, scalar: ScalarKind) -> u32 {
+    if cfg!(feature = "ci-prefix") {
+        scene.frames().min(ci_cap(scene, scalar))
+    } else {
+        scene.frames()
+    }
+}
 
 /// The scalars the matrix covers, in output order.
 pub const SCALARS: &[ScalarKind] = &[ScalarKind::F32, ScalarKind::Q16_16, ScalarKind::Q32_32];
@@ -74,7 +127,14 @@ pub enum Fit {
 /// has M`. A scene not listed here is run; if it overflows, the guard word at the bottom of the
 /// region (or a HardFault / trap) turns it into an `error` line, never silent corruption.
 /// Update from the matrix's `stack` lines when scenes change.
-pub const STACK_NEED: &[(&str, u32)] = &[("chain", 32_388)];
+pub const STACK_NEED: &[(&str, u32)] = &[
+    ("chain", 32_388),
+    // measured on the `ci-prefix` runs (cloth, pour, soft_block 1 frame; cradle 10-60 frames)
+    ("cloth", 865_784),
+    ("pour", 384_764),
+    ("soft_block", 114_088),
+    ("cradle", 8_328),
+];
 
 /// The measured stack need of `scene` (see [`STACK_NEED`]).
 #[must_use]
@@ -196,7 +256,8 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
             return 0;
         }
     }
-    let frames = scene.frames();
+    let frames = frames_of(scene, scalar);
+    let cut = frames < scene.frames();
     target.before_run();
     let mask = target.tick_mask();
     let (mut last, mut sum, mut max) = (target.ticks(), 0u64, 0u32);
@@ -210,7 +271,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
                     max = max.max(d);
                 }
             }
-            if frame.is_multiple_of(HASH_EVERY) || frame == frames {
+            if prints_hash(frame, frames) {
                 let _ = writeln!(out, "hash {sn} {kn} {frame} {hash:016x}");
             }
             last = target.ticks();
@@ -233,6 +294,10 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
         Ok(_) if stack.is_some_and(|s| s.overflowed) => {
             let _ = writeln!(out, "error {sn} {kn} stack overflow (guard word overwritten)");
             1
+        }
+        Ok(h) if cut => {
+            let _ = writeln!(out, "result {sn} {kn} prefix {frames} {h:016x} -");
+            0
         }
         Ok(h) => {
             let (verdict, bad) = match gold {
