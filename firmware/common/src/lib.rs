@@ -426,9 +426,9 @@ mod perturbed {
 
     impl SceneVisitor<f32> for Perturb<'_> {
         type Output = smolpbd::Result<u64>;
-        fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+        fn visit<const P: usize, const C: usize, const K: usize, const S: usize, const B: usize, const J: usize, const BK: usize>(
             self,
-            w: &mut World<f32, P, C, K, S>,
+            w: &mut World<f32, P, C, K, S, B, J, BK>,
         ) -> Self::Output {
             let mut config = *w.config();
             // -9.81 → the next f32 away from zero: one ulp more gravity.
@@ -487,11 +487,11 @@ pub fn print_world_sizes(out: &mut dyn Write) {
     struct SizeOf;
     impl SceneVisitor<f32> for SizeOf {
         type Output = (usize, [usize; 4]);
-        fn visit<const P: usize, const C: usize, const K: usize, const S: usize>(
+        fn visit<const P: usize, const C: usize, const K: usize, const S: usize, const B: usize, const J: usize, const BK: usize>(
             self,
-            _: &mut World<f32, P, C, K, S>,
+            _: &mut World<f32, P, C, K, S, B, J, BK>,
         ) -> Self::Output {
-            (size_of::<World<f32, P, C, K, S>>(), [P, C, K, S])
+            (size_of::<World<f32, P, C, K, S, B, J, BK>>(), [P, C, K, S])
         }
     }
     for &scene in Scene::ALL {
