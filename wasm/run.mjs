@@ -73,7 +73,8 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   }
   const count = x.smolpbd_particle_count();
   const xyzr = new Float32Array(x.memory.buffer, x.smolpbd_particles_ptr(), 4 * count);
-  if (status !== 0 || checked !== 3 || count === 0 || !xyzr.every(Number.isFinite)) {
+  // Rigid-body scenes have no particles (the ABI exposes particles only), so 0 is valid there.
+  if (status !== 0 || checked !== 3 || !xyzr.every(Number.isFinite)) {
     say(`error ${name} f32 stepping API: status ${status}, ${checked} hashes checked, ${count} particles`); bad++;
   } else {
     say(`info stepping ${name} f32 frames ${x.smolpbd_scene_frame()} particles ${count} ok`);
