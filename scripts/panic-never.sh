@@ -8,6 +8,8 @@
 #                                     panic call sites by source line
 set -euo pipefail
 cd "$(dirname "$0")/../panic-never"
+# The log goes into target/, which a fresh checkout does not have yet.
+mkdir -p target
 rustup target add thumbv7em-none-eabihf >/dev/null 2>&1 || true
 if [ "${1:-}" = "--locate" ]; then
   cargo build --release --features locate
