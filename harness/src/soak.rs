@@ -58,6 +58,16 @@ fn flag<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
     args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).map(String::as_str)
 }
 
+/// Whether the default soak covers `scene`. The rigid-body scenes are left
+/// out: the soak reads energy through `SceneView`, which exposes particle
+/// velocities but not body velocities and inertia, so a scene whose bodies
+/// exchange energy with its particles (cloth_bar) looks like a gain, and the
+/// body-only scenes would be checked against 0 J. Open: add body energy to
+/// the view (`energy()` below already computes it for a `World`).
+pub fn soaked(scene: Scene) -> bool {
+    !matches!(scene, Scene::Spin | Scene::CapsuleChain | Scene::Door | Scene::Drop | Scene::ClothBar)
+}
+
 fn soak_cmd(args: &[String]) -> Result<bool, String> {
     let frames: u64 = match flag(args, "--frames") {
         Some(s) => s.parse().map_err(|_| format!("bad --frames {s:?}"))?,
@@ -67,7 +77,7 @@ fn soak_cmd(args: &[String]) -> Result<bool, String> {
     let progress = !args.iter().any(|a| a == "--no-progress");
     let list: Vec<Scene> = match flag(args, "--scene") {
         Some(n) => vec![Scene::from_name(n).ok_or(format!("unknown scene {n:?}"))?],
-        None => Scene::ALL.to_vec(),
+        None => Scene::ALL.iter().copied().filter(|&s| soaked(s)).collect(),
     };
     let mut all_ok = true;
     for scene in list {

@@ -12,6 +12,11 @@ fn every_scene_soaks_with_energy_bounded_finite_and_in_bounds() {
             if scalar == "q16" && scene.name() == "soft_block" {
                 continue;
             }
+            // The rigid scenes are not soaked yet (body energy is not in the
+            // soak's view: see `soaked` in harness/src/soak.rs).
+            if ["spin", "capsule_chain", "door", "drop", "cloth_bar"].contains(&scene.name()) {
+                continue;
+            }
             let out = Command::new(env!("CARGO_BIN_EXE_smolpbd-harness"))
                 .args(["soak", "--frames", "120", "--scalar", scalar, "--scene", scene.name(), "--no-progress"])
                 .output()
