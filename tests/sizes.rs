@@ -7,6 +7,10 @@
 //! (a step of 8 avoids counting the alignment padding of heapless arrays of
 //! `u8` / 12-byte elements, which a step of 1 would).
 
+// The documented sizes are those of the default build; the `xpbd` feature adds
+// a Lagrange multiplier to every constraint and joint, so it has other sizes.
+#![cfg(not(feature = "xpbd"))]
+
 use core::mem::size_of;
 use smolpbd::constraint::{Attachment, Bending, Distance, Volume};
 use smolpbd::scenes::ChainWorld;
