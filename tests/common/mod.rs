@@ -1,0 +1,2 @@
+//! Shared by the integration tests that include it.
+pub mod alloc;
