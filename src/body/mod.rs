@@ -7,6 +7,8 @@
 
 pub(crate) mod api;
 pub(crate) mod contact;
+#[allow(dead_code)] // wired into the step by the body–body contacts (issue 4, in progress)
+pub(crate) mod narrow;
 pub mod correction;
 pub mod mass;
 pub mod shape;
