@@ -229,8 +229,9 @@ impl<
             if !p.is_finite() {
                 // Last line of defence (no known path reaches it: every
                 // projection guards its own division): a NaN must never enter
-                // the state, so the particle stays where it was.
-                p = *xi;
+                // the state, so the particle stays where it was, inside the
+                // bounds (a restored or teleported particle may start outside).
+                p = xi.clamp(lo, hi);
                 stats.degenerate_skipped += 1;
             }
             let mut v = if flags & HAS_TARGET != 0 {

@@ -123,6 +123,14 @@ regression!(world_ops, attached_particle_near_f32_max_predicted_infinity);
 // clamp let √3·10³⁰ m/s through (fixed: the length is compared in units of
 // max_speed).
 regression!(world_ops, speed_clamp_overflowed_for_huge_max_speed);
+// A restored snapshot with particles at 10⁶ m (bounds 10⁴: legal, the API
+// may teleport a particle outside and the step brings it back) and a radius
+// of 2·10³⁴ m over a total inverse mass of 10⁻⁶: the pair contact's
+// correction overflowed to ∞·0 = NaN, and the step's last-resort fallback
+// kept the particle at its old, out-of-bounds position. Fixed: the contact
+// skips a non-finite correction, and the fallback clamps to the bounds
+// ("no particle leaves the world" holds after every step).
+regression!(restore_bytes, restored_particle_outside_bounds);
 
 #[test]
 fn empty_and_tiny_inputs_are_valid_programs() {

@@ -292,8 +292,17 @@ pub(crate) fn project<R: Real, const P: usize, const K: usize>(
                 let n = c.normal;
                 let cv = len - c.dist;
                 let s = cv * inv_w;
-                *pa -= n * (s * wa);
-                *pb += n * (s * wb);
+                let (da, db) = (n * (s * wa), n * (s * wb));
+                // A radius near the scalar's range (2·10³⁴ m, accepted as
+                // finite) over a tiny total inverse mass overflows `s` to ∞,
+                // and a zero normal component times ∞ is NaN (found by the
+                // `restore_bytes` fuzz target): skip the correction.
+                if !(da.is_finite() && db.is_finite()) {
+                    stats.degenerate_skipped += 1;
+                    continue;
+                }
+                *pa -= da;
+                *pb += db;
                 c.lambda -= cv;
             }
             if c.lambda > R::ZERO {
