@@ -137,7 +137,8 @@ pub(crate) fn collide<R: Real>(
         (Capsule { radius: ra, half_height: ha }, Capsule { radius: rb, half_height: hb }) => {
             capsule_capsule(xa, qa, ra, ha, xb, qb, rb, hb, margin)
         }
-        // Being written (issue 4): box–box, capsule–box.
+        (Cuboid { half_extents: ea }, Cuboid { half_extents: eb }) => box_box(xa, qa, ea, xb, qb, eb, margin),
+        // Being written (issue 4): capsule–box.
         _ => None,
     }
 }
@@ -388,6 +389,372 @@ fn capsule_capsule<R: Real>(
     }
     point(s, t, &mut m);
     m.some()
+}
+
+// ---------------------------------------------------------------------------
+// Box–box: separating axes, then a clipped face or an edge–edge point.
+
+/// Relative tolerance of the axis choice: a later axis (B's faces after
+/// A's, edges after faces) must separate by more than 5 % of the current
+/// best's `|s|` plus [`axis_abs_tol`] to win, so that a resting box keeps
+/// its face manifold when rounding makes an edge axis or the other face
+/// look equally good (ODE's `fudge_factor` 1.05, Box2D's `0.1 · slop`).
+#[inline]
+fn axis_rel_tol<R: Real>() -> R {
+    R::from_ratio(1, 20)
+}
+
+/// Absolute part of the axis preference: 0.5 mm (Box2D's
+/// `0.1 · b2_linearSlop`).
+#[inline]
+fn axis_abs_tol<R: Real>() -> R {
+    R::from_ratio(1, 2000)
+}
+
+/// Edge cross products shorter than this (edges within 0.06° of parallel)
+/// are skipped: their axis is (up to rounding) a face axis already tested.
+#[inline]
+fn edge_eps<R: Real>() -> R {
+    R::from_ratio(1, 1000)
+}
+
+/// Whether separation `new` beats `old` by the axis tolerance.
+#[inline]
+fn beats<R: Real>(new: R, old: R) -> bool {
+    new > old + old.abs() * axis_rel_tol() + axis_abs_tol()
+}
+
+/// Element `k` of a 3-array (`k ≥ 2` is the last), without a panic path.
+#[inline]
+fn at3<T: Copy>(a: &[T; 3], k: usize) -> T {
+    match k {
+        0 => a[0],
+        1 => a[1],
+        _ => a[2],
+    }
+}
+
+/// The pose of one box in another's frame: its centre and its axes.
+#[derive(Clone, Copy, Debug)]
+struct Rel<R> {
+    t: Vec3<R>,
+    axes: [Vec3<R>; 3],
+}
+
+impl<R: Real> Rel<R> {
+    /// B's pose in A's frame (from a difference of centres, so nothing
+    /// squares an absolute coordinate).
+    fn new(xa: Vec3<R>, qa: Quat<R>, xb: Vec3<R>, qb: Quat<R>) -> Self {
+        let qc = qa.conjugate();
+        let qr = qc * qb;
+        Self { t: qc.mul_vec3(xb - xa), axes: [qr.mul_vec3(Vec3::X), qr.mul_vec3(Vec3::Y), qr.mul_vec3(Vec3::Z)] }
+    }
+    /// A's pose in B's frame: the transpose.
+    fn inverse(&self) -> Self {
+        let [a0, a1, a2] = self.axes;
+        let t = self.t;
+        Self {
+            t: Vec3::new(-t.dot(a0), -t.dot(a1), -t.dot(a2)),
+            axes: [Vec3::new(a0.x, a1.x, a2.x), Vec3::new(a0.y, a1.y, a2.y), Vec3::new(a0.z, a1.z, a2.z)],
+        }
+    }
+}
+
+/// Which axis separates two boxes least.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BoxAxis {
+    /// Face `k` of A.
+    FaceA(usize),
+    /// Face `k` of B.
+    FaceB(usize),
+    /// A's edge direction `i` × B's edge direction `j`.
+    Edge(usize, usize),
+}
+
+/// Two boxes by the separating axis test over A's 3 face normals, B's 3
+/// and the 9 edge cross products (Gottschalk et al. 1996, *OBBTree*;
+/// Ericson §4.4.1), in B-relative-to-A coordinates. Any axis separating by
+/// at least `margin` → `None`. The axis of largest separation wins, with
+/// the preference of [`beats`] (A's faces, then B's, then edges; ties to
+/// the lower index).
+///
+/// A face axis: the reference face is that face of its box (signed toward
+/// the other box, `+` if level), the incident face is the other box's face
+/// most anti-parallel to it; the incident face's 4 corners are clipped to
+/// the reference face's 4 side planes (Sutherland–Hodgman), points below
+/// the reference face + margin are kept, each paired with its projection on
+/// the reference face, and more than 4 are reduced by [`reduce`]. An edge
+/// axis: one point, the closest points of the two supporting edges, the
+/// normal the axis itself. A face axis whose clip leaves nothing (the
+/// incident face hangs beside the reference face) falls back to the best
+/// edge axis.
+///
+/// Identical boxes at the same pose: every face axis separates by
+/// `−(e_a + e_b)`, so A's smallest extent (lowest axis on a tie) wins with
+/// the normal along A's `+` axis.
+fn box_box<R: Real>(
+    xa: Vec3<R>,
+    qa: Quat<R>,
+    ea: Vec3<R>,
+    xb: Vec3<R>,
+    qb: Quat<R>,
+    eb: Vec3<R>,
+    margin: R,
+) -> Option<Manifold<R>> {
+    let rel = Rel::new(xa, qa, xb, qb);
+    let t = rel.t;
+    let ax = rel.axes;
+    // A's faces: B's radius along A's axis k is Σ_j eb_j |C_kj|.
+    let mut best_a = (R::ZERO, 0);
+    for k in 0..3 {
+        let rb = eb.x * comp(ax[0], k).abs() + eb.y * comp(ax[1], k).abs() + eb.z * comp(ax[2], k).abs();
+        let s = comp(t, k).abs() - comp(ea, k) - rb;
+        if s >= margin {
+            return None;
+        }
+        if k == 0 || s > best_a.0 {
+            best_a = (s, k);
+        }
+    }
+    let mut best_b = (R::ZERO, 0);
+    for (j, &aj) in ax.iter().enumerate() {
+        let s = t.dot(aj).abs() - comp(eb, j) - ea.dot(aj.abs());
+        if s >= margin {
+            return None;
+        }
+        if j == 0 || s > best_b.0 {
+            best_b = (s, j);
+        }
+    }
+    let mut best_edge: Option<(R, usize, usize)> = None;
+    for i in 0..3 {
+        for (j, &bj) in ax.iter().enumerate() {
+            let l = unit_axis::<R>(i).cross(bj);
+            let len = l.length();
+            if len < edge_eps() {
+                continue;
+            }
+            let n = l / len;
+            let rb = eb.x * n.dot(ax[0]).abs() + eb.y * n.dot(ax[1]).abs() + eb.z * n.dot(ax[2]).abs();
+            let s = t.dot(n).abs() - ea.dot(n.abs()) - rb;
+            if s >= margin {
+                return None;
+            }
+            if best_edge.is_none_or(|(b, _, _)| s > b) {
+                best_edge = Some((s, i, j));
+            }
+        }
+    }
+    let (mut axis, mut best) = (BoxAxis::FaceA(best_a.1), best_a.0);
+    if beats(best_b.0, best) {
+        (axis, best) = (BoxAxis::FaceB(best_b.1), best_b.0);
+    }
+    if let Some((s, i, j)) = best_edge {
+        if beats(s, best) {
+            axis = BoxAxis::Edge(i, j);
+        }
+    }
+    let face = match axis {
+        BoxAxis::FaceA(k) => box_face(ea, eb, &rel, k, margin).map(|m| m.to_world(xa, qa)),
+        BoxAxis::FaceB(k) => box_face(eb, ea, &rel.inverse(), k, margin).map(|m| m.to_world(xb, qb).flipped()),
+        BoxAxis::Edge(..) => None,
+    };
+    if face.is_some() {
+        return face;
+    }
+    let (_, i, j) = best_edge?;
+    box_edge(ea, eb, &rel, i, j, margin).map(|m| m.to_world(xa, qa))
+}
+
+/// The face manifold on face `k` of the reference box (half extents `er`,
+/// at the origin) with the incident box (`ei`, pose `rel` in the reference
+/// frame), in the reference frame; A is the reference box.
+fn box_face<R: Real>(er: Vec3<R>, ei: Vec3<R>, rel: &Rel<R>, k: usize, margin: R) -> Option<Manifold<R>> {
+    let t = rel.t;
+    let ax = &rel.axes;
+    let s = sign(comp(t, k));
+    let n = unit_axis::<R>(k) * s;
+    // Incident face: the axis j most (anti-)parallel to n, on the side
+    // facing the reference box.
+    let mut j = 0;
+    let mut best = comp(ax[0], k).abs();
+    for (jj, &a) in ax.iter().enumerate().skip(1) {
+        let c = comp(a, k).abs();
+        if c > best {
+            best = c;
+            j = jj;
+        }
+    }
+    let aj = at3(ax, j);
+    let sj = if s * comp(aj, k) > R::ZERO { -R::ONE } else { R::ONE };
+    let centre = t + aj * (sj * comp(ei, j));
+    let (u, w) = ((j + 1) % 3, (j + 2) % 3);
+    let du = at3(ax, u) * comp(ei, u);
+    let dw = at3(ax, w) * comp(ei, w);
+    let mut poly = [Vec3::ZERO; CLIP_MAX];
+    poly[0] = centre - du - dw;
+    poly[1] = centre + du - dw;
+    poly[2] = centre + du + dw;
+    poly[3] = centre - du + dw;
+    let mut len = 4;
+    let (k1, k2) = ((k + 1) % 3, (k + 2) % 3);
+    for (axis, lim) in [(k1, comp(er, k1)), (k2, comp(er, k2))] {
+        for side in [R::ONE, -R::ONE] {
+            (poly, len) = clip(&poly, len, axis, side, lim);
+        }
+    }
+    let mut cand = [(Vec3::ZERO, R::ZERO); CLIP_MAX];
+    let mut count = 0;
+    let top = comp(er, k);
+    for &p in poly.iter().take(len) {
+        let sep = s * comp(p, k) - top;
+        if sep < margin {
+            if let Some(c) = cand.get_mut(count) {
+                *c = (p, sep);
+                count += 1;
+            }
+        }
+    }
+    let cand = cand.get(..count).unwrap_or(&[]);
+    let (picked, np) = reduce(cand, k1, k2);
+    let mut m = Manifold::empty(n);
+    for &idx in picked.iter().take(np) {
+        if let Some(&(p, sep)) = cand.get(idx) {
+            m.push(with_comp(p, k, s * top), p, sep, margin);
+        }
+    }
+    m.some()
+}
+
+/// Room for a quadrilateral clipped by four planes (each adds at most one
+/// vertex).
+const CLIP_MAX: usize = 8;
+
+/// One Sutherland–Hodgman pass: the part of the convex polygon
+/// `poly[..len]` where `side · p_k ≤ lim`. An edge crossing the plane
+/// contributes its intersection, snapped onto the plane; the divisor
+/// `d_p − d_q` is non-zero because the two ends lie on opposite sides.
+fn clip<R: Real>(poly: &[Vec3<R>; CLIP_MAX], len: usize, k: usize, side: R, lim: R) -> ([Vec3<R>; CLIP_MAX], usize) {
+    let mut out = [Vec3::ZERO; CLIP_MAX];
+    let mut n = 0;
+    let pts = poly.get(..len).unwrap_or(&[]);
+    let mut emit = |p: Vec3<R>, n: &mut usize| {
+        if let Some(o) = out.get_mut(*n) {
+            *o = p;
+            *n += 1;
+        }
+    };
+    for (i, &p) in pts.iter().enumerate() {
+        let Some(&q) = pts.get(i + 1).or(pts.first()) else {
+            break;
+        };
+        let dp = side * comp(p, k) - lim;
+        let dq = side * comp(q, k) - lim;
+        let (p_in, q_in) = (dp <= R::ZERO, dq <= R::ZERO);
+        if p_in {
+            emit(p, &mut n);
+        }
+        if p_in != q_in {
+            let f = dp / (dp - dq);
+            emit(with_comp(p + (q - p) * f, k, side * lim), &mut n);
+        }
+    }
+    (out, n)
+}
+
+/// The at most 4 of the candidate points `(p, separation)` a manifold
+/// keeps, as indices: all of them if there are at most 4 (in clip order);
+/// else the deepest (lowest separation, ties: lower index), the point
+/// farthest from it in the face plane (coordinates `k1`, `k2`), and the
+/// points farthest on either side of the line through those two (largest
+/// positive and most negative signed triangle area), which maximises the
+/// quadrilateral with that diagonal (Jolt's `PruneContactPoints`,
+/// Gregorius' GDC 2015 contact reduction). A side with no point off the
+/// line contributes nothing.
+fn reduce<R: Real>(cand: &[(Vec3<R>, R)], k1: usize, k2: usize) -> ([usize; MAX_POINTS], usize) {
+    if cand.len() <= MAX_POINTS {
+        return ([0, 1, 2, 3], cand.len());
+    }
+    let plane = |p: Vec3<R>| (comp(p, k1), comp(p, k2));
+    let mut i1 = 0;
+    let mut deepest = R::MAX;
+    for (i, &(_, sep)) in cand.iter().enumerate() {
+        if sep < deepest {
+            deepest = sep;
+            i1 = i;
+        }
+    }
+    let (x1, y1) = cand.get(i1).map_or((R::ZERO, R::ZERO), |&(p, _)| plane(p));
+    let mut i2 = i1;
+    let mut far = R::ZERO;
+    for (i, &(p, _)) in cand.iter().enumerate() {
+        let (x, y) = plane(p);
+        let d2 = (x - x1) * (x - x1) + (y - y1) * (y - y1);
+        if d2 > far {
+            far = d2;
+            i2 = i;
+        }
+    }
+    if i2 == i1 {
+        return ([i1, 0, 0, 0], 1);
+    }
+    let (x2, y2) = cand.get(i2).map_or((R::ZERO, R::ZERO), |&(p, _)| plane(p));
+    let (ex, ey) = (x2 - x1, y2 - y1);
+    let (mut i3, mut a3, mut i4, mut a4) = (None, R::ZERO, None, R::ZERO);
+    for (i, &(p, _)) in cand.iter().enumerate() {
+        let (x, y) = plane(p);
+        let area = ex * (y - y1) - ey * (x - x1);
+        if area > a3 {
+            a3 = area;
+            i3 = Some(i);
+        }
+        if area < a4 {
+            a4 = area;
+            i4 = Some(i);
+        }
+    }
+    let mut out = [i1, i2, 0, 0];
+    let mut n = 2;
+    for i in [i3, i4].into_iter().flatten() {
+        if let Some(o) = out.get_mut(n) {
+            *o = i;
+            n += 1;
+        }
+    }
+    (out, n)
+}
+
+/// The edge–edge point for the axis `eA_i × eB_j` (A's frame, A at the
+/// origin): the axis oriented toward B is the normal; A's edge along `i`
+/// through A's corner farthest along `n` (ties `+`), B's edge along `j`
+/// through B's corner farthest along `−n` (ties `−`); the closest points of
+/// the two edges ([`segment_params`]) are the pair.
+fn box_edge<R: Real>(ea: Vec3<R>, eb: Vec3<R>, rel: &Rel<R>, i: usize, j: usize, margin: R) -> Option<Manifold<R>> {
+    let t = rel.t;
+    let bj = at3(&rel.axes, j);
+    let ai = unit_axis::<R>(i);
+    let l = ai.cross(bj);
+    let len = l.length();
+    if len < edge_eps() {
+        return None;
+    }
+    let n = l / len;
+    let n = if n.dot(t) < R::ZERO { -n } else { n };
+    let mut pa = Vec3::ZERO;
+    let mut pb = t;
+    for k in 0..3 {
+        if k != i {
+            pa = with_comp(pa, k, sign(comp(n, k)) * comp(ea, k));
+        }
+        if k != j {
+            let bk = at3(&rel.axes, k);
+            pb -= bk * (sign(n.dot(bk)) * comp(eb, k));
+        }
+    }
+    let (s, u) = segment_params(ai, comp(ea, i), pb - pa, bj, comp(eb, j));
+    let on_a = pa + ai * s;
+    let on_b = pb + bj * u;
+    Manifold::single(n, on_a, on_b, n.dot(on_b - on_a), margin)
 }
 
 #[cfg(test)]

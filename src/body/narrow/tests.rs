@@ -487,3 +487,233 @@ const CAPSULE_CAPSULE: &[Case] = &[
 fn capsule_capsule_crossing_parallel_and_degenerate_match_hand_computed_table() {
     run_all_scalars(CAPSULE_CAPSULE);
 }
+
+// ---------------------------------------------------------------------------
+// Box–box.
+
+const CUBE: S = S::Cuboid([0.5, 0.5, 0.5]);
+const H: f64 = core::f64::consts::FRAC_1_SQRT_2;
+
+const BOX_BOX: &[Case] = &[
+    Case {
+        // B 0.98 above A, shifted (0.3, 0.2) in x, z: overlap rectangle
+        // x ∈ [−0.2, 0.5], z ∈ [−0.3, 0.5], depth 0.02; A's +y face is the
+        // reference face.
+        name: "stacked cubes give the 4 corners of the overlap rectangle",
+        a: CUBE,
+        pa: at([10.0, 20.0, -5.0]),
+        b: CUBE,
+        pb: at([10.3, 20.98, -4.8]),
+        margin: 0.0,
+        expect: Some((
+            [0.0, 1.0, 0.0],
+            &[
+                ([9.8, 20.5, -5.3], [9.8, 20.48, -5.3], -0.02),
+                ([10.5, 20.5, -5.3], [10.5, 20.48, -5.3], -0.02),
+                ([10.5, 20.5, -4.5], [10.5, 20.48, -4.5], -0.02),
+                ([9.8, 20.5, -4.5], [9.8, 20.48, -4.5], -0.02),
+            ],
+        )),
+        mirror: true,
+    },
+    Case {
+        // The small box's face lies inside the big one's: its 4 bottom
+        // corners, 0.01 deep. Mirrored, the small box's face is the
+        // reference and the big face is clipped to it: the same points.
+        name: "a small box on a big one touches at its 4 bottom corners",
+        a: S::Cuboid([2.0, 0.5, 2.0]),
+        pa: at([0.0; 3]),
+        b: S::Cuboid([0.3, 0.2, 0.4]),
+        pb: at([0.5, 0.69, -0.7]),
+        margin: 0.0,
+        expect: Some((
+            [0.0, 1.0, 0.0],
+            &[
+                ([0.2, 0.5, -1.1], [0.2, 0.49, -1.1], -0.01),
+                ([0.8, 0.5, -1.1], [0.8, 0.49, -1.1], -0.01),
+                ([0.8, 0.5, -0.3], [0.8, 0.49, -0.3], -0.01),
+                ([0.2, 0.5, -0.3], [0.2, 0.49, -0.3], -0.01),
+            ],
+        )),
+        mirror: true,
+    },
+    Case {
+        // A cube rotated 45° about z standing on its lower edge on B's top
+        // face, 0.02 deep: B's face is the reference (A's faces are at 45°),
+        // the incident face is A's lower-left face (the tie between its two
+        // lower faces goes to the lower axis); its top edge is 0.5 above
+        // the margin, so two points remain: the ends of A's edge.
+        name: "a cube on its edge on a box face gives the edge's two ends",
+        a: CUBE,
+        pa: rot([0.0, 0.5 + H - 0.02, 0.0], Z, 45.0),
+        b: CUBE,
+        pb: at([0.0; 3]),
+        margin: 0.0,
+        expect: Some((
+            [0.0, -1.0, 0.0],
+            &[([0.0, 0.48, -0.5], [0.0, 0.5, -0.5], -0.02), ([0.0, 0.48, 0.5], [0.0, 0.5, 0.5], -0.02)],
+        )),
+        mirror: true,
+    },
+    Case {
+        // A rotated 45° about x: its top edge runs along x at height √½.
+        // B rotated 45° about z, 2√½ − 0.02 above: its bottom edge runs
+        // along z at height √½ − 0.02. Edge axis x × z: one point.
+        name: "boxes crossed at 90 degrees touch edge on edge at one point",
+        a: CUBE,
+        pa: rot([1.0, 2.0, 3.0], X, 45.0),
+        b: CUBE,
+        pb: rot([1.0, 2.0 + 2.0 * H - 0.02, 3.0], Z, 45.0),
+        margin: 0.0,
+        expect: Some(([0.0, 1.0, 0.0], &[([1.0, 2.0 + H, 3.0], [1.0, 2.0 + H - 0.02, 3.0], -0.02)])),
+        mirror: true,
+    },
+    Case {
+        // Boxes (1, 0.5, 2): face separations −2, −1, −4, so y wins with
+        // the `+` sign; B's bottom face against A's top.
+        name: "identical boxes at the same pose give 4 finite points along +y",
+        a: BOX,
+        pa: at(BOX_AT),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [0.0, 1.0, 0.0],
+            &[
+                ([9.0, 20.5, -7.0], [9.0, 19.5, -7.0], -1.0),
+                ([11.0, 20.5, -7.0], [11.0, 19.5, -7.0], -1.0),
+                ([11.0, 20.5, -3.0], [11.0, 19.5, -3.0], -1.0),
+                ([9.0, 20.5, -3.0], [9.0, 19.5, -3.0], -1.0),
+            ],
+        )),
+        mirror: false,
+    },
+    Case {
+        name: "stacked cubes 0.1 apart give 4 speculative points within a 0.2 margin",
+        a: CUBE,
+        pa: at([0.0; 3]),
+        b: CUBE,
+        pb: at([0.0, 1.1, 0.0]),
+        margin: 0.2,
+        expect: Some((
+            [0.0, 1.0, 0.0],
+            &[
+                ([-0.5, 0.5, -0.5], [-0.5, 0.6, -0.5], 0.1),
+                ([0.5, 0.5, -0.5], [0.5, 0.6, -0.5], 0.1),
+                ([0.5, 0.5, 0.5], [0.5, 0.6, 0.5], 0.1),
+                ([-0.5, 0.5, 0.5], [-0.5, 0.6, 0.5], 0.1),
+            ],
+        )),
+        mirror: true,
+    },
+    Case {
+        name: "stacked cubes 0.1 apart are outside a 0.05 margin",
+        a: CUBE,
+        pa: at([0.0; 3]),
+        b: CUBE,
+        pb: at([0.0, 1.1, 0.0]),
+        margin: 0.05,
+        expect: None,
+        mirror: true,
+    },
+    Case {
+        // The edge axis separates (the face axes do not): 2√½ + 0.1 apart.
+        name: "crossed boxes separated along the edge axis give none",
+        a: CUBE,
+        pa: rot([0.0; 3], X, 45.0),
+        b: CUBE,
+        pb: rot([0.0, 2.0 * H + 0.1, 0.0], Z, 45.0),
+        margin: 0.05,
+        expect: None,
+        mirror: true,
+    },
+];
+
+#[test]
+fn box_box_face_edge_and_degenerate_cases_match_hand_computed_table() {
+    run_all_scalars(BOX_BOX);
+}
+
+#[test]
+fn box_rotated_45_degrees_on_a_box_reduces_the_octagon_to_4_points_deepest_first() {
+    // B rotated 45° about y, 0.02 into A: the overlap of A's square
+    // |x|, |z| ≤ 0.5 and B's diamond |x| + |z| ≤ √½ is the regular octagon
+    // with vertices (±0.5, ±(√½ − 0.5)) and (±(√½ − 0.5), ±0.5). Reduced:
+    // 4 distinct octagon vertices, the deepest first, and (all equally
+    // deep) the square of the largest area with the first point's diagonal,
+    // d²/2 with d the octagon's diameter.
+    fn check<R: Real>() {
+        let t = tol::<R>();
+        let c = H - 0.5;
+        let octagon = [[0.5, c], [c, 0.5], [-c, 0.5], [-0.5, c], [-0.5, -c], [-c, -0.5], [c, -0.5], [0.5, -c]];
+        let m = run::<R>(CUBE, at([0.0; 3]), CUBE, rot([0.0, 0.98, 0.0], [0.0, 1.0, 0.0], 45.0), 0.0).expect("contact");
+        check_contract(&m, 0.0, "octagon");
+        assert_eq!(m.len, 4, "{m:?}");
+        assert!(dist(back(m.normal), [0.0, 1.0, 0.0]) < t, "{m:?}");
+        let mut idx = [usize::MAX; 4];
+        for (slot, p) in idx.iter_mut().zip(m.points()) {
+            let (a, b) = (back(p.on_a), back(p.on_b));
+            assert!((a[1] - 0.5).abs() < t && (b[1] - 0.48).abs() < t, "on the faces: {p:?}");
+            assert!((p.separation.to_f64() + 0.02).abs() < t, "depth 0.02: {p:?}");
+            *slot = octagon
+                .iter()
+                .position(|o| (o[0] - b[0]).abs() < t && (o[1] - b[2]).abs() < t)
+                .unwrap_or_else(|| panic!("{p:?} is not an octagon vertex ({:?})", R::KIND));
+        }
+        for i in 0..4 {
+            for j in 0..i {
+                assert_ne!(idx[i], idx[j], "distinct vertices: {idx:?}");
+            }
+        }
+        let deepest = m.points().iter().map(|p| p.separation.to_f64()).fold(f64::MAX, f64::min);
+        assert!(m.points[0].separation.to_f64() <= deepest + t, "deepest first");
+        // Area of the quadrilateral p1, p3, p2, p4 (p1–p2 the diagonal).
+        let q: quad::Quad = [idx[0], idx[2], idx[1], idx[3]].map(|i| octagon[i]);
+        let area = quad::shoelace(&q).abs();
+        let d = 2.0 * (0.25 + c * c).sqrt();
+        assert!((area - d * d / 2.0).abs() < 4.0 * t, "area {area}, want {} ({:?})", d * d / 2.0, R::KIND);
+    }
+    check::<f32>();
+    check::<Q32>();
+    check::<Q16>();
+}
+
+mod quad {
+    pub(super) type Quad = [[f64; 2]; 4];
+    pub(super) fn shoelace(q: &Quad) -> f64 {
+        let mut s = 0.0;
+        for i in 0..4 {
+            let (a, b) = (q[i], q[(i + 1) % 4]);
+            s += a[0] * b[1] - a[1] * b[0];
+        }
+        s / 2.0
+    }
+}
+
+#[test]
+fn box_box_manifold_moves_with_a_rigid_motion_of_both_boxes() {
+    // The stacked-cubes case moved by one rotation (37° about (1, 2, 3))
+    // and a translation: the normal and points move with it, separations
+    // stay (f32 and Q32 to their tolerances; Q16 to 4× its own).
+    fn check<R: Real>() {
+        let t = 4.0 * tol::<R>();
+        let axis = v::<R>([1.0, 2.0, 3.0]);
+        let q = Quat::from_axis_angle(axis, R::from_f64(37f64.to_radians()));
+        let x = v::<R>([-3.0, 7.0, 2.0]);
+        let shape = shape::<R>(CUBE);
+        let m0 = collide(&shape, Vec3::ZERO, Quat::IDENTITY, &shape, v([0.3, 0.98, 0.2]), Quat::IDENTITY, R::ZERO)
+            .expect("contact");
+        let m1 = collide(&shape, x, q, &shape, x + q.mul_vec3(v([0.3, 0.98, 0.2])), q, R::ZERO).expect("contact");
+        check_contract(&m1, 0.0, "moved");
+        assert_eq!(m0.len, m1.len);
+        assert!(dist(back(q.mul_vec3(m0.normal)), back(m1.normal)) < t);
+        for (p0, p1) in m0.points().iter().zip(m1.points()) {
+            assert!(dist(back(x + q.mul_vec3(p0.on_a)), back(p1.on_a)) < t, "{p0:?} {p1:?}");
+            assert!(dist(back(x + q.mul_vec3(p0.on_b)), back(p1.on_b)) < t, "{p0:?} {p1:?}");
+            assert!((p0.separation.to_f64() - p1.separation.to_f64()).abs() < t);
+        }
+    }
+    check::<f32>();
+    check::<Q32>();
+    check::<Q16>();
+}
