@@ -4,13 +4,42 @@
 //! (unit, from A toward B) and up to four contact points, each a point on
 //! A's surface and one on B's, with the signed separation
 //! `n · (on_b − on_a)` (negative: overlap). Only points whose separation is
-//! below `margin` are returned (speculative contacts within the margin).
+//! below `margin` are returned (speculative contacts within the margin);
+//! `None` if there are none. [`collide_point`] is the same for a point or
+//! small sphere (a particle) against a shape; radius 0 works.
+//!
+//! | pair            | method                                                        | points                         | degenerate input → fallback normal |
+//! |-----------------|---------------------------------------------------------------|--------------------------------|------------------------------------|
+//! | sphere–sphere   | centre line                                                   | 1                              | coincident centres → world `+y` |
+//! | sphere–box      | closest point of the box (box frame)                          | 1                              | centre inside → out through the nearest face (`+x` at a cube's centre) |
+//! | sphere–capsule  | closest point of the axis segment                             | 1                              | centre on the axis → capsule's body `+x` |
+//! | capsule–capsule | closest points of the two segments                            | 2 if lying along each other (sin²θ < 1/100) with overlapping projections, else 1 | crossing axes → `±û_a×û_b`; coincident axes → A's body `+x` |
+//! | capsule–box     | exact segment–box closest points; 6-axis SAT if the axis touches the box | 2 if lying on a face (clipped to it), else 1 | centred → out through the box's `+x` face |
+//! | box–box         | 15-axis SAT; face: clip the incident face; edge: closest edge points | face: ≤ 4 (reduced), edge: 1 | identical poses → A's `+` axis of least extent |
+//!
+//! The mirrored pairs (box–sphere, capsule–sphere, box–capsule) run the
+//! pair above and flip the result (normal negated, points swapped), so
+//! they are its exact mirror image. Signs of a zero coordinate are `+`,
+//! ties go to the lower axis or index.
+//!
+//! **Reduction** (box–box face contact with more than 4 clipped points,
+//! [`reduce`]): the deepest point, the point farthest from it in the face
+//! plane, then the points with the largest signed area on either side of
+//! the line through those two (together the quadrilateral of largest area
+//! on that diagonal). With at most 4 points they stay in clip order.
+//!
+//! **Axis choice** (both SATs, [`beats`]): A's faces, then B's faces, then
+//! edges; a later kind wins only if it separates by more than
+//! `5 % · |s| + 0.5 mm` more, so a resting box keeps its face manifold.
+//! Edge axes whose cross product is shorter than 1e-3 are skipped.
 //!
 //! Deterministic: only `+ − × ÷ √` of [`Real`], no FMA, a fixed evaluation
-//! order, ties broken by the lower index, so the same points come out in
-//! the same order on every target and with every scalar. Degenerate input
-//! (coincident centres, parallel axes) yields a documented fallback normal,
-//! never NaN.
+//! order (no iteration to convergence: the segment–box closest point is
+//! exact, [`segment_box_param`]), ties broken by the lower index, so the
+//! same points come out in the same order on every target and with every
+//! scalar. Every division is guarded (directions only from vectors longer
+//! than 1 µm / one LSB, [`len_eps`]), so degenerate input yields the
+//! fallback normals above, never NaN.
 //!
 //! Every pair works on differences of positions and in the local frame of
 //! one of the shapes (never on squares of absolute coordinates), so Q16.16,
@@ -138,8 +167,12 @@ pub(crate) fn collide<R: Real>(
             capsule_capsule(xa, qa, ra, ha, xb, qb, rb, hb, margin)
         }
         (Cuboid { half_extents: ea }, Cuboid { half_extents: eb }) => box_box(xa, qa, ea, xb, qb, eb, margin),
-        // Being written (issue 4): capsule–box.
-        _ => None,
+        (Capsule { radius, half_height }, Cuboid { half_extents }) => {
+            capsule_box(xa, qa, radius, half_height, xb, qb, half_extents, margin)
+        }
+        (Cuboid { half_extents }, Capsule { radius, half_height }) => {
+            capsule_box(xb, qb, radius, half_height, xa, qa, half_extents, margin).map(Manifold::flipped)
+        }
     }
 }
 
@@ -755,6 +788,291 @@ fn box_edge<R: Real>(ea: Vec3<R>, eb: Vec3<R>, rel: &Rel<R>, i: usize, j: usize,
     let on_a = pa + ai * s;
     let on_b = pb + bj * u;
     Manifold::single(n, on_a, on_b, n.dot(on_b - on_a), margin)
+}
+
+// ---------------------------------------------------------------------------
+// Capsule–box.
+
+/// `|n_k|` of a closest-point normal at or above which it counts as the
+/// normal of box face `k` (within 2.6°), so a lying capsule may get the
+/// two-point face manifold.
+#[inline]
+fn face_cos<R: Real>() -> R {
+    R::from_ratio(999, 1000)
+}
+
+/// Which axis separates a capsule's segment and a box least.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum SegBoxAxis {
+    /// Box face `k`.
+    Face(usize),
+    /// The segment direction × box edge direction `k`.
+    Edge(usize),
+}
+
+/// Capsule (A at `(xa, qa)`, radius `r`, half height `h`) against a box (B,
+/// half extents `e`), in the box's frame.
+///
+/// Core outside the box (the exact closest points of the axis segment and
+/// the solid box, [`segment_box_param`], farther apart than [`len_eps`]):
+/// the normal between them; if it is a face normal (`|n_k| ≥`
+/// [`face_cos`]) and the segment lies along that face (`u_k² <`
+/// [`lying_sin2`]), the segment is clipped to the face's four side planes
+/// and its two ends are the points ([`capsule_on_face`]), else the closest
+/// points are the one point.
+///
+/// Core touching or inside the box: the separating axis test over the 3
+/// face normals and the 3 products `û × e_k` (edge axes within 0.06° of
+/// parallel skipped; faces preferred as in [`beats`]). A face axis (signed
+/// like the segment centre's coordinate, `+` at 0): the two clipped ends
+/// if the capsule lies along it, else the segment end deepest along it
+/// (the `−h` end on a tie), paired with its projection on the face
+/// (clamped to the face). An edge axis: the closest points of the segment
+/// and the box edge supporting that axis. So a capsule centred in a box
+/// along its y axis is pushed out through the box's `+x` face (two
+/// points; `+` because the centre's x is 0).
+#[allow(clippy::too_many_arguments)]
+fn capsule_box<R: Real>(
+    xa: Vec3<R>,
+    qa: Quat<R>,
+    r: R,
+    h: R,
+    xb: Vec3<R>,
+    qb: Quat<R>,
+    e: Vec3<R>,
+    margin: R,
+) -> Option<Manifold<R>> {
+    let qc = qb.conjugate();
+    let c = qc.mul_vec3(xa - xb);
+    let u = (qc * qa).mul_vec3(Vec3::Y);
+    box_capsule_local(e, c, u, r, h, margin).map(|m| m.to_world(xb, qb).flipped())
+}
+
+/// [`capsule_box`] in the box frame with A = the box (normal box → capsule).
+fn box_capsule_local<R: Real>(e: Vec3<R>, c: Vec3<R>, u: Vec3<R>, r: R, h: R, margin: R) -> Option<Manifold<R>> {
+    let s = segment_box_param(c, u, h, e);
+    let p = c + u * s;
+    let q = clamp_box(p, e);
+    let w = p - q;
+    let dist = w.length();
+    if dist > len_eps() {
+        let n = w / dist;
+        let mut k = 0;
+        let mut nk = n.x.abs();
+        for j in 1..3 {
+            if comp(n, j).abs() > nk {
+                nk = comp(n, j).abs();
+                k = j;
+            }
+        }
+        if nk >= face_cos() {
+            if let Some(m) = capsule_on_face(e, c, u, r, h, k, sign(comp(n, k)), margin) {
+                return Some(m);
+            }
+        }
+        return Manifold::single(n, q, p - n * r, dist - r, margin);
+    }
+    // The axis segment touches the box: least-separating axis.
+    let mut face = (R::ZERO, 0);
+    for k in 0..3 {
+        let s = comp(c, k).abs() - h * comp(u, k).abs() - comp(e, k);
+        if s >= margin + r {
+            return None;
+        }
+        if k == 0 || s > face.0 {
+            face = (s, k);
+        }
+    }
+    let mut axis = SegBoxAxis::Face(face.1);
+    let mut best_edge: Option<(R, usize)> = None;
+    for k in 0..3 {
+        let l = u.cross(unit_axis(k));
+        let len = l.length();
+        if len < edge_eps() {
+            continue;
+        }
+        let nl = l / len;
+        let s = c.dot(nl).abs() - e.dot(nl.abs());
+        if best_edge.is_none_or(|(b, _)| s > b) {
+            best_edge = Some((s, k));
+        }
+    }
+    if let Some((s, k)) = best_edge {
+        if beats(s, face.0) {
+            axis = SegBoxAxis::Edge(k);
+        }
+    }
+    match axis {
+        SegBoxAxis::Face(k) => {
+            let sk = sign(comp(c, k));
+            if let Some(m) = capsule_on_face(e, c, u, r, h, k, sk, margin) {
+                return Some(m);
+            }
+            let uk = sk * comp(u, k);
+            let s_end = if uk < R::ZERO { h } else { -h };
+            let pt = c + u * s_end;
+            let nf = unit_axis::<R>(k) * sk;
+            let on_box = with_comp(clamp_box(pt, e), k, sk * comp(e, k));
+            Manifold::single(nf, on_box, pt - nf * r, sk * comp(pt, k) - comp(e, k) - r, margin)
+        }
+        SegBoxAxis::Edge(k) => {
+            let ak = unit_axis::<R>(k);
+            let l = u.cross(ak);
+            let n = l / l.length();
+            let n = if c.dot(n) < R::ZERO { -n } else { n };
+            let mut pe = Vec3::ZERO;
+            for m in 0..3 {
+                if m != k {
+                    pe = with_comp(pe, m, sign(comp(n, m)) * comp(e, m));
+                }
+            }
+            let (se, sc) = segment_params(ak, comp(e, k), c - pe, u, h);
+            let on_box = pe + ak * se;
+            let pc = c + u * sc;
+            Manifold::single(n, on_box, pc - n * r, n.dot(pc - on_box) - r, margin)
+        }
+    }
+}
+
+/// A capsule lying along box face `k` (side `sk`): if `u_k² <`
+/// [`lying_sin2`], the part of the segment over the face (clipped to the
+/// slabs `|c_m + s u_m| ≤ e_m` of the two other axes) gives a point at
+/// each end, with the face normal; `None` if the capsule does not lie
+/// along the face, the clipped part is shorter than [`len_eps`], or both
+/// ends are above the margin.
+#[allow(clippy::too_many_arguments)]
+fn capsule_on_face<R: Real>(
+    e: Vec3<R>,
+    c: Vec3<R>,
+    u: Vec3<R>,
+    r: R,
+    h: R,
+    k: usize,
+    sk: R,
+    margin: R,
+) -> Option<Manifold<R>> {
+    let uk = comp(u, k);
+    if h <= R::ZERO || uk * uk >= lying_sin2() {
+        return None;
+    }
+    let (mut lo, mut hi) = (-h, h);
+    for m in [(k + 1) % 3, (k + 2) % 3] {
+        let (um, cm, em) = (comp(u, m), comp(c, m), comp(e, m));
+        if um.abs() > R::TINY {
+            let (s0, s1) = ((-em - cm) / um, (em - cm) / um);
+            lo = lo.max(s0.min(s1));
+            hi = hi.min(s0.max(s1));
+        } else if cm.abs() > em {
+            return None;
+        }
+    }
+    if hi - lo <= len_eps() {
+        return None;
+    }
+    let nf = unit_axis::<R>(k) * sk;
+    let top = comp(e, k);
+    let mut m = Manifold::empty(nf);
+    for s in [lo, hi] {
+        let pt = c + u * s;
+        let on_box = with_comp(clamp_box(pt, e), k, sk * top);
+        m.push(on_box, pt - nf * r, sk * comp(pt, k) - top - r, margin);
+    }
+    m.some()
+}
+
+/// The parameter `s ∈ [−h, h]` of the point of the segment `c + s û`
+/// closest to the solid box `[−e, e]` (exact, no iteration).
+///
+/// The distance `|p − clamp(p)|` is convex along the segment, and its
+/// square is a quadratic `Σ_k (c_k − b_k + s u_k)²` between the parameters
+/// where the segment crosses a slab plane `x_k = ±e_k` (up to 6, sorted;
+/// `b_k = ±e_k` for the axes outside the slab, found at the piece's
+/// middle). Each piece's minimiser `−Σ (c_k − b_k) u_k / Σ u_k²`, clamped to
+/// the piece, is a candidate; the closest candidate wins (compared by the
+/// distance, not its square, so Q16.16 neither saturates nor rounds small
+/// distances to 0), the earlier piece on a tie. A piece on which the
+/// segment is inside the box (or moves parallel to the box) takes its
+/// start.
+fn segment_box_param<R: Real>(c: Vec3<R>, u: Vec3<R>, h: R, e: Vec3<R>) -> R {
+    if h <= R::ZERO {
+        return R::ZERO;
+    }
+    let mut br = [R::ZERO; 8];
+    br[0] = -h;
+    let mut n = 1;
+    for k in 0..3 {
+        let uk = comp(u, k);
+        if uk.abs() <= R::TINY {
+            continue;
+        }
+        let (ck, ek) = (comp(c, k), comp(e, k));
+        for bound in [-ek, ek] {
+            let s = (bound - ck) / uk;
+            if s > -h && s < h {
+                if let Some(slot) = br.get_mut(n) {
+                    *slot = s;
+                    n += 1;
+                }
+            }
+        }
+    }
+    if let Some(slot) = br.get_mut(n) {
+        *slot = h;
+        n += 1;
+    }
+    let pieces = br.get_mut(..n).unwrap_or(&mut []);
+    // Insertion sort (at most 8 values; a fixed, data-independent method).
+    for i in 1..pieces.len() {
+        let mut j = i;
+        while j > 0 {
+            let (Some(&x0), Some(&x1)) = (pieces.get(j - 1), pieces.get(j)) else {
+                break;
+            };
+            if x0 <= x1 {
+                break;
+            }
+            if let Some([a, b]) = pieces.get_mut(j - 1..=j) {
+                core::mem::swap(a, b);
+            }
+            j -= 1;
+        }
+    }
+    let gap = |s: R| {
+        let p = c + u * s;
+        (p - clamp_box(p, e)).length()
+    };
+    let mut best_s = -h;
+    let mut best = gap(-h);
+    for win in pieces.windows(2) {
+        let &[s0, s1] = win else {
+            continue;
+        };
+        if s1 <= s0 {
+            continue;
+        }
+        let mid = c + u * ((s0 + s1) * R::HALF);
+        let (mut num, mut den) = (R::ZERO, R::ZERO);
+        for k in 0..3 {
+            let (v, ek) = (comp(mid, k), comp(e, k));
+            let b = if v > ek {
+                ek
+            } else if v < -ek {
+                -ek
+            } else {
+                continue;
+            };
+            let uk = comp(u, k);
+            num += (comp(c, k) - b) * uk;
+            den += uk * uk;
+        }
+        let s = if den > R::TINY { (-num / den).clamp(s0, s1) } else { s0 };
+        let g = gap(s);
+        if g < best {
+            best = g;
+            best_s = s;
+        }
+    }
+    best_s
 }
 
 #[cfg(test)]

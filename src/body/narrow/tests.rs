@@ -717,3 +717,294 @@ fn box_box_manifold_moves_with_a_rigid_motion_of_both_boxes() {
     check::<Q32>();
     check::<Q16>();
 }
+
+// ---------------------------------------------------------------------------
+// Capsule–box. Box B (1, 0.5, 2) at (10, 20, −5); capsules of radius 0.2,
+// half height 0.6; "along x" is −90° about z.
+
+const CAP: S = S::Capsule(0.2, 0.6);
+
+const CAPSULE_BOX: &[Case] = &[
+    Case {
+        // Axis 0.19 above the +y face: 0.01 deep along its whole length
+        // x ∈ [−0.5, 0.7] (box frame).
+        name: "capsule lying on a box face touches at both ends",
+        a: CAP,
+        pa: rot([10.1, 20.69, -4.7], Z, -90.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [0.0, -1.0, 0.0],
+            &[([9.5, 20.49, -4.7], [9.5, 20.5, -4.7], -0.01), ([10.7, 20.49, -4.7], [10.7, 20.5, -4.7], -0.01)],
+        )),
+        mirror: true,
+    },
+    Case {
+        // Segment x ∈ [0.2, 1.4] over a face ending at x = 1: clipped there.
+        name: "capsule lying over the edge of a face is clipped to the face",
+        a: CAP,
+        pa: rot([10.8, 20.69, -4.7], Z, -90.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [0.0, -1.0, 0.0],
+            &[([10.2, 20.49, -4.7], [10.2, 20.5, -4.7], -0.01), ([11.0, 20.49, -4.7], [11.0, 20.5, -4.7], -0.01)],
+        )),
+        mirror: true,
+    },
+    Case {
+        // Lower end of the axis 0.19 above the face.
+        name: "capsule standing on its end touches at one point",
+        a: CAP,
+        pa: at([10.3, 21.29, -5.0]),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some(([0.0, -1.0, 0.0], &[([10.3, 20.49, -5.0], [10.3, 20.5, -5.0], -0.01)])),
+        mirror: true,
+    },
+    Case {
+        // Axis 0.05 inside the box: separating axis y, lying: both ends,
+        // 0.45 − 0.5 − 0.2 = −0.25 deep.
+        name: "capsule sunk into a box face keeps both ends",
+        a: CAP,
+        pa: rot([10.1, 20.45, -4.7], Z, -90.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [0.0, -1.0, 0.0],
+            &[([9.5, 20.25, -4.7], [9.5, 20.5, -4.7], -0.25), ([10.7, 20.25, -4.7], [10.7, 20.5, -4.7], -0.25)],
+        )),
+        mirror: true,
+    },
+    Case {
+        // Lower end of the axis 0.1 inside: face y, the deepest end.
+        name: "capsule standing 0.3 deep in a face pushes out its lower end",
+        a: CAP,
+        pa: at([10.3, 21.0, -5.0]),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some(([0.0, -1.0, 0.0], &[([10.3, 20.2, -5.0], [10.3, 20.5, -5.0], -0.3)])),
+        mirror: true,
+    },
+    Case {
+        // Axis along z, 0.1 beyond the +x+y edge in x and y: distance
+        // 0.1√2 from the edge, normal (−√½, −√½, 0). Parallel to the edge,
+        // the closest point is the −h end (first piece), at z = −0.6
+        // (90° about x takes body y to world z).
+        name: "capsule along a box edge touches it at one point",
+        a: CAP,
+        pa: rot([11.1, 20.6, -5.0], X, 90.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [-H, -H, 0.0],
+            &[([11.1 - 0.2 * H, 20.6 - 0.2 * H, -5.6], [11.0, 20.5, -5.6], 0.1 * core::f64::consts::SQRT_2 - 0.2)],
+        )),
+        mirror: true,
+    },
+    Case {
+        // Axis along (−1, 1, 0)/√2 (45° about z), across the +x+y edge,
+        // centre 0.1 from the edge along the diagonal: the axis's middle is
+        // its closest point (its ends are 0.495 off the faces), distance
+        // 0.1, separation −0.1.
+        name: "capsule crossing a box edge touches it at the axis's closest point",
+        a: CAP,
+        pa: rot([11.0 + 0.1 * H, 20.5 + 0.1 * H, -5.0], Z, 45.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some(([-H, -H, 0.0], &[([11.0 - 0.1 * H, 20.5 - 0.1 * H, -5.0], [11.0, 20.5, -5.0], -0.1)])),
+        mirror: true,
+    },
+    Case {
+        // Centred in the box along its y axis: face x (separation −1) wins
+        // with `+`; lying along it: ends at y = ±0.5 (clipped), depth
+        // 0 − 1 − 0.2.
+        name: "capsule centred in a box leaves through +x with two points",
+        a: CAP,
+        pa: at(BOX_AT),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [-1.0, 0.0, 0.0],
+            &[([9.8, 19.5, -5.0], [11.0, 19.5, -5.0], -1.2), ([9.8, 20.5, -5.0], [11.0, 20.5, -5.0], -1.2)],
+        )),
+        mirror: true,
+    },
+    Case {
+        name: "capsule above a box beyond the margin",
+        a: CAP,
+        pa: rot([10.1, 20.9, -4.7], Z, -90.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.1,
+        expect: None,
+        mirror: true,
+    },
+];
+
+#[test]
+fn capsule_box_lying_standing_edge_and_inside_match_hand_computed_table() {
+    run_all_scalars(CAPSULE_BOX);
+}
+
+// ---------------------------------------------------------------------------
+// Properties over many poses.
+
+/// A small deterministic generator (64-bit LCG, Knuth's MMIX constants).
+struct Lcg(u64);
+
+impl Lcg {
+    /// Uniform in `[lo, hi)`.
+    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// The shapes the sweeps pair up, including the degenerate ones: a point,
+/// a capsule of half height 0, a flat box.
+const SWEEP_SHAPES: [S; 7] = [
+    S::Sphere(0.3),
+    S::Sphere(0.0),
+    S::Cuboid([0.5, 0.25, 0.4]),
+    S::Cuboid([0.6, 0.01, 0.6]),
+    S::Capsule(0.2, 0.5),
+    S::Capsule(0.25, 0.0),
+    CUBE,
+];
+
+fn random_pose(g: &mut Lcg, exact: bool) -> Pose {
+    // Every 4th pose sits at the origin unrotated, so that coincident
+    // centres and identical poses occur.
+    if exact {
+        return at([0.0; 3]);
+    }
+    Pose {
+        x: [g.next(-0.8, 0.8), g.next(-0.8, 0.8), g.next(-0.8, 0.8)],
+        axis: [g.next(-1.0, 1.0), g.next(-1.0, 1.0), g.next(-1.0, 1.0)],
+        deg: g.next(-180.0, 180.0),
+    }
+}
+
+#[test]
+fn every_pair_over_random_and_coincident_poses_keeps_the_manifold_contract() {
+    // 7 × 7 ordered shape pairs × 60 poses, in every scalar: unit normal,
+    // consistent finite separations, at most 4 points, all below the margin
+    // (check_contract); and a pair of different shapes seen from the other
+    // side is the exact mirror (normal negated bit for bit, points swapped),
+    // since the mirrored pair runs the same code.
+    fn sweep<R: Real>() {
+        let mut g = Lcg(0x5eed);
+        let mut contacts = 0;
+        for (ia, &a) in SWEEP_SHAPES.iter().enumerate() {
+            for (ib, &b) in SWEEP_SHAPES.iter().enumerate() {
+                for k in 0..60 {
+                    let pa = random_pose(&mut g, k % 4 == 0);
+                    let pb = random_pose(&mut g, k % 8 == 0);
+                    let margin = g.next(0.0, 0.1);
+                    let m = run::<R>(a, pa, b, pb, margin);
+                    if let Some(m) = &m {
+                        contacts += 1;
+                        check_contract(m, margin, "sweep");
+                    }
+                    let kind = |s: S| core::mem::discriminant(&s);
+                    if kind(a) != kind(b) {
+                        let mirrored = run::<R>(b, pb, a, pa, margin);
+                        assert_eq!(mirrored.map(Manifold::flipped), m, "mirror of pair ({ia}, {ib}) at {pa:?}, {pb:?}");
+                    }
+                }
+            }
+        }
+        // The sweep must exercise contacts, not only misses.
+        assert!(contacts > 7 * 7 * 60 / 3, "only {contacts} contacts");
+    }
+    sweep::<f32>();
+    sweep::<Q32>();
+    sweep::<Q16>();
+}
+
+#[test]
+fn capsule_of_half_height_zero_collides_like_a_sphere() {
+    // Against a rotated box and a capsule, over points around and inside
+    // them: same normal, points and separation as the sphere, to tol.
+    fn check<R: Real>() {
+        let t = 4.0 * tol::<R>();
+        let mut g = Lcg(7);
+        let targets = [(BOX, rot([0.1, 0.2, 0.3], [1.0, 1.0, 0.0], 30.0)), (CAPSULE, CAPSULE_POSE)];
+        for (shape_b, pb) in targets {
+            for _ in 0..200 {
+                let x = [g.next(-2.0, 6.5), g.next(-1.5, 1.5), g.next(-2.5, 2.5)];
+                let sphere = run::<R>(S::Sphere(0.3), at(x), shape_b, pb, 0.5);
+                let capsule = run::<R>(S::Capsule(0.3, 0.0), at(x), shape_b, pb, 0.5);
+                match (sphere, capsule) {
+                    (None, None) => {}
+                    (Some(s), Some(c)) => {
+                        // The fallback directions differ (a sphere on the
+                        // capsule's axis: +x of B; capsule on capsule: +x of
+                        // A), so only compare when the centre is off the core.
+                        if s.points[0].separation.to_f64() < -0.29 {
+                            continue;
+                        }
+                        assert_eq!(s.len, 1);
+                        assert_eq!(c.len, 1, "{c:?}");
+                        assert!(dist(back(s.normal), back(c.normal)) < t, "{s:?} vs {c:?}");
+                        let (ps, pc) = (s.points[0], c.points[0]);
+                        assert!(dist(back(ps.on_a), back(pc.on_a)) < t, "{s:?} vs {c:?}");
+                        assert!(dist(back(ps.on_b), back(pc.on_b)) < t, "{s:?} vs {c:?}");
+                        assert!((ps.separation.to_f64() - pc.separation.to_f64()).abs() < t, "{s:?} vs {c:?}");
+                    }
+                    (s, c) => {
+                        // Only at the margin's edge may one miss and not the other.
+                        let sep = s.or(c).map(|m| m.points[0].separation.to_f64()).unwrap_or(0.0);
+                        assert!((sep - 0.5).abs() < t, "{x:?}: {s:?} vs {c:?}");
+                    }
+                }
+            }
+        }
+    }
+    check::<f32>();
+    check::<Q32>();
+    check::<Q16>();
+}
+
+#[test]
+fn fixed_point_contacts_far_from_the_origin_match_those_at_the_origin() {
+    // Q16.16 squares saturate near 181 m; every pair works on differences,
+    // so the same configurations moved by (20000, −15000, 10000) m give the
+    // same normals, separations and (shifted) points, to the tolerance.
+    // f32 is not run: its spacing at 20000 m is 2 mm.
+    fn check<R: Real>() {
+        let t = tol::<R>();
+        let shift = [20_000.0, -15_000.0, 10_000.0];
+        let moved = |p: Pose| Pose { x: [p.x[0] + shift[0], p.x[1] + shift[1], p.x[2] + shift[2]], ..p };
+        for table in [SPHERE_BOX, SPHERE_CAPSULE, CAPSULE_CAPSULE, BOX_BOX, CAPSULE_BOX] {
+            for c in table {
+                let near = run::<R>(c.a, c.pa, c.b, c.pb, c.margin);
+                let far = run::<R>(c.a, moved(c.pa), c.b, moved(c.pb), c.margin);
+                let (Some(near), Some(far)) = (near, far) else {
+                    assert_eq!(near.is_some(), far.is_some(), "{} ({:?})", c.name, R::KIND);
+                    continue;
+                };
+                assert_eq!(near.len, far.len, "{} ({:?})", c.name, R::KIND);
+                assert!(dist(back(near.normal), back(far.normal)) < t, "{} ({:?})", c.name, R::KIND);
+                for (pn, pf) in near.points().iter().zip(far.points()) {
+                    let (a, b) = (back(pf.on_a), back(pf.on_b));
+                    let unshift = |p: P3| [p[0] - shift[0], p[1] - shift[1], p[2] - shift[2]];
+                    assert!(dist(back(pn.on_a), unshift(a)) < t, "{} ({:?}): {pn:?} {pf:?}", c.name, R::KIND);
+                    assert!(dist(back(pn.on_b), unshift(b)) < t, "{} ({:?}): {pn:?} {pf:?}", c.name, R::KIND);
+                    assert!((pn.separation.to_f64() - pf.separation.to_f64()).abs() < t, "{}", c.name);
+                }
+            }
+        }
+    }
+    check::<Q32>();
+    check::<Q16>();
+}
