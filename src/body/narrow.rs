@@ -14,7 +14,7 @@
 //! | sphere–box      | closest point of the box (box frame)                          | 1                              | centre inside → out through the nearest face (`+x` at a cube's centre) |
 //! | sphere–capsule  | closest point of the axis segment                             | 1                              | centre on the axis → capsule's body `+x` |
 //! | capsule–capsule | closest points of the two segments                            | 2 if lying along each other (sin²θ < 1/100) with overlapping projections, else 1 | crossing axes → `±û_a×û_b`; coincident axes → A's body `+x` |
-//! | capsule–box     | exact segment–box closest points; 6-axis SAT if the axis touches the box | 2 if lying on a face (clipped to it), else 1 | centred → out through the box's `+x` face |
+//! | capsule–box     | exact segment–box closest points; 6-axis SAT if the axis touches the box | 2 if lying on a face or along an edge (clipped to it), else 1 | centred → out through the box's `+x` face |
 //! | box–box         | 15-axis SAT; face: clip the incident face; edge: closest edge points | face: ≤ 4 (reduced), edge: 1 | identical poses → A's `+` axis of least extent |
 //!
 //! The mirrored pairs (box–sphere, capsule–sphere, box–capsule) run the
@@ -303,6 +303,9 @@ fn segment_params<R: Real>(ua: Vec3<R>, ha: R, d: Vec3<R>, ub: Vec3<R>, hb: R) -
 fn sphere_sphere<R: Real>(xa: Vec3<R>, ra: R, xb: Vec3<R>, rb: R, margin: R) -> Option<Manifold<R>> {
     let d = xb - xa;
     let dist = d.length();
+    if dist - ra - rb >= margin {
+        return None;
+    }
     let n = if dist > len_eps() { d / dist } else { Vec3::Y };
     let sep = n.dot(d) - ra - rb;
     Manifold::single(n, xa + n * ra, xb - n * rb, sep, margin)
@@ -352,6 +355,9 @@ fn sphere_capsule<R: Real>(c: Vec3<R>, ra: R, x: Vec3<R>, q: Quat<R>, rb: R, h: 
     let t = u.dot(d).clamp(-h, h);
     let w = u * t - d; // sphere centre → closest axis point
     let dist = w.length();
+    if dist - ra - rb >= margin {
+        return None;
+    }
     let n = if dist > len_eps() { w / dist } else { q.mul_vec3(Vec3::X) };
     let sep = n.dot(w) - ra - rb;
     let axis_point = x + u * t;
@@ -385,6 +391,11 @@ fn capsule_capsule<R: Real>(
     let (s, t) = segment_params(ua, ha, d, ub, hb);
     let w = d + ub * t - ua * s;
     let dist = w.length();
+    if dist - ra - rb >= margin {
+        // Farther apart than the margin everywhere (this also keeps an
+        // overflowing f32 distance from making a zero normal).
+        return None;
+    }
     let cross = ua.cross(ub);
     let cross_len = cross.length();
     let n = if dist > len_eps() {
@@ -818,8 +829,9 @@ enum SegBoxAxis {
 /// the normal between them; if it is a face normal (`|n_k| ≥`
 /// [`face_cos`]) and the segment lies along that face (`u_k² <`
 /// [`lying_sin2`]), the segment is clipped to the face's four side planes
-/// and its two ends are the points ([`capsule_on_face`]), else the closest
-/// points are the one point.
+/// and its two ends are the points ([`capsule_on_face`]); if it lies along
+/// the box edge it is closest to, the part beside the edge gives two points
+/// ([`capsule_along_edge`]); else the closest points are the one point.
 ///
 /// Core touching or inside the box: the separating axis test over the 3
 /// face normals and the 3 products `û × e_k` (edge axes within 0.06° of
@@ -855,6 +867,9 @@ fn box_capsule_local<R: Real>(e: Vec3<R>, c: Vec3<R>, u: Vec3<R>, r: R, h: R, ma
     let q = clamp_box(p, e);
     let w = p - q;
     let dist = w.length();
+    if dist - r >= margin {
+        return None;
+    }
     if dist > len_eps() {
         let n = w / dist;
         let mut k = 0;
@@ -869,6 +884,8 @@ fn box_capsule_local<R: Real>(e: Vec3<R>, c: Vec3<R>, u: Vec3<R>, r: R, h: R, ma
             if let Some(m) = capsule_on_face(e, c, u, r, h, k, sign(comp(n, k)), margin) {
                 return Some(m);
             }
+        } else if let Some(m) = capsule_along_edge(e, c, u, r, h, n, margin) {
+            return Some(m);
         }
         return Manifold::single(n, q, p - n * r, dist - r, margin);
     }
@@ -976,6 +993,53 @@ fn capsule_on_face<R: Real>(
         let pt = c + u * s;
         let on_box = with_comp(clamp_box(pt, e), k, sk * top);
         m.push(on_box, pt - nf * r, sk * comp(pt, k) - top - r, margin);
+    }
+    m.some()
+}
+
+/// A capsule outside the box lying along a box edge: the closest-point
+/// normal `n` is perpendicular to box axis `k` (`|n_k| ≤ 1 −` [`face_cos`],
+/// the lowest such axis) and the segment is within 5.7° of it (`1 − u_k² <`
+/// [`lying_sin2`]): the part of the segment beside the edge (`|c_k + s u_k|
+/// ≤ e_k`) gives a point at each end, each paired with its closest box
+/// point, all along `n`. `None` otherwise, so the caller keeps its single
+/// closest point.
+fn capsule_along_edge<R: Real>(
+    e: Vec3<R>,
+    c: Vec3<R>,
+    u: Vec3<R>,
+    r: R,
+    h: R,
+    n: Vec3<R>,
+    margin: R,
+) -> Option<Manifold<R>> {
+    if h <= R::ZERO {
+        return None;
+    }
+    let mut k = 0;
+    let mut nk = n.x.abs();
+    for j in 1..3 {
+        if comp(n, j).abs() < nk {
+            nk = comp(n, j).abs();
+            k = j;
+        }
+    }
+    let uk = comp(u, k);
+    if nk > R::ONE - face_cos() || R::ONE - uk * uk >= lying_sin2() {
+        return None;
+    }
+    let (ck, ek) = (comp(c, k), comp(e, k));
+    let (s0, s1) = ((-ek - ck) / uk, (ek - ck) / uk);
+    let lo = s0.min(s1).max(-h);
+    let hi = s0.max(s1).min(h);
+    if hi - lo <= len_eps() {
+        return None;
+    }
+    let mut m = Manifold::empty(n);
+    for s in [lo, hi] {
+        let pt = c + u * s;
+        let on_box = clamp_box(pt, e);
+        m.push(on_box, pt - n * r, n.dot(pt - on_box) - r, margin);
     }
     m.some()
 }

@@ -792,11 +792,10 @@ const CAPSULE_BOX: &[Case] = &[
         mirror: true,
     },
     Case {
-        // Axis along z, 0.1 beyond the +x+y edge in x and y: distance
-        // 0.1√2 from the edge, normal (−√½, −√½, 0). Parallel to the edge,
-        // the closest point is the −h end (first piece), at z = −0.6
-        // (90° about x takes body y to world z).
-        name: "capsule along a box edge touches it at one point",
+        // Axis along z (90° about x takes body y to world z), 0.1 beyond
+        // the +x+y edge in x and y: distance 0.1√2 from the edge, normal
+        // (−√½, −√½, 0); lying along the edge: both ends of the axis.
+        name: "capsule along a box edge touches it at both ends",
         a: CAP,
         pa: rot([11.1, 20.6, -5.0], X, 90.0),
         b: BOX,
@@ -804,7 +803,28 @@ const CAPSULE_BOX: &[Case] = &[
         margin: 0.0,
         expect: Some((
             [-H, -H, 0.0],
-            &[([11.1 - 0.2 * H, 20.6 - 0.2 * H, -5.6], [11.0, 20.5, -5.6], 0.1 * core::f64::consts::SQRT_2 - 0.2)],
+            &[
+                ([11.1 - 0.2 * H, 20.6 - 0.2 * H, -5.6], [11.0, 20.5, -5.6], 0.1 * core::f64::consts::SQRT_2 - 0.2),
+                ([11.1 - 0.2 * H, 20.6 - 0.2 * H, -4.4], [11.0, 20.5, -4.4], 0.1 * core::f64::consts::SQRT_2 - 0.2),
+            ],
+        )),
+        mirror: true,
+    },
+    Case {
+        // The same 1.8 further along z: the axis z ∈ [−3.8, −2.6] is clipped
+        // to the edge's end at z = −3.
+        name: "capsule along a box edge past its end is clipped to the edge",
+        a: CAP,
+        pa: rot([11.1, 20.6, -3.2], X, 90.0),
+        b: BOX,
+        pb: at(BOX_AT),
+        margin: 0.0,
+        expect: Some((
+            [-H, -H, 0.0],
+            &[
+                ([11.1 - 0.2 * H, 20.6 - 0.2 * H, -3.8], [11.0, 20.5, -3.8], 0.1 * core::f64::consts::SQRT_2 - 0.2),
+                ([11.1 - 0.2 * H, 20.6 - 0.2 * H, -3.0], [11.0, 20.5, -3.0], 0.1 * core::f64::consts::SQRT_2 - 0.2),
+            ],
         )),
         mirror: true,
     },
