@@ -109,6 +109,8 @@ features_of() {
     if ((ci_prefix)) && is_bare "$1"; then f="${f:+$f,}ci-prefix"; fi
     echo "$f"
 }
+# cortex-m4f-cc picks its scenes and scalar (features are additive, so the defaults go off)
+no_default_of() { case "$1" in cortex-m4f-cc) echo --no-default-features ;; esac; }
 tdir_of() {
     local d="$CARGO_TARGET_DIR"
     [[ $1 == "$(base_of "$1")" ]] || d+="/variant-$1"
@@ -132,7 +134,7 @@ build() { # column profile -> 0/1
     crate="$(crate_of "$c")"; triple="$(triple_of "$c")"; log="$OUT/$c.$p.build.log"; feats="$(features_of "$c")"
     # shellcheck disable=SC2046
     if ! (cd "$ROOT/$crate" && CARGO_TARGET_DIR="$(tdir_of "$c")" cargo build $(profile_flag "$p") \
-            --target "$triple" ${feats:+--features "$feats"}) >"$log" 2>&1; then
+            --target "$triple" $(no_default_of "$c") ${feats:+--features "$feats"}) >"$log" 2>&1; then
         tail -30 "$log" >&2; note "BUILD FAILED: $c ($p), log $log"; return 1
     fi
 }

@@ -13,16 +13,16 @@
 //! says how large its world is; the cloth is the largest (~490 KiB for
 //! `f32`: under 576 KiB of stack in release, under 2 MiB in debug).
 
-mod chain;
-mod cloth;
-mod cradle;
-mod pour;
+pub mod chain;
+pub mod cloth;
+pub mod cradle;
+pub mod pour;
 pub mod rigid_capsule_chain;
 pub mod rigid_cloth_bar;
 pub mod rigid_door;
 pub mod rigid_drop;
 pub mod rigid_spin;
-mod soft_block;
+pub mod soft_block;
 
 use crate::collision::Collider;
 use crate::config::WorldConfig;

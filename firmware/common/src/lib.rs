@@ -25,7 +25,14 @@
 //!
 //! # Features
 //!
-//! - `chain-cloth`: run only the chain and the cloth, in f32 (the 48 KiB flash budget build).
+//! - Scenes and scalars (additive; the defaults are `all-scenes` and `all-scalars`): a build
+//!   links only the scene worlds and scalars it runs, so a firmware pays flash for nothing else.
+//!   `all-scenes` runs every `Scene::ALL` through `smolpbd::scenes::run` (a scene added to the
+//!   core runs here with no change); without it, `scene-<name>` features pick scenes one by one
+//!   (each through its own generic runner, [`run_scene`], which monomorphises only that world
+//!   type). `scalar-f32`, `scalar-q16`, `scalar-q32` pick the scalars (`all-scalars` = the three).
+//! - `chain-cloth` = `scene-chain` + `scene-cloth` + `scalar-f32`: the 48 KiB flash budget build
+//!   of the Cortex-M4F (built with `--no-default-features`).
 //! - `ci-prefix`: run each (scene, scalar) for `min(scene.frames(), ci_cap(scene, scalar))` frames,
 //!   so that each run costs at most ~[`CI_BUDGET`] emulated instructions on the slowest bare-metal
 //!   target (the CI build). A cut run prints `result ... prefix`; the matrix compares its hashes
@@ -39,8 +46,10 @@
 
 use core::fmt::{self, Write};
 
+use smolpbd::scenes::golden;
+#[cfg(feature = "all-scenes")]
+use smolpbd::scenes::run;
 pub use smolpbd::scenes::Scene;
-use smolpbd::scenes::{golden, run};
 pub use smolpbd::ScalarKind;
 
 /// Every how many frames a `hash` line is printed (and after frames 1 and 10, and the last).
@@ -94,7 +103,38 @@ pub fn frames_of(scene: Scene, scalar: ScalarKind) -> u32 {
 }
 
 /// The scalars the matrix covers, in output order.
-pub const SCALARS: &[ScalarKind] = &[ScalarKind::F32, ScalarKind::Q16_16, ScalarKind::Q32_32];
+pub const ALL_SCALARS: &[ScalarKind] = &[ScalarKind::F32, ScalarKind::Q16_16, ScalarKind::Q32_32];
+
+/// Whether this build runs `scalar` (features `scalar-f32`, `scalar-q16`, `scalar-q32`).
+#[must_use]
+pub fn scalar_in_build(scalar: ScalarKind) -> bool {
+    match scalar {
+        ScalarKind::F32 => cfg!(feature = "scalar-f32"),
+        ScalarKind::Q16_16 => cfg!(feature = "scalar-q16"),
+        ScalarKind::Q32_32 => cfg!(feature = "scalar-q32"),
+    }
+}
+
+/// Whether this build runs `scene` (`all-scenes`, or its `scene-<name>` feature).
+#[must_use]
+pub fn scene_in_build(scene: Scene) -> bool {
+    cfg!(feature = "all-scenes")
+        || match scene {
+            Scene::Chain => cfg!(feature = "scene-chain"),
+            Scene::Cloth => cfg!(feature = "scene-cloth"),
+            Scene::Pour => cfg!(feature = "scene-pour"),
+            Scene::SoftBlock => cfg!(feature = "scene-soft-block"),
+            Scene::Cradle => cfg!(feature = "scene-cradle"),
+            Scene::Spin => cfg!(feature = "scene-spin"),
+            Scene::CapsuleChain => cfg!(feature = "scene-capsule-chain"),
+            Scene::Door => cfg!(feature = "scene-door"),
+            Scene::Drop => cfg!(feature = "scene-drop"),
+            Scene::ClothBar => cfg!(feature = "scene-cloth-bar"),
+            // A scene added to the core after this list runs only with `all-scenes`.
+            #[allow(unreachable_patterns)]
+            _ => false,
+        }
+}
 
 /// Short lower-case name of a scalar, as used in the output lines.
 #[must_use]
@@ -134,6 +174,12 @@ pub const STACK_NEED: &[(&str, u32)] = &[
     ("pour", 384_764),
     ("soft_block", 114_088),
     ("cradle", 8_328),
+    // rigid scenes, measured on the Cortex-M4F `ci-prefix` runs (1 frame; Q32.32, the largest)
+    ("spin", 4_440),
+    ("capsule_chain", 19_968),
+    ("door", 7_488),
+    ("drop", 11_024),
+    ("cloth_bar", 56_168),
 ];
 
 /// The measured stack need of `scene` (see [`STACK_NEED`]).
@@ -184,7 +230,8 @@ pub fn scalar_available(scalar: ScalarKind) -> bool {
     matches!(scalar, ScalarKind::F32 | ScalarKind::Q16_16 | ScalarKind::Q32_32)
 }
 
-/// Runs `scene` on the `Real` type of `scalar` (only called when [`scalar_available`]).
+/// Runs `scene` on the `Real` type of `scalar` (only called when [`scalar_available`] and
+/// [`scalar_in_build`]). A scalar left out of the build links none of its code.
 fn run_scalar(
     scene: Scene,
     scalar: ScalarKind,
@@ -194,16 +241,139 @@ fn run_scalar(
     match scalar {
         #[cfg(feature = "perturb-gravity")]
         ScalarKind::F32 if scene.name() == "chain" => perturbed::run(scene, frames, on_frame).map_err(RunError::Core),
-        ScalarKind::F32 => run::<f32>(scene, frames, on_frame).map_err(RunError::Core),
-        ScalarKind::Q16_16 => run::<smolpbd::Q16>(scene, frames, on_frame).map_err(RunError::Core),
-        ScalarKind::Q32_32 => run::<smolpbd::Q32>(scene, frames, on_frame).map_err(RunError::Core),
+        #[cfg(feature = "scalar-f32")]
+        ScalarKind::F32 => run_scene::<f32>(scene, frames, on_frame),
+        #[cfg(feature = "scalar-q16")]
+        ScalarKind::Q16_16 => run_scene::<smolpbd::Q16>(scene, frames, on_frame),
+        #[cfg(feature = "scalar-q32")]
+        ScalarKind::Q32_32 => run_scene::<smolpbd::Q32>(scene, frames, on_frame),
+        #[allow(unreachable_patterns)]
+        _ => Err(RunError::NotInBuild),
+    }
+}
+
+/// Runs `scene` with scalar `R`: every scene through `scenes::run` with `all-scenes`, otherwise
+/// only the scenes whose `scene-<name>` feature is on, each through [`drive`] on its own world
+/// type (so a build with two scenes monomorphises the solver for two world types only).
+pub fn run_scene<R: smolpbd::Real>(
+    scene: Scene,
+    frames: u32,
+    on_frame: &mut dyn FnMut(u32, u64),
+) -> Result<u64, RunError> {
+    #[cfg(feature = "all-scenes")]
+    {
+        run::<R>(scene, frames, on_frame).map_err(RunError::Core)
+    }
+    #[cfg(not(feature = "all-scenes"))]
+    {
+        picked::run::<R>(scene, frames, on_frame)
+    }
+}
+
+/// Builds a scene's world in place (on this function's stack frame, not inlined, so only the
+/// running scene's world is on the stack), fills it with `populate`, then steps it `frames`
+/// times, calling `before_step(world, frame)` before each step (the pour spawns its balls there)
+/// and `on_frame(frame, state_hash)` after it: the same calls as `smolpbd::scenes::run`.
+#[inline(never)]
+pub fn drive<
+    R: smolpbd::Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    config: smolpbd::WorldConfig<R>,
+    populate: impl FnOnce(&mut smolpbd::World<R, P, C, K, S, B, J, BK>) -> smolpbd::Result<()>,
+    mut before_step: impl FnMut(&mut smolpbd::World<R, P, C, K, S, B, J, BK>, u32) -> smolpbd::Result<()>,
+    frames: u32,
+    on_frame: &mut dyn FnMut(u32, u64),
+) -> smolpbd::Result<u64> {
+    let mut w = smolpbd::World::<R, P, C, K, S, B, J, BK>::new(config);
+    populate(&mut w)?;
+    for f in 1..=frames {
+        before_step(&mut w, f)?;
+        w.step()?;
+        on_frame(f, w.state_hash());
+    }
+    Ok(w.state_hash())
+}
+
+/// The scenes picked one by one (`scene-<name>` features, without `all-scenes`).
+#[cfg(not(feature = "all-scenes"))]
+mod picked {
+    #[allow(unused_imports)]
+    use smolpbd::scenes::{self as sc, Scene};
+    use smolpbd::Real;
+
+    #[allow(unused_imports)]
+    use super::drive;
+    use super::RunError;
+
+    /// No per-frame hook.
+    #[allow(dead_code)]
+    fn none<W>(_: &mut W, _: u32) -> smolpbd::Result<()> {
+        Ok(())
+    }
+
+    pub fn run<R: Real>(scene: Scene, frames: u32, on_frame: &mut dyn FnMut(u32, u64)) -> Result<u64, RunError> {
+        #[allow(unused_variables)]
+        let f = frames;
+        let r = match scene {
+            #[cfg(feature = "scene-chain")]
+            Scene::Chain => drive(sc::chain::config::<R>(), sc::chain::populate, none, f, on_frame),
+            #[cfg(feature = "scene-cloth")]
+            Scene::Cloth => drive(sc::cloth::config::<R>(), sc::cloth::populate, none, f, on_frame),
+            #[cfg(feature = "scene-pour")]
+            Scene::Pour => drive(sc::pour::config::<R>(), sc::pour::populate, sc::pour::before_step, f, on_frame),
+            #[cfg(feature = "scene-soft-block")]
+            Scene::SoftBlock => drive(sc::soft_block::config::<R>(), sc::soft_block::populate, none, f, on_frame),
+            #[cfg(feature = "scene-cradle")]
+            Scene::Cradle => drive(sc::cradle::config::<R>(), sc::cradle::populate, none, f, on_frame),
+            #[cfg(feature = "scene-spin")]
+            Scene::Spin => {
+                drive(sc::rigid_spin::config::<R>(), |w| sc::rigid_spin::populate(w).map(|_| ()), none, f, on_frame)
+            }
+            #[cfg(feature = "scene-capsule-chain")]
+            Scene::CapsuleChain => drive(
+                sc::rigid_capsule_chain::config::<R>(),
+                |w| sc::rigid_capsule_chain::populate(w).map(|_| ()),
+                none,
+                f,
+                on_frame,
+            ),
+            #[cfg(feature = "scene-door")]
+            Scene::Door => {
+                drive(sc::rigid_door::config::<R>(), |w| sc::rigid_door::populate(w).map(|_| ()), none, f, on_frame)
+            }
+            #[cfg(feature = "scene-drop")]
+            Scene::Drop => {
+                drive(sc::rigid_drop::config::<R>(), |w| sc::rigid_drop::populate(w).map(|_| ()), none, f, on_frame)
+            }
+            #[cfg(feature = "scene-cloth-bar")]
+            Scene::ClothBar => drive(
+                sc::rigid_cloth_bar::config::<R>(),
+                |w| sc::rigid_cloth_bar::populate(w).map(|_| ()),
+                none,
+                f,
+                on_frame,
+            ),
+            #[allow(unreachable_patterns)]
+            _ => return Err(RunError::NotInBuild),
+        };
+        r.map_err(RunError::Core)
     }
 }
 
 /// Why a run produced no hash.
-enum RunError {
+#[derive(Debug)]
+pub enum RunError {
     /// The core crate returned an error (printed with its `Debug` form).
     Core(smolpbd::Error),
+    /// The scene or the scalar is not in this build (its feature is off).
+    NotInBuild,
 }
 
 /// Prints the first line, `target <name>`; `info` lines may follow, then [`run_all`].
@@ -211,27 +381,25 @@ pub fn begin(target: &dyn Target, out: &mut dyn Write) {
     let _ = writeln!(out, "target {}", target.name());
 }
 
-/// Runs every scene with every scalar, printing the lines above to `out` (after [`begin`]).
-/// Returns the number of mismatches (a golden that differs, or a run that errored).
-#[cfg(not(feature = "chain-cloth"))]
+/// Runs every scene of this build with every scalar of this build ([`scene_in_build`],
+/// [`scalar_in_build`]), printing the lines above to `out` (after [`begin`]). Returns the number
+/// of mismatches (a golden that differs, or a run that errored).
 pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
-    let mut bad = 0u32;
-    for &scene in Scene::ALL {
-        for &scalar in SCALARS {
-            bad += run_one(target, out, scene, scalar);
-        }
+    let _ = write!(out, "info build scenes");
+    for &scene in Scene::ALL.iter().filter(|&&s| scene_in_build(s)) {
+        let _ = write!(out, " {}", scene.name());
     }
-    let _ = writeln!(out, "done {bad}");
-    bad
-}
-
-/// The `chain-cloth` build: only the chain and the cloth, only f32 (the flash budget build).
-#[cfg(feature = "chain-cloth")]
-pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
+    let _ = write!(out, " scalars");
+    for &scalar in ALL_SCALARS.iter().filter(|&&k| scalar_in_build(k)) {
+        let _ = write!(out, " {}", scalar_name(scalar));
+    }
+    let _ = writeln!(out);
     let mut bad = 0u32;
     for &scene in Scene::ALL {
-        if matches!(scene.name(), "chain" | "cloth") {
-            bad += run_one(target, out, scene, ScalarKind::F32);
+        for &scalar in ALL_SCALARS {
+            if scene_in_build(scene) && scalar_in_build(scalar) {
+                bad += run_one(target, out, scene, scalar);
+            }
         }
     }
     let _ = writeln!(out, "done {bad}");
@@ -290,6 +458,10 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
         Err(RunError::Core(e)) => {
             let _ = writeln!(out, "error {sn} {kn} {e:?}");
             1
+        }
+        Err(RunError::NotInBuild) => {
+            let _ = writeln!(out, "skip {sn} {kn} not in this build (features)");
+            0
         }
         Ok(_) if stack.is_some_and(|s| s.overflowed) => {
             let _ = writeln!(out, "error {sn} {kn} stack overflow (guard word overwritten)");
@@ -426,7 +598,15 @@ mod perturbed {
 
     impl SceneVisitor<f32> for Perturb<'_> {
         type Output = smolpbd::Result<u64>;
-        fn visit<const P: usize, const C: usize, const K: usize, const S: usize, const B: usize, const J: usize, const BK: usize>(
+        fn visit<
+            const P: usize,
+            const C: usize,
+            const K: usize,
+            const S: usize,
+            const B: usize,
+            const J: usize,
+            const BK: usize,
+        >(
             self,
             w: &mut World<f32, P, C, K, S, B, J, BK>,
         ) -> Self::Output {
@@ -470,12 +650,12 @@ pub fn print_sizes(out: &mut dyn Write) {
             let _ = writeln!(out, "size {what} {scalar} {bytes}");
         }
     }
+    #[cfg(feature = "scalar-f32")]
     rows::<f32>(out, "f32");
-    #[cfg(not(feature = "chain-cloth"))]
-    {
-        rows::<smolpbd::Q16>(out, "q16_16");
-        rows::<smolpbd::Q32>(out, "q32_32");
-    }
+    #[cfg(feature = "scalar-q16")]
+    rows::<smolpbd::Q16>(out, "q16_16");
+    #[cfg(feature = "scalar-q32")]
+    rows::<smolpbd::Q32>(out, "q32_32");
 }
 
 /// The whole world of each scene, f32: `size world_<scene> f32 <bytes> particles P constraints C
@@ -487,7 +667,15 @@ pub fn print_world_sizes(out: &mut dyn Write) {
     struct SizeOf;
     impl SceneVisitor<f32> for SizeOf {
         type Output = (usize, [usize; 4]);
-        fn visit<const P: usize, const C: usize, const K: usize, const S: usize, const B: usize, const J: usize, const BK: usize>(
+        fn visit<
+            const P: usize,
+            const C: usize,
+            const K: usize,
+            const S: usize,
+            const B: usize,
+            const J: usize,
+            const BK: usize,
+        >(
             self,
             _: &mut World<f32, P, C, K, S, B, J, BK>,
         ) -> Self::Output {
