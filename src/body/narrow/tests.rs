@@ -1028,3 +1028,37 @@ fn fixed_point_contacts_far_from_the_origin_match_those_at_the_origin() {
     check::<Q32>();
     check::<Q16>();
 }
+
+#[test]
+fn box_resting_on_a_box_under_small_tilts_keeps_a_four_point_face_manifold() {
+    // A cube 5 mm into a big box's top face, tilted by up to ±0.6° about
+    // x and z (and turned about y): with a 2 cm margin the manifold must
+    // stay a face manifold (4 points, normal ±y within the tilt,
+    // sin 0.85° < 0.016: the big box's face, or the cube's when the cube is
+    // A and its face is preferred), not flicker to an edge axis. Edge axes
+    // of nearly parallel edges are where rounding (Q16.16's especially)
+    // would make one win.
+    fn check<R: Real>() {
+        let mut g = Lcg(11);
+        for i in 0..300 {
+            let (ax, az, ay) = (g.next(-0.6, 0.6), g.next(-0.6, 0.6), g.next(-45.0, 45.0));
+            let q = |axis: P3, deg: f64| Quat::from_axis_angle(v::<R>(axis), R::from_f64(deg.to_radians()));
+            let qb = q([1.0, 0.0, 0.0], ax) * q([0.0, 0.0, 1.0], az) * q([0.0, 1.0, 0.0], ay);
+            let xb = v::<R>([g.next(-1.0, 1.0), 0.5 + 0.5 - 0.005, g.next(-1.0, 1.0)]);
+            let big = shape::<R>(S::Cuboid([3.0, 0.5, 3.0]));
+            let cube = shape::<R>(CUBE);
+            for (flip, m) in [
+                (false, collide(&big, Vec3::ZERO, Quat::IDENTITY, &cube, xb, qb, R::from_f64(0.02))),
+                (true, collide(&cube, xb, qb, &big, Vec3::ZERO, Quat::IDENTITY, R::from_f64(0.02))),
+            ] {
+                let m = m.unwrap_or_else(|| panic!("case {i} ({:?}): no contact", R::KIND));
+                let n = back(m.normal);
+                let want = if flip { [0.0, -1.0, 0.0] } else { [0.0, 1.0, 0.0] };
+                assert!(dist(n, want) < 0.016 && m.len == 4, "case {i} ({:?}, flip {flip}): {m:?}", R::KIND);
+            }
+        }
+    }
+    check::<f32>();
+    check::<Q32>();
+    check::<Q16>();
+}
