@@ -1062,3 +1062,40 @@ fn box_resting_on_a_box_under_small_tilts_keeps_a_four_point_face_manifold() {
     check::<Q32>();
     check::<Q16>();
 }
+
+#[test]
+fn segment_box_closest_point_matches_a_brute_force_search() {
+    // The exact piecewise-quadratic minimiser against 20 001 samples of
+    // the segment (in f64), over random segments around and through a box:
+    // the sampled minimum is at or above the true one, so the distance the
+    // method finds may exceed it only by rounding: 1e-5 m for f32 and Q32,
+    // 2e-3 m for Q16.16 (tol).
+    fn check<R: Real>() {
+        let mut g = Lcg(3);
+        let e = [1.0, 0.5, 2.0];
+        for i in 0..300 {
+            let c = [g.next(-2.5, 2.5), g.next(-2.0, 2.0), g.next(-3.5, 3.5)];
+            let d = [g.next(-1.0, 1.0), g.next(-1.0, 1.0), g.next(-1.0, 1.0)];
+            let l = dist(d, [0.0; 3]).max(1e-3);
+            let u = [d[0] / l, d[1] / l, d[2] / l];
+            let h = g.next(0.0, 1.5);
+            let gap = |s: f64| {
+                let p = [c[0] + s * u[0], c[1] + s * u[1], c[2] + s * u[2]];
+                let q = [p[0].clamp(-e[0], e[0]), p[1].clamp(-e[1], e[1]), p[2].clamp(-e[2], e[2])];
+                dist(p, q)
+            };
+            let brute = (0..=20_000).map(|k| gap(-h + 2.0 * h * k as f64 / 20_000.0)).fold(f64::MAX, f64::min);
+            let s = segment_box_param(v::<R>(c), v::<R>(u), R::from_f64(h), v::<R>(e)).to_f64();
+            assert!(s.abs() <= h + tol::<R>(), "case {i}: s = {s} outside ±{h}");
+            assert!(
+                gap(s) <= brute + tol::<R>().max(1e-5),
+                "case {i} ({:?}): found {} at s = {s}, brute force {brute}",
+                R::KIND,
+                gap(s)
+            );
+        }
+    }
+    check::<f32>();
+    check::<Q32>();
+    check::<Q16>();
+}
