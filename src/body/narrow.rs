@@ -210,10 +210,10 @@ fn segment_parallel_sin2<R: Real>() -> R {
     R::from_ratio(1, 10_000)
 }
 
-/// `sin²θ` below which a capsule counts as lying along another capsule or
-/// along a box face (θ < 5.7°), so the manifold gets two points (the ends
-/// of the overlap) instead of one; a point of a tilted capsule that rises
-/// above the margin is dropped by the margin test anyway.
+/// `sin²θ` below which a capsule counts as lying along another capsule, a
+/// box face or a box edge (θ < 5.7°), so the manifold gets two points (the
+/// ends of the overlap) instead of one; a point of a tilted capsule that
+/// rises above the margin is dropped by the margin test anyway.
 #[inline]
 fn lying_sin2<R: Real>() -> R {
     R::from_ratio(1, 100)
