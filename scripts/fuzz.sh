@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs every cargo-fuzz target for a bounded time on nightly (default 60 s
-# each; `scripts/fuzz.sh 300` for five minutes), starting from the checked-in
+# Runs cargo-fuzz targets for a bounded time on nightly (default 60 s each;
+# `scripts/fuzz.sh 300` for five minutes; `scripts/fuzz.sh 45 world_ops scalar`
+# for some targets only, default every target), starting from the checked-in
 # corpus. New corpus entries go to a scratch directory, so the checked-in
 # corpus only changes by hand (`cargo +nightly fuzz cmin`, keep it small).
 # A crash leaves its input in fuzz/artifacts/<target>/ and fails the script;
@@ -11,7 +12,8 @@ cd "$(dirname "$0")/../fuzz"
 secs="${1:-60}"
 rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
-targets=$(cargo +nightly fuzz list)
+shift || true
+if [ "$#" -gt 0 ]; then targets="$*"; else targets=$(cargo +nightly fuzz list); fi
 total=0
 for t in $targets; do
   scratch=$(mktemp -d)

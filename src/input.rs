@@ -13,11 +13,12 @@
 //! `R::BYTES` each; a description is position, velocity, inverse mass,
 //! radius, group (`u8`).
 
+use crate::body::api::{JointDesc, JointKind};
 use crate::body::{BodyDesc, BodyShape};
-use crate::constraint::Stiffness;
+use crate::constraint::{DistanceKind, Stiffness};
 use crate::error::Result;
 use crate::handle::{BodyHandle, ConstraintHandle, JointHandle, ParticleHandle};
-use crate::joint::{Motor, SliderMotor};
+use crate::joint::{Frame, Motor, SliderMotor};
 use crate::math::{Quat, Vec3};
 use crate::particle::ParticleDesc;
 use crate::real::Real;
@@ -26,7 +27,9 @@ use crate::state::{StateReader, StateSink};
 use crate::world::World;
 
 /// One command to a world, applied with [`World::apply`]. Non-exhaustive:
-/// rigid-body inputs (motor targets, body prefabs) come with a new tag.
+/// a new kind comes with a new tag. A prefab is a description
+/// ([`ParticleDesc`], [`BodyDesc`], [`JointDesc`]) the game keeps and sends
+/// whole, so the receiving peer needs no table of prefabs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Input<R> {
@@ -101,6 +104,28 @@ pub enum Input<R> {
     AddBody(BodyDesc<R>),
     /// [`World::remove_body`]: removes a body and the joints that use it.
     RemoveBody(BodyHandle),
+    /// [`World::set_body_pose`]: teleports a body (velocities unchanged).
+    BodyPose {
+        /// The body.
+        body: BodyHandle,
+        /// New position of the centre of mass, m.
+        position: Vec3<R>,
+        /// New orientation (unit within 10⁻³).
+        orientation: Quat<R>,
+    },
+    /// [`World::set_body_velocity`]: sets a body's linear and angular velocity.
+    BodyVelocity {
+        /// The body.
+        body: BodyHandle,
+        /// Linear velocity, m/s.
+        velocity: Vec3<R>,
+        /// Angular velocity, rad/s, world axes.
+        angular_velocity: Vec3<R>,
+    },
+    /// [`World::add_joint`]: joins two bodies (or a body and the world).
+    AddJoint(JointDesc<R>),
+    /// [`World::remove_joint`]: removes a joint.
+    RemoveJoint(JointHandle),
 }
 
 /// What [`World::apply`] did.
@@ -124,6 +149,8 @@ pub enum Applied {
         /// Joints removed with it.
         joints: u32,
     },
+    /// A joint was added, with this handle.
+    AddedJoint(JointHandle),
 }
 
 const TAG_IMPULSE: u8 = 1;
@@ -138,6 +165,10 @@ const TAG_HINGE_MOTOR: u8 = 9;
 const TAG_SLIDER_MOTOR: u8 = 10;
 const TAG_ADD_BODY: u8 = 11;
 const TAG_REMOVE_BODY: u8 = 12;
+const TAG_BODY_POSE: u8 = 13;
+const TAG_BODY_VELOCITY: u8 = 14;
+const TAG_ADD_JOINT: u8 = 15;
+const TAG_REMOVE_JOINT: u8 = 16;
 
 /// A byte sink that writes into a slice and counts past its end.
 struct Sink<'a> {
@@ -218,11 +249,160 @@ fn get_motor<R: Real>(r: &mut StateReader<'_>) -> core::result::Result<MotorPart
     }
 }
 
+/// An optional real or pair: flag byte (`0` none, `1` some), then the values.
+fn put_opt<R: Real, S: StateSink, const N: usize>(s: &mut S, v: Option<[R; N]>) {
+    match v {
+        None => s.put_u8(0),
+        Some(v) => {
+            s.put_u8(1);
+            for x in v {
+                s.put_real(x);
+            }
+        }
+    }
+}
+
+fn get_opt<R: Real, const N: usize>(r: &mut StateReader<'_>) -> core::result::Result<Option<[R; N]>, RestoreError> {
+    if !r.get_bool()? {
+        return Ok(None);
+    }
+    let mut v = [R::ZERO; N];
+    for x in v.iter_mut() {
+        *x = r.get_real()?;
+    }
+    Ok(Some(v))
+}
+
+/// A joint side: `0` the static world, or `1` and a body handle.
+fn put_side<S: StateSink>(s: &mut S, b: Option<BodyHandle>) {
+    match b {
+        None => s.put_u8(0),
+        Some(h) => {
+            s.put_u8(1);
+            put_handle(s, h.index, h.generation);
+        }
+    }
+}
+
+fn get_side(r: &mut StateReader<'_>) -> core::result::Result<Option<BodyHandle>, RestoreError> {
+    if !r.get_bool()? {
+        return Ok(None);
+    }
+    let (index, generation) = get_handle(r)?;
+    Ok(Some(BodyHandle { index, generation }))
+}
+
+fn put_hinge_motor<R: Real, S: StateSink>(s: &mut S, motor: Motor<R>) {
+    match motor {
+        Motor::Off => put_motor::<R, S>(s, None, None),
+        Motor::Angle { target, stiffness } => put_motor(s, Some((target, stiffness)), None),
+        Motor::Velocity { speed, max_torque } => put_motor(s, None, Some((speed, max_torque))),
+    }
+}
+
+fn get_hinge_motor<R: Real>(r: &mut StateReader<'_>) -> core::result::Result<Motor<R>, RestoreError> {
+    Ok(match get_motor(r)? {
+        (Some((target, stiffness)), _) => Motor::Angle { target, stiffness },
+        (None, Some((speed, max_torque))) => Motor::Velocity { speed, max_torque },
+        (None, None) => Motor::Off,
+    })
+}
+
+fn put_slider_motor<R: Real, S: StateSink>(s: &mut S, motor: SliderMotor<R>) {
+    match motor {
+        SliderMotor::Off => put_motor::<R, S>(s, None, None),
+        SliderMotor::Position { target, stiffness } => put_motor(s, Some((target, stiffness)), None),
+        SliderMotor::Velocity { speed, max_force } => put_motor(s, None, Some((speed, max_force))),
+    }
+}
+
+fn get_slider_motor<R: Real>(r: &mut StateReader<'_>) -> core::result::Result<SliderMotor<R>, RestoreError> {
+    Ok(match get_motor(r)? {
+        (Some((target, stiffness)), _) => SliderMotor::Position { target, stiffness },
+        (None, Some((speed, max_force))) => SliderMotor::Velocity { speed, max_force },
+        (None, None) => SliderMotor::Off,
+    })
+}
+
+/// A joint description: kind tag (`0` ball, `1` hinge, `2` fixed, `3`
+/// prismatic, `4` distance) and the kind's settings (optional limits as
+/// flag + values, motors as above, a distance kind as `0` equal, `1` max,
+/// `2` min), both sides, both frames (anchor, rotation), stiffness and the
+/// two damping rates.
+fn put_joint<R: Real, S: StateSink>(s: &mut S, d: &JointDesc<R>) {
+    let pair = |p: Option<(R, R)>| p.map(|(a, b)| [a, b]);
+    match d.kind {
+        JointKind::Ball { swing, twist } => {
+            s.put_u8(0);
+            put_opt(s, swing.map(|x| [x]));
+            put_opt(s, pair(twist));
+        }
+        JointKind::Hinge { limits, motor } => {
+            s.put_u8(1);
+            put_opt(s, pair(limits));
+            put_hinge_motor(s, motor);
+        }
+        JointKind::Fixed => s.put_u8(2),
+        JointKind::Prismatic { limits, motor } => {
+            s.put_u8(3);
+            put_opt(s, pair(limits));
+            put_slider_motor(s, motor);
+        }
+        JointKind::Distance { rest, kind } => {
+            s.put_u8(4);
+            s.put_real(rest);
+            s.put_u8(match kind {
+                DistanceKind::Equal => 0,
+                DistanceKind::MaxLength => 1,
+                DistanceKind::MinLength => 2,
+            });
+        }
+    }
+    put_side(s, d.body1);
+    put_side(s, d.body2);
+    for f in [d.frame1, d.frame2] {
+        s.put_vec3(f.anchor);
+        s.put_quat(f.rotation);
+    }
+    put_stiffness(s, d.stiffness);
+    s.put_real(d.damping.0);
+    s.put_real(d.damping.1);
+}
+
+fn get_joint<R: Real>(r: &mut StateReader<'_>) -> core::result::Result<JointDesc<R>, RestoreError> {
+    let pair = |p: Option<[R; 2]>| p.map(|[a, b]| (a, b));
+    let kind = match r.get_u8()? {
+        0 => JointKind::Ball { swing: get_opt::<R, 1>(r)?.map(|[x]| x), twist: pair(get_opt(r)?) },
+        1 => JointKind::Hinge { limits: pair(get_opt(r)?), motor: get_hinge_motor(r)? },
+        2 => JointKind::Fixed,
+        3 => JointKind::Prismatic { limits: pair(get_opt(r)?), motor: get_slider_motor(r)? },
+        4 => JointKind::Distance {
+            rest: r.get_real()?,
+            kind: match r.get_u8()? {
+                0 => DistanceKind::Equal,
+                1 => DistanceKind::MaxLength,
+                2 => DistanceKind::MinLength,
+                _ => return Err(RestoreError::InvalidTag),
+            },
+        },
+        _ => return Err(RestoreError::InvalidTag),
+    };
+    let (body1, body2) = (get_side(r)?, get_side(r)?);
+    let frame1 = Frame { anchor: r.get_vec3()?, rotation: r.get_quat()? };
+    let frame2 = Frame { anchor: r.get_vec3()?, rotation: r.get_quat()? };
+    let stiffness = get_stiffness(r)?;
+    let damping = (r.get_real()?, r.get_real()?);
+    Ok(JointDesc { kind, body1, body2, frame1, frame2, stiffness, damping })
+}
+
 impl<R: Real> Input<R> {
-    /// The most bytes [`Input::encode`] writes (an `AddBody` with a cuboid:
-    /// tag, 17 reals of pose, velocities and inverse mass and inertia, shape
-    /// tag, 3 reals of half extents).
-    pub const MAX_ENCODED_BYTES: usize = 2 + 20 * R::BYTES;
+    /// The most bytes [`Input::encode`] writes: an `AddJoint` of a hinge
+    /// with limits and an angle motor between two bodies (tag, kind tag,
+    /// limits flag, motor and stiffness tags, two side flags, two handles of
+    /// 8 bytes: 24 bytes; 2 limits, 2 motor reals, 14 of frames, 1 of
+    /// stiffness, 2 of damping: 21 reals). An `AddBody` takes at most
+    /// `2 + 20` reals' worth, less for every scalar.
+    pub const MAX_ENCODED_BYTES: usize = 24 + 21 * R::BYTES;
 
     fn write<S: StateSink>(&self, s: &mut S) {
         match *self {
@@ -268,20 +448,12 @@ impl<R: Real> Input<R> {
             Input::HingeMotor { joint: h, motor } => {
                 s.put_u8(TAG_HINGE_MOTOR);
                 put_handle(s, h.index, h.generation);
-                match motor {
-                    Motor::Off => put_motor::<R, S>(s, None, None),
-                    Motor::Angle { target, stiffness } => put_motor(s, Some((target, stiffness)), None),
-                    Motor::Velocity { speed, max_torque } => put_motor(s, None, Some((speed, max_torque))),
-                }
+                put_hinge_motor(s, motor);
             }
             Input::SliderMotor { joint: h, motor } => {
                 s.put_u8(TAG_SLIDER_MOTOR);
                 put_handle(s, h.index, h.generation);
-                match motor {
-                    SliderMotor::Off => put_motor::<R, S>(s, None, None),
-                    SliderMotor::Position { target, stiffness } => put_motor(s, Some((target, stiffness)), None),
-                    SliderMotor::Velocity { speed, max_force } => put_motor(s, None, Some((speed, max_force))),
-                }
+                put_slider_motor(s, motor);
             }
             Input::AddBody(d) => {
                 s.put_u8(TAG_ADD_BODY);
@@ -310,6 +482,26 @@ impl<R: Real> Input<R> {
             }
             Input::RemoveBody(h) => {
                 s.put_u8(TAG_REMOVE_BODY);
+                put_handle(s, h.index, h.generation);
+            }
+            Input::BodyPose { body: h, position, orientation } => {
+                s.put_u8(TAG_BODY_POSE);
+                put_handle(s, h.index, h.generation);
+                s.put_vec3(position);
+                s.put_quat(orientation);
+            }
+            Input::BodyVelocity { body: h, velocity, angular_velocity } => {
+                s.put_u8(TAG_BODY_VELOCITY);
+                put_handle(s, h.index, h.generation);
+                s.put_vec3(velocity);
+                s.put_vec3(angular_velocity);
+            }
+            Input::AddJoint(ref d) => {
+                s.put_u8(TAG_ADD_JOINT);
+                put_joint(s, d);
+            }
+            Input::RemoveJoint(h) => {
+                s.put_u8(TAG_REMOVE_JOINT);
                 put_handle(s, h.index, h.generation);
             }
         }
@@ -373,21 +565,11 @@ impl<R: Real> Input<R> {
             }
             TAG_HINGE_MOTOR => {
                 let (index, generation) = get_handle(&mut r)?;
-                let motor = match get_motor(&mut r)? {
-                    (Some((target, stiffness)), _) => Motor::Angle { target, stiffness },
-                    (None, Some((speed, max_torque))) => Motor::Velocity { speed, max_torque },
-                    (None, None) => Motor::Off,
-                };
-                Input::HingeMotor { joint: JointHandle { index, generation }, motor }
+                Input::HingeMotor { joint: JointHandle { index, generation }, motor: get_hinge_motor(&mut r)? }
             }
             TAG_SLIDER_MOTOR => {
                 let (index, generation) = get_handle(&mut r)?;
-                let motor = match get_motor(&mut r)? {
-                    (Some((target, stiffness)), _) => SliderMotor::Position { target, stiffness },
-                    (None, Some((speed, max_force))) => SliderMotor::Velocity { speed, max_force },
-                    (None, None) => SliderMotor::Off,
-                };
-                Input::SliderMotor { joint: JointHandle { index, generation }, motor }
+                Input::SliderMotor { joint: JointHandle { index, generation }, motor: get_slider_motor(&mut r)? }
             }
             TAG_ADD_BODY => {
                 let position = r.get_vec3()?;
@@ -416,6 +598,21 @@ impl<R: Real> Input<R> {
             TAG_REMOVE_BODY => {
                 let (index, generation) = get_handle(&mut r)?;
                 Input::RemoveBody(BodyHandle { index, generation })
+            }
+            TAG_BODY_POSE => {
+                let (index, generation) = get_handle(&mut r)?;
+                let body = BodyHandle { index, generation };
+                Input::BodyPose { body, position: r.get_vec3()?, orientation: r.get_quat()? }
+            }
+            TAG_BODY_VELOCITY => {
+                let (index, generation) = get_handle(&mut r)?;
+                let body = BodyHandle { index, generation };
+                Input::BodyVelocity { body, velocity: r.get_vec3()?, angular_velocity: r.get_vec3()? }
+            }
+            TAG_ADD_JOINT => Input::AddJoint(get_joint(&mut r)?),
+            TAG_REMOVE_JOINT => {
+                let (index, generation) = get_handle(&mut r)?;
+                Input::RemoveJoint(JointHandle { index, generation })
             }
             _ => return Err(RestoreError::InvalidTag),
         };
@@ -458,6 +655,14 @@ impl<
             Input::SliderMotor { joint, motor } => self.set_slider_motor(joint, motor).map(|()| Applied::Done),
             Input::AddBody(desc) => self.add_body(desc).map(Applied::AddedBody),
             Input::RemoveBody(h) => self.remove_body(h).map(|joints| Applied::RemovedBody { joints }),
+            Input::BodyPose { body, position, orientation } => {
+                self.set_body_pose(body, position, orientation).map(|()| Applied::Done)
+            }
+            Input::BodyVelocity { body, velocity, angular_velocity } => {
+                self.set_body_velocity(body, velocity, angular_velocity).map(|()| Applied::Done)
+            }
+            Input::AddJoint(desc) => self.add_joint(desc).map(Applied::AddedJoint),
+            Input::RemoveJoint(h) => self.remove_joint(h).map(|()| Applied::Done),
         }
     }
 }
@@ -469,7 +674,7 @@ mod tests {
     use crate::constraint::Stiffness;
     use crate::error::Error;
 
-    fn samples() -> [Input<f32>; 14] {
+    fn samples() -> [Input<f32>; 20] {
         let p = ParticleHandle { index: 3, generation: 0x0102_0304 };
         let c = ConstraintHandle { index: 7, generation: 9 };
         let b = BodyHandle { index: 2, generation: 5 };
@@ -500,6 +705,33 @@ mod tests {
             Input::AddBody(body),
             Input::AddBody(BodyDesc { shape: Some(BodyShape::Capsule { radius: 0.1, half_height: 0.4 }), ..body }),
             Input::RemoveBody(b),
+            Input::BodyPose { body: b, position: v, orientation: q },
+            Input::BodyVelocity { body: b, velocity: v, angular_velocity: -v },
+            Input::AddJoint(
+                JointDesc::new(
+                    JointKind::Hinge {
+                        limits: Some((-0.5, 1.25)),
+                        motor: Motor::Angle { target: 0.5, stiffness: Stiffness::Pbd(0.25) },
+                    },
+                    Some(b),
+                    Frame { anchor: v, rotation: q },
+                    Some(BodyHandle { index: 0, generation: 1 }),
+                    Frame::at(-v),
+                )
+                .with_damping(0.5, 1e-40),
+            ),
+            Input::AddJoint(JointDesc::new(JointKind::Fixed, None, Frame::at(v), Some(b), Frame::at(Vec3::ZERO))),
+            Input::AddJoint(
+                JointDesc::new(
+                    JointKind::Ball { swing: Some(1.0), twist: Some((-0.25, 0.25)) },
+                    Some(b),
+                    Frame::at(v),
+                    None,
+                    Frame::at(v),
+                )
+                .with_stiffness(Stiffness::Pbd(0.5)),
+            ),
+            Input::RemoveJoint(j),
         ]
     }
 
@@ -509,7 +741,12 @@ mod tests {
         // 8 reals + group, or tag + handle; bodies: tag + handle + 6 or 7
         // reals; motors: tag + handle + motor tag + 2 reals (+ stiffness tag);
         // a body: tag + 17 reals + shape tag + 3 (cuboid) or 2 (capsule) reals.
-        let sizes = [21, 21, 21, 21, 34, 9, 33, 37, 19, 10, 18, 82, 78, 9];
+        // Pose: tag + handle + 7 reals; velocity: tag + handle + 6 reals;
+        // joints: tag + kind + settings + sides (1 or 9) + 14 frame reals +
+        // stiffness 5 + damping 8 (hinge with limits and an angle motor
+        // between two bodies: the largest input, MAX_ENCODED_BYTES).
+        let sizes = [21, 21, 21, 21, 34, 9, 33, 37, 19, 10, 18, 82, 78, 9, 37, 33, 108, 81, 95, 9];
+        assert_eq!(Input::<f32>::MAX_ENCODED_BYTES, 108);
         for (input, want) in samples().into_iter().zip(sizes) {
             let mut buf = [0u8; Input::<f32>::MAX_ENCODED_BYTES + 3];
             let n = input.encode(&mut buf).unwrap();
@@ -531,7 +768,7 @@ mod tests {
             }
             assert_eq!(input.encode(&mut buf[..n - 1]), Err(SnapshotError::BufferTooSmall { needed: n }));
         }
-        for tag in [0u8, 13, 255] {
+        for tag in [0u8, 17, 255] {
             assert_eq!(Input::<f32>::decode(&[tag; 40]), Err(RestoreError::InvalidTag), "tag {tag}");
         }
         let p = ParticleHandle { index: 0, generation: 0 };
@@ -613,5 +850,40 @@ mod tests {
             assert_eq!(w.state_hash(), before, "{i:?}");
         }
         assert_eq!(w.apply(&Input::RemoveBody(dynamic)), Ok(Applied::RemovedBody { joints: 1 }));
+    }
+
+    #[test]
+    fn pose_velocity_and_joint_inputs_reach_the_body_api_and_errors_change_nothing() {
+        use crate::body::MassProperties;
+        let mut w: World<f32, 1, 1, 1, 1, 4, 2, 4> = World::new(WorldConfig::default());
+        let ball = BodyDesc::dynamic(Vec3::ZERO, MassProperties::sphere(0.5, 1000.0).unwrap());
+        let Ok(Applied::AddedBody(a)) = w.apply(&Input::AddBody(ball)) else { panic!("add body") };
+        let q = Quat { x: 0.0, y: 0.6, z: 0.0, w: 0.8 };
+        assert_eq!(w.apply(&Input::BodyPose { body: a, position: Vec3::Y, orientation: q }), Ok(Applied::Done));
+        assert_eq!((w.body_position(a), w.body_orientation(a)), (Ok(Vec3::Y), Ok(q)), "teleported exactly");
+        let spin = Input::BodyVelocity { body: a, velocity: Vec3::X, angular_velocity: Vec3::Z };
+        assert_eq!(w.apply(&spin), Ok(Applied::Done));
+        assert_eq!((w.body_velocity(a), w.body_angular_velocity(a)), (Ok(Vec3::X), Ok(Vec3::Z)));
+        let hinge = JointKind::Hinge { limits: None, motor: Motor::Off };
+        let desc = JointDesc::new(hinge, Some(a), Frame::at(Vec3::ZERO), None, Frame::at(Vec3::Y));
+        let Ok(Applied::AddedJoint(j)) = w.apply(&Input::AddJoint(desc)) else { panic!("add joint") };
+        assert_eq!(w.joint_count(), 1);
+        // Rejected: a non-unit pose, a non-finite velocity, a joint naming a
+        // stale body, a joint of a body with itself, a stale joint handle.
+        let before = w.state_hash();
+        let stale = BodyHandle { index: a.index, generation: a.generation + 1 };
+        let bad: [Input<f32>; 5] = [
+            Input::BodyPose { body: a, position: Vec3::Y, orientation: Quat { x: 0.0, y: 0.0, z: 0.0, w: 2.0 } },
+            Input::BodyVelocity { body: a, velocity: Vec3::new(f32::INFINITY, 0.0, 0.0), angular_velocity: Vec3::Z },
+            Input::AddJoint(JointDesc { body1: Some(stale), ..desc }),
+            Input::AddJoint(JointDesc { body2: Some(a), ..desc }),
+            Input::RemoveJoint(JointHandle { index: j.index, generation: j.generation + 1 }),
+        ];
+        for i in bad {
+            assert!(w.apply(&i).is_err(), "{i:?} was accepted");
+            assert_eq!(w.state_hash(), before, "{i:?} changed the world");
+        }
+        assert_eq!(w.apply(&Input::RemoveJoint(j)), Ok(Applied::Done));
+        assert_eq!(w.joint_count(), 0);
     }
 }

@@ -139,6 +139,8 @@ fn empty_and_tiny_inputs_are_valid_programs() {
         bodies::determinism(data);
         bodies::restore_bytes(data);
         bodies::scalar(data);
+        bodies::body_ops(data);
+        bodies::body_restore(data);
     }
 }
 
@@ -160,4 +162,48 @@ fn scalar_corpus_and_regressions_replay_within_documented_error() {
 #[test]
 fn scalar_seeded_random_operations_stay_within_documented_error() {
     prng_run(0x5eed_0004, 2000, 200, bodies::scalar);
+}
+
+#[test]
+fn body_ops_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("body_ops", bodies::body_ops);
+}
+
+#[test]
+fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("body_restore", bodies::body_restore);
+}
+
+/// Every input under `fuzz/open/<target>/` (findings not fixed yet) still
+/// breaks an invariant: when one stops failing, it was fixed (move it to
+/// `fuzz/regressions/` with a named test) or the target changed.
+#[test]
+fn open_findings_still_fail_until_fixed() {
+    let open: [(&str, fn(&[u8])); 2] = [("body_ops", bodies::body_ops), ("body_restore", bodies::body_restore)];
+    for (target, body) in open {
+        for (name, data) in inputs("open", target) {
+            let r = std::panic::catch_unwind(|| body(&data));
+            assert!(r.is_err(), "fuzz/open/{target}/{name} no longer fails: move it to fuzz/regressions/");
+        }
+    }
+}
+
+// Open (fuzz/open/body_ops/, fuzz/open/body_restore/): the body step has no
+// bounds or speed clamp, so a body added (or restored) at f32::MAX moving at
+// f32::MAX overflows to ∞ − ∞ = NaN in one step
+// (body_at_f32_max_moving_at_f32_max_becomes_nan, restored_body_steps_to_nan),
+// and in Q32.32 a capsule body in one seeded program ends a step with
+// |q|² ≈ 10⁹ (q32_body_orientation_not_unit_after_a_step, not minimised).
+// Until src/body/ clamps (or rejects) such state, seeded random body
+// programs find these within the first inputs, so these two run by hand only.
+#[test]
+#[ignore = "open findings in the body step: fuzz/open/body_ops/"]
+fn body_ops_seeded_random_programs_keep_invariants() {
+    prng_run(0x5eed_0005, 300, 600, bodies::body_ops);
+}
+
+#[test]
+#[ignore = "open findings in the body step: fuzz/open/body_ops/"]
+fn body_restore_seeded_random_inputs_keep_invariants() {
+    prng_run(0x5eed_0006, 300, 400, bodies::body_restore);
 }

@@ -10,8 +10,9 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use smolpbd::{
-    Collider, ColliderHandle, ConstraintHandle, DistanceKind, ParticleDesc, ParticleHandle, Real, Shape, Stiffness,
-    Vec3, World, WorldConfig, Q16, Q32,
+    BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, ConstraintHandle, DistanceKind, Frame, JointDesc,
+    JointHandle, JointKind, MassProperties, Motor, ParticleDesc, ParticleHandle, Quat, Real, Shape, SliderMotor,
+    Stiffness, Vec3, World, WorldConfig, Q16, Q32,
 };
 
 /// When set, every decoded op and the world after it are printed to stderr
@@ -21,6 +22,11 @@ pub static TRACE: AtomicBool = AtomicBool::new(false);
 /// The world the `world_ops` and `determinism` targets drive: small
 /// capacities so that `CapacityFull` is reached often.
 pub type OpsWorld<R> = World<R, 12, 16, 8, 3>;
+
+/// The world the body half of `world_ops`, `determinism` and
+/// `restore_bytes` drives: particles, bodies, joints (including particle
+/// attachments) and body contacts, with small capacities.
+pub type BodyWorld<R> = World<R, 6, 6, 6, 3, 4, 6, 8>;
 
 /// Steps per input are bounded so that one input runs in milliseconds even
 /// with 64 substeps × 64 iterations.
@@ -123,10 +129,13 @@ impl FuzzReal for Q32 {
 
 /// Handles handed out so far (stale ones are kept on purpose) plus a few
 /// whose index is beyond the world's capacity.
+#[derive(Clone)]
 struct Pool {
     particles: Vec<ParticleHandle>,
     constraints: Vec<ConstraintHandle>,
     colliders: Vec<ColliderHandle>,
+    bodies: Vec<BodyHandle>,
+    joints: Vec<JointHandle>,
 }
 
 impl Pool {
@@ -150,7 +159,47 @@ impl Pool {
                 }
             }
         }
-        Self { particles, constraints: Vec::new(), colliders }
+        // Body and joint handles from a bigger world: indices 4.. (bodies)
+        // and 6.. (joints) are out of range for BodyWorld.
+        let mut big: World<R, 1, 1, 1, 1, 6, 8> = World::new(WorldConfig::default());
+        let mut bodies = Vec::new();
+        for i in 0..6 {
+            if let Ok(h) = big.add_body(BodyDesc::fixed(Vec3::splat(R::from_int(i)))) {
+                if i >= 4 {
+                    bodies.push(h);
+                }
+            }
+        }
+        let mut joints = Vec::new();
+        for i in 0..8 {
+            let d = JointDesc::new(
+                JointKind::Fixed,
+                bodies.first().copied(),
+                Frame::at(Vec3::ZERO),
+                None,
+                Frame::at(Vec3::ZERO),
+            );
+            if let Ok(h) = big.add_joint(d) {
+                if i >= 6 {
+                    joints.push(h);
+                }
+            }
+        }
+        Self { particles, constraints: Vec::new(), colliders, bodies, joints }
+    }
+    fn body(&self, b: &mut Bytes) -> BodyHandle {
+        self.bodies[b.pick(self.bodies.len())]
+    }
+    /// A body, or the static world (`None`) one time in four.
+    fn side(&self, b: &mut Bytes) -> Option<BodyHandle> {
+        if b.u8() % 4 == 0 {
+            None
+        } else {
+            Some(self.body(b))
+        }
+    }
+    fn joint(&self, b: &mut Bytes) -> JointHandle {
+        self.joints[b.pick(self.joints.len())]
     }
     fn particle(&self, b: &mut Bytes) -> ParticleHandle {
         self.particles[b.pick(self.particles.len())]
@@ -223,8 +272,17 @@ fn collider<R: FuzzReal>(b: &mut Bytes) -> Collider<R> {
 /// a step, what the step promises: positions inside `config.bounds`, speeds
 /// at most `config.max_speed` (relative slack 10⁻⁴ for the rounding of the
 /// clamp, plus 10⁻³ m/s for fixed point's LSBs).
-pub fn check_world<R: FuzzReal, const P: usize, const C: usize, const K: usize, const S: usize>(
-    w: &World<R, P, C, K, S>,
+pub fn check_world<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<R, P, C, K, S, B, J, BK>,
     after_step: bool,
 ) {
     let cfg = w.config();
@@ -240,6 +298,20 @@ pub fn check_world<R: FuzzReal, const P: usize, const C: usize, const K: usize, 
             let speed = v.to_array().iter().map(|c| c.to_f64() * c.to_f64()).sum::<f64>().sqrt();
             assert!(speed <= max_speed * (1.0 + 1e-4) + 1e-3, "particle {h:?} speed {speed} > max_speed {max_speed}");
         }
+    }
+    // Bodies: finite, with a unit orientation (the integrator renormalises;
+    // 10⁻³ relative, the API's own tolerance). The core does not clamp
+    // bodies to `bounds` or `max_speed` (only particles), so neither is
+    // asserted here.
+    for (h, x, q, _) in w.bodies() {
+        let v = w.body_velocity(h).expect("a listed body is live");
+        let om = w.body_angular_velocity(h).expect("a listed body is live");
+        assert!(
+            x.is_finite() && q.is_finite() && v.is_finite() && om.is_finite(),
+            "non-finite body {h:?}: x={x:?} q={q:?} v={v:?} omega={om:?}"
+        );
+        let n2 = q.length_squared().to_f64();
+        assert!((n2 - 1.0).abs() <= 3e-3, "body {h:?} orientation not unit: |q|² = {n2}");
     }
 }
 
@@ -261,11 +333,34 @@ fn unchanged_on_err<W, T, E: core::fmt::Debug>(
 
 /// Decodes one operation from `b` and applies it to `w`, checking that a
 /// failed call changed nothing; steps count against [`MAX_STEPS`].
-fn apply_op<R: FuzzReal>(w: &mut OpsWorld<R>, pool: &mut Pool, b: &mut Bytes, steps: &mut u32) {
-    let hash = |w: &OpsWorld<R>| w.state_hash();
-    let code = b.u8() % 24;
+///
+/// A world without bodies decodes `byte % 24` (the particle ops and steps);
+/// a world with bodies decodes `byte % 40`, where 24..36 are body and joint
+/// ops ([`apply_body_op`]) and 36..40 more steps. (So the checked-in
+/// particle corpus and regressions keep their meaning.)
+fn apply_op<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &mut World<R, P, C, K, S, B, J, BK>,
+    pool: &mut Pool,
+    b: &mut Bytes,
+    steps: &mut u32,
+) {
+    let hash = |w: &World<R, P, C, K, S, B, J, BK>| w.state_hash();
+    let code = if B == 0 { b.u8() % 24 } else { b.u8() % 40 };
     if TRACE.load(Ordering::Relaxed) {
         eprintln!("op {code} at byte {}", b.pos - 1);
+    }
+    if (24..36).contains(&code) {
+        apply_body_op(w, pool, b, code);
+        return;
     }
     match code {
         0 | 1 => {
@@ -283,9 +378,14 @@ fn apply_op<R: FuzzReal>(w: &mut OpsWorld<R>, pool: &mut Pool, b: &mut Bytes, st
         }
         2 => {
             let h = pool.particle(b);
-            let before = w.constraint_count();
+            // The cascade removes constraints and particle attachments (joints).
+            let before = w.constraint_count() + w.joint_count();
             if let Some(n) = unchanged_on_err(w, hash, |w| w.remove_particle(h)) {
-                assert_eq!(w.constraint_count() + n as usize, before, "remove_particle's cascade count");
+                assert_eq!(
+                    w.constraint_count() + w.joint_count() + n as usize,
+                    before,
+                    "remove_particle's cascade count"
+                );
                 assert!(w.position(h).is_err(), "a removed particle's handle is stale");
             }
         }
@@ -381,9 +481,212 @@ fn apply_op<R: FuzzReal>(w: &mut OpsWorld<R>, pool: &mut Pool, b: &mut Bytes, st
     }
 }
 
+/// A quaternion: the identity, one from an axis and an angle (any axis,
+/// even zero or huge), a raw one (usually not unit: the API must reject it
+/// or normalise it within its 10⁻³ tolerance), or a negated identity.
+fn quat<R: FuzzReal>(b: &mut Bytes) -> Quat<R> {
+    match b.u8() % 4 {
+        0 => Quat::IDENTITY,
+        1 => Quat::from_axis_angle(b.vec3(), R::from_fuzz(b.real())),
+        2 => {
+            let v: Vec3<R> = b.vec3();
+            Quat::from_xyzw(v.x, v.y, v.z, R::from_fuzz(b.real()))
+        }
+        _ => Quat::from_xyzw(R::ZERO, R::ZERO, R::ZERO, -R::ONE),
+    }
+}
+
+/// A body description: static, a sphere, box or capsule from a density,
+/// explicit mass properties, or every field raw; then optionally rotated
+/// and moving. `None` if a constructor rejected its input.
+fn body_desc<R: FuzzReal>(b: &mut Bytes) -> Option<BodyDesc<R>> {
+    let x = b.vec3();
+    let (r, hh, rho) = (R::from_fuzz(b.unit()), R::from_fuzz(b.unit()), R::from_fuzz(b.real()));
+    let mut d = match b.u8() % 6 {
+        0 => BodyDesc::fixed(x),
+        1 => BodyDesc::sphere(x, r, rho).ok()?,
+        2 => BodyDesc::cuboid(x, b.vec3(), rho).ok()?,
+        3 => BodyDesc::capsule(x, r, hh, rho).ok()?,
+        4 => BodyDesc::dynamic(x, MassProperties::new(R::from_fuzz(b.real()), b.vec3()).ok()?),
+        _ => BodyDesc {
+            position: x,
+            orientation: quat(b),
+            velocity: b.vec3(),
+            angular_velocity: b.vec3(),
+            inv_mass: R::from_fuzz(b.real()),
+            inv_inertia: b.vec3(),
+            shape: match b.u8() % 4 {
+                0 => None,
+                1 => Some(BodyShape::Sphere { radius: r }),
+                2 => Some(BodyShape::Cuboid { half_extents: b.vec3() }),
+                _ => Some(BodyShape::Capsule { radius: r, half_height: hh }),
+            },
+        },
+    };
+    let m = b.u8();
+    if m & 1 != 0 {
+        d = d.with_orientation(quat(b));
+    }
+    if m & 2 != 0 {
+        d = d.with_velocity(b.vec3());
+    }
+    if m & 4 != 0 {
+        d = d.with_angular_velocity(b.vec3());
+    }
+    Some(d)
+}
+
+fn limits<R: FuzzReal>(b: &mut Bytes) -> Option<(R, R)> {
+    if b.u8() & 1 == 0 {
+        None
+    } else {
+        Some((R::from_fuzz(b.real()), R::from_fuzz(b.real())))
+    }
+}
+
+fn motor<R: FuzzReal>(b: &mut Bytes) -> Motor<R> {
+    match b.u8() % 3 {
+        0 => Motor::Off,
+        1 => Motor::Angle { target: R::from_fuzz(b.real()), stiffness: stiffness(b) },
+        _ => Motor::Velocity { speed: R::from_fuzz(b.real()), max_torque: R::from_fuzz(b.real()) },
+    }
+}
+
+fn slider_motor<R: FuzzReal>(b: &mut Bytes) -> SliderMotor<R> {
+    match b.u8() % 3 {
+        0 => SliderMotor::Off,
+        1 => SliderMotor::Position { target: R::from_fuzz(b.real()), stiffness: stiffness(b) },
+        _ => SliderMotor::Velocity { speed: R::from_fuzz(b.real()), max_force: R::from_fuzz(b.real()) },
+    }
+}
+
+fn frame<R: FuzzReal>(b: &mut Bytes) -> Frame<R> {
+    if b.u8() & 1 == 0 {
+        Frame::with_axis(b.vec3(), b.vec3())
+    } else {
+        Frame { anchor: b.vec3(), rotation: quat(b) }
+    }
+}
+
+/// A joint description of any kind between two bodies of the pool (or the
+/// static world), with arbitrary frames, limits, motors, stiffness and damping.
+fn joint_desc<R: FuzzReal>(pool: &Pool, b: &mut Bytes) -> JointDesc<R> {
+    let kind = match b.u8() % 5 {
+        0 => JointKind::Ball {
+            swing: if b.u8() & 1 == 0 { None } else { Some(R::from_fuzz(b.real())) },
+            twist: limits(b),
+        },
+        1 => JointKind::Hinge { limits: limits(b), motor: motor(b) },
+        2 => JointKind::Fixed,
+        3 => JointKind::Prismatic { limits: limits(b), motor: slider_motor(b) },
+        _ => JointKind::Distance { rest: R::from_fuzz(b.real()), kind: kind(b) },
+    };
+    let (b1, f1, b2, f2) = (pool.side(b), frame(b), pool.side(b), frame(b));
+    let mut d = JointDesc::new(kind, b1, f1, b2, f2).with_stiffness(stiffness(b));
+    if b.u8() & 1 != 0 {
+        d = d.with_damping(R::from_fuzz(b.real()), R::from_fuzz(b.real()));
+    }
+    d
+}
+
+/// The body and joint ops of [`apply_op`] (codes 24..36), each checked to
+/// change nothing when it fails.
+fn apply_body_op<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &mut World<R, P, C, K, S, B, J, BK>,
+    pool: &mut Pool,
+    b: &mut Bytes,
+    code: u8,
+) {
+    let hash = |w: &World<R, P, C, K, S, B, J, BK>| w.state_hash();
+    match code {
+        24 | 25 => {
+            if let Some(d) = body_desc(b) {
+                pool.bodies.extend(unchanged_on_err(w, hash, |w| w.add_body(d)));
+            }
+        }
+        26 => {
+            let h = pool.body(b);
+            let before = w.joint_count();
+            if let Some(n) = unchanged_on_err(w, hash, |w| w.remove_body(h)) {
+                assert_eq!(w.joint_count() + n as usize, before, "remove_body's cascade count");
+                assert!(w.body_position(h).is_err(), "a removed body's handle is stale");
+            }
+        }
+        27 | 28 => {
+            let d = joint_desc(pool, b);
+            pool.joints.extend(unchanged_on_err(w, hash, |w| w.add_joint(d)));
+        }
+        29 => {
+            let h = pool.joint(b);
+            if unchanged_on_err(w, hash, |w| w.remove_joint(h)).is_some() {
+                assert!(w.joint(h).is_err(), "a removed joint's handle is stale");
+            }
+        }
+        30 => {
+            let (h, x, q) = (pool.body(b), b.vec3(), quat(b));
+            unchanged_on_err(w, hash, |w| w.set_body_pose(h, x, q));
+        }
+        31 => {
+            let (h, v, om) = (pool.body(b), b.vec3(), b.vec3());
+            unchanged_on_err(w, hash, |w| w.set_body_velocity(h, v, om));
+        }
+        32 => {
+            let (h, f) = (pool.body(b), b.vec3());
+            match b.u8() % 3 {
+                0 => unchanged_on_err(w, hash, |w| w.apply_body_force(h, f)),
+                1 => unchanged_on_err(w, hash, |w| w.apply_body_torque(h, f)),
+                _ => {
+                    let at = b.vec3();
+                    unchanged_on_err(w, hash, |w| w.apply_body_force_at(h, f, at))
+                }
+            };
+        }
+        33 => {
+            let (h, j, at) = (pool.body(b), b.vec3(), b.vec3());
+            unchanged_on_err(w, hash, |w| w.apply_body_impulse(h, j, at));
+        }
+        34 => match b.u8() % 3 {
+            0 => {
+                let (h, x, q) = (pool.body(b), b.vec3(), quat(b));
+                unchanged_on_err(w, hash, |w| w.set_body_kinematic_target(h, x, q));
+            }
+            1 => {
+                let (h, m) = (pool.joint(b), motor(b));
+                unchanged_on_err(w, hash, |w| w.set_hinge_motor(h, m));
+            }
+            _ => {
+                let (h, m) = (pool.joint(b), slider_motor(b));
+                unchanged_on_err(w, hash, |w| w.set_slider_motor(h, m));
+            }
+        },
+        _ => {
+            let (p, h, anchor, k) = (pool.particle(b), pool.body(b), b.vec3(), stiffness(b));
+            pool.joints.extend(unchanged_on_err(w, hash, |w| w.add_particle_attachment(p, h, anchor, k)));
+        }
+    }
+}
+
 /// One step with every post-condition checked.
-pub fn step_checked<R: FuzzReal, const P: usize, const C: usize, const K: usize, const S: usize>(
-    w: &mut World<R, P, C, K, S>,
+pub fn step_checked<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &mut World<R, P, C, K, S, B, J, BK>,
 ) {
     let frame = w.frame();
     let live = w.particle_count() as u64;
@@ -394,28 +697,67 @@ pub fn step_checked<R: FuzzReal, const P: usize, const C: usize, const K: usize,
     let Some(stats) = stats else { return };
     assert_eq!(w.frame(), frame + 1, "a step advances the frame counter by one");
     assert_eq!(w.last_stats(), stats, "last_stats reports the step's stats");
-    assert!(stats.contacts_found as u64 <= K as u64 * substeps, "more contacts than capacity: {stats:?}");
+    // Particle and body contacts count in one total.
+    assert!(stats.contacts_found as u64 <= (K + BK) as u64 * substeps, "more contacts than capacity: {stats:?}");
     // Clamped at most once after the projections and once after the velocity pass.
     assert!(stats.speed_clamped as u64 <= 2 * live * substeps, "speed clamps: {stats:?}");
     // Counted at most once in the prediction and once after the projections.
     assert!(stats.bounds_clamped as u64 <= 2 * live * substeps, "bounds clamps: {stats:?}");
-    assert!(
-        stats.degenerate_skipped as u64 <= (constraints + K as u64) * passes,
-        "degenerate count exceeds projections: {stats:?}"
-    );
+    // (Joints and body contacts may count several skipped parts per pass;
+    // the bound is checked for particle worlds only.)
+    if B == 0 && J == 0 {
+        assert!(
+            stats.degenerate_skipped as u64 <= (constraints + K as u64) * passes,
+            "degenerate count exceeds projections: {stats:?}"
+        );
+    }
     check_world(w, true);
 }
 
 /// `world_ops`: an arbitrary sequence of API calls and steps on an
-/// [`OpsWorld<f32>`]; panics if an invariant breaks.
+/// [`OpsWorld<f32>`] (particles, constraints, colliders); panics if an
+/// invariant breaks.
 pub fn world_ops(data: &[u8]) {
-    world_ops_with::<f32>(data);
+    world_ops_in::<f32, 12, 16, 8, 3, 0, 0, 0>(data);
 }
 
-/// [`world_ops`] on any scalar.
+/// `body_ops`: the `world_ops` programs on a [`BodyWorld<f32>`] and a
+/// [`BodyWorld<Q32>`] (the particle ops plus rigid bodies, joints, particle
+/// attachments, body kinematic targets, motors, body forces and impulses),
+/// then the `determinism` check (twin and snapshot fork) on a
+/// [`BodyWorld<f32>`]; panics if an invariant breaks.
+pub fn body_ops(data: &[u8]) {
+    world_ops_in::<f32, 6, 6, 6, 3, 4, 6, 8>(data);
+    world_ops_in::<Q32, 6, 6, 6, 3, 4, 6, 8>(data);
+    determinism_in::<6, 6, 6, 3, 4, 6, 8>(data);
+}
+
+/// `body_restore`: [`restore_bytes`] into a [`BodyWorld<f32>`] (snapshots
+/// of body worlds built by the `body_ops` decoder, edited, cut or raw).
+pub fn body_restore(data: &[u8]) {
+    restore_bytes_in::<6, 6, 6, 3, 4, 6, 8>(data);
+}
+
+/// [`world_ops`] on the particle world with any scalar.
 pub fn world_ops_with<R: FuzzReal>(data: &[u8]) {
+    world_ops_in::<R, 12, 16, 8, 3, 0, 0, 0>(data);
+}
+
+/// [`world_ops`] on a world of any scalar and capacities.
+pub fn world_ops_in<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    data: &[u8],
+) {
     let mut b = Bytes::new(data);
-    let mut w = OpsWorld::<R>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut w = World::<R, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
     let mut pool = Pool::new::<R>();
     let mut steps = 0;
     while !b.is_empty() {
@@ -425,6 +767,9 @@ pub fn world_ops_with<R: FuzzReal>(data: &[u8]) {
             for (h, x, _) in w.particles() {
                 eprintln!("  {h:?} x={x:?} v={:?} w={:?}", w.velocity(h), w.inv_mass(h));
             }
+            for (h, x, q, shape) in w.bodies() {
+                eprintln!("  {h:?} x={x:?} q={q:?} v={:?} {shape:?}", w.body_velocity(h));
+            }
         }
         check_world(&w, false);
     }
@@ -433,27 +778,37 @@ pub fn world_ops_with<R: FuzzReal>(data: &[u8]) {
 /// `determinism`: two worlds fed the same calls stay bit-identical, and a
 /// world forked at an arbitrary op by snapshot → restore into a fresh world
 /// (what a lockstep peer receives) and continued with the same calls stays
-/// identical to the original, op by op.
+/// identical to the original, op by op, on an [`OpsWorld<f32>`] (the body
+/// world is checked the same way by [`body_ops`]).
 pub fn determinism(data: &[u8]) {
+    determinism_in::<12, 16, 8, 3, 0, 0, 0>(data);
+}
+
+fn determinism_in<
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    data: &[u8],
+) {
     let fork_at = data.first().copied().unwrap_or(0) as usize % 16;
     let mut b1 = Bytes::new(data.get(1..).unwrap_or(&[]));
     let mut b2 = Bytes::new(data.get(1..).unwrap_or(&[]));
-    let mut a = OpsWorld::<f32>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut a = World::<f32, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
     let mut twin = a.clone();
     let (mut pa, mut pt) = (Pool::new::<f32>(), Pool::new::<f32>());
     let (mut sa, mut st) = (0, 0);
-    let mut forked: Option<(OpsWorld<f32>, Pool, u32, Bytes)> = None;
+    let mut forked: Option<(World<f32, P, C, K, S, B, J, BK>, Pool, u32, Bytes)> = None;
     let mut op = 0;
     while !b1.is_empty() {
         if op == fork_at {
             let f = fork(&a);
             assert_eq!(f.state_hash(), a.state_hash(), "a fork starts equal");
-            let pool = Pool {
-                particles: pa.particles.clone(),
-                constraints: pa.constraints.clone(),
-                colliders: pa.colliders.clone(),
-            };
-            forked = Some((f, pool, sa, Bytes { data: b1.data, pos: b1.pos }));
+            forked = Some((f, pa.clone(), sa, Bytes { data: b1.data, pos: b1.pos }));
         }
         apply_op(&mut a, &mut pa, &mut b1, &mut sa);
         apply_op(&mut twin, &mut pt, &mut b2, &mut st);
@@ -468,19 +823,41 @@ pub fn determinism(data: &[u8]) {
 
 /// A copy of `w` made the way a lockstep peer would receive it: its
 /// snapshot restored into a fresh world.
-fn fork(w: &OpsWorld<f32>) -> OpsWorld<f32> {
-    let mut buf = vec![0u8; OpsWorld::<f32>::SNAPSHOT_MAX_BYTES];
+fn fork<
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<f32, P, C, K, S, B, J, BK>,
+) -> World<f32, P, C, K, S, B, J, BK> {
+    let mut buf = vec![0u8; World::<f32, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
     let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
-    let mut f = OpsWorld::<f32>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut f = World::<f32, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
     f.restore(&buf[..n]).expect("a world's own snapshot restores");
     f
 }
 
 /// A world built by running `program` through the `world_ops` decoder
 /// (every op checked as in `world_ops`), at most `max_steps` steps.
-fn world_from<R: FuzzReal>(program: &[u8], max_steps: u32) -> OpsWorld<R> {
+fn world_from<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    program: &[u8],
+    max_steps: u32,
+) -> World<R, P, C, K, S, B, J, BK> {
     let mut b = Bytes::new(program);
-    let mut w = OpsWorld::<R>::try_new(WorldConfig::default()).expect("default config is valid");
+    let mut w = World::<R, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
     let mut pool = Pool::new::<R>();
     let mut steps = MAX_STEPS.saturating_sub(max_steps);
     while !b.is_empty() {
@@ -490,7 +867,8 @@ fn world_from<R: FuzzReal>(program: &[u8], max_steps: u32) -> OpsWorld<R> {
 }
 
 /// `restore_bytes`: arbitrary bytes fed to `restore` as untrusted network
-/// input. The first byte picks how the bytes are made:
+/// input, into an [`OpsWorld<f32>`] (into a body world: [`body_restore`]).
+/// The first byte picks how the bytes are made:
 /// - `0`: the rest of the input, raw;
 /// - `1`: a valid snapshot of a world built from a program, with byte
 ///   edits (position, value) applied and the CRC-32 recomputed, so that the
@@ -509,21 +887,43 @@ fn world_from<R: FuzzReal>(program: &[u8], max_steps: u32) -> OpsWorld<R> {
 /// is one pass over the buffer, so it is bounded by its length (libFuzzer's
 /// `-timeout` in `scripts/fuzz.sh` would report a slow input).
 pub fn restore_bytes(data: &[u8]) {
-    type W = OpsWorld<f32>;
+    restore_bytes_in::<12, 16, 8, 3, 0, 0, 0>(data);
+}
+
+fn restore_bytes_in<
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    data: &[u8],
+) {
+    type W<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > = World<f32, P, C, K, S, B, J, BK>;
     let mut b = Bytes::new(data);
     let mode = b.u8() % 4;
     // Program lengths: destination, then source world.
     let (dst_len, src_len) = (b.u8() as usize % 64, b.u8() as usize);
     let rest = data.get(3..).unwrap_or(&[]);
     let (dst_prog, rest) = rest.split_at(dst_len.min(rest.len()));
-    let mut dst = world_from::<f32>(dst_prog, 4);
+    let mut dst = world_from::<f32, P, C, K, S, B, J, BK>(dst_prog, 4);
     let mut edits = 0;
     let bytes: Vec<u8> = if mode == 0 {
         rest.to_vec()
     } else {
         let (src_prog, edit_bytes) = rest.split_at(src_len.min(rest.len()));
-        let src = world_from::<f32>(src_prog, 8);
-        let mut buf = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+        let src = world_from::<f32, P, C, K, S, B, J, BK>(src_prog, 8);
+        let mut buf = vec![0u8; W::<P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
         let n = src.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
         buf.truncate(n);
         let original = buf.clone();
@@ -551,7 +951,7 @@ pub fn restore_bytes(data: &[u8]) {
         buf
     };
     let before = dst.state_hash();
-    let checked = W::check_snapshot(&bytes);
+    let checked = W::<P, C, K, S, B, J, BK>::check_snapshot(&bytes);
     match dst.restore(&bytes) {
         Err(e) => {
             assert_eq!(dst.state_hash(), before, "restore error {e:?} changed the world");
@@ -563,15 +963,16 @@ pub fn restore_bytes(data: &[u8]) {
             // (A CRC-32 collision of an edited body is possible in principle,
             // with probability 2⁻³² per input; none has been seen.)
             assert!(mode != 3 || edits == 0, "an edit with a stale CRC was accepted");
-            let mut again = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+            let mut again = vec![0u8; W::<P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
             let n = dst.snapshot(&mut again).expect("SNAPSHOT_MAX_BYTES always suffices");
             again.truncate(n);
             if mode == 1 && edits == 0 {
                 assert_eq!(again, bytes, "an unedited snapshot does not re-snapshot to itself");
             }
-            let mut fresh = W::try_new(WorldConfig::default()).expect("default config is valid");
+            let mut fresh =
+                W::<P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
             fresh.restore(&again).expect("a re-snapshot restores");
-            let mut third = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+            let mut third = vec![0u8; W::<P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
             let m = fresh.snapshot(&mut third).expect("SNAPSHOT_MAX_BYTES always suffices");
             assert_eq!(&third[..m], &again[..], "re-snapshot is not canonical");
             assert_eq!(fresh.state_hash(), dst.state_hash(), "restored worlds differ");

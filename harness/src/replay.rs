@@ -111,8 +111,10 @@ pub fn record(scene: Scene, scalar: ScalarKind, frames: u32) -> Result<Vec<u8>, 
     Ok(out)
 }
 
-/// The scripted inputs of frame `f` (1-based): every 20 frames, an impulse
-/// of (0, 0.05, 0.02) N·s on one live particle, chosen by the frame number.
+/// The scripted inputs of frame `f` (1-based): every 20 frames (at 10, 30,
+/// ...), an impulse of (0, 0.05, 0.02) N·s on one live particle, and (at 15,
+/// 35, ...) an impulse of (0.5, 1, 0) N·s at 0.1 m off the centre of one
+/// dynamic body; both chosen by the frame number.
 fn script<
     R: Real,
     const P: usize,
@@ -127,13 +129,21 @@ fn script<
     w: &World<R, P, C, K, S, B, J, BK>,
 ) -> Vec<Input<R>> {
     let n = w.particle_count();
-    if f % 20 != 10 || n == 0 {
-        return Vec::new();
+    if f % 20 == 10 && n > 0 {
+        let pick = (f as usize / 20 * 7) % n;
+        let (particle, _, _) = w.particles().nth(pick).expect("pick < live count");
+        let impulse = Vec3::new(R::ZERO, R::from_ratio(1, 20), R::from_ratio(1, 50));
+        return vec![Input::Impulse { particle, impulse }];
     }
-    let pick = (f as usize / 20 * 7) % n;
-    let (particle, _, _) = w.particles().nth(pick).expect("pick < live count");
-    let impulse = Vec3::new(R::ZERO, R::from_ratio(1, 20), R::from_ratio(1, 50));
-    vec![Input::Impulse { particle, impulse }]
+    let dynamic: Vec<_> =
+        w.bodies().filter(|&(h, ..)| w.body_inv_mass(h).is_ok_and(|m| m > R::ZERO)).map(|(h, x, ..)| (h, x)).collect();
+    if f % 20 == 15 && !dynamic.is_empty() {
+        let (body, x) = dynamic[(f as usize / 20 * 7) % dynamic.len()];
+        let impulse = Vec3::new(R::HALF, R::ONE, R::ZERO);
+        let point = x + Vec3::new(R::ZERO, R::ZERO, R::from_ratio(1, 10));
+        return vec![Input::BodyImpulse { body, impulse, point }];
+    }
+    Vec::new()
 }
 
 fn snapshot_vec<
@@ -295,9 +305,18 @@ impl<R: Real> SceneVisitor<R> for Replayer<'_> {
                 let _ = w.apply(&input);
             }
             if self.perturb == Some(f) {
+                // The first free particle, else the first dynamic body.
                 let free = w.particles().map(|(h, _, _)| h).find(|&h| w.inv_mass(h).is_ok_and(|m| m > R::ZERO));
+                let small = Vec3::new(R::ZERO, R::from_ratio(1, 1000), R::ZERO);
                 if let Some(h) = free {
-                    let _ = w.apply_impulse(h, Vec3::new(R::ZERO, R::from_ratio(1, 1000), R::ZERO));
+                    let _ = w.apply_impulse(h, small);
+                } else {
+                    let dynamic =
+                        |&(h, _): &(smolpbd::BodyHandle, Vec3<R>)| w.body_inv_mass(h).is_ok_and(|m| m > R::ZERO);
+                    let body = w.bodies().map(|(h, x, ..)| (h, x)).find(dynamic);
+                    if let Some((h, x)) = body {
+                        let _ = w.apply_body_impulse(h, small, x);
+                    }
                 }
             }
             w.step().map_err(|e| format!("frame {f}: {e}"))?;
@@ -419,6 +438,19 @@ pub fn diff<
     if sa.len() != sb.len() {
         lines.push(format!("  colliders: {} vs {}", sa.len(), sb.len()));
     }
+    diff_bodies(a, b, &mut lines);
+    let ja: Vec<_> = a.joints().collect();
+    let jb: Vec<_> = b.joints().collect();
+    if ja.len() != jb.len() {
+        lines.push(format!("  joints: {} vs {}", ja.len(), jb.len()));
+    }
+    for ((ha, x), (hb, y)) in ja.iter().zip(&jb) {
+        if ha != hb {
+            lines.push(format!("  joint handles: {ha:?} vs {hb:?}"));
+        } else if x != y {
+            diff_debug(&format!("joint {} (gen {})", ha.index(), ha.generation()), x, y, &mut lines);
+        }
+    }
     if lines.is_empty() {
         // Pending forces / kinematic targets and damping groups are not
         // visible through the public API; the hash still covers them.
@@ -430,6 +462,124 @@ pub fn diff<
         let _ = writeln!(out, "  ... and {} more", total - limit);
     }
     out
+}
+
+/// Per live body slot, every field the API exposes whose bits differ.
+fn diff_bodies<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    a: &World<R, P, C, K, S, B, J, BK>,
+    b: &World<R, P, C, K, S, B, J, BK>,
+    lines: &mut Vec<String>,
+) {
+    let ba: Vec<_> = a.bodies().collect();
+    let bb: Vec<_> = b.bodies().collect();
+    if ba.len() != bb.len() {
+        lines.push(format!("  live bodies: {} vs {}", ba.len(), bb.len()));
+    }
+    for (&(ha, xa, qa, sa), &(hb, xb, qb, sb)) in ba.iter().zip(&bb) {
+        if ha != hb {
+            lines.push(format!("  body handles: {ha:?} vs {hb:?}"));
+            continue;
+        }
+        let get = |w: &World<R, P, C, K, S, B, J, BK>, h| {
+            [
+                w.body_velocity(h).unwrap_or(Vec3::ZERO),
+                w.body_angular_velocity(h).unwrap_or(Vec3::ZERO),
+                w.body_inv_inertia(h).unwrap_or(Vec3::ZERO),
+            ]
+        };
+        let (va, vb) = (get(a, ha), get(b, hb));
+        let vectors = [
+            ("position", xa, xb),
+            ("velocity", va[0], vb[0]),
+            ("angular_velocity", va[1], vb[1]),
+            ("inv_inertia", va[2], vb[2]),
+        ];
+        let mut reals: Vec<(String, R, R)> = Vec::new();
+        for (field, u, v) in vectors {
+            for (axis, p, q) in [("x", u.x, v.x), ("y", u.y, v.y), ("z", u.z, v.z)] {
+                reals.push((format!("{field}.{axis}"), p, q));
+            }
+        }
+        for (axis, p, q) in [("x", qa.x, qb.x), ("y", qa.y, qb.y), ("z", qa.z, qb.z), ("w", qa.w, qb.w)] {
+            reals.push((format!("orientation.{axis}"), p, q));
+        }
+        let (ma, mb) = (a.body_inv_mass(ha).unwrap_or(R::ZERO), b.body_inv_mass(hb).unwrap_or(R::ZERO));
+        reals.push(("inverse mass".into(), ma, mb));
+        for (field, p, q) in reals {
+            if p.to_bits() != q.to_bits() {
+                lines.push(format!(
+                    "  body {} (gen {}): {field} {} vs {}",
+                    ha.index(),
+                    ha.generation(),
+                    real(p),
+                    real(q)
+                ));
+            }
+        }
+        if sa != sb {
+            lines.push(format!("  body {}: shape {sa:?} vs {sb:?}", ha.index()));
+        }
+    }
+}
+
+/// The leaves of a `Debug` form, as (path, value): `Hinge(Hinge { base:
+/// JointBase { b1: 0, .. } })` gives `("Hinge.Hinge.base.b1", "0")`, ... Used
+/// to name the differing fields of two values of a type whose fields are
+/// not public (joints).
+fn debug_leaves(s: &str) -> Vec<(String, String)> {
+    let (mut out, mut path, mut key, mut tok) = (Vec::new(), Vec::<String>::new(), String::new(), String::new());
+    for c in s.chars() {
+        match c {
+            '{' | '(' | '[' => {
+                let name = if key.is_empty() { tok.trim().to_string() } else { std::mem::take(&mut key) };
+                path.push(name);
+                tok.clear();
+            }
+            ':' => key = std::mem::take(&mut tok).trim().to_string(),
+            ',' | '}' | ')' | ']' => {
+                let v = tok.trim();
+                if !v.is_empty() {
+                    let mut p: Vec<&str> = path.iter().map(String::as_str).filter(|s| !s.is_empty()).collect();
+                    if !key.is_empty() {
+                        p.push(&key);
+                    }
+                    out.push((p.join("."), v.to_string()));
+                }
+                tok.clear();
+                key.clear();
+                if c != ',' {
+                    path.pop();
+                }
+            }
+            _ => tok.push(c),
+        }
+    }
+    out
+}
+
+/// One line per leaf field whose `Debug` value differs (all of both forms
+/// if their shapes differ, e.g. two joint kinds).
+fn diff_debug<T: std::fmt::Debug>(what: &str, x: &T, y: &T, lines: &mut Vec<String>) {
+    let (lx, ly) = (debug_leaves(&format!("{x:?}")), debug_leaves(&format!("{y:?}")));
+    let same_shape = lx.len() == ly.len() && lx.iter().zip(&ly).all(|(a, b)| a.0 == b.0);
+    if !same_shape {
+        lines.push(format!("  {what}: {x:?} vs {y:?}"));
+        return;
+    }
+    for ((path, u), (_, v)) in lx.iter().zip(&ly) {
+        if u != v {
+            lines.push(format!("  {what}: {path} {u} vs {v}"));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -454,6 +604,45 @@ mod tests {
         // free link (slot 0 is the pin), which got the extra impulse.
         assert!(r.text.contains("keyframe 60"), "{}", r.text);
         assert!(r.text.contains("particle 1 (gen 0): position"), "{}", r.text);
+    }
+
+    #[test]
+    fn a_rigid_scene_recording_with_body_inputs_replays_and_a_perturbed_body_is_named() {
+        // capsule_chain has no particles: the script's inputs are body
+        // impulses, and the perturbation hits the first dynamic body
+        // (slot 1; slot 0 is the static anchor).
+        let rec = record(Scene::CapsuleChain, ScalarKind::F32, 95).unwrap();
+        assert_eq!(replay(&rec, None).unwrap().diverged_at, None);
+        let r = replay(&rec, Some(40)).unwrap();
+        assert_eq!(r.diverged_at, Some(40), "{}", r.text);
+        assert!(r.text.contains("keyframe 60"), "{}", r.text);
+        assert!(r.text.contains("body 1 (gen 0): position."), "{}", r.text);
+        assert!(r.text.contains("body 1 (gen 0): orientation."), "{}", r.text);
+    }
+
+    #[test]
+    fn the_diff_names_the_body_field_and_the_joint_field_that_differ_with_both_values() {
+        use smolpbd::{BodyDesc, Frame, JointDesc, JointKind, MassProperties, Motor};
+        type Wd = World<f32, 1, 1, 1, 1, 2, 2, 2>;
+        let build = |speed: f32, y: f32| {
+            let mut w = Wd::new(WorldConfig::default());
+            let props = MassProperties::sphere(0.5, 1000.0).unwrap();
+            let b = w.add_body(BodyDesc::dynamic(Vec3::new(0.0, y, 0.0), props)).unwrap();
+            let motor = Motor::Velocity { speed, max_torque: 5.0 };
+            let hinge = JointKind::Hinge { limits: None, motor };
+            w.add_joint(JointDesc::new(hinge, Some(b), Frame::at(Vec3::ZERO), None, Frame::at(Vec3::Y))).unwrap();
+            w
+        };
+        let same = diff(&build(1.0, 2.0), &build(1.0, 2.0), 20);
+        assert!(same.contains("no difference"), "{same}");
+        let d = diff(&build(1.0, 2.0), &build(1.5, 2.5), 20);
+        // The body's position.y (2 vs 2.5 with their bits) and the motor's
+        // speed (1 vs 1.5), and nothing else.
+        assert!(d.contains("body 0 (gen 0): position.y 2 (bits 40000000) vs 2.5 (bits 40200000)"), "{d}");
+        let joint: Vec<&str> = d.lines().filter(|l| l.contains("joint 0 (gen 0)")).collect();
+        assert_eq!(joint.len(), 1, "{d}");
+        assert!(joint[0].contains("motor") && joint[0].contains("speed 1.0 vs 1.5"), "{d}");
+        assert_eq!(d.lines().count(), 2, "{d}");
     }
 
     #[test]

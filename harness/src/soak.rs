@@ -58,14 +58,11 @@ fn flag<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
     args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).map(String::as_str)
 }
 
-/// Whether the default soak covers `scene`. The rigid-body scenes are left
-/// out: the soak reads energy through `SceneView`, which exposes particle
-/// velocities but not body velocities and inertia, so a scene whose bodies
-/// exchange energy with its particles (cloth_bar) looks like a gain, and the
-/// body-only scenes would be checked against 0 J. Open: add body energy to
-/// the view (`energy()` below already computes it for a `World`).
+/// Whether the default soak covers `scene`: every scene (the rigid ones
+/// since the view exposes body velocities, angular momentum and mass:
+/// [`SceneView::for_each_body_state`]).
 pub fn soaked(scene: Scene) -> bool {
-    !matches!(scene, Scene::Spin | Scene::CapsuleChain | Scene::Door | Scene::Drop | Scene::ClothBar)
+    Scene::ALL.contains(&scene)
 }
 
 fn soak_cmd(args: &[String]) -> Result<bool, String> {
@@ -134,16 +131,17 @@ pub fn soak<R: Real>(scene: Scene, frames: u64, progress: bool) -> Result<SoakRe
     );
     bar.set_prefix(scene.name());
     let mut r = SoakReport { frames: 0, e0: 0.0, max_gain_ratio: f64::MIN, max_gain_frame: 0, failure: None };
-    // Energy reference and its scale, re-taken whenever the particle count
-    // changes (a spawn adds energy; between spawns the solver may only lose it).
-    let (mut e_ref, mut scale, mut count) = (0.0, 1.0, usize::MAX);
+    // Energy reference and its scale, re-taken whenever the particle or
+    // body count changes (a spawn adds energy; between spawns the solver may
+    // only lose it).
+    let (mut e_ref, mut scale, mut count) = (0.0, 1.0, (usize::MAX, usize::MAX));
     let result = scenes::run_view::<R>(scene, frames32, &mut |f, w: &dyn SceneView<R>| {
         if r.failure.is_some() {
             return;
         }
         let e = view_energy(w);
-        if w.particle_count() != count {
-            count = w.particle_count();
+        if (w.particle_count(), w.body_count()) != count {
+            count = (w.particle_count(), w.body_count());
             e_ref = e;
             scale = view_energy_scale(w);
             if f == 0 {
@@ -198,31 +196,52 @@ fn v3<R: Real>(v: smolpbd::Vec3<R>) -> [f64; 3] {
     [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
 }
 
-/// Total energy of a scene's particles (see the module doc), J.
+/// Total energy of a scene's particles and bodies (see the module doc), J.
 fn view_energy<R: Real>(w: &dyn SceneView<R>) -> f64 {
     let g = v3(w.config().gravity);
     let mut e = 0.0;
     w.for_each_particle_state(&mut |x, v, inv_m| e += item_energy(inv_m.to_f64(), v3(x), v3(v), g));
+    w.for_each_body_state(&mut |x, v, omega, l, inv_m| {
+        e += body_energy(inv_m.to_f64(), v3(x), v3(v), v3(omega), v3(l), g)
+    });
     e
 }
 
-/// `M |g| L` of a scene's particles (see the module doc).
+/// `½ m |v|² − m g·x + ½ ω·L` of one body: the linear part as for a
+/// particle (0 for infinite mass), plus the rotational kinetic energy
+/// `½ ω·L` (`L = I ω` is zero about axes of infinite inertia, so a body
+/// that cannot rotate contributes nothing there).
+fn body_energy(w: f64, x: [f64; 3], v: [f64; 3], omega: [f64; 3], l: [f64; 3], g: [f64; 3]) -> f64 {
+    item_energy(w, x, v, g) + 0.5 * dot(omega, l)
+}
+
+/// `M |g| L` of a scene's particles and bodies (see the module doc).
 fn view_energy_scale<R: Real>(w: &dyn SceneView<R>) -> f64 {
     let mut b = Extent::new();
     w.for_each_particle_state(&mut |x, _, inv_m| b.add(v3(x), inv_m.to_f64()));
+    w.for_each_body_state(&mut |x, _, _, _, inv_m| b.add(v3(x), inv_m.to_f64()));
     b.scale(v3(w.config().gravity))
 }
 
-/// Every particle finite and inside `config.bounds` (per component).
+/// Every particle and body finite and inside `config.bounds` (per component).
 fn view_check<R: Real>(w: &dyn SceneView<R>) -> Result<(), String> {
     let b = w.config().bounds;
+    let inside = |x: smolpbd::Vec3<R>| [x.x, x.y, x.z].iter().all(|c| *c >= -b && *c <= b);
     let mut bad = None;
     w.for_each_particle_state(&mut |x, v, _| {
         if bad.is_none() && !(x.is_finite() && v.is_finite()) {
             bad = Some(format!("particle not finite: x {x:?} v {v:?}"));
         }
-        if bad.is_none() && ![x.x, x.y, x.z].iter().all(|c| *c >= -b && *c <= b) {
+        if bad.is_none() && !inside(x) {
             bad = Some(format!("particle outside bounds {b:?}: {x:?}"));
+        }
+    });
+    w.for_each_body_state(&mut |x, v, omega, l, _| {
+        if bad.is_none() && !(x.is_finite() && v.is_finite() && omega.is_finite() && l.is_finite()) {
+            bad = Some(format!("body not finite: x {x:?} v {v:?} omega {omega:?}"));
+        }
+        if bad.is_none() && !inside(x) {
+            bad = Some(format!("body outside bounds {b:?}: {x:?}"));
         }
     });
     bad.map_or(Ok(()), Err)
@@ -257,8 +276,8 @@ impl Extent {
 }
 
 /// Total energy of any world (see the module doc), including rigid bodies
-/// (`½ m |v|² + ½ ω·L − m g·x`), J. The canonical scenes have no bodies yet
-/// (the rigid scenes are not in `Scene::ALL`), so only the tests call it.
+/// (`½ m |v|² + ½ ω·L − m g·x`), J. The soak itself goes through
+/// [`SceneView`] ([`view_energy`]); the tests check that both agree.
 #[cfg_attr(not(test), allow(dead_code))]
 pub fn energy<
     R: Real,
@@ -282,10 +301,9 @@ pub fn energy<
     for (h, x, _, _) in w.bodies() {
         let inv_m = w.body_inv_mass(h).map(|r| r.to_f64()).unwrap_or(0.0);
         let v = w.body_velocity(h).map(v3).unwrap_or([0.0; 3]);
-        e += item_energy(inv_m, v3(x), v, g);
         let omega = w.body_angular_velocity(h).map(v3).unwrap_or([0.0; 3]);
         let l = w.body_angular_momentum(h).map(v3).unwrap_or([0.0; 3]);
-        e += 0.5 * dot(omega, l);
+        e += body_energy(inv_m, v3(x), v, omega, l, g);
     }
     e
 }
@@ -309,6 +327,34 @@ mod tests {
             w.add_particle(fixed).unwrap();
             let e = energy(&w);
             assert!((e - want).abs() < 1e-4, "m={m} y={y} v={v}: E={e}, want {want}");
+        }
+    }
+
+    #[test]
+    fn body_energy_counts_linear_rotational_and_potential_parts_through_the_view() {
+        // A 2 m sphere-less body with explicit mass properties: (mass kg,
+        // principal inertia kg·m², height m, speed m/s, spin rad/s about x,
+        // expected J = ½ m v² + ½ I ω² + m g h). A static body moving at
+        // 3 m/s must add nothing. Tolerance 1e-3 J (f32 inputs, the spin
+        // goes through the quaternion of the body).
+        let table = [
+            (1.0, 1.0, 0.0, 0.0, 0.0, 0.0),
+            (2.0, 0.5, 3.0, 0.0, 0.0, 58.86),
+            (4.0, 2.0, 0.0, 1.5, 0.0, 4.5),
+            (1.0, 0.25, 0.0, 0.0, 4.0, 2.0),
+            (3.0, 1.0, -1.0, 2.0, 2.0, -29.43 + 6.0 + 2.0),
+        ];
+        for (m, inertia, y, v, spin, want) in table {
+            let mut w: World<f32, 1, 1, 1, 1, 2> = World::new(WorldConfig::default());
+            let props = smolpbd::MassProperties::new(m as f32, Vec3::splat(inertia as f32)).unwrap();
+            let d = smolpbd::BodyDesc::dynamic(Vec3::new(0.0, y as f32, 0.0), props)
+                .with_velocity(Vec3::new(0.0, 0.0, v as f32))
+                .with_angular_velocity(Vec3::new(spin as f32, 0.0, 0.0));
+            w.add_body(d).unwrap();
+            w.add_body(smolpbd::BodyDesc::fixed(Vec3::Y).with_velocity(Vec3::new(3.0, 0.0, 0.0))).unwrap();
+            let (direct, viewed) = (energy(&w), view_energy::<f32>(&w));
+            assert!((direct - want).abs() < 1e-3, "m={m} I={inertia} y={y} v={v} w={spin}: E={direct}, want {want}");
+            assert!((viewed - direct).abs() < 1e-9, "view {viewed} vs world {direct}");
         }
     }
 }

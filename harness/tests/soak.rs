@@ -5,16 +5,16 @@ use std::process::Command;
 
 #[test]
 fn every_scene_soaks_with_energy_bounded_finite_and_in_bounds() {
-    // Q16 soft_block is an open finding (it gains 2.8 M|g|L by frame 22: the
-    // block blows up at Q16.16's resolution), so Q16 runs the other scenes.
+    // Open findings in Q16.16 (each gains more than the bound): soft_block
+    // (2.8 M|g|L by frame 22: the block blows up), spin (8.1e-2 at frame 1),
+    // capsule_chain (5.4e-2 at frame 19) and cloth_bar (5.3e-2 at frame 4).
+    // Q16 runs the other scenes; f32 and Q32 run every scene, particles and
+    // rigid bodies (the soak's energy includes the bodies' linear,
+    // rotational and potential parts).
+    let q16_open = ["soft_block", "spin", "capsule_chain", "cloth_bar"];
     for scalar in ["f32", "q32", "q16"] {
         for scene in smolpbd::scenes::Scene::ALL {
-            if scalar == "q16" && scene.name() == "soft_block" {
-                continue;
-            }
-            // The rigid scenes are not soaked yet (body energy is not in the
-            // soak's view: see `soaked` in harness/src/soak.rs).
-            if ["spin", "capsule_chain", "door", "drop", "cloth_bar"].contains(&scene.name()) {
+            if scalar == "q16" && q16_open.contains(&scene.name()) {
                 continue;
             }
             let out = Command::new(env!("CARGO_BIN_EXE_smolpbd-harness"))

@@ -338,6 +338,10 @@ impl<
     pub fn joint_count(&self) -> usize {
         self.joints.len()
     }
+    /// Live joints in slot (solve) order.
+    pub fn joints(&self) -> impl Iterator<Item = (JointHandle, &Joint<R>)> + '_ {
+        self.joints.iter().map(|(index, generation, j)| (JointHandle { index, generation }, j))
+    }
     /// Replaces a hinge's motor.
     pub fn set_hinge_motor(&mut self, h: JointHandle, motor: Motor<R>) -> Result<()> {
         let passes = self.config.passes();

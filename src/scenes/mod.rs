@@ -205,6 +205,10 @@ pub trait SceneView<R: Real> {
     fn joint_count(&self) -> usize;
     /// Every live body: position, orientation, collision shape.
     fn for_each_body(&self, f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>));
+    /// Calls `f(position, velocity, angular velocity, angular momentum,
+    /// inverse mass)` for every live body in slot order (the harness's soak
+    /// computes the bodies' energy from it).
+    fn for_each_body_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, Vec3<R>, Vec3<R>, R));
 }
 
 impl<
@@ -265,6 +269,14 @@ impl<
     fn for_each_body(&self, f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>)) {
         for (_, x, q, shape) in self.bodies() {
             f(x, q, shape);
+        }
+    }
+    fn for_each_body_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, Vec3<R>, Vec3<R>, R)) {
+        for (h, x, _, _) in self.bodies() {
+            let v = self.body_velocity(h).unwrap_or(Vec3::ZERO);
+            let omega = self.body_angular_velocity(h).unwrap_or(Vec3::ZERO);
+            let l = self.body_angular_momentum(h).unwrap_or(Vec3::ZERO);
+            f(x, v, omega, l, self.body_inv_mass(h).unwrap_or(R::ZERO));
         }
     }
 }

@@ -1,0 +1,4 @@
+//! `body_ops`: see `smolpbd_fuzz::body_ops` (fuzz/src/lib.rs) for the invariants.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| smolpbd_fuzz::body_ops(data));
