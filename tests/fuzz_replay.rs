@@ -179,8 +179,7 @@ fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
 /// `fuzz/regressions/` with a named test) or the target changed.
 #[test]
 fn open_findings_still_fail_until_fixed() {
-    let open: [(&str, fn(&[u8])); 2] = [("body_ops", bodies::body_ops), ("body_restore", bodies::body_restore)];
-    for (target, body) in open {
+    for (target, body) in [("body_ops", bodies::body_ops as fn(&[u8])), ("body_restore", bodies::body_restore)] {
         for (name, data) in inputs("open", target) {
             let r = std::panic::catch_unwind(|| body(&data));
             assert!(r.is_err(), "fuzz/open/{target}/{name} no longer fails: move it to fuzz/regressions/");

@@ -192,7 +192,7 @@ impl Pool {
     }
     /// A body, or the static world (`None`) one time in four.
     fn side(&self, b: &mut Bytes) -> Option<BodyHandle> {
-        if b.u8() % 4 == 0 {
+        if b.u8().is_multiple_of(4) {
             None
         } else {
             Some(self.body(b))

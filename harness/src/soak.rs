@@ -201,8 +201,9 @@ fn view_energy<R: Real>(w: &dyn SceneView<R>) -> f64 {
     let g = v3(w.config().gravity);
     let mut e = 0.0;
     w.for_each_particle_state(&mut |x, v, inv_m| e += item_energy(inv_m.to_f64(), v3(x), v3(v), g));
-    w.for_each_body_state(&mut |x, v, omega, l, inv_m| {
-        e += body_energy(inv_m.to_f64(), v3(x), v3(v), v3(omega), v3(l), g)
+    w.for_each_body_state(&mut |b| {
+        let (x, v, omega, l) = (v3(b.position), v3(b.velocity), v3(b.angular_velocity), v3(b.angular_momentum));
+        e += body_energy(b.inv_mass.to_f64(), x, v, omega, l, g);
     });
     e
 }
@@ -219,7 +220,7 @@ fn body_energy(w: f64, x: [f64; 3], v: [f64; 3], omega: [f64; 3], l: [f64; 3], g
 fn view_energy_scale<R: Real>(w: &dyn SceneView<R>) -> f64 {
     let mut b = Extent::new();
     w.for_each_particle_state(&mut |x, _, inv_m| b.add(v3(x), inv_m.to_f64()));
-    w.for_each_body_state(&mut |x, _, _, _, inv_m| b.add(v3(x), inv_m.to_f64()));
+    w.for_each_body_state(&mut |s| b.add(v3(s.position), s.inv_mass.to_f64()));
     b.scale(v3(w.config().gravity))
 }
 
@@ -236,12 +237,13 @@ fn view_check<R: Real>(w: &dyn SceneView<R>) -> Result<(), String> {
             bad = Some(format!("particle outside bounds {b:?}: {x:?}"));
         }
     });
-    w.for_each_body_state(&mut |x, v, omega, l, _| {
-        if bad.is_none() && !(x.is_finite() && v.is_finite() && omega.is_finite() && l.is_finite()) {
-            bad = Some(format!("body not finite: x {x:?} v {v:?} omega {omega:?}"));
+    w.for_each_body_state(&mut |s| {
+        let finite = [s.position, s.velocity, s.angular_velocity, s.angular_momentum].iter().all(|v| v.is_finite());
+        if bad.is_none() && !finite {
+            bad = Some(format!("body not finite: {s:?}"));
         }
-        if bad.is_none() && !inside(x) {
-            bad = Some(format!("body outside bounds {b:?}: {x:?}"));
+        if bad.is_none() && !inside(s.position) {
+            bad = Some(format!("body outside bounds {b:?}: {:?}", s.position));
         }
     });
     bad.map_or(Ok(()), Err)

@@ -205,10 +205,24 @@ pub trait SceneView<R: Real> {
     fn joint_count(&self) -> usize;
     /// Every live body: position, orientation, collision shape.
     fn for_each_body(&self, f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>));
-    /// Calls `f(position, velocity, angular velocity, angular momentum,
-    /// inverse mass)` for every live body in slot order (the harness's soak
-    /// computes the bodies' energy from it).
-    fn for_each_body_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, Vec3<R>, Vec3<R>, R));
+    /// Calls `f` with the state of every live body in slot order (the
+    /// harness's soak computes the bodies' energy from it).
+    fn for_each_body_state(&self, f: &mut dyn FnMut(&BodyState<R>));
+}
+
+/// A body's motion as [`SceneView::for_each_body_state`] reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState<R> {
+    /// Centre of mass, m.
+    pub position: Vec3<R>,
+    /// Linear velocity, m/s.
+    pub velocity: Vec3<R>,
+    /// Angular velocity, rad/s, world axes.
+    pub angular_velocity: Vec3<R>,
+    /// Angular momentum about the centre of mass, kg·m²/s, world axes.
+    pub angular_momentum: Vec3<R>,
+    /// Inverse mass, 1/kg (0: static or kinematic).
+    pub inv_mass: R,
 }
 
 impl<
@@ -271,12 +285,15 @@ impl<
             f(x, q, shape);
         }
     }
-    fn for_each_body_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, Vec3<R>, Vec3<R>, R)) {
-        for (h, x, _, _) in self.bodies() {
-            let v = self.body_velocity(h).unwrap_or(Vec3::ZERO);
-            let omega = self.body_angular_velocity(h).unwrap_or(Vec3::ZERO);
-            let l = self.body_angular_momentum(h).unwrap_or(Vec3::ZERO);
-            f(x, v, omega, l, self.body_inv_mass(h).unwrap_or(R::ZERO));
+    fn for_each_body_state(&self, f: &mut dyn FnMut(&BodyState<R>)) {
+        for (h, position, _, _) in self.bodies() {
+            f(&BodyState {
+                position,
+                velocity: self.body_velocity(h).unwrap_or(Vec3::ZERO),
+                angular_velocity: self.body_angular_velocity(h).unwrap_or(Vec3::ZERO),
+                angular_momentum: self.body_angular_momentum(h).unwrap_or(Vec3::ZERO),
+                inv_mass: self.body_inv_mass(h).unwrap_or(R::ZERO),
+            });
         }
     }
 }
