@@ -13,7 +13,7 @@ const path = process.argv[2] ?? join(here, 'target/wasm32-unknown-unknown/releas
 const { instance } = await WebAssembly.instantiate(await readFile(path), {});
 const x = instance.exports;
 
-const ABI_VERSION = 2;
+const ABI_VERSION = 3;
 const SCALARS = [[1, 'f32'], [2, 'q16_16'], [3, 'q32_32']]; // ScalarKind discriminants
 const hex = (hi, lo) => ((BigInt(hi >>> 0) << 32n) | BigInt(lo >>> 0)).toString(16).padStart(16, '0');
 const out = [];
@@ -50,8 +50,10 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
     say(`result ${name} ${kn} ${verdict} ${frames} ${h} ${g}`);
   }
 }
-// The stepping API must reach the same states as a whole run: every scene in f32, stepped
-// 1 frame, then 59 (frame 60), then to the end; each hash (frames 1, 60, last) is compared with the run's trace.
+// The stepping API keeps the world between calls (ABI 3) and must reach the same states as a
+// whole run: every scene in f32, stepped 1 frame, then 9 calls of 1 frame (frame 10), then 50
+// (frame 60), then to the end; each hash (frames 1, 10, 60, last) is compared with the run's
+// trace. The drawing arrays must be finite, with unit quaternions (|q| within 1e-5 of 1).
 for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const name = new TextDecoder().decode(
     new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
@@ -60,8 +62,10 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const want = new Map();
   for (let i = 0; i < x.smolpbd_trace_len(); i++) want.set(x.smolpbd_trace_frame(i), hex(x.smolpbd_trace_hi(i), x.smolpbd_trace_lo(i)));
   let status = x.smolpbd_scene_create(id, 1);
-  let checked = 0;
-  for (const n of [1, 59, frames - 60]) {
+  const live = x.smolpbd_scene_live();
+  const steps = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 50, frames - 60].filter((n) => n > 0);
+  let checked = 0, expected = 0;
+  for (const n of steps) {
     if (status !== 0) break;
     status = x.smolpbd_scene_step(n);
     const f = x.smolpbd_scene_frame();
@@ -71,13 +75,24 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
       if (want.get(f) !== h) { say(`error ${name} f32 stepping API: frame ${f} hash ${h}, run gave ${want.get(f)}`); bad++; }
     }
   }
+  for (const f of [1, 10, 60, frames]) if (want.has(f) && f <= frames) expected++;
   const count = x.smolpbd_particle_count();
   const xyzr = new Float32Array(x.memory.buffer, x.smolpbd_particles_ptr(), 4 * count);
-  // Rigid-body scenes have no particles (the ABI exposes particles only), so 0 is valid there.
-  if (status !== 0 || checked !== 3 || !xyzr.every(Number.isFinite)) {
-    say(`error ${name} f32 stepping API: status ${status}, ${checked} hashes checked, ${count} particles`); bad++;
+  const nb = x.smolpbd_body_count();
+  const poses = new Float32Array(x.memory.buffer, x.smolpbd_bodies_ptr(), 8 * nb);
+  const shapes = new Float32Array(x.memory.buffer, x.smolpbd_body_shapes_ptr(), 4 * nb);
+  let unit = true;
+  for (let b = 0; b < nb; b++) {
+    const [qx, qy, qz, qw] = poses.subarray(8 * b + 3, 8 * b + 7);
+    if (!(Math.abs(Math.hypot(qx, qy, qz, qw) - 1) < 1e-5)) unit = false;
+  }
+  const finite = xyzr.every(Number.isFinite) && poses.every(Number.isFinite) && shapes.every(Number.isFinite);
+  if (status !== 0 || checked !== expected || !finite || !unit || count + nb === 0 || live < 0) {
+    say(`error ${name} f32 stepping API: status ${status}, ${checked}/${expected} hashes checked, ` +
+        `${count} particles, ${nb} bodies, finite ${finite}, unit quaternions ${unit}, live ${live}`); bad++;
   } else {
-    say(`info stepping ${name} f32 frames ${x.smolpbd_scene_frame()} particles ${count} ok`);
+    say(`info stepping ${name} f32 frames ${x.smolpbd_scene_frame()} particles ${count} bodies ${nb} ` +
+        `${live === 1 ? 'kept' : 'replayed'} ok`);
   }
 }
 say(`done ${bad}`);

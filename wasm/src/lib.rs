@@ -21,21 +21,28 @@
 //! | `smolpbd_trace_lo/hi(i) -> u32` | state hash after that frame |
 //!
 //!
-//! Stepping (for drawing, ABI 2): one current scene at a time.
+//! Stepping (for drawing; ABI 3): one current scene at a time, **kept between calls**: its world
+//! lives in module memory (a static sized for the largest scene world, the cloth in Q32.32) and
+//! each `smolpbd_scene_step(n)` advances it `n` frames in place, O(n).
 //!
 //! | export | meaning |
 //! |---|---|
-//! | `smolpbd_scene_create(scene, scalar) -> i32` | make `scene` current, at frame 0; status |
+//! | `smolpbd_scene_create(scene, scalar) -> i32` | build `scene` as the current scene, frame 0; status |
 //! | `smolpbd_scene_step(n) -> i32` | advance the current scene `n` frames; status |
+//! | `smolpbd_scene_live() -> i32` | 1: the current scene is kept and stepped in place; 0: replayed from frame 0 on each step (a scene added to the core after this module's list; same results, O(frame)); -1: none |
 //! | `smolpbd_scene_frame() -> u32` | frames stepped so far |
 //! | `smolpbd_scene_hash_lo/hi() -> u32` | state hash at the current frame |
 //! | `smolpbd_particle_count() -> u32` | live particles at the current frame (at most [`MAX_DRAW`]) |
 //! | `smolpbd_particles_ptr() -> u32` | address of `count` × `[x, y, z, radius]` little-endian `f32` |
+//! | `smolpbd_body_count() -> u32` | live rigid bodies at the current frame (at most [`MAX_BODIES`]) |
+//! | `smolpbd_bodies_ptr() -> u32` | address of `count` × `[x, y, z, qx, qy, qz, qw, 0]` `f32`: centre of mass, m, and orientation (unit quaternion, body → world), in slot order |
+//! | `smolpbd_body_shapes_ptr() -> u32` | address of `count` × `[kind, a, b, c]` `f32`: kind 0 no shape, 1 sphere (a = radius), 2 box (a, b, c = half extents along the body axes), 3 capsule along body y (a = radius, b = half height) |
 //!
-//! The core does not hand out a scene's world to keep between calls yet (`scenes` builds it on
-//! the stack inside `run_view`), so `smolpbd_scene_step` replays the scene from frame 0 to the new
-//! frame: O(frame) per call, fine for the short canonical scenes, not for an endless demo. When
-//! the scenes module offers a world that outlives the call, the same exports step it in place.
+//! The particle and body arrays are refreshed by every successful `create` / `step` and stay
+//! valid until the next one (read them through a view of `memory.buffer` made after the call:
+//! the memory may grow). Positions are converted to `f32` for drawing only (the simulation runs
+//! in the chosen scalar). A failed `smolpbd_scene_step` leaves the scene at the last frame that
+//! stepped (`smolpbd_scene_frame`); a failed `smolpbd_scene_create` leaves no current scene.
 //!
 //! `scalar` is the `ScalarKind` discriminant: 1 = f32, 2 = Q16.16, 3 = Q32.32.
 //! Status: [`OK`] 0, [`ERR_SCENE`] -1 bad scene id, [`ERR_SCALAR`] -2 bad scalar,
@@ -45,14 +52,19 @@
 #![no_std]
 
 use core::cell::UnsafeCell;
+use core::mem::MaybeUninit;
 
 use smolpbd::scenes::{self, Scene, SceneView};
+use smolpbd::{BodyShape, Q16, Q32};
 use smolpbd::{Real, ScalarKind};
 
-/// Version of this export list; 2 added the stepping exports.
-pub const ABI_VERSION: u32 = 2;
+/// Version of this export list; 2 added the stepping exports, 3 keeps the stepped world between
+/// calls and adds the body exports and `smolpbd_scene_live`.
+pub const ABI_VERSION: u32 = 3;
 /// Most particles `smolpbd_particles_ptr` holds (the cloth has 1024, the pour 512).
 pub const MAX_DRAW: usize = 2048;
+/// Most bodies `smolpbd_bodies_ptr` holds (issue 4's pyramids have up to 465 boxes).
+pub const MAX_BODIES: usize = 1024;
 /// Status: success.
 pub const OK: i32 = 0;
 /// Status: scene id out of range.
@@ -82,13 +94,16 @@ struct Global(UnsafeCell<State>);
 // SAFETY: single-threaded target (see above); no reference outlives one export call.
 unsafe impl Sync for Global {}
 
-/// The stepping API's current scene.
+/// The stepping API's current scene and what was last copied out of it for drawing.
 struct Current {
     scene: Option<(Scene, ScalarKind)>,
     frame: u32,
     hash: u64,
     count: usize,
     particles: [[f32; 4]; MAX_DRAW],
+    bodies: usize,
+    poses: [[f32; 8]; MAX_BODIES],
+    shapes: [[f32; 4]; MAX_BODIES],
 }
 
 static STATE: Global =
@@ -103,6 +118,9 @@ static CURRENT: GlobalCurrent = GlobalCurrent(UnsafeCell::new(Current {
     hash: 0,
     count: 0,
     particles: [[0.0; 4]; MAX_DRAW],
+    bodies: 0,
+    poses: [[0.0; 8]; MAX_BODIES],
+    shapes: [[0.0; 4]; MAX_BODIES],
 }));
 
 fn current() -> &'static mut Current {
@@ -110,30 +128,185 @@ fn current() -> &'static mut Current {
     unsafe { &mut *CURRENT.0.get() }
 }
 
-/// Replays `scene` to `frame` and records the hash and the particles of that frame.
+/// A scene's world kept between calls: one variant per canonical scene, built by the scene's own
+/// `config` + `populate`, stepped like `scenes::run` steps it (the pour's `before_step` spawns
+/// its balls before the step of each frame).
+// One static slot sized for the largest world, no allocator: the size difference is the point.
+#[allow(clippy::large_enum_variant)]
+enum Live<R: Real> {
+    Chain(scenes::ChainWorld<R>),
+    Cloth(scenes::ClothWorld<R>),
+    Pour(scenes::PourWorld<R>),
+    SoftBlock(scenes::SoftBlockWorld<R>),
+    Cradle(scenes::CradleWorld<R>),
+    Spin(scenes::rigid_spin::SpinWorld<R>),
+    CapsuleChain(scenes::rigid_capsule_chain::CapsuleChainWorld<R>),
+    Door(scenes::rigid_door::DoorWorld<R>),
+    Drop(scenes::rigid_drop::DropWorld<R>),
+    ClothBar(scenes::rigid_cloth_bar::ClothBarWorld<R>),
+}
+
+impl<R: Real> Live<R> {
+    /// The empty world of `scene` (`None`: a scene this list does not know, stepped by replay).
+    fn empty(scene: Scene) -> Option<Self> {
+        use scenes as sc;
+        use smolpbd::World;
+        Some(match scene {
+            Scene::Chain => Live::Chain(World::new(sc::chain::config())),
+            Scene::Cloth => Live::Cloth(World::new(sc::cloth::config())),
+            Scene::Pour => Live::Pour(World::new(sc::pour::config())),
+            Scene::SoftBlock => Live::SoftBlock(World::new(sc::soft_block::config())),
+            Scene::Cradle => Live::Cradle(World::new(sc::cradle::config())),
+            Scene::Spin => Live::Spin(World::new(sc::rigid_spin::config())),
+            Scene::CapsuleChain => Live::CapsuleChain(World::new(sc::rigid_capsule_chain::config())),
+            Scene::Door => Live::Door(World::new(sc::rigid_door::config())),
+            Scene::Drop => Live::Drop(World::new(sc::rigid_drop::config())),
+            Scene::ClothBar => Live::ClothBar(World::new(sc::rigid_cloth_bar::config())),
+            #[allow(unreachable_patterns)]
+            _ => return None,
+        })
+    }
+
+    fn populate(&mut self) -> smolpbd::Result<()> {
+        use scenes as sc;
+        match self {
+            Live::Chain(w) => sc::chain::populate(w),
+            Live::Cloth(w) => sc::cloth::populate(w),
+            Live::Pour(w) => sc::pour::populate(w),
+            Live::SoftBlock(w) => sc::soft_block::populate(w),
+            Live::Cradle(w) => sc::cradle::populate(w),
+            Live::Spin(w) => sc::rigid_spin::populate(w).map(|_| ()),
+            Live::CapsuleChain(w) => sc::rigid_capsule_chain::populate(w).map(|_| ()),
+            Live::Door(w) => sc::rigid_door::populate(w).map(|_| ()),
+            Live::Drop(w) => sc::rigid_drop::populate(w).map(|_| ()),
+            Live::ClothBar(w) => sc::rigid_cloth_bar::populate(w).map(|_| ()),
+        }
+    }
+
+    /// Steps frame `frame` (1-based).
+    fn step(&mut self, frame: u32) -> smolpbd::Result<()> {
+        match self {
+            Live::Chain(w) => w.step().map(|_| ()),
+            Live::Cloth(w) => w.step().map(|_| ()),
+            Live::Pour(w) => {
+                scenes::pour::before_step(w, frame)?;
+                w.step().map(|_| ())
+            }
+            Live::SoftBlock(w) => w.step().map(|_| ()),
+            Live::Cradle(w) => w.step().map(|_| ()),
+            Live::Spin(w) => w.step().map(|_| ()),
+            Live::CapsuleChain(w) => w.step().map(|_| ()),
+            Live::Door(w) => w.step().map(|_| ()),
+            Live::Drop(w) => w.step().map(|_| ()),
+            Live::ClothBar(w) => w.step().map(|_| ()),
+        }
+    }
+
+    fn view(&self) -> &dyn SceneView<R> {
+        match self {
+            Live::Chain(w) => w,
+            Live::Cloth(w) => w,
+            Live::Pour(w) => w,
+            Live::SoftBlock(w) => w,
+            Live::Cradle(w) => w,
+            Live::Spin(w) => w,
+            Live::CapsuleChain(w) => w,
+            Live::Door(w) => w,
+            Live::Drop(w) => w,
+            Live::ClothBar(w) => w,
+        }
+    }
+}
+
+/// The kept world, in its scalar.
+enum AnyLive {
+    None,
+    F32(Live<f32>),
+    Q16(Live<Q16>),
+    Q32(Live<Q32>),
+}
+
+/// The kept world's storage (~0.9 MB, the Q32.32 cloth) and whether it holds a value yet. It
+/// starts as zero bytes, not as `AnyLive::None`, so that it lands in zero-initialised memory
+/// (`.bss`) instead of adding its size to the `.wasm` file as a data segment.
+struct GlobalLive(UnsafeCell<MaybeUninit<AnyLive>>, UnsafeCell<bool>);
+// SAFETY: as for `Global`.
+unsafe impl Sync for GlobalLive {}
+static LIVE: GlobalLive = GlobalLive(UnsafeCell::new(MaybeUninit::zeroed()), UnsafeCell::new(false));
+
+fn live() -> &'static mut AnyLive {
+    // SAFETY: single-threaded, and every export takes this reference once and drops it on
+    // return. The first call writes a valid value before anything reads the storage.
+    unsafe {
+        let (slot, init) = (&mut *LIVE.0.get(), &mut *LIVE.1.get());
+        if !*init {
+            slot.write(AnyLive::None);
+            *init = true;
+        }
+        slot.assume_init_mut()
+    }
+}
+
+/// Copies the hash, the particles and the bodies of `w` into `cur` (drawing only: the
+/// conversions to `f32` are outside the simulation).
+fn grab<R: Real>(w: &dyn SceneView<R>, cur: &mut Current) {
+    let f = |r: R| r.to_f64() as f32;
+    cur.hash = w.state_hash();
+    let mut n = 0usize;
+    let particles = &mut cur.particles;
+    w.for_each_particle(&mut |x, r, _| {
+        if n < MAX_DRAW {
+            particles[n] = [f(x.x), f(x.y), f(x.z), f(r)];
+            n += 1;
+        }
+    });
+    cur.count = n;
+    let mut n = 0usize;
+    let (poses, shapes) = (&mut cur.poses, &mut cur.shapes);
+    w.for_each_body(&mut |x, q, shape| {
+        if n < MAX_BODIES {
+            poses[n] = [f(x.x), f(x.y), f(x.z), f(q.x), f(q.y), f(q.z), f(q.w), 0.0];
+            shapes[n] = match shape {
+                None => [0.0; 4],
+                Some(BodyShape::Sphere { radius }) => [1.0, f(radius), 0.0, 0.0],
+                Some(BodyShape::Cuboid { half_extents: e }) => [2.0, f(e.x), f(e.y), f(e.z)],
+                Some(BodyShape::Capsule { radius, half_height }) => [3.0, f(radius), f(half_height), 0.0],
+                #[allow(unreachable_patterns)]
+                Some(_) => [0.0; 4],
+            };
+            n += 1;
+        }
+    });
+    cur.bodies = n;
+}
+
+/// Steps the kept world `n` frames from `cur.frame`, updating `cur` after the last good frame.
+fn step_live<R: Real>(w: &mut Live<R>, n: u32, cur: &mut Current) -> i32 {
+    let mut status = OK;
+    for _ in 0..n {
+        let Some(next) = cur.frame.checked_add(1) else { return ERR_SCENE };
+        if let Err(e) = w.step(next) {
+            state().last_error = error_index(e);
+            status = ERR_CORE;
+            break;
+        }
+        cur.frame = next;
+    }
+    grab(w.view(), cur);
+    status
+}
+
+/// Replays `scene` to `frame` and records the hash, particles and bodies of that frame: the
+/// stepping of a scene [`Live`] does not list.
 fn replay<R: Real>(scene: Scene, frame: u32, cur: &mut Current) -> i32 {
-    let (mut hash, mut count) = (0u64, 0usize);
-    let mut particles = [[0.0f32; 4]; MAX_DRAW];
-    let mut grab = |f: u32, w: &dyn SceneView<R>| {
+    let mut copy = |f: u32, w: &dyn SceneView<R>| {
         if f == frame {
-            hash = w.state_hash();
-            count = 0;
-            w.for_each_particle(&mut |x, r, _| {
-                if count < MAX_DRAW {
-                    // Drawing only: the conversion to f32 is outside the simulation.
-                    particles[count] =
-                        [x.x.to_f64() as f32, x.y.to_f64() as f32, x.z.to_f64() as f32, r.to_f64() as f32];
-                    count += 1;
-                }
-            });
+            grab(w, cur);
         }
     };
-    match scenes::run_view::<R>(scene, frame, &mut grab) {
+    match scenes::run_view::<R>(scene, frame, &mut copy) {
         Ok(_) => {
             cur.frame = frame;
-            cur.hash = hash;
-            cur.count = count;
-            cur.particles = particles;
             OK
         }
         Err(e) => {
@@ -143,11 +316,27 @@ fn replay<R: Real>(scene: Scene, frame: u32, cur: &mut Current) -> i32 {
     }
 }
 
-fn replay_any(scene: Scene, kind: ScalarKind, frame: u32, cur: &mut Current) -> i32 {
-    match kind {
-        ScalarKind::F32 => replay::<f32>(scene, frame, cur),
-        ScalarKind::Q16_16 => replay::<smolpbd::Q16>(scene, frame, cur),
-        ScalarKind::Q32_32 => replay::<smolpbd::Q32>(scene, frame, cur),
+/// Makes `scene` the kept world (built in place in [`LIVE`]), or, for a scene [`Live`] does not
+/// list, the replayed one.
+fn create<R: Real>(scene: Scene, wrap: fn(Live<R>) -> AnyLive, cur: &mut Current) -> i32 {
+    let slot = live();
+    *slot = AnyLive::None;
+    cur.frame = 0;
+    let Some(empty) = Live::<R>::empty(scene) else { return replay::<R>(scene, 0, cur) };
+    *slot = wrap(empty);
+    let built = match slot {
+        AnyLive::F32(w) => w.populate().map(|()| grab(w.view(), cur)),
+        AnyLive::Q16(w) => w.populate().map(|()| grab(w.view(), cur)),
+        AnyLive::Q32(w) => w.populate().map(|()| grab(w.view(), cur)),
+        AnyLive::None => Ok(()),
+    };
+    match built {
+        Ok(()) => OK,
+        Err(e) => {
+            *slot = AnyLive::None;
+            state().last_error = error_index(e);
+            ERR_CORE
+        }
     }
 }
 
@@ -156,7 +345,12 @@ pub extern "C" fn smolpbd_scene_create(id: u32, kind: u32) -> i32 {
     let Some(s) = scene(id) else { return ERR_SCENE };
     let Some(k) = scalar(kind) else { return ERR_SCALAR };
     let cur = current();
-    let status = replay_any(s, k, 0, cur);
+    cur.scene = None;
+    let status = match k {
+        ScalarKind::F32 => create::<f32>(s, AnyLive::F32, cur),
+        ScalarKind::Q16_16 => create::<Q16>(s, AnyLive::Q16, cur),
+        ScalarKind::Q32_32 => create::<Q32>(s, AnyLive::Q32, cur),
+    };
     if status == OK {
         cur.scene = Some((s, k));
     }
@@ -167,8 +361,43 @@ pub extern "C" fn smolpbd_scene_create(id: u32, kind: u32) -> i32 {
 pub extern "C" fn smolpbd_scene_step(n: u32) -> i32 {
     let cur = current();
     let Some((s, k)) = cur.scene else { return ERR_SCENE };
-    let Some(frame) = cur.frame.checked_add(n) else { return ERR_SCENE };
-    replay_any(s, k, frame, cur)
+    match live() {
+        AnyLive::F32(w) => step_live(w, n, cur),
+        AnyLive::Q16(w) => step_live(w, n, cur),
+        AnyLive::Q32(w) => step_live(w, n, cur),
+        AnyLive::None => {
+            let Some(frame) = cur.frame.checked_add(n) else { return ERR_SCENE };
+            match k {
+                ScalarKind::F32 => replay::<f32>(s, frame, cur),
+                ScalarKind::Q16_16 => replay::<Q16>(s, frame, cur),
+                ScalarKind::Q32_32 => replay::<Q32>(s, frame, cur),
+            }
+        }
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_scene_live() -> i32 {
+    match (current().scene, live()) {
+        (None, _) => -1,
+        (Some(_), AnyLive::None) => 0,
+        (Some(_), _) => 1,
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_body_count() -> u32 {
+    current().bodies as u32
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_bodies_ptr() -> u32 {
+    current().poses.as_ptr() as u32
+}
+
+#[no_mangle]
+pub extern "C" fn smolpbd_body_shapes_ptr() -> u32 {
+    current().shapes.as_ptr() as u32
 }
 
 #[no_mangle]
