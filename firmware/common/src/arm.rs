@@ -38,6 +38,8 @@ pub fn target(name: &'static str) -> BareMetal {
         sp: || cortex_m::register::msp::read() as usize,
         ticks: Some(systick_up),
         tick_mask: SYST_MAX,
+        // SysTick on the 25 MHz processor clock, 1 instruction per ns under -icount shift=0.
+        insns_per_tick: 40,
     }
 }
 

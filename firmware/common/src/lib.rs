@@ -20,6 +20,8 @@
 //!                                                 largest one frame took); frame 1 is left out (it
 //!                                                 includes building the world). Where measured.
 //! size <what> <scalar> <bytes>                    RAM of the world types (`size_of`), where printed
+//! budget <scene> <scalar> <frame1> <budget> <n>   `ci-prefix`: instructions frame 1 took alone, the
+//!                                                 budget per run, and the frames run (budget_frames)
 //! done <n_mismatch>                               last line: mismatches + errors; 0 = pass
 //! ```
 //!
@@ -33,10 +35,10 @@
 //!   type). `scalar-f32`, `scalar-q16`, `scalar-q32` pick the scalars (`all-scalars` = the three).
 //! - `chain-cloth` = `scene-chain` + `scene-cloth` + `scalar-f32`: the 48 KiB flash budget build
 //!   of the Cortex-M4F (built with `--no-default-features`).
-//! - `ci-prefix`: run each (scene, scalar) for `min(scene.frames(), ci_cap(scene, scalar))` frames,
-//!   so that each run costs at most ~[`CI_BUDGET`] emulated instructions on the slowest bare-metal
-//!   target (the CI build). A cut run prints `result ... prefix`; the matrix compares its hashes
-//!   as a prefix of the x86_64 sequence.
+//! - `ci-prefix`: run each (scene, scalar) for as many frames as fit [`CI_BUDGET`] emulated
+//!   instructions on this target, from frame 1's measured cost ([`budget_frames`]; the CI
+//!   build). A cut run prints `result ... prefix`; the matrix compares its hashes as a prefix of
+//!   the x86_64 sequence.
 //! - `perturb-gravity`: the chain's gravity one ulp stronger (f32), so that
 //!   `scripts/target-matrix.sh --self-test` can check that the matrix catches a changed build.
 //!
@@ -63,43 +65,37 @@ pub fn prints_hash(frame: u32, frames: u32) -> bool {
     frame == 1 || frame == 10 || frame.is_multiple_of(HASH_EVERY) || frame == frames
 }
 
-/// Emulated instructions a `ci-prefix` run of one (scene, scalar) may cost, roughly, on the
-/// slowest bare-metal target (see [`ci_cap`]).
+/// Emulated instructions a `ci-prefix` run of one (scene, scalar) may cost (see
+/// [`budget_frames`]).
 pub const CI_BUDGET: u64 = 50_000_000;
 
-/// The frame cap of the `ci-prefix` build: 1, 10 or a multiple of [`HASH_EVERY`] (frames the
-/// full x86_64 run prints a hash for, so the cut run's last hash is compared too), the largest
-/// such that the run stays within ~[`CI_BUDGET`] instructions on the slowest of the Cortex-M4F,
-/// Cortex-M0 and RV32 targets, from the matrix's `instructions per frame` table (max over the
-/// three targets; measured on the full runs). Frame 1 always runs, even when one frame costs
-/// more than the budget (it includes building the world).
+/// The `ci-prefix` rule, an instruction budget per (scene, scalar) and target: the firmware
+/// first runs frame 1 alone and counts its instructions (`frame1`, which includes building the
+/// world, so it overstates a typical frame), then runs the scene for the largest `N` among
+/// frames 1, 10, 60, 120, ... (frames the full x86_64 run prints a hash for, so the cut run's
+/// last hash is compared too) and `frames` itself such that `N * frame1 <= CI_BUDGET`. Frame 1
+/// always runs, however much it costs. A scene whose frames all fit runs in full (and is
+/// compared with its golden). New scenes need no table: their cost is measured.
 #[must_use]
-pub fn ci_cap(scene: Scene, scalar: ScalarKind) -> u32 {
-    let caps: [u32; 3] = match scene.name() {
-        // instructions per frame, max over M4F / M0 / RV32 (f32, Q16.16, Q32.32), measured with
-        // `scripts/target-matrix.sh --ci-prefix`: chain 2.3 M / 1.0 M / 8.4 M (M0)
-        "chain" => [10, 10, 1],
-        // cradle 1.7 M / 0.82 M (M0) / Q32.32 probed at 10 frames
-        "cradle" => [10, 60, 10],
-        // cloth, pour, soft_block: one frame costs more than the budget on the soft-float targets
-        // (soft_block f32 67 M on the M0; cloth 21 M / 65 M / 400 M already on the M4F)
-        _ => [1, 1, 1],
-    };
-    match scalar {
-        ScalarKind::F32 => caps[0],
-        ScalarKind::Q16_16 => caps[1],
-        ScalarKind::Q32_32 => caps[2],
+pub fn budget_frames(frames: u32, frame1: u64) -> u32 {
+    let fits = |n: u32| u64::from(n).saturating_mul(frame1) <= CI_BUDGET;
+    if fits(frames) {
+        return frames;
     }
+    let mut best = 1;
+    let mut n = 10;
+    while n < frames && fits(n) {
+        best = n;
+        n = if n == 10 { HASH_EVERY } else { n + HASH_EVERY };
+    }
+    best
 }
 
-/// Frames `scene` runs with `scalar` in this build: `scene.frames()`, or the `ci-prefix` cap.
+/// Frames `scene` runs in this build before any run-time cap: `scene.frames()` (the
+/// `ci-prefix` cut is decided per run from the measured cost, [`budget_frames`]).
 #[must_use]
-pub fn frames_of(scene: Scene, scalar: ScalarKind) -> u32 {
-    if cfg!(feature = "ci-prefix") {
-        scene.frames().min(ci_cap(scene, scalar))
-    } else {
-        scene.frames()
-    }
+pub fn frames_of(scene: Scene, _scalar: ScalarKind) -> u32 {
+    scene.frames()
 }
 
 /// The scalars the matrix covers, in output order.
@@ -169,17 +165,17 @@ pub enum Fit {
 /// Update from the matrix's `stack` lines when scenes change.
 pub const STACK_NEED: &[(&str, u32)] = &[
     ("chain", 32_388),
-    // measured on the `ci-prefix` runs (cloth, pour, soft_block 1 frame; cradle 10-60 frames)
-    ("cloth", 865_784),
-    ("pour", 384_764),
-    ("soft_block", 114_088),
-    ("cradle", 8_328),
-    // rigid scenes, measured on the Cortex-M4F `ci-prefix` runs (1 frame; Q32.32, the largest)
-    ("spin", 4_440),
-    ("capsule_chain", 19_968),
-    ("door", 7_488),
-    ("drop", 11_024),
-    ("cloth_bar", 56_168),
+    // measured on the `ci-prefix` runs, max over M4F / M0 / RV32 (cloth, soft_block 1 frame)
+    ("cloth", 866_056),
+    ("pour", 384_980),
+    ("soft_block", 114_368),
+    ("cradle", 8_624),
+    // rigid scenes, the same way (Q32.32, the largest)
+    ("spin", 4_848),
+    ("capsule_chain", 20_656),
+    ("door", 8_024),
+    ("drop", 11_640),
+    ("cloth_bar", 56_704),
 ];
 
 /// The measured stack need of `scene` (see [`STACK_NEED`]).
@@ -196,6 +192,11 @@ pub trait Target {
     fn fits(&mut self, _scene: Scene, _scalar: ScalarKind) -> Fit {
         Fit::Run
     }
+    /// A frame cap for this run, chosen at run time (the host runner's `--prefix N`): the run
+    /// stops after `min(frames, cap)` frames and prints `result ... prefix`. Default: none.
+    fn frame_cap(&mut self, _scene: Scene, _scalar: ScalarKind) -> Option<u32> {
+        None
+    }
     /// Called just before a run (e.g. to paint the stack).
     fn before_run(&mut self) {}
     /// Called just after a run: the stack high-water mark in bytes, if the target measures it,
@@ -211,6 +212,11 @@ pub trait Target {
     /// The clock's counter mask (its width): a frame's ticks are `(now - before) & mask`.
     fn tick_mask(&self) -> u32 {
         u32::MAX
+    }
+    /// Emulated instructions per clock tick (40 for SysTick at 25 MHz under `-icount shift=0`,
+    /// 1 for `minstret`): the `ci-prefix` budget counts instructions.
+    fn insns_per_tick(&self) -> u32 {
+        1
     }
 }
 
@@ -424,7 +430,21 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
             return 0;
         }
     }
-    let frames = frames_of(scene, scalar);
+    let mut frames = frames_of(scene, scalar).min(target.frame_cap(scene, scalar).unwrap_or(u32::MAX));
+    if cfg!(feature = "ci-prefix") {
+        // The instruction budget (budget_frames): frame 1 alone first, counted. A target with no
+        // clock runs frame 1 only.
+        let mask = target.tick_mask();
+        let before = target.ticks();
+        let _ = run_scalar(scene, scalar, 1, &mut |_, _| {});
+        let cost = match (before, target.ticks()) {
+            (Some(b), Some(a)) => Some(u64::from(a.wrapping_sub(b) & mask) * u64::from(target.insns_per_tick())),
+            _ => None,
+        };
+        let n = cost.map_or(1, |c| budget_frames(frames, c));
+        let _ = writeln!(out, "budget {sn} {kn} {} {} {n}", cost.unwrap_or(0), CI_BUDGET);
+        frames = frames.min(n);
+    }
     let cut = frames < scene.frames();
     target.before_run();
     let mask = target.tick_mask();
@@ -711,6 +731,8 @@ pub struct BareMetal {
     pub ticks: Option<fn() -> u32>,
     /// Its counter mask.
     pub tick_mask: u32,
+    /// Emulated instructions per tick of that clock.
+    pub insns_per_tick: u32,
 }
 
 impl Target for BareMetal {
@@ -738,5 +760,36 @@ impl Target for BareMetal {
     }
     fn tick_mask(&self) -> u32 {
         self.tick_mask
+    }
+    fn insns_per_tick(&self) -> u32 {
+        self.insns_per_tick
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{budget_frames, CI_BUDGET};
+
+    /// (frames, frame-1 instructions, frames to run): the largest checkpoint (1, 10, 60k) or the
+    /// whole run within CI_BUDGET at that cost; frame 1 always runs.
+    #[test]
+    fn budget_frames_takes_the_largest_checkpoint_within_the_budget() {
+        let m = 1_000_000u64;
+        let table: &[(u32, u64, u32)] = &[
+            (300, 0, 300),                   // free: the whole run
+            (300, CI_BUDGET / 300, 300),     // exactly the budget for all frames: whole run
+            (300, CI_BUDGET / 300 + 1, 240), // one instruction more: the last checkpoint below
+            (300, m / 10, 300),              // 30 M for all 300 frames
+            (300, m, 10),                    // 60 M for 60 frames > 50 M: 10 frames
+            (300, 5 * m, 10),                // exactly 50 M for 10 frames
+            (300, 5 * m + 1, 1),
+            (300, 400 * m, 1), // over the budget: frame 1 still runs
+            (5, 20 * m, 1),    // a short scene: all 5 would cost 100 M
+            (5, m, 5),
+            (600, m / 2, 60), // 60 frames = 30 M, 120 = 60 M
+        ];
+        for &(frames, cost, want) in table {
+            assert_eq!(budget_frames(frames, cost), want, "frames {frames}, frame-1 cost {cost}");
+        }
     }
 }

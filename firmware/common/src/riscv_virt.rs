@@ -52,7 +52,14 @@ pub fn target(name: &'static str) -> BareMetal {
     }
     // Only the addresses of the linker symbols are taken, never their contents.
     let (top, bottom) = (&raw const _stack_start as usize, &raw const __estack as usize);
-    BareMetal { name, stack: stack::Region { bottom, top }, sp, ticks: Some(instret), tick_mask: u32::MAX }
+    BareMetal {
+        name,
+        stack: stack::Region { bottom, top },
+        sp,
+        ticks: Some(instret),
+        tick_mask: u32::MAX,
+        insns_per_tick: 1,
+    }
 }
 
 /// The retired-instruction counter (low 32 bits of `minstret`). QEMU counts it exactly only

@@ -2,16 +2,22 @@
 //! runs it natively (x86_64, the reference column) and cross-built for aarch64 under
 //! `qemu-aarch64`. Exit status 0 if every golden hash matched, 1 otherwise.
 //!
-//! `smolpbd-fw-host [TARGET_NAME]` (default: the build's architecture, e.g. `x86_64`).
+//! `smolpbd-fw-host [TARGET_NAME] [--prefix N]` (default name: the build's architecture, e.g.
+//! `x86_64`). `--prefix N` cuts every (scene, scalar) to its first `min(frames, N)` frames and
+//! prints `result ... prefix` (the matrix's `--dev-prefix`: the debug build is ~14x slower).
 
+use core::fmt::Write as _;
 use std::io::Write as _;
 
-/// Name-only target: no stack painting on a hosted OS (the OS has guard pages).
-struct Host(&'static str);
+/// Name and optional frame cap: no stack painting on a hosted OS (the OS has guard pages).
+struct Host(&'static str, Option<u32>);
 
 impl smolpbd_targets::Target for Host {
     fn name(&self) -> &'static str {
         self.0
+    }
+    fn frame_cap(&mut self, _: smolpbd_targets::Scene, _: smolpbd_targets::ScalarKind) -> Option<u32> {
+        self.1
     }
 }
 
@@ -25,7 +31,18 @@ impl core::fmt::Write for Stdout<'_> {
 }
 
 fn main() {
-    let name: &'static str = match std::env::args().nth(1) {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut cap = None;
+    if let Some(i) = args.iter().position(|a| a == "--prefix") {
+        let n = args.get(i + 1).and_then(|n| n.parse::<u32>().ok());
+        let Some(n) = n.filter(|&n| n >= 1) else {
+            eprintln!("smolpbd-fw-host: --prefix needs a frame count >= 1");
+            std::process::exit(2);
+        };
+        cap = Some(n);
+        args.drain(i..i + 2);
+    }
+    let name: &'static str = match args.into_iter().next() {
         Some(n) => Box::leak(n.into_boxed_str()),
         None => std::env::consts::ARCH,
     };
@@ -34,9 +51,12 @@ fn main() {
     let bad = std::thread::Builder::new()
         .stack_size(64 << 20)
         .spawn(move || {
-            let mut target = Host(name);
+            let mut target = Host(name, cap);
             let mut out = Stdout(std::io::stdout().lock());
             smolpbd_targets::begin(&target, &mut out);
+            if let Some(n) = cap {
+                let _ = writeln!(out, "info prefix {n} frames per run (--prefix)");
+            }
             smolpbd_targets::print_sizes(&mut out);
             smolpbd_targets::print_world_sizes(&mut out);
             smolpbd_targets::run_all(&mut target, &mut out)
