@@ -191,8 +191,10 @@ fn open_findings_still_fail_until_fixed() {
 // bounds or speed clamp, so a body added (or restored) at f32::MAX moving at
 // f32::MAX overflows to ∞ − ∞ = NaN in one step
 // (body_at_f32_max_moving_at_f32_max_becomes_nan, restored_body_steps_to_nan),
-// and in Q32.32 a capsule body in one seeded program ends a step with
-// |q|² ≈ 10⁹ (q32_body_orientation_not_unit_after_a_step, not minimised).
+// and in Q32.32 a 3.5 µg capsule body inside a static sphere collider of
+// radius Q32::MAX (2³¹ m) ends one step with |q|² ≈ 2³⁰: the body contact
+// saturates and the normalisation cannot recover
+// (q32_light_capsule_in_a_max_radius_sphere_collider_gets_non_unit_orientation).
 // Until src/body/ clamps (or rejects) such state, seeded random body
 // programs find these within the first inputs, so these two run by hand only.
 #[test]

@@ -768,7 +768,14 @@ pub fn world_ops_in<
                 eprintln!("  {h:?} x={x:?} v={:?} w={:?}", w.velocity(h), w.inv_mass(h));
             }
             for (h, x, q, shape) in w.bodies() {
-                eprintln!("  {h:?} x={x:?} q={q:?} v={:?} {shape:?}", w.body_velocity(h));
+                let (v, om, ii) = (w.body_velocity(h), w.body_angular_velocity(h), w.body_inv_inertia(h));
+                eprintln!(
+                    "  {h:?} x={x:?} q={q:?} v={v:?} omega={om:?} inv_inertia={ii:?} m⁻¹={:?} {shape:?}",
+                    w.body_inv_mass(h)
+                );
+            }
+            for (h, c) in w.colliders() {
+                eprintln!("  {h:?} {c:?}");
             }
         }
         check_world(&w, false);
