@@ -198,7 +198,7 @@ groups = [(g.split('=')[0], g.split('=')[1].split(',')) for g in spec.split(';')
 BARE = ('cortex-m4f', 'cortex-m4f-cc', 'cortex-m0', 'riscv32')
 # Columns that run a subset of the (scene, scalar) pairs by design: the rest print '-'.
 SUBSET = {'cortex-m4f-cc': lambda k: k[0] in ('chain', 'cloth') and k[1] == 'f32'}
-# perf lines: clock ticks -> instructions. Cortex-M: SysTick on the mps2 boards' 25 MHz clock
+# perf lines: clock ticks -> instructions. Cortex-M: CMSDK timer 0 on the mps2 boards' 25 MHz clock
 # under `-icount shift=0` (1 instruction = 1 ns of virtual time, 1 tick = 40 ns). RISC-V: minstret.
 INSN_PER_TICK = {'cortex-m4f': 40, 'cortex-m4f-cc': 40, 'cortex-m0': 40, 'riscv32': 1}
 
@@ -325,7 +325,7 @@ for p, cols in groups:
                 k = INSN_PER_TICK[c]
                 rows.append((key, c, s * k / (frames - 1), mx * k))
     if rows:
-        print('\ninstructions per frame (release; step + state_hash, frames 2..N; Cortex-M: SysTick at 25 MHz'
+        print('\ninstructions per frame (release; step + state_hash, frames 2..N; Cortex-M: timer 0 at 25 MHz'
               ' under qemu -icount shift=0, 40 instructions per tick; RISC-V: minstret)')
         print(f'{"scene":<12} {"scalar":<7} {"target":<14} {"mean":>12} {"max":>12}')
         for key, c, mean, mx in sorted(rows, key=lambda x: ([list(ref).index(x[0]) if x[0] in ref else 999], x[1])):

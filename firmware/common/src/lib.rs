@@ -204,7 +204,7 @@ pub trait Target {
     fn after_run(&mut self) -> Option<StackUse> {
         None
     }
-    /// A free-running clock (SysTick on Cortex-M, `instret` on RISC-V), read after each frame
+    /// A free-running clock (timer 0 on the mps2 boards, `minstret` on RISC-V), read after each frame
     /// for the `perf` line; it wraps at [`Target::tick_mask`]. `None`: not measured here.
     fn ticks(&mut self) -> Option<u32> {
         None
@@ -213,7 +213,7 @@ pub trait Target {
     fn tick_mask(&self) -> u32 {
         u32::MAX
     }
-    /// Emulated instructions per clock tick (40 for SysTick at 25 MHz under `-icount shift=0`,
+    /// Emulated instructions per clock tick (40 for the mps2 timer at 25 MHz under `-icount shift=0`,
     /// 1 for `minstret`): the `ci-prefix` budget counts instructions.
     fn insns_per_tick(&self) -> u32 {
         1
