@@ -5,13 +5,13 @@ use std::process::Command;
 
 #[test]
 fn every_scene_soaks_with_energy_bounded_finite_and_in_bounds() {
-    // Open findings in Q16.16 (each gains more than the bound): soft_block
-    // (2.8 M|g|L by frame 22: the block blows up), spin (8.1e-2 at frame 1),
-    // capsule_chain (5.4e-2 at frame 19) and cloth_bar (5.3e-2 at frame 4).
+    // Open findings in Q16.16 (each gains more than the bound): spin (8.1e-2
+    // at frame 1), capsule_chain (5.4e-2 at frame 19) and cloth_bar (5.3e-2
+    // at frame 4).
     // Q16 runs the other scenes; f32 and Q32 run every scene, particles and
     // rigid bodies (the soak's energy includes the bodies' linear,
     // rotational and potential parts).
-    let q16_open = ["soft_block", "spin", "capsule_chain", "cloth_bar"];
+    let q16_open = ["spin", "capsule_chain", "cloth_bar"];
     for scalar in ["f32", "q32", "q16"] {
         for scene in smolpbd::scenes::Scene::ALL {
             if scalar == "q16" && q16_open.contains(&scene.name()) {

@@ -4,12 +4,47 @@
 //! Gradients: `∇₁ = (x2 − x0) × (x3 − x0)/6`, `∇₂ = (x3 − x0) × (x1 − x0)/6`,
 //! `∇₃ = (x1 − x0) × (x2 − x0)/6`, `∇₀ = −(∇₁ + ∇₂ + ∇₃)`. The signed volume
 //! keeps an inverted tetrahedron's gradient pointing back to the rest sign.
+//!
+//! ## Scaled arithmetic (why, and why f32 does not notice)
+//! Volumes and gradients are cubes and squares of the edge: a 10 cm
+//! tetrahedron has `|∇V|² ≈ 3·10⁻⁶ m⁴`, which is 0.2 lsb in Q16.16, and
+//! `V ≈ 1.7·10⁻⁴ m³` is 11 lsb. Computed directly, `Σ wᵢ|∇ᵢV|²` rounded to
+//! 0–3 lsb and the correction `c / Σ wᵢ|∇ᵢV|²` came out several times too
+//! large, so the Q16 soft block gained energy and blew up at frame 22.
+//! The projection is invariant under scaling lengths by `σ` and inverse
+//! masses by `μ`: with `d' = σ d`, `C' = σ³ C`, `∇' = σ² ∇`, `w' = μ w`,
+//! `s' = k C'/Σ w'|∇'|² = s/(σ μ)` and `∇'(s' w') = σ ∇(s w)`. So the edges
+//! `xₖ − x₀` are multiplied by a power of two `σ` that brings their largest
+//! component into `[1, 2)`, the inverse masses by a power of two `μ` that
+//! brings the largest into `[1, 2)`, and the correction is multiplied by
+//! `1/σ` at the end. In fixed point every intermediate is then `O(1)`:
+//! full resolution and no saturation for any tetrahedron size the scalar
+//! can hold. In binary floating point a multiplication by a power of two
+//! is exact (no intermediate here is near the subnormal or overflow range),
+//! so f32 computes the very same bits as the unscaled formula, only with
+//! shifted exponents. `σ, μ ∈ [2⁻¹⁴, 2¹⁴]` (representable in Q16.16). The
+//! XPBD model keeps `σ = μ = 1` (its accumulated `λ` and `α/h²` are in
+//! unscaled units). The rest volume is computed the same way.
+//!
+//! ## The stored rest volume
+//! A fixed-point rest volume in m³ would be as coarse as the positions are
+//! fine: 11 lsb for a 10 cm corner tetrahedron in Q16.16, so every one of the
+//! soft block's tetrahedra came out 0.7 % larger than its edges allow, the
+//! volume and edge constraints fought every substep and the block gained
+//! internal energy in free fall (measured). So fixed point stores it in
+//! units of `(⅛ m)³` (`V · 2⁹`; 5592 lsb for that tetrahedron, ±10⁻⁴), and
+//! floats in m³ (`2⁰`, the bits f32 always stored). In Q16.16 that allows
+//! `|V| ∈ [2⁻²⁵, 64) m³` (edges of about 6 mm to 7 m) with a resolution of
+//! 2⁻²⁵ m³: 10⁻⁴ of a 10 cm tetrahedron, 1.4 % of a 2 cm one (measured in
+//! `tests/fixed_constraints.rs`); [`Volume::new`] refuses a rest shape
+//! outside it ([`Error::DegenerateRestShape`] below, [`Error::InvalidSize`]
+//! above: it would saturate). [`Volume::rest_volume`] converts to m³.
 
 use super::{Outcome, ReadCtx, Solve, SolveCtx, Stiffness};
 use crate::constants::min_denominator;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
-use crate::real::Real;
+use crate::real::{Real, ScalarKind};
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
 
@@ -21,10 +56,52 @@ pub struct Volume<R> {
     pub(crate) solve: Solve<R>,
 }
 
-/// Six times the signed volume.
+/// A power of two `σ ∈ [2⁻¹⁴, 2¹⁴]` and `1/σ` with `m σ ∈ [1, 2)` when that
+/// range allows (`m ≥ 0`; `m = 0` gives `σ = 2¹⁴`). Exact in every scalar.
 #[inline]
-fn six_volume<R: Real>(x: [Vec3<R>; 4]) -> R {
-    (x[1] - x[0]).cross(x[2] - x[0]).dot(x[3] - x[0])
+fn pow2_scale<R: Real>(m: R) -> (R, R) {
+    let (mut v, mut p, mut ip) = (m, R::ONE, R::ONE);
+    for _ in 0..14 {
+        if v >= R::ONE {
+            break;
+        }
+        v *= R::TWO;
+        p *= R::TWO;
+        ip *= R::HALF;
+    }
+    for _ in 0..14 {
+        if v < R::TWO {
+            break;
+        }
+        v *= R::HALF;
+        p *= R::HALF;
+        ip *= R::TWO;
+    }
+    (p, ip)
+}
+
+/// `(2^E, 2^−E)` with `E` the rest-volume unit's length exponent: the
+/// stored rest volume is `V · 2^(3E)` (module docs): `E = 3` for fixed
+/// point, `0` for floats.
+#[inline]
+fn rest_unit<R: Real>() -> (R, R) {
+    match R::KIND {
+        ScalarKind::Q16_16 | ScalarKind::Q32_32 => (R::from_int(8), R::from_ratio(1, 8)),
+        ScalarKind::F32 => (R::ONE, R::ONE),
+    }
+}
+
+/// The three edges `xₖ − x₀` scaled by `σ` (see the module docs), `σ` and
+/// `1/σ`.
+#[inline]
+fn scaled_edges<R: Real>(x: &[Vec3<R>; 4]) -> ([Vec3<R>; 3], R, R) {
+    let e = [x[1] - x[0], x[2] - x[0], x[3] - x[0]];
+    let mut m = R::ZERO;
+    for d in &e {
+        m = m.max(d.x.abs()).max(d.y.abs()).max(d.z.abs());
+    }
+    let (p, ip) = pow2_scale(m);
+    ([e[0] * p, e[1] * p, e[2] * p], p, ip)
 }
 
 impl<R: Real> Volume<R> {
@@ -36,9 +113,18 @@ impl<R: Real> Volume<R> {
                 }
             }
         }
-        let v = six_volume(rest) / R::from_int(6);
+        // `six / 6` in scaled units, then times `(2^E/σ)³` one factor at a
+        // time: exact in f32 (`E = 0`: the bits of `six / 6` in m³); exact in
+        // fixed point too unless the tetrahedron is over 1/4 m, and then each
+        // rounding is below 1 lsb of the stored unit.
+        let (d, _, ip) = scaled_edges(&rest);
+        let t = ip * rest_unit::<R>().0;
+        let v = d[0].cross(d[1]).dot(d[2]) / R::from_int(6) * t * t * t;
         if v.abs() <= min_denominator::<R>() {
             return Err(Error::DegenerateRestShape);
+        }
+        if v.abs() >= R::MAX {
+            return Err(Error::InvalidSize);
         }
         Ok(Self { idx, rest: v, solve: Solve::new(stiffness, passes)? })
     }
@@ -46,7 +132,10 @@ impl<R: Real> Volume<R> {
     /// `(x1 − x0) × (x2 − x0)`).
     #[must_use]
     pub fn rest_volume(&self) -> R {
-        self.rest
+        // `rest / 2^(3E)` (exact in f32; in fixed point rounded to 1 lsb of
+        // m³, coarser than what the solver uses).
+        let u = rest_unit::<R>().1;
+        self.rest * u * u * u
     }
 
     #[inline]
@@ -60,21 +149,37 @@ impl<R: Real> Volume<R> {
             return Outcome::Degenerate;
         }
         let x = [p[i[0]], p[i[1]], p[i[2]], p[i[3]]];
-        let sixth = R::from_ratio(1, 6);
-        let c = six_volume(x) * sixth - self.rest;
-        let g1 = (x[2] - x[0]).cross(x[3] - x[0]) * sixth;
-        let g2 = (x[3] - x[0]).cross(x[1] - x[0]) * sixth;
-        let g3 = (x[1] - x[0]).cross(x[2] - x[0]) * sixth;
-        let g0 = -(g1 + g2 + g3);
-        let g = [g0, g1, g2, g3];
-        let mut denom = R::ZERO;
         let mut w_sum = R::ZERO;
+        let mut w_max = R::ZERO;
         for k in 0..4 {
-            denom += w[i[k]] * g[k].length_squared();
             w_sum += w[i[k]];
+            w_max = w_max.max(w[i[k]]);
         }
         if w_sum == R::ZERO {
             return Outcome::Done; // all four immovable: nothing the solver may do
+        }
+        // Edges scaled by σ and inverse masses by μ (module docs); XPBD keeps
+        // σ = μ = 1 because its λ and α/h² are in unscaled units.
+        let ((d, sigma, ip), mu) = if matches!(self.solve.model, Stiffness::Pbd(_)) {
+            (scaled_edges(&x), pow2_scale(w_max).0)
+        } else {
+            (([x[1] - x[0], x[2] - x[0], x[3] - x[0]], R::ONE, R::ONE), R::ONE)
+        };
+        let sixth = R::from_ratio(1, 6);
+        // The rest volume in scaled units: `rest · (σ/2^E)³`, one factor at
+        // a time (exact, or saturating only for a tetrahedron collapsed far
+        // below its rest size, where a smaller push is the safe side).
+        let u = sigma * rest_unit::<R>().1;
+        let c = d[0].cross(d[1]).dot(d[2]) * sixth - self.rest * u * u * u;
+        let g1 = d[1].cross(d[2]) * sixth;
+        let g2 = d[2].cross(d[0]) * sixth;
+        let g3 = d[0].cross(d[1]) * sixth;
+        let g0 = -(g1 + g2 + g3);
+        let g = [g0, g1, g2, g3];
+        let ws = [w[i[0]] * mu, w[i[1]] * mu, w[i[2]] * mu, w[i[3]] * mu];
+        let mut denom = R::ZERO;
+        for k in 0..4 {
+            denom += ws[k] * g[k].length_squared();
         }
         // A tetrahedron collapsed to a point or a line has ∇V = 0 at every
         // corner (denom ~ 0): there is no direction to restore the volume
@@ -83,8 +188,14 @@ impl<R: Real> Volume<R> {
         let Some(s) = self.solve.multiplier(c, denom, ctx.inv_h2) else {
             return Outcome::Degenerate;
         };
+        // `1/σ` goes on the gradient, not on the product: in fixed point a
+        // shift by e bits rounds a tie (1 case in 2^e) toward +∞, and ~20
+        // corrections per particle and substep made that a −0.6 lsb drift
+        // of every particle per substep (the block fell 11 % faster than g,
+        // measured). A tie in `g·(1/σ)` only scales one gradient by
+        // 1 ± 2⁻¹⁷; the product with `s·w` then rounds without bias.
         for k in 0..4 {
-            p[i[k]] -= g[k] * (s * w[i[k]]);
+            p[i[k]] -= (g[k] * ip) * (s * ws[k]);
         }
         Outcome::Done
     }

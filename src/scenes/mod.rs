@@ -137,7 +137,9 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
     // order, 2× faster); the rigid scenes, Q16 and Q32 recorded for the first
     // time when the rigid scenes joined `Scene`, and re-recorded after the
     // body-contact static friction became a per-manifold criterion
-    // (f24d333, 89d38a6).
+    // (f24d333, 89d38a6). soft_block Q16/Q32 re-recorded when the volume
+    // constraint started computing in scaled units with a finer fixed-point
+    // rest volume (the Q16 block blew up; f32 bits unchanged).
     match (scene, scalar) {
         (Scene::Chain, ScalarKind::F32) => Some(0x7c65afc168a249e7),
         (Scene::Cloth, ScalarKind::F32) => Some(0x0834b713cae25463),
@@ -152,7 +154,7 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Chain, ScalarKind::Q16_16) => Some(0x5a006635f0cdabe0),
         (Scene::Cloth, ScalarKind::Q16_16) => Some(0x6ec118e53f618569),
         (Scene::Pour, ScalarKind::Q16_16) => Some(0x84eacea73c8af725),
-        (Scene::SoftBlock, ScalarKind::Q16_16) => Some(0xbb3c9d7593beac5f),
+        (Scene::SoftBlock, ScalarKind::Q16_16) => Some(0x424ed26b719cab09),
         (Scene::Cradle, ScalarKind::Q16_16) => Some(0xed1dd5ef84585b37),
         (Scene::Spin, ScalarKind::Q16_16) => Some(0x0fa787d7cda7032d),
         (Scene::CapsuleChain, ScalarKind::Q16_16) => Some(0xc8bbb9711b028d63),
@@ -162,7 +164,7 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Chain, ScalarKind::Q32_32) => Some(0x2929238d33d8a887),
         (Scene::Cloth, ScalarKind::Q32_32) => Some(0xcc220dbe0b2c3851),
         (Scene::Pour, ScalarKind::Q32_32) => Some(0x776b0e402c5904ae),
-        (Scene::SoftBlock, ScalarKind::Q32_32) => Some(0x50d66d8397ba0166),
+        (Scene::SoftBlock, ScalarKind::Q32_32) => Some(0xf912ce9c91b28d90),
         (Scene::Cradle, ScalarKind::Q32_32) => Some(0x93d62b0bb0f7eab3),
         (Scene::Spin, ScalarKind::Q32_32) => Some(0xa68060a0bf4bc5b9),
         (Scene::CapsuleChain, ScalarKind::Q32_32) => Some(0xb9874907810abf62),
