@@ -89,7 +89,7 @@ impl<
             }
             // 6. Velocity and position update.
             self.update_velocities(h, inv_h, &mut stats);
-            self.bodies.update_velocities(inv_h);
+            self.bodies.update_velocities(h, inv_h);
             // 7. Friction and restitution; joint motors and damping.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
             body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, h);

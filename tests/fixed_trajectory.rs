@@ -5,9 +5,9 @@
 //! frame, relative to the scene's size `L` (chain: 31 links × 0.1 m =
 //! 3.1 m; cloth: 31 × 5 cm = 1.55 m on a side).
 //!
-//! Why Q16 deviates at all: its substep `h = 1/480 s` is 136 lsb, 0.4 %
-//! short (src/fixed/mod.rs), so its clock runs 0.4 % slow; a pendulum of
-//! period ~2 s is then ~0.06 rad behind after 5 s, up to ~0.1 m at the free
+//! Why Q16 deviates at all: its substep `h = 1/480 s` is 137 lsb where
+//! 136.5 would be exact (src/fixed/mod.rs), so its clock runs 0.35 % ahead;
+//! a pendulum of period ~2 s is then ~0.05 rad ahead after 5 s, up to ~0.1 m at the free
 //! end of a 3 m chain. Q32's `h` is exact to 2.3·10⁻¹⁰ s, so it differs
 //! from f32 only by rounding (f32's own 10⁻⁷ relative), grown by the
 //! chain's sensitivity. The cloth is different: where its folds slide off
@@ -104,8 +104,8 @@ fn compare(scene: Scene, size: f64, tol: Tolerances) {
 
 #[test]
 fn chain_trajectory_in_fixed_point_tracks_f32_for_five_seconds() {
-    // Q16: the 0.4 % slow clock (module doc) puts the free end a few cm off
-    // (a 0.06 rad phase lag of a 3 m pendulum is ~0.1 L at most; measured
+    // Q16: the 0.35 % fast clock (module doc) puts the free end a few cm off
+    // (a 0.05 rad phase lead of a 3 m pendulum is ~0.1 L at most; measured
     // 0.026 L max, 0.006 L RMS). Q32: rounding only (measured 3e-5 L).
     let q32 = if cfg!(feature = "micromath") { (0.05, 0.015) } else { (3e-4, 5e-5) };
     compare(Scene::Chain, 3.1, [("Q16.16", 0.05, 0.015), ("Q32.32", q32.0, q32.1)]);
@@ -120,5 +120,6 @@ fn cloth_trajectory_in_fixed_point_tracks_f32_for_five_seconds() {
     // Q32's rounding-level differences do it (measured 0.12 L max during
     // the drape, 0.009 L RMS); Q16 0.149 L max, 0.048 L RMS. Bounds: 0.25 L
     // max for both; RMS 0.08 L (Q16) and 0.03 L (Q32).
+    let q32 = if cfg!(feature = "micromath") { (0.25, 0.08) } else { (0.25, 0.03) };
     compare(Scene::Cloth, 1.55, [("Q16.16", 0.25, 0.08), ("Q32.32", q32.0, q32.1)]);
 }

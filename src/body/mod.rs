@@ -410,7 +410,14 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// (`Δq` and `−Δq` give the same `ω`). For rotations of more than 120°
     /// in one substep (`|Δq_w| < 1/2`) we fall back to the notes' formula,
     /// which stays bounded.
-    pub(crate) fn update_velocities(&mut self, inv_h: R) {
+    ///
+    /// The integrator advances by `h/2` (`half_h`), so `ω` divides by that
+    /// same `h/2`, not by `h/2` rebuilt from `1/h`: in Q16.16 `h = 1/240 s`
+    /// is 273 lsb and `h/2` rounds to 137 lsb (0.37 % more than 273/2), and
+    /// `2/h` made a free spin gain 0.37 % of ω every substep (the spin scene
+    /// reached 70× its angular momentum in 10 s). In f32 `1/(h/2) = 2·(1/h)`
+    /// exactly, so nothing changes there.
+    pub(crate) fn update_velocities(&mut self, h: R, inv_h: R) {
         let pose = self.x.iter().zip(&self.x_prev).zip(self.q.iter().zip(&self.q_prev));
         let vel = self.v.iter_mut().zip(self.omega.iter_mut());
         for ((&flags, ((&x, &x_prev), (&q, &q_prev))), (v_i, omega_i)) in self.flags.iter().zip(pose).zip(vel) {
@@ -419,7 +426,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             }
             *v_i = (x - x_prev) * inv_h;
             let dq = q * q_prev.conjugate();
-            let two_inv_h = R::TWO * inv_h;
+            let two_inv_h = (h * R::HALF).recip();
             *omega_i = if dq.w.abs() >= R::HALF {
                 dq.xyz() * (two_inv_h / dq.w)
             } else if dq.w < R::ZERO {

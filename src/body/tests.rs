@@ -28,7 +28,7 @@ fn spin(b: &mut Bs, steps: usize, substeps: usize) {
     let h = 1.0 / 60.0 / substeps as f32;
     for _ in 0..steps * substeps {
         b.integrate(h, Vec3::ZERO, 1);
-        b.update_velocities(1.0 / h);
+        b.update_velocities(h, 1.0 / h);
     }
 }
 
@@ -59,7 +59,7 @@ fn quaternion_norm_stays_unit_over_1e5_steps() {
     let mut worst = 0.0f32;
     for _ in 0..100_000 {
         b.integrate(h, Vec3::ZERO, 1);
-        b.update_velocities(1.0 / h);
+        b.update_velocities(h, 1.0 / h);
         worst = worst.max((b.q[0].length() - 1.0).abs());
     }
     assert!(worst < 1e-6, "worst |q| - 1 = {worst}");

@@ -22,7 +22,7 @@ fn run_g(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: us
             j.reset_lambda();
             bad += j.project(bodies, &mut [], &[], 1.0 / (h * h));
         }
-        bodies.update_velocities(1.0 / h);
+        bodies.update_velocities(h, 1.0 / h);
         for j in joints.iter_mut() {
             j.velocity(bodies, h);
         }

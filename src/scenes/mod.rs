@@ -139,7 +139,10 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
     // body-contact static friction became a per-manifold criterion
     // (f24d333, 89d38a6). soft_block Q16/Q32 re-recorded when the volume
     // constraint started computing in scaled units with a finer fixed-point
-    // rest volume (the Q16 block blew up; f32 bits unchanged).
+    // rest volume (the Q16 block blew up; f32 bits unchanged). spin, door,
+    // drop and cloth_bar Q16/Q32 re-recorded when a body's ω started dividing
+    // by the integrator's own rounded h/2 (Q16's free spin gained 0.37 % of ω
+    // per substep; f32 bits unchanged).
     match (scene, scalar) {
         (Scene::Chain, ScalarKind::F32) => Some(0x7c65afc168a249e7),
         (Scene::Cloth, ScalarKind::F32) => Some(0x0834b713cae25463),
@@ -156,21 +159,21 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Pour, ScalarKind::Q16_16) => Some(0x84eacea73c8af725),
         (Scene::SoftBlock, ScalarKind::Q16_16) => Some(0x424ed26b719cab09),
         (Scene::Cradle, ScalarKind::Q16_16) => Some(0xed1dd5ef84585b37),
-        (Scene::Spin, ScalarKind::Q16_16) => Some(0x0fa787d7cda7032d),
+        (Scene::Spin, ScalarKind::Q16_16) => Some(0x50d567d7dce54571),
         (Scene::CapsuleChain, ScalarKind::Q16_16) => Some(0xc8bbb9711b028d63),
-        (Scene::Door, ScalarKind::Q16_16) => Some(0x437b2950604d68d8),
-        (Scene::Drop, ScalarKind::Q16_16) => Some(0x981f57ae2d42dbb7),
-        (Scene::ClothBar, ScalarKind::Q16_16) => Some(0xbf8ad59f1dcbdfef),
+        (Scene::Door, ScalarKind::Q16_16) => Some(0x65cac1ad36955be8),
+        (Scene::Drop, ScalarKind::Q16_16) => Some(0x00d139a366291223),
+        (Scene::ClothBar, ScalarKind::Q16_16) => Some(0x8f6d7faff1551bf5),
         (Scene::Chain, ScalarKind::Q32_32) => Some(0x2929238d33d8a887),
         (Scene::Cloth, ScalarKind::Q32_32) => Some(0xcc220dbe0b2c3851),
         (Scene::Pour, ScalarKind::Q32_32) => Some(0x776b0e402c5904ae),
         (Scene::SoftBlock, ScalarKind::Q32_32) => Some(0xf912ce9c91b28d90),
         (Scene::Cradle, ScalarKind::Q32_32) => Some(0x93d62b0bb0f7eab3),
-        (Scene::Spin, ScalarKind::Q32_32) => Some(0xa68060a0bf4bc5b9),
+        (Scene::Spin, ScalarKind::Q32_32) => Some(0x63ca4f717e39092d),
         (Scene::CapsuleChain, ScalarKind::Q32_32) => Some(0xb9874907810abf62),
-        (Scene::Door, ScalarKind::Q32_32) => Some(0x9a7bd2206ef4082d),
-        (Scene::Drop, ScalarKind::Q32_32) => Some(0x5c9aa8c8a1199637),
-        (Scene::ClothBar, ScalarKind::Q32_32) => Some(0x44970619c746facb),
+        (Scene::Door, ScalarKind::Q32_32) => Some(0xef6b384a6c5b1ea9),
+        (Scene::Drop, ScalarKind::Q32_32) => Some(0x3ed0bd23c0ae1bbd),
+        (Scene::ClothBar, ScalarKind::Q32_32) => Some(0xf5d1e6977bb5d69e),
     }
 }
 
