@@ -17,10 +17,15 @@
 //! plain integer operators on values:
 //! - `+ −` are the `fixed` crate's `saturating_add` / `saturating_sub`;
 //! - `× ÷` are computed exactly on the raw bits in the double-width integer
-//!   (`i64` / `i128`), rounded to nearest and saturated to `[MIN, MAX]`. Not
-//!   the `fixed` crate's `saturating_mul` / `saturating_div`: those round
-//!   toward −∞ / toward zero, and the −½ lsb bias of every product made the
-//!   5 s Q16 chain *gain* 17 J (measured; it loses 0.9 J now, like f32);
+//!   (`i64` / `i128`), rounded to nearest and saturated to `[MIN, MAX]`:
+//!   `×` adds ½ lsb before the arithmetic shift, so its ties go toward +∞;
+//!   `÷` rounds ties away from zero. Not the `fixed` crate's
+//!   `saturating_mul` / `saturating_div`: those round toward −∞ / toward
+//!   zero, and the −½ lsb bias of every product made the 5 s Q16 chain
+//!   *gain* 17 J (measured; it loses 0.9 J now, like f32). Ties are rare in
+//!   a general product (1 in 2¹⁶) but every product by a power of two below
+//!   1 has them, so solver code does not multiply accumulated quantities by
+//!   `½ⁿ` (see `src/constraint/volume.rs`);
 //! - `x / 0` is `MAX` for `x > 0`, `−MAX` for `x < 0` and `0` for `0 / 0`;
 //!   `recip(0)` is `MAX`;
 //! - unary `−` and `abs` saturate (`−MIN = MAX`);
@@ -30,11 +35,12 @@
 //!   (Q32) before the integer square root, so `|v|` of a 1000 m Q16 vector is
 //!   exact to 1 lsb even though `v.length_squared()` saturates above ~181 m;
 //! - [`Real::from_ratio`] rounds to nearest (half away from zero) in integer
-//!   arithmetic; [`Real::from_int`] saturates;
+//!   arithmetic, and `den = 0` gives 0; [`Real::from_int`] saturates;
 //! - [`Real::sin_cos`] is integer-only (range reduction by a wide multiply
 //!   with `1/2π`, Taylor series in Q2.62), within 1 lsb;
-//! - [`Real::from_f64`] / [`Real::to_f64`] exist for host set-up and
-//!   rendering only; the solver never converts through floats.
+//! - [`Real::from_f64`] (nearest, ties to even, saturating; NaN/inf give 0)
+//!   / [`Real::to_f64`] exist for host set-up and rendering only; the solver
+//!   never converts through floats.
 //!
 //! ## Which scenes are safe
 //! The solver computes lengths through [`Real::length3`], so positions may
@@ -43,10 +49,17 @@
 //! - particle spacing and rest lengths should be ≥ ~0.05 m (≥ 3000 lsb), so a
 //!   1 lsb rounding is < 0.03 % of a link; the canonical scenes (0.1 m links,
 //!   0.1 kg particles, 60 Hz × 8 substeps) keep their links within ~10⁻³ m;
-//! - the substep `h = dt/substeps` is only ~136 lsb at 60 Hz × 8, so `h` is
-//!   off by up to 0.4 % (time runs at a slightly different rate than in f32),
-//!   and `1/h²` (XPBD compliance) does not fit: use PBD stiffness with Q16,
-//!   or Q32;
+//! - the substep `h = dt/substeps` is only 137 lsb at 60 Hz × 8 (1/480 s is
+//!   136.5 lsb), 0.35 % long, so Q16 time runs 0.35 % ahead of f32's (the
+//!   chain's free end is 8 cm from f32's after 5 s, tests/fixed_trajectory.rs);
+//!   `h/2` rounds again, so code that integrates with `h/2` must also
+//!   differentiate with it (src/body/mod.rs); and `1/h²` (XPBD compliance)
+//!   does not fit: use PBD stiffness with Q16, or Q32;
+//! - volumes and squared gradients are cubes and fourth powers of lengths
+//!   (a 10 cm tetrahedron's `|∇V|²` is 0.2 lsb): the volume constraint works
+//!   in power-of-two scaled units and stores its rest volume in `(⅛ m)³`,
+//!   which holds tetrahedra of ~6 mm to 7 m edges in Q16 (resolution 10⁻⁴ of
+//!   a 10 cm one, 1.4 % of a 2 cm one; a larger rest volume is refused);
 //! - masses and inverse masses within `[1/300, 300]` keep `w` accurate to ~1 %;
 //! - `v.length_squared()` saturates above ~181 m/s; the step compares
 //!   speeds through `length()` so the speed clamp still works.
