@@ -1,12 +1,25 @@
 //! Cost of the scalars: sqrt, mul, div, `length3` per scalar on 1024 values,
-//! and one frame of the canonical chain in f32, Q16.16 and Q32.32.
+//! one frame of the canonical chain in f32, Q16.16 and Q32.32, and every
+//! canonical scene in every scalar.
 //!
 //! `cargo bench --bench scalar -- --warm-up-time 1 --measurement-time 2`
 //! (add `--features micromath` for the `sqrt/f32_micromath` row; with the
-//! feature, `sqrt/f32_real` and the f32 chain use it too).
+//! feature, `sqrt/f32_real` and the f32 chain use it too). One scalar's
+//! scenes: `... -- 'scene_frame/.*/q16' --warm-up-time 1 --measurement-time 2`.
+//!
+//! * `scene_frame/<scene>/<scalar>`: one full canonical run
+//!   (`scenes::run_view`: build, `scene.frames()` frames, the final hash)
+//!   per iteration, flat sampling, 10 samples; throughput is in frames, so
+//!   criterion's time per element is the mean time per frame over the run
+//!   (the build is < 1 % of a run: `--profile-build` below).
+//! * `--profile <scene> <scalar> [frames]` runs that canonical run (or its
+//!   first `frames` frames) once inside
+//!   `profiled_run` and `--profile-build <scene> <scalar>` only builds the
+//!   world inside `profiled_build`, for callgrind's `--toggle-collect`
+//!   (`scripts/callgrind-scenes.sh` prints instructions per frame from them).
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use smolpbd::scenes::build_chain;
+use criterion::{criterion_group, Criterion, SamplingMode, Throughput};
+use smolpbd::scenes::{self, build_chain, Scene, SceneVisitor};
 use smolpbd::{Real, Q16, Q32};
 use std::hint::black_box;
 
@@ -60,5 +73,90 @@ fn chain_frame(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, scalars, chain_frame);
-criterion_main!(benches);
+/// One canonical run of `scene` (its first `frames` frames), the final hash.
+fn canonical_run<R: Real>(scene: Scene, frames: u32) -> u64 {
+    scenes::run_view::<R>(scene, frames, &mut |_, _| {}).unwrap()
+}
+
+fn scene_frames(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scene_frame");
+    g.sample_size(10).sampling_mode(SamplingMode::Flat);
+    for &scene in Scene::ALL {
+        g.throughput(Throughput::Elements(u64::from(scene.frames())));
+        g.bench_function(format!("{}/f32", scene.name()), |b| {
+            b.iter(|| canonical_run::<f32>(black_box(scene), scene.frames()))
+        });
+        g.bench_function(format!("{}/q16", scene.name()), |b| {
+            b.iter(|| canonical_run::<Q16>(black_box(scene), scene.frames()))
+        });
+        g.bench_function(format!("{}/q32", scene.name()), |b| {
+            b.iter(|| canonical_run::<Q32>(black_box(scene), scene.frames()))
+        });
+    }
+    g.finish();
+}
+
+/// The canonical run; the only function callgrind collects in
+/// (`--toggle-collect=*profiled_run*`).
+#[inline(never)]
+fn profiled_run<R: Real>(scene: Scene, frames: u32) -> u64 {
+    canonical_run::<R>(scene, frames)
+}
+
+/// A visitor that only looks at the built world.
+struct Built;
+impl<R: Real> SceneVisitor<R> for Built {
+    type Output = u64;
+    fn visit<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    >(
+        self,
+        world: &mut smolpbd::World<R, P, C, K, S, B, J, BK>,
+    ) -> u64 {
+        world.state_hash()
+    }
+}
+
+/// Building the scene's world (and one state hash, as the run ends with);
+/// subtracted from [`profiled_run`] by the callgrind script.
+#[inline(never)]
+fn profiled_build<R: Real>(scene: Scene) -> u64 {
+    scenes::visit::<R, _>(scene, Built).unwrap()
+}
+
+fn profile(scene: &str, scalar: &str, frames: Option<u32>, build_only: bool) {
+    let scene = *Scene::ALL.iter().find(|s| s.name() == scene).unwrap_or_else(|| panic!("unknown scene {scene}"));
+    let frames = frames.unwrap_or(scene.frames()).min(scene.frames());
+    let h = match (scalar, build_only) {
+        ("f32", false) => profiled_run::<f32>(scene, frames),
+        ("q16", false) => profiled_run::<Q16>(scene, frames),
+        ("q32", false) => profiled_run::<Q32>(scene, frames),
+        ("f32", true) => profiled_build::<f32>(scene),
+        ("q16", true) => profiled_build::<Q16>(scene),
+        ("q32", true) => profiled_build::<Q32>(scene),
+        _ => panic!("unknown scalar {scalar} (f32, q16, q32)"),
+    };
+    println!("{} {scalar}: {frames} frames, hash {h:#018x}", scene.name());
+}
+
+criterion_group!(benches, scalars, chain_frame, scene_frames);
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--profile" || a == "--profile-build") {
+        let usage = "--profile|--profile-build <scene> <f32|q16|q32> [frames]";
+        let scene = args.get(i + 1).expect(usage);
+        let scalar = args.get(i + 2).expect(usage);
+        let frames = args.get(i + 3).map(|f| f.parse().expect(usage));
+        profile(scene, scalar, frames, args[i] == "--profile-build");
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
