@@ -5,9 +5,9 @@ use std::process::Command;
 
 #[test]
 fn every_scene_soaks_with_energy_bounded_finite_and_in_bounds() {
-    // Open findings in Q16.16 (each gains more than the bound): spin (8.1e-2
-    // at frame 1), capsule_chain (5.4e-2 at frame 19) and cloth_bar (5.3e-2
-    // at frame 4).
+    // Open findings in Q16.16 (each gains more than the bound): spin (5.7e-2
+    // at frame 88), capsule_chain (5.4e-2 at frame 19) and cloth_bar (5.6e-2
+    // at frame 22).
     // Q16 runs the other scenes; f32 and Q32 run every scene, particles and
     // rigid bodies (the soak's energy includes the bodies' linear,
     // rotational and potential parts).
