@@ -40,6 +40,13 @@ pub struct WorldConfig<R> {
     /// Positions are clamped to the cube `[-b, b]³`, m, `> 0`. Default `10000`
     /// (well inside Q16.16's ±32768).
     pub bounds: R,
+    /// The fastest a contact pushes apart a pair that already overlapped at
+    /// the start of a substep, m/s, `> 0`. Default `3` (Box2D v3's
+    /// `contactPushMaxVelocity`). A body placed deep inside another (or
+    /// pushed there by a joint or a kinematic body) comes out at this speed
+    /// over several substeps instead of in one substep at `depth / h`, which
+    /// would fling it away. New contacts are not limited.
+    pub contact_push_speed: R,
 }
 
 impl<R: Real> Default for WorldConfig<R> {
@@ -56,6 +63,7 @@ impl<R: Real> Default for WorldConfig<R> {
             particle_collisions: true,
             max_speed: R::from_int(1000),
             bounds: R::from_int(10_000),
+            contact_push_speed: R::from_int(3),
         }
     }
 }
@@ -70,7 +78,8 @@ impl<R: Real> WorldConfig<R> {
             && self.dynamic_friction.is_finite()
             && self.restitution.is_finite()
             && self.max_speed.is_finite()
-            && self.bounds.is_finite();
+            && self.bounds.is_finite()
+            && self.contact_push_speed.is_finite();
         if !finite {
             return Err(Error::NonFinite);
         }
@@ -84,7 +93,8 @@ impl<R: Real> WorldConfig<R> {
             && self.restitution >= R::ZERO
             && self.restitution <= R::ONE
             && self.max_speed > R::ZERO
-            && self.bounds > R::ZERO;
+            && self.bounds > R::ZERO
+            && self.contact_push_speed > R::ZERO;
         if ok {
             Ok(())
         } else {
@@ -103,9 +113,10 @@ impl<R: Real> WorldConfig<R> {
         s.put_u8(self.particle_collisions as u8);
         s.put_real(self.max_speed);
         s.put_real(self.bounds);
+        s.put_real(self.contact_push_speed);
     }
     /// Bytes [`WorldConfig::write_state`] writes (keep in sync with it).
-    pub(crate) const STATE_BYTES: usize = 10 * R::BYTES + 9;
+    pub(crate) const STATE_BYTES: usize = 11 * R::BYTES + 9;
     /// Reads what [`WorldConfig::write_state`] wrote; the config must pass
     /// [`WorldConfig::validate`].
     pub(crate) fn read_state(r: &mut crate::state::StateReader<'_>) -> core::result::Result<Self, RestoreError> {
@@ -121,6 +132,7 @@ impl<R: Real> WorldConfig<R> {
             particle_collisions: r.get_bool()?,
             max_speed: r.get_real()?,
             bounds: r.get_real()?,
+            contact_push_speed: r.get_real()?,
         };
         c.validate().map_err(RestoreError::Invalid)?;
         Ok(c)
@@ -158,6 +170,7 @@ mod tests {
             WorldConfig { damping: 1.5, ..c },
             WorldConfig { restitution: -0.1, ..c },
             WorldConfig { max_speed: 0.0, ..c },
+            WorldConfig { contact_push_speed: 0.0, ..c },
         ];
         for b in bad {
             assert_eq!(b.validate(), Err(Error::InvalidConfig), "{b:?}");

@@ -400,8 +400,8 @@ impl<R: Real> Input<R> {
     /// with limits and an angle motor between two bodies (tag, kind tag,
     /// limits flag, motor and stiffness tags, two side flags, two handles of
     /// 8 bytes: 24 bytes; 2 limits, 2 motor reals, 14 of frames, 1 of
-    /// stiffness, 2 of damping: 21 reals). An `AddBody` takes at most
-    /// `2 + 20` reals' worth, less for every scalar.
+    /// stiffness, 2 of damping: 21 reals). An `AddBody` (with a material)
+    /// takes at most `3 + 23` reals' worth, less for every scalar.
     pub const MAX_ENCODED_BYTES: usize = 24 + 21 * R::BYTES;
 
     fn write<S: StateSink>(&self, s: &mut S) {
@@ -478,6 +478,12 @@ impl<R: Real> Input<R> {
                         s.put_real(radius);
                         s.put_real(half_height);
                     }
+                }
+                // Material: presence mask, then the coefficients present.
+                let m = [d.material.static_friction, d.material.dynamic_friction, d.material.restitution];
+                s.put_u8(m.iter().enumerate().fold(0u8, |a, (k, v)| a | (u8::from(v.is_some()) << k)));
+                for v in m.into_iter().flatten() {
+                    s.put_real(v);
                 }
             }
             Input::RemoveBody(h) => {
@@ -593,6 +599,19 @@ impl<R: Real> Input<R> {
                     inv_mass,
                     inv_inertia,
                     shape,
+                    material: {
+                        let mask = r.get_u8()?;
+                        if mask & !7 != 0 {
+                            return Err(RestoreError::InvalidTag);
+                        }
+                        let mut m = [None; 3];
+                        for (k, v) in m.iter_mut().enumerate() {
+                            if mask & (1 << k) != 0 {
+                                *v = Some(r.get_real()?);
+                            }
+                        }
+                        crate::body::Material { static_friction: m[0], dynamic_friction: m[1], restitution: m[2] }
+                    },
                 })
             }
             TAG_REMOVE_BODY => {
@@ -689,6 +708,11 @@ mod tests {
             inv_mass: 0.5,
             inv_inertia: Vec3::new(1.0, 2.0, 3.0),
             shape: Some(BodyShape::Cuboid { half_extents: Vec3::new(0.1, 0.2, 0.3) }),
+            material: crate::body::Material {
+                static_friction: Some(0.7),
+                dynamic_friction: None,
+                restitution: Some(0.25),
+            },
         };
         [
             Input::Impulse { particle: p, impulse: v },
@@ -740,12 +764,13 @@ mod tests {
         // (input, encoded size for f32): tag + handle 8 + vector 12, or tag +
         // 8 reals + group, or tag + handle; bodies: tag + handle + 6 or 7
         // reals; motors: tag + handle + motor tag + 2 reals (+ stiffness tag);
-        // a body: tag + 17 reals + shape tag + 3 (cuboid) or 2 (capsule) reals.
+        // a body: tag + 17 reals + shape tag + 3 (cuboid) or 2 (capsule) reals
+        // + material mask + the 2 coefficients it sets.
         // Pose: tag + handle + 7 reals; velocity: tag + handle + 6 reals;
         // joints: tag + kind + settings + sides (1 or 9) + 14 frame reals +
         // stiffness 5 + damping 8 (hinge with limits and an angle motor
         // between two bodies: the largest input, MAX_ENCODED_BYTES).
-        let sizes = [21, 21, 21, 21, 34, 9, 33, 37, 19, 10, 18, 82, 78, 9, 37, 33, 108, 81, 95, 9];
+        let sizes = [21, 21, 21, 21, 34, 9, 33, 37, 19, 10, 18, 91, 87, 9, 37, 33, 108, 81, 95, 9];
         assert_eq!(Input::<f32>::MAX_ENCODED_BYTES, 108);
         for (input, want) in samples().into_iter().zip(sizes) {
             let mut buf = [0u8; Input::<f32>::MAX_ENCODED_BYTES + 3];

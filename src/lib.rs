@@ -67,7 +67,7 @@ mod step;
 pub mod world;
 
 pub use body::api::{JointDesc, JointKind};
-pub use body::{BodyDesc, BodyShape, MassProperties};
+pub use body::{BodyDesc, BodyShape, MassProperties, Material};
 pub use collision::{Collider, Shape};
 pub use config::WorldConfig;
 pub use constraint::{Constraint, DistanceKind, Stiffness};

@@ -1,6 +1,7 @@
 //! The step: Algorithm 1 of [PBD07] with substeps [SMALL].
 
 use crate::body::contact as body_contact;
+use crate::body::pair as body_pair;
 use crate::collision;
 use crate::constraint::{Constraint, Outcome, SolveCtx};
 use crate::damping;
@@ -79,20 +80,33 @@ impl<
                 &mut stats,
             );
             body_contact::generate(&self.bodies, &self.colliders, &self.config, &mut self.body_contacts, h, &mut stats);
+            body_pair::generate(
+                &self.bodies,
+                &self.particles,
+                &self.joints,
+                &self.config,
+                &mut self.body_contacts,
+                &mut self.body_pairs,
+                h,
+                &mut stats,
+            );
             // 5. Gauss-Seidel passes.
             self.reset_multipliers();
             for _ in 0..self.config.iterations {
                 self.project_constraints(&ctx, &mut stats);
                 self.project_joints(&ctx, &mut stats);
                 collision::project(&mut self.contacts, &mut self.particles, &mut stats);
-                body_contact::project(&mut self.body_contacts, &mut self.bodies, &mut stats);
+                let ps = &mut self.particles;
+                let particles = (&mut ps.p[..], &ps.w[..], &ps.x[..]);
+                body_contact::project(&mut self.body_contacts, &mut self.bodies, particles, &mut stats);
             }
             // 6. Velocity and position update.
             self.update_velocities(h, inv_h, &mut stats);
             self.bodies.update_velocities(h, inv_h);
             // 7. Friction and restitution; joint motors and damping.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
-            body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, h);
+            let ps = &mut self.particles;
+            body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, (&mut ps.v[..], &ps.w[..]), h);
             for j in self.joints.iter_mut() {
                 j.velocity(&mut self.bodies, h);
             }

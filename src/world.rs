@@ -5,6 +5,7 @@
 //! unchanged.
 
 use crate::body::contact::BodyContacts;
+use crate::body::pair::PairScratch;
 use crate::body::Bodies;
 use crate::collision::{Broadphase, Collider, ContactInfo, Contacts};
 use crate::config::WorldConfig;
@@ -40,8 +41,8 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
 ///
 /// `World::new` is a `const fn`, so a world can live in a `static` (wrapped
 /// in whatever cell your platform uses) with no allocation. Its size for
-/// `f32` is `464 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 × CONTACTS +
-/// 72 × COLLIDERS + 169 × BODIES + 136 × JOINTS + 60 × BODY_CONTACTS` bytes,
+/// `f32` is `536 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 × CONTACTS +
+/// 72 × COLLIDERS + 225 × BODIES + 136 × JOINTS + 84 × BODY_CONTACTS` bytes,
 /// up to alignment padding (`tests/sizes.rs`, `docs/BENCHMARKS.md`).
 #[derive(Clone, Debug)]
 pub struct World<
@@ -64,6 +65,8 @@ pub struct World<
     pub(crate) body_contacts: BodyContacts<R, BODY_CONTACTS>,
     /// Broadphase scratch (not state: rebuilt every substep).
     pub(crate) broadphase: Broadphase<PARTICLES>,
+    /// Body broadphase scratch (not state).
+    pub(crate) body_pairs: PairScratch<R, BODIES>,
     /// Rigid-mode damping coefficient of groups `1..=16` (index `g − 1`).
     pub(crate) group_damping: [R; DAMPING_GROUPS],
     pub(crate) frame: u64,
@@ -102,6 +105,7 @@ impl<
             joints: Slots::new(),
             body_contacts: BodyContacts::new(),
             broadphase: Broadphase::new(),
+            body_pairs: PairScratch::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
             last_stats: StepStats {

@@ -69,9 +69,9 @@ fn world_storage_per_slot_has_the_documented_size() {
     // Particle: x, p, v, force, target (5 × Vec3), w, radius, generation,
     // flags, group, plus the broadphase's cell key (u64) and 3 u32 lists.
     let table = [
-        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 169, 136, 60]),
-        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 169, 136, 60]),
-        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 333, 264, 120]),
+        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 225, 136, 84]),
+        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 225, 136, 84]),
+        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 425, 264, 160]),
     ];
     for (scalar, actual, documented) in table {
         assert_eq!(actual, documented, "World<{scalar}> bytes per slot changed: update docs/BENCHMARKS.md");
@@ -81,15 +81,15 @@ fn world_storage_per_slot_has_the_documented_size() {
 #[test]
 fn scene_worlds_have_the_documented_sizes() {
     // The whole world is a fixed header (config, counters, damping groups,
-    // stats, empty body storage: 464 bytes for f32) plus the per-slot sizes
-    // above: for the chain, 464 + 32·94 + 31·48 + 1·40 + 1·72 = 5072 bytes.
+    // stats, empty body storage: 536 bytes for f32) plus the per-slot sizes
+    // above: for the chain, 536 + 32·94 + 31·48 + 1·40 + 1·72 = 5144 bytes.
     let [p, c, k, s, ..] = per_slot::<f32>();
-    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 464, "empty f32 world header");
-    assert_eq!(size_of::<ChainWorld<f32>>(), 464 + 32 * p + 31 * c + k + s, "the chain is header + slots");
+    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 536, "empty f32 world header");
+    assert_eq!(size_of::<ChainWorld<f32>>(), 536 + 32 * p + 31 * c + k + s, "the chain is header + slots");
     // (world, actual, documented), bytes.
     let table = [
-        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5072),
-        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8448),
+        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5144),
+        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8528),
     ];
     for (name, actual, documented) in table {
         assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");

@@ -36,7 +36,19 @@ use crate::real::Real;
 use crate::stats::StepStats;
 use heapless::Vec;
 
-/// One body–collider contact (60 bytes for `f32`).
+/// What a body contact's second side is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Other {
+    /// A static collider (the contact's half-space is `n·p ≥ d`).
+    Static,
+    /// Another body slot ([`super::pair`]).
+    Body(u32),
+    /// A particle slot ([`super::pair`]).
+    Particle(u32),
+}
+
+/// One body contact: with a static collider, another body or a particle
+/// (88 bytes for `f32`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct BodyContact<R> {
     pub(crate) body: u32,
@@ -61,17 +73,29 @@ pub(crate) struct BodyContact<R> {
     pub(crate) static_friction: R,
     pub(crate) dynamic_friction: R,
     pub(crate) restitution: R,
+    /// The second side.
+    pub(crate) other: Other,
+    /// The contact point on the second side: in its body frame for a body,
+    /// as an offset from the centre for a particle (unused for static).
+    pub(crate) local_other: Vec3<R>,
+    /// The least separation the projection enforces this substep: `0`, or
+    /// for a deep initial overlap `s₀ + contact_push_speed · h` (< 0).
+    pub(crate) floor: R,
 }
 
 /// The body contacts of the current substep.
 #[derive(Clone, Debug)]
 pub(crate) struct BodyContacts<R, const K: usize> {
+    /// The contacts with static colliders (`..statics`), then the body–body
+    /// and particle–body contacts ([`super::pair`]).
     pub(crate) list: Vec<BodyContact<R>, K>,
+    /// How many of `list` are static contacts.
+    pub(crate) statics: usize,
 }
 
 impl<R: Real, const K: usize> BodyContacts<R, K> {
     pub(crate) const fn new() -> Self {
-        Self { list: Vec::new() }
+        Self { list: Vec::new(), statics: 0 }
     }
 }
 
@@ -85,6 +109,8 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
     stats: &mut StepStats,
 ) {
     contacts.list.clear();
+    contacts.statics = 0;
+    let push_h = config.contact_push_speed * h;
     let g = config.gravity.length();
     let up = if g > degenerate_length::<R>() { -config.gravity * g.recip() } else { Vec3::Y };
     let threshold = R::TWO * g * h;
@@ -100,6 +126,7 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
         }
         let Some((x, q, x_prev, q_prev)) = bodies.pose(i) else { continue };
         let (pts, n_pts, radius) = shape.samples();
+        let body_mat = bodies.material_of(i);
         let margin = shape.bounding_radius() * R::from_ratio(1, 8) + radius;
         for &local in pts.iter().take(n_pts) {
             let start = x_prev + q_prev.mul_vec3(local);
@@ -114,7 +141,14 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
                     continue;
                 }
                 let vn = n.dot(now - start) * inv_h;
-                let e = col.restitution.unwrap_or(config.restitution);
+                let col_mat = super::Material {
+                    static_friction: col.static_friction,
+                    dynamic_friction: col.dynamic_friction,
+                    restitution: col.restitution,
+                };
+                let mat = body_mat.combine(&col_mat, config);
+                // Separation of the sample at the start of the substep.
+                let s0 = f.distance - radius;
                 let c = BodyContact {
                     body: i as u32,
                     local: local - q.conjugate().mul_vec3(n) * radius,
@@ -124,9 +158,12 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
                     lambda_n: R::ZERO,
                     dn_com: n.dot(x - x_prev),
                     jn: R::ZERO,
-                    static_friction: col.static_friction.unwrap_or(config.static_friction),
-                    dynamic_friction: col.dynamic_friction.unwrap_or(config.dynamic_friction),
-                    restitution: if vn.abs() <= threshold { R::ZERO } else { e },
+                    static_friction: mat.0,
+                    dynamic_friction: mat.1,
+                    restitution: if vn.abs() <= threshold { R::ZERO } else { mat.2 },
+                    other: Other::Static,
+                    local_other: Vec3::ZERO,
+                    floor: (s0 + push_h).min(R::ZERO),
                 };
                 if contacts.list.push(c).is_err() {
                     dropped += 1;
@@ -134,6 +171,7 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
             }
         }
     }
+    contacts.statics = contacts.list.len();
     stats.contacts_found += contacts.list.len() as u32;
     stats.contacts_dropped += dropped;
 }
@@ -151,10 +189,23 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
 pub(crate) fn project<R: Real, const B: usize, const K: usize>(
     contacts: &mut BodyContacts<R, K>,
     bodies: &mut Bodies<R, B>,
+    particles: (&mut [Vec3<R>], &[R], &[Vec3<R>]),
+    stats: &mut StepStats,
+) {
+    let at = contacts.statics.min(contacts.list.len());
+    let (statics, pairs) = contacts.list.split_at_mut(at);
+    project_static(statics, bodies, stats);
+    super::pair::project(pairs, bodies, particles.0, particles.1, particles.2, stats);
+}
+
+/// [`project`] for the static contacts.
+fn project_static<R: Real, const B: usize>(
+    list: &mut [BodyContact<R>],
+    bodies: &mut Bodies<R, B>,
     stats: &mut StepStats,
 ) {
     let mut solve = Solve::rigid();
-    for c in contacts.list.iter_mut() {
+    for c in list.iter_mut() {
         let i = c.body as usize;
         let Some((x, q, _, _)) = bodies.pose(i) else {
             stats.degenerate_skipped += 1;
@@ -163,7 +214,7 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
         let r = q.mul_vec3(c.local);
         let p = x + r;
         let n = c.normal;
-        let depth = n.dot(p) - c.d;
+        let depth = n.dot(p) - c.d - c.floor;
         if depth >= R::ZERO {
             continue;
         }
@@ -174,7 +225,7 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
             None => stats.degenerate_skipped += 1,
         }
     }
-    let list = &contacts.list[..];
+    let list = &list[..];
     for k in 0..list.len() {
         if let (Some(m), Some(c)) = (manifold(list, k), list.get(k)) {
             if !stick(bodies, &mut solve, &m, c.static_friction) {
@@ -195,6 +246,8 @@ struct Manifold<R> {
     /// Normal displacement of the body's centre of mass over the substep
     /// before the solve (`n·(x̃ − x_prev)`).
     dn_com: R,
+    /// How many contacts pushed.
+    count: usize,
 }
 
 /// The manifold whose first pushing contact is `k` (`None` if `k` did not
@@ -212,10 +265,11 @@ fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
     }
     let members = || from_k.iter().take_while(|o| o.body == c.body).filter(|o| same(o));
     let sum = members().fold(R::ZERO, |s, o| s + o.lambda_n);
+    let count = members().count();
     // Weights λ_k/Σλ ≤ 1 rather than `Σ λ_k p_k / Σλ`: in Q16.16 the
     // reciprocal of a tiny Σλ saturates.
     let local = members().fold(Vec3::ZERO, |m, o| m + o.local * (o.lambda_n / sum));
-    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum, dn_com: c.dn_com })
+    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum, dn_com: c.dn_com, count })
 }
 
 /// Static friction of one manifold: the body's tangential translation over
@@ -236,14 +290,18 @@ fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
 /// 0.6 holds to 4e-9 m in 3 s). The correction is a pure translation; the
 /// tilt it would otherwise leave is the normal contacts' to fix.
 ///
-/// A body with infinite mass but finite inertia falls back to the point
-/// rule at the mean point. Returns `false` if the correction was degenerate
+/// A manifold of one pushing contact (a sphere, a capsule on its end, a box
+/// on a corner) has no second contact to resist the tilt, so it takes the
+/// point rule at that contact: exact for a rolling sphere, whose
+/// `w_t = 1/m + r²/I = 3.5/m` puts the no-slip threshold at
+/// `μ_s ≥ (2/7) tan θ` (the translation rule would stop it rolling). A body
+/// with infinite mass but finite inertia also takes the point rule. Returns `false` if the correction was degenerate
 /// (and skipped).
 fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R) -> bool {
     let i = m.body;
     let n = m.normal;
     let Some((x, q, x_prev, q_prev)) = bodies.pose(i) else { return false };
-    if bodies.inv_mass_of(i) > R::ZERO {
+    if bodies.inv_mass_of(i) > R::ZERO && m.count > 1 {
         let dx = x - x_prev;
         let pushed = n.dot(dx) - m.dn_com;
         let dxt = dx - n * n.dot(dx);
@@ -312,9 +370,17 @@ fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: 
 pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
     contacts: &mut BodyContacts<R, K>,
     bodies: &mut Bodies<R, B>,
+    particles: (&mut [Vec3<R>], &[R]),
     h: R,
 ) {
-    let list = &mut contacts.list[..];
+    let at = contacts.statics.min(contacts.list.len());
+    let (statics, pairs) = contacts.list.split_at_mut(at);
+    velocity_static(statics, bodies, h);
+    super::pair::velocity_pass(pairs, bodies, particles.0, particles.1, h);
+}
+
+/// [`velocity_pass`] for the static contacts.
+fn velocity_static<R: Real, const B: usize>(list: &mut [BodyContact<R>], bodies: &mut Bodies<R, B>, h: R) {
     // Normal velocities (restitution, or stop) first, at every contact that pushed.
     for c in list.iter() {
         if c.lambda_n <= R::ZERO {

@@ -7,10 +7,10 @@
 
 pub(crate) mod api;
 pub(crate) mod contact;
-#[allow(dead_code)] // wired into the step by the body–body contacts (issue 4, in progress)
-pub(crate) mod narrow;
 pub mod correction;
 pub mod mass;
+pub(crate) mod narrow;
+pub(crate) mod pair;
 pub mod shape;
 
 pub use mass::{principal_axes, MassProperties};
@@ -27,6 +27,63 @@ use heapless::Vec;
 pub(crate) const ALIVE: u8 = 1;
 /// Flag: a kinematic target pose was set for the coming step.
 pub(crate) const HAS_TARGET: u8 = 2;
+
+/// Contact coefficients of a body. A coefficient left `None` takes no part:
+/// see [`Material::combine`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Material<R> {
+    /// Static friction μ_s, `≥ 0`.
+    pub static_friction: Option<R>,
+    /// Dynamic friction μ_d, `≥ 0`.
+    pub dynamic_friction: Option<R>,
+    /// Restitution e, `[0, 1]`.
+    pub restitution: Option<R>,
+}
+
+impl<R: Real> Material<R> {
+    /// A material with all three coefficients set.
+    #[must_use]
+    pub fn new(static_friction: R, dynamic_friction: R, restitution: R) -> Self {
+        Self {
+            static_friction: Some(static_friction),
+            dynamic_friction: Some(dynamic_friction),
+            restitution: Some(restitution),
+        }
+    }
+    /// Checks the ranges (friction `≥ 0`, restitution in `[0, 1]`, finite).
+    pub fn validate(&self) -> Result<()> {
+        let vals = [self.static_friction, self.dynamic_friction, self.restitution];
+        if vals.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite);
+        }
+        let ok = vals.iter().flatten().all(|&v| v >= R::ZERO) && self.restitution.is_none_or(|e| e <= R::ONE);
+        if ok {
+            Ok(())
+        } else {
+            Err(Error::InvalidConfig)
+        }
+    }
+    /// The coefficients `(μ_s, μ_d, e)` of a contact between `self` and
+    /// `other`: per coefficient, the world default of `config` if neither
+    /// sets it, the one that is set if only one does, and if both do,
+    /// friction by the geometric mean `√(μ₁ μ₂)` and restitution by the
+    /// maximum (Box2D's `b2MixFriction` / `b2MixRestitution`: a rubber
+    /// ball bounces off anything, ice is slippery against anything).
+    #[must_use]
+    pub fn combine(&self, other: &Self, config: &crate::config::WorldConfig<R>) -> (R, R, R) {
+        let mix = |a: Option<R>, b: Option<R>, default: R, f: fn(R, R) -> R| match (a, b) {
+            (None, None) => default,
+            (Some(a), None) | (None, Some(a)) => a,
+            (Some(a), Some(b)) => f(a, b),
+        };
+        let gm = |a: R, b: R| (a * b).sqrt();
+        (
+            mix(self.static_friction, other.static_friction, config.static_friction, gm),
+            mix(self.dynamic_friction, other.dynamic_friction, config.dynamic_friction, gm),
+            mix(self.restitution, other.restitution, config.restitution, R::max),
+        )
+    }
+}
 
 /// What a new body looks like; validated on insertion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,6 +106,8 @@ pub struct BodyDesc<R> {
     pub inv_inertia: Vec3<R>,
     /// Collision shape (`None`: the body does not collide).
     pub shape: Option<BodyShape<R>>,
+    /// Contact coefficients (default: all `None`, the world's).
+    pub material: Material<R>,
 }
 
 impl<R: Real> BodyDesc<R> {
@@ -63,6 +122,7 @@ impl<R: Real> BodyDesc<R> {
             inv_mass: R::ZERO,
             inv_inertia: Vec3::ZERO,
             shape: None,
+            material: Material { static_friction: None, dynamic_friction: None, restitution: None },
         }
     }
     /// A dynamic body with the given mass properties.
@@ -94,6 +154,12 @@ impl<R: Real> BodyDesc<R> {
     pub fn capsule(position: Vec3<R>, radius: R, half_height: R, density: R) -> crate::error::Result<Self> {
         let props = MassProperties::capsule(radius, half_height, density)?;
         Ok(Self::dynamic(position, props).with_shape(BodyShape::Capsule { radius, half_height }))
+    }
+    /// Sets the contact coefficients.
+    #[must_use]
+    pub fn with_material(mut self, material: Material<R>) -> Self {
+        self.material = material;
+        self
     }
     /// Sets the orientation.
     #[must_use]
@@ -140,6 +206,7 @@ impl<R: Real> BodyDesc<R> {
         if let Some(shape) = self.shape {
             self.shape = Some(shape.validated()?);
         }
+        self.material.validate()?;
         Ok(self)
     }
 }
@@ -160,6 +227,7 @@ pub(crate) struct Bodies<R, const B: usize> {
     pub(crate) force: Vec<Vec3<R>, B>,
     pub(crate) torque: Vec<Vec3<R>, B>,
     pub(crate) shape: Vec<Option<BodyShape<R>>, B>,
+    pub(crate) material: Vec<Material<R>, B>,
     /// Kinematic target pose for the coming step (valid with `HAS_TARGET`).
     pub(crate) target_x: Vec<Vec3<R>, B>,
     pub(crate) target_q: Vec<Quat<R>, B>,
@@ -182,6 +250,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             force: Vec::new(),
             torque: Vec::new(),
             shape: Vec::new(),
+            material: Vec::new(),
             target_x: Vec::new(),
             target_q: Vec::new(),
             generation: Vec::new(),
@@ -217,6 +286,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
             self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
             self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
+            self.material.push(d.material).map_err(|_| Error::CapacityFull)?;
             self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
             self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
             self.generation.push(0).map_err(|_| Error::CapacityFull)?;
@@ -233,6 +303,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             self.force[i] = Vec3::ZERO;
             self.torque[i] = Vec3::ZERO;
             self.shape[i] = d.shape;
+            self.material[i] = d.material;
             self.target_x[i] = d.position;
             self.target_q[i] = d.orientation;
             self.flags[i] = ALIVE;
@@ -265,6 +336,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         self.force[i] = Vec3::ZERO;
         self.torque[i] = Vec3::ZERO;
         self.shape[i] = None;
+        self.material[i] = Material::default();
         self.target_x[i] = Vec3::ZERO;
         self.target_q[i] = Quat::IDENTITY;
         self.flags[i] = 0;
@@ -312,6 +384,11 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     #[allow(clippy::type_complexity)] // a plain 4-tuple, destructured at every call
     pub(crate) fn pose(&self, i: usize) -> Option<(Vec3<R>, Quat<R>, Vec3<R>, Quat<R>)> {
         Some((*self.x.get(i)?, *self.q.get(i)?, *self.x_prev.get(i)?, *self.q_prev.get(i)?))
+    }
+    /// The material of slot `i` (the default for a slot that does not exist).
+    #[inline]
+    pub(crate) fn material_of(&self, i: usize) -> Material<R> {
+        self.material.get(i).copied().unwrap_or_default()
     }
     /// The inverse mass of slot `i` (zero for a slot that does not exist).
     #[inline]
@@ -486,13 +563,22 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             s.put_real(c);
             s.put_vec3(target_x);
             s.put_quat(target_q);
+            // Material: a presence mask (bit 0 μ_s, 1 μ_d, 2 e) and three
+            // reals (zero when absent).
+            let m = self.material.get(i).copied().unwrap_or_default();
+            let vals = [m.static_friction, m.dynamic_friction, m.restitution];
+            let mask = vals.iter().enumerate().fold(0u8, |acc, (k, v)| acc | (u8::from(v.is_some()) << k));
+            s.put_u8(mask);
+            for v in vals {
+                s.put_real(v.unwrap_or(R::ZERO));
+            }
         }
     }
 }
 
 impl<R: Real, const B: usize> Bodies<R, B> {
     /// Bytes [`Bodies::write_state`] writes per slot (keep in sync with it).
-    pub(crate) const SLOT_BYTES: usize = 4 + 1 + 1 + 33 * R::BYTES;
+    pub(crate) const SLOT_BYTES: usize = 4 + 1 + 1 + 33 * R::BYTES + 1 + 3 * R::BYTES;
     const FLAGS_OFFSET: usize = 4;
     /// Bytes of the whole section at full capacity.
     pub(crate) const MAX_STATE_BYTES: usize = 4 + B * Self::SLOT_BYTES;
@@ -522,6 +608,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             b.force.clear();
             b.torque.clear();
             b.shape.clear();
+            b.material.clear();
             b.target_x.clear();
             b.target_q.clear();
             b.generation.clear();
@@ -546,6 +633,21 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             let (a, b, c) = (r.get_real::<R>()?, r.get_real::<R>()?, r.get_real::<R>()?);
             let target_x = r.get_vec3::<R>()?;
             let target_q = r.get_quat::<R>()?;
+            let mask = r.get_u8()?;
+            let mut vals = [None; 3];
+            for (k, v) in vals.iter_mut().enumerate() {
+                let x = r.get_real::<R>()?;
+                if mask & (1 << k) != 0 {
+                    *v = Some(x);
+                } else if x != R::ZERO {
+                    return Err(RestoreError::InvalidTag);
+                }
+            }
+            if mask & !7 != 0 {
+                return Err(RestoreError::InvalidTag);
+            }
+            let material = Material { static_friction: vals[0], dynamic_friction: vals[1], restitution: vals[2] };
+            material.validate().map_err(RestoreError::Invalid)?;
             if flags & !(ALIVE | HAS_TARGET) != 0 {
                 return Err(RestoreError::InvalidTag);
             }
@@ -572,6 +674,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
                 let id = Quat::IDENTITY;
                 let empty = flags == 0
                     && shape.is_none()
+                    && mask == 0
                     && inv_mass == z
                     && [x, v, omega, inv_inertia, force, torque, target_x] == [zero; 7]
                     && q == id
@@ -592,6 +695,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
                     | bs.force.push(force).is_err()
                     | bs.torque.push(torque).is_err()
                     | bs.shape.push(shape).is_err()
+                    | bs.material.push(material).is_err()
                     | bs.target_x.push(target_x).is_err()
                     | bs.target_q.push(target_q).is_err()
                     | bs.generation.push(generation).is_err()
