@@ -205,3 +205,55 @@ fn a_box_sliding_on_the_ground_stops_within_v_squared_over_2_mu_g() {
     assert!(w.body_velocity(b).unwrap().length() < 1e-3, "still moving");
     assert!((d - expected).abs() < 0.05 * expected, "stopped after {d} m, expected {expected} ± 5 %");
 }
+
+/// Largest displacement of the top box and largest rotation of any box (rad)
+/// after `frames` frames of boxes `(centre, half extents)` on the ground.
+fn settle(boxes: &[Vec3<f32>], half: Vec3<f32>, frames: u32) -> (f32, f32) {
+    type Pile = World<f32, 1, 1, 1, 8, 64, 1, 1024>;
+    // 16 substeps: at 8 the top of the 10-box stack drifted 1.0 cm and
+    // turned 0.8° in 10 s (measured), at 16 1.5 mm and 0.13° (small steps
+    // [SMALL] are what holds a tall stack, not iterations: 8 × 2 gave 3.9 mm).
+    let mut w = Box::new(Pile::new(WorldConfig { substeps: 16, iterations: 1, ..WorldConfig::default() }));
+    w.add_collider(ground()).unwrap();
+    let hs: Vec<_> = boxes.iter().map(|&c| w.add_body(BodyDesc::cuboid(c, half, 500.0).unwrap()).unwrap()).collect();
+    let top = *hs.last().unwrap();
+    let start = w.body_position(top).unwrap();
+    for _ in 0..frames {
+        w.step().unwrap();
+    }
+    let moved = (w.body_position(top).unwrap() - start).length();
+    let turned = hs.iter().map(|&h| 2.0 * w.body_orientation(h).unwrap().w.abs().min(1.0).acos()).fold(0.0, f32::max);
+    (moved, turned)
+}
+
+#[test]
+fn a_stack_of_ten_boxes_stands_for_ten_seconds() {
+    // Ten 0.5 m cubes stacked face to face, 10 s at 60 Hz: the top box moves
+    // less than 1 cm and no box turns more than 1° (issue 4).
+    let half = Vec3::splat(0.25);
+    let boxes: Vec<_> = (0..10).map(|k| Vec3::new(0.0, 0.25 + k as f32 * 0.5, 0.0)).collect();
+    let (moved, turned) = settle(&boxes, half, 600);
+    eprintln!("stack: top moved {moved} m, max rotation {}°", turned.to_degrees());
+    assert!(moved < 0.01, "top box moved {moved} m");
+    assert!(turned.to_degrees() < 1.0, "a box turned {}°", turned.to_degrees());
+}
+
+#[test]
+fn a_pyramid_of_55_boxes_stands_for_ten_seconds() {
+    // A pyramid with a base of 10 cubes of 0.5 m (5 mm apart in a row, rows
+    // face to face), 10 s: the top box moves less than 1 cm and no box turns
+    // more than 1° (issue 4).
+    let half = Vec3::splat(0.25);
+    let mut boxes = Vec::new();
+    for row in 0..10 {
+        let n = 10 - row;
+        for k in 0..n {
+            let x = (k as f32 - (n - 1) as f32 / 2.0) * 0.505;
+            boxes.push(Vec3::new(x, 0.25 + row as f32 * 0.5, 0.0));
+        }
+    }
+    let (moved, turned) = settle(&boxes, half, 600);
+    eprintln!("pyramid: top moved {moved} m, max rotation {}°", turned.to_degrees());
+    assert!(moved < 0.01, "top box moved {moved} m");
+    assert!(turned.to_degrees() < 1.0, "a box turned {}°", turned.to_degrees());
+}

@@ -248,6 +248,9 @@ struct Manifold<R> {
     dn_com: R,
     /// How many contacts pushed.
     count: usize,
+    /// Mean distance of the pushing points from `local` (the lever arm of
+    /// torsional friction).
+    spread: R,
 }
 
 /// The manifold whose first pushing contact is `k` (`None` if `k` did not
@@ -269,7 +272,9 @@ fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
     // Weights λ_k/Σλ ≤ 1 rather than `Σ λ_k p_k / Σλ`: in Q16.16 the
     // reciprocal of a tiny Σλ saturates.
     let local = members().fold(Vec3::ZERO, |m, o| m + o.local * (o.lambda_n / sum));
-    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum, dn_com: c.dn_com, count })
+    let inv_count = R::from_int(count as i32).recip();
+    let spread = members().fold(R::ZERO, |s, o| s + (o.local - local).length() * inv_count);
+    Some(Manifold { body: c.body as usize, normal: c.normal, local, lambda_n: sum, dn_com: c.dn_com, count, spread })
 }
 
 /// Static friction of one manifold: the body's tangential translation over
@@ -306,12 +311,11 @@ fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R
         let pushed = n.dot(dx) - m.dn_com;
         let dxt = dx - n * n.dot(dx);
         let slip = dxt.length();
-        if slip <= R::TINY || slip >= mu_s * pushed.max(R::ZERO) {
-            return true;
-        }
-        let t = dxt * slip.recip();
-        return correction::positional(bodies, solve, R::ZERO, Some(i), None, Vec3::ZERO, Vec3::ZERO, t, slip)
-            .is_some();
+        let ok = slip <= R::TINY || slip >= mu_s * pushed.max(R::ZERO) || {
+            let t = dxt * slip.recip();
+            correction::positional(bodies, solve, R::ZERO, Some(i), None, Vec3::ZERO, Vec3::ZERO, t, slip).is_some()
+        };
+        return ok && twist(bodies, solve, m, mu_s, pushed);
     }
     let r = q.mul_vec3(m.local);
     let p = x + r;
@@ -327,6 +331,37 @@ fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R
         return true;
     }
     correction::positional(bodies, solve, R::ZERO, Some(i), None, r, Vec3::ZERO, t, slip).is_some()
+}
+
+/// Torsional static friction of a manifold of several contacts: the body's
+/// rotation about the normal over the substep, `θ = n·2Δq_xyz`, is undone
+/// if `|θ| / (nᵀI⁻¹n) < μ_s J ρ`, with `J = pushed / w` the normal push on
+/// the centre of mass as a multiplier (as in [`stick`]) and `ρ` the patch
+/// radius, the Coulomb bound of friction spread over the patch. Without it
+/// a box (or a stack) resting on the ground can turn freely about the
+/// normal, and the second-order coupling of the corners' tilt corrections
+/// turns it slowly (measured: 0.4° in 10 s at the bottom of a 10-box stack).
+fn twist<R: Real, const B: usize>(
+    bodies: &mut Bodies<R, B>,
+    solve: &mut Solve<R>,
+    m: &Manifold<R>,
+    mu_s: R,
+    pushed: R,
+) -> bool {
+    let i = m.body;
+    let n = m.normal;
+    let (Some(&q), Some(&q0)) = (bodies.q.get(i), bodies.q_prev.get(i)) else { return false };
+    let dq = q * q0.conjugate();
+    let theta = n.dot(dq.xyz()) * if dq.w < R::ZERO { -R::TWO } else { R::TWO };
+    let wa = correction::angular_weight(bodies, Some(i), n);
+    let w = bodies.inv_mass_of(i);
+    if theta.abs() <= R::TINY || wa <= R::TINY || w <= R::ZERO {
+        return true;
+    }
+    if theta.abs() >= mu_s * (pushed.max(R::ZERO) / w) * m.spread * wa {
+        return true;
+    }
+    correction::angular(bodies, solve, R::ZERO, Some(i), None, n, theta).is_some()
 }
 
 /// Contact `k`'s share `λ_k / Σλ` of its body's normal impulse, over the

@@ -58,7 +58,6 @@
 use super::contact::{BodyContact, BodyContacts, Other};
 use super::correction::{self, positional_weight, Side};
 use super::narrow::{self, Manifold};
-use super::shape::BodyShape;
 use super::Bodies;
 use crate::collision::Broadphase;
 use crate::config::WorldConfig;
@@ -234,7 +233,7 @@ pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, 
             if attached(joints, k as u32, i as u32) {
                 continue;
             }
-            let Some(m) = narrow::collide(&BodyShape::Sphere { radius: r }, x, Quat::IDENTITY, &shape, xb, qb, margin)
+            let Some(m) = narrow::collide_point(x, r, &shape, xb, qb, margin)
             else {
                 continue;
             };
@@ -450,8 +449,14 @@ pub(crate) fn project<R: Real, const B: usize>(
                     stats.degenerate_skipped += 1;
                 }
             }
-        } else if pushing > 1 && !stick_translation(bodies, p, w, x_particle, &mut solve, &first, sum) {
-            stats.degenerate_skipped += 1;
+        } else if pushing > 1 {
+            if !stick_translation(bodies, p, w, x_particle, &mut solve, &first, sum) {
+                stats.degenerate_skipped += 1;
+            }
+            let spread = patch_radius(bodies, members);
+            if !stick_twist(bodies, &mut solve, &first, sum, spread) {
+                stats.degenerate_skipped += 1;
+            }
         }
         k += len;
     }
@@ -552,6 +557,69 @@ fn stick_translation<R: Real, const B: usize>(
         return correct(bodies, p, w, solve, ct, r1, r2, t, slip, false).is_some();
     }
     correct(bodies, p, w, solve, ct, Vec3::ZERO, Vec3::ZERO, t, slip, true).is_some()
+}
+
+/// Mean distance of a manifold's pushing points from their centroid (the
+/// lever arm of torsional friction), on the first body.
+fn patch_radius<R: Real, const B: usize>(bodies: &Bodies<R, B>, members: &[BodyContact<R>]) -> R {
+    let i = members.first().map_or(0, |c| c.body as usize);
+    let Some(&q) = bodies.q.get(i) else { return R::ZERO };
+    let pushing = || members.iter().filter(|o| o.lambda_n > R::ZERO);
+    let n = R::from_int(pushing().count() as i32);
+    if n <= R::ZERO {
+        return R::ZERO;
+    }
+    let inv_n = n.recip();
+    let centre = pushing().fold(Vec3::ZERO, |m, o| m + q.mul_vec3(o.local) * inv_n);
+    pushing().fold(R::ZERO, |m, o| m + (q.mul_vec3(o.local) - centre).length() * inv_n)
+}
+
+/// Rotation vector of body slot `i` over the substep (`2 Δq_xyz`, sign of
+/// `Δq_w`), zero for a slot that does not exist.
+fn turned<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> Vec3<R> {
+    match (bodies.q.get(i), bodies.q_prev.get(i)) {
+        (Some(&q), Some(&q0)) => {
+            let dq = q * q0.conjugate();
+            let v = dq.xyz() * R::TWO;
+            if dq.w < R::ZERO {
+                -v
+            } else {
+                v
+            }
+        }
+        _ => Vec3::ZERO,
+    }
+}
+
+/// Torsional static friction of a manifold of several pushing points: the
+/// relative rotation of the two bodies about the normal over the substep
+/// is undone if its angular multiplier `|Δθ_n| / (n·I₁⁻¹n + n·I₂⁻¹n)` is
+/// below `μ_s Σλ_n ρ`, `ρ` the patch radius (the Coulomb bound of a disc of
+/// contacts: every point's tangential friction `μ_s λ_k` at lever `ρ`).
+/// Without it nothing resists a stack's slow twist: the translation rule
+/// leaves the rotation free, and the Gauss-Seidel corner pushes of a
+/// slightly tilted box carry a small torque about the normal (measured: the
+/// top of a 10-box stack turned 1.3° in 10 s).
+fn stick_twist<R: Real, const B: usize>(
+    bodies: &mut Bodies<R, B>,
+    solve: &mut Solve<R>,
+    ct: &BodyContact<R>,
+    sum: R,
+    spread: R,
+) -> bool {
+    let Other::Body(j) = ct.other else { return true };
+    let (i, j) = (ct.body as usize, j as usize);
+    let n = ct.normal;
+    let theta = n.dot(turned(bodies, i) - turned(bodies, j));
+    if theta.abs() <= R::TINY {
+        return true;
+    }
+    let (s1, s2) = (side_of(bodies, i), side_of(bodies, j));
+    let wa = correction::angular_weight(bodies, s1, n) + correction::angular_weight(bodies, s2, n);
+    if wa <= R::TINY || theta.abs() >= ct.static_friction * sum * spread * wa {
+        return true;
+    }
+    correction::angular(bodies, solve, R::ZERO, s1, s2, n, theta).is_some()
 }
 
 /// Restitution, then dynamic friction, of the pair contacts, after the
