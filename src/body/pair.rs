@@ -222,7 +222,9 @@ pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, 
                 continue;
             }
             let mk = (p - x).length();
-            let margin = mb + mk + rb * R::from_ratio(SLOP_FRACTION.0, SLOP_FRACTION.1);
+            // The particle's radius as slop, and its predicted motion twice
+            // (constraints may move it as far again during the solve).
+            let margin = mb + mk + mk + r;
             let reach = rb + r + margin;
             // Per axis first, so the square below cannot overflow in Q16.16.
             let d = x - xb;

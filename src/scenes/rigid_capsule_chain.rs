@@ -20,8 +20,9 @@ pub const LINKS: usize = 20;
 pub const FRAMES: u32 = 300;
 
 /// The chain's world: the static anchor body and the links, one joint per
-/// link, no colliders.
-pub type CapsuleChainWorld<R> = World<R, 1, 1, 1, 1, { LINKS + 1 }, LINKS, 0>;
+/// link, no colliders; links that are not joined collide with each other
+/// (room for `4 × LINKS` contacts per substep: the chain folds onto itself).
+pub type CapsuleChainWorld<R> = World<R, 1, 1, 1, 1, { LINKS + 1 }, LINKS, { 4 * LINKS }>;
 
 /// 16 substeps, 1 iteration [SMALL] (a 20-link chain whips hard when
 /// released from the horizontal: at 8 substeps its joints open by 4 cm).
