@@ -257,3 +257,88 @@ fn a_pyramid_of_55_boxes_stands_for_ten_seconds() {
     assert!(moved < 0.01, "top box moved {moved} m");
     assert!(turned.to_degrees() < 1.0, "a box turned {}°", turned.to_degrees());
 }
+
+#[test]
+fn a_fast_small_sphere_does_not_tunnel_through_a_thin_box() {
+    // A sphere of 0.1 m diameter at 20 m/s against a static 0.1 m thick
+    // plate, 60 Hz with the default substeps (4: 8.3 cm per substep, more
+    // than the plate is thick): it must end on the near side (issue 4).
+    let mut w = BodyWorld::new(zero_g());
+    let plate =
+        BodyDesc::fixed(Vec3::ZERO).with_shape(smolpbd::BodyShape::Cuboid { half_extents: Vec3::new(0.05, 1.0, 1.0) });
+    w.add_body(plate).unwrap();
+    for (k, start) in [-1.0f32, -0.93, -0.871, -0.8333].into_iter().enumerate() {
+        let s = w
+            .add_body(
+                BodyDesc::sphere(Vec3::new(start, 0.2 * k as f32 - 0.3, 0.0), 0.05, 1000.0)
+                    .unwrap()
+                    .with_velocity(Vec3::X * 20.0),
+            )
+            .unwrap();
+        for _ in 0..30 {
+            w.step().unwrap();
+        }
+        let x = w.body_position(s).unwrap().x;
+        eprintln!("start {start}: x {x}");
+        assert!(x < -0.05, "sphere from {start} ended at x = {x}: through the plate");
+        w.remove_body(s).unwrap();
+    }
+}
+
+#[test]
+fn touching_coincident_and_nested_shapes_give_finite_states() {
+    // Every pair of the three shapes placed (a) exactly touching, (b) at the
+    // same centre and orientation, (c) one nested inside the other, with and
+    // without rotation, 1 m above the ground: over 60 frames every body
+    // state stays finite and no body is faster than the push speed plus
+    // what 1 s of gravity adds (9.81 m/s) plus 1 m/s.
+    use smolpbd::BodyShape;
+    let shapes = [
+        BodyShape::Sphere { radius: 0.3 },
+        BodyShape::Cuboid { half_extents: Vec3::new(0.3, 0.2, 0.1) },
+        BodyShape::Capsule { radius: 0.1, half_height: 0.3 },
+    ];
+    let small = |s: BodyShape<f32>| match s {
+        BodyShape::Sphere { radius } => BodyShape::Sphere { radius: radius * 0.2 },
+        BodyShape::Cuboid { half_extents } => BodyShape::Cuboid { half_extents: half_extents * 0.2 },
+        BodyShape::Capsule { radius, half_height } => {
+            BodyShape::Capsule { radius: radius * 0.2, half_height: half_height * 0.2 }
+        }
+    };
+    let push = WorldConfig::<f32>::default().contact_push_speed;
+    for a in shapes {
+        for b in shapes {
+            for (case, offset, rot, inner) in [
+                ("coincident", Vec3::ZERO, Quat::IDENTITY, false),
+                (
+                    "coincident rotated",
+                    Vec3::ZERO,
+                    Quat::from_axis_angle(Vec3::new(1.0, 2.0, 3.0).normalize(), 0.9),
+                    false,
+                ),
+                ("touching", Vec3::new(0.6, 0.0, 0.0), Quat::IDENTITY, false),
+                ("nested", Vec3::new(0.01, 0.02, 0.0), Quat::from_axis_angle(Vec3::Z, 0.3), true),
+            ] {
+                let mut w = BodyWorld::new(WorldConfig::default());
+                w.add_collider(ground()).unwrap();
+                let sb = if inner { small(b) } else { b };
+                let mk = |s: BodyShape<f32>, x: Vec3<f32>, q: Quat<f32>| {
+                    let props = smolpbd::MassProperties::cuboid(Vec3::splat(0.2), 500.0).unwrap();
+                    BodyDesc::dynamic(x, props).with_shape(s).with_orientation(q)
+                };
+                let c = Vec3::new(0.0, 1.0, 0.0);
+                let ha = w.add_body(mk(a, c, Quat::IDENTITY)).unwrap();
+                let hb = w.add_body(mk(sb, c + offset, rot)).unwrap();
+                for _ in 0..60 {
+                    w.step().unwrap();
+                    for h in [ha, hb] {
+                        let (x, v) = (w.body_position(h).unwrap(), w.body_velocity(h).unwrap());
+                        let fine = x.is_finite() && v.is_finite() && w.body_orientation(h).unwrap().is_finite();
+                        assert!(fine, "{a:?} vs {b:?}, {case}: non-finite state");
+                        assert!(v.length() < push + 1.0 + 10.0, "{a:?} vs {b:?}, {case}: {v:?} m/s");
+                    }
+                }
+            }
+        }
+    }
+}

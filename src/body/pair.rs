@@ -235,8 +235,7 @@ pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, 
             if attached(joints, k as u32, i as u32) {
                 continue;
             }
-            let Some(m) = narrow::collide_point(x, r, &shape, xb, qb, margin)
-            else {
+            let Some(m) = narrow::collide_point(x, r, &shape, xb, qb, margin) else {
                 continue;
             };
             // Manifold from the particle (A) to the body (B); the contact's
