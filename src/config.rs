@@ -34,7 +34,7 @@ pub struct WorldConfig<R> {
     /// Whether particles collide with each other (self-collision). Default `true`.
     pub particle_collisions: bool,
     /// Speeds are clamped to this after every substep, m/s, `> 0`. Default
-    /// `1000`. Keeps a bad input from running away and, for fixed point, keeps
+    /// `1000`. (Bodies too; their angular speed to `1000 ×` this in rad/s.) Keeps a bad input from running away and, for fixed point, keeps
     /// `h·v` well inside the representable range.
     pub max_speed: R,
     /// Positions are clamped to the cube `[-b, b]³`, m, `> 0`. Default `10000`

@@ -68,7 +68,12 @@ impl<
             damping::rigid_modes(&mut self.particles, &group_damp);
             // 3. Prediction (particles), integration (bodies, PHYSICS.md §2).
             self.predict(h, n - sub, &mut stats);
-            self.bodies.integrate(h, self.config.gravity, n - sub);
+            // (Every body and joint stage is behind `B > 0` / `J > 0`: a
+            // particle-only world compiles none of their code, which is what
+            // keeps a Cortex-M firmware of particle scenes small.)
+            if B > 0 {
+                self.bodies.integrate(h, &self.config, n - sub, &mut stats);
+            }
             // 4. Collision constraints for x → p.
             collision::generate(
                 &self.particles,
@@ -79,44 +84,68 @@ impl<
                 h,
                 &mut stats,
             );
-            body_contact::generate(&self.bodies, &self.colliders, &self.config, &mut self.body_contacts, h, &mut stats);
-            body_pair::generate(
-                &self.bodies,
-                &self.particles,
-                &self.joints,
-                &self.config,
-                &mut self.body_contacts,
-                &mut self.body_pairs,
-                h,
-                &mut stats,
-            );
+            if B > 0 {
+                body_contact::generate(
+                    &self.bodies,
+                    &self.colliders,
+                    &self.config,
+                    &mut self.body_contacts,
+                    h,
+                    &mut stats,
+                );
+                body_pair::generate(
+                    &self.bodies,
+                    &self.particles,
+                    &self.joints,
+                    &self.config,
+                    &mut self.body_contacts,
+                    &mut self.body_pairs,
+                    h,
+                    &mut stats,
+                );
+            }
             // 5. Gauss-Seidel passes.
             self.reset_multipliers();
             for _ in 0..self.config.iterations {
                 self.project_constraints(&ctx, &mut stats);
-                self.project_joints(&ctx, &mut stats);
+                if J > 0 {
+                    self.project_joints(&ctx, &mut stats);
+                }
                 collision::project(&mut self.contacts, &mut self.particles, &mut stats);
-                let ps = &mut self.particles;
-                let particles = (&mut ps.p[..], &ps.w[..], &ps.x[..]);
-                body_contact::project(&mut self.body_contacts, &mut self.bodies, particles, &mut stats);
+                if B > 0 {
+                    let ps = &mut self.particles;
+                    let particles = (&mut ps.p[..], &ps.w[..], &ps.x[..]);
+                    body_contact::project(&mut self.body_contacts, &mut self.bodies, particles, &mut stats);
+                }
             }
             // 6. Velocity and position update.
             self.update_velocities(h, inv_h, &mut stats);
-            self.bodies.update_velocities(h, inv_h);
+            if B > 0 {
+                self.bodies.update_velocities(h, inv_h, &self.config, &mut stats);
+            }
             // 7. Friction and restitution; joint motors and damping.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
-            let ps = &mut self.particles;
-            body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, (&mut ps.v[..], &ps.w[..]), h);
-            for j in self.joints.iter_mut() {
-                j.velocity(&mut self.bodies, h);
+            if B > 0 {
+                let ps = &mut self.particles;
+                body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, (&mut ps.v[..], &ps.w[..]), h);
+            }
+            if J > 0 {
+                for j in self.joints.iter_mut() {
+                    j.velocity(&mut self.bodies, h);
+                }
             }
             // Restitution and contact exchanges can raise a speed above the
             // stage-6 clamp; the config promises `|v| ≤ max_speed` after every
             // substep (found by the `world_ops` fuzz target).
             self.clamp_speeds(&mut stats);
+            if B > 0 {
+                self.bodies.clamp_speeds(self.config.max_speed, &mut stats);
+            }
         }
         self.clear_inputs();
-        self.bodies.clear_inputs();
+        if B > 0 {
+            self.bodies.clear_inputs();
+        }
         self.frame = self.frame.wrapping_add(1);
         self.last_stats = stats;
         Ok(stats)
@@ -301,7 +330,7 @@ impl<
 /// `max_speed = 1e30`, |v|² = ∞ and ∞ > ∞ is false, which let √3·10³⁰ m/s
 /// through (found by the `world_ops` fuzz target). `v` must be finite.
 #[inline]
-fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
+pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
     // Fast path for the common case, with the same answer as below: if every
     // component is within `max_speed / 4`, then `|uᵢ|` is 1/4 plus rounding
     // and `|u|² ≈ 3/16 < 1`, so nothing is clamped. The wide margin covers

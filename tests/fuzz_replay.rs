@@ -187,24 +187,25 @@ fn open_findings_still_fail_until_fixed() {
     }
 }
 
-// Open (fuzz/open/body_ops/, fuzz/open/body_restore/): the body step has no
-// bounds or speed clamp, so a body added (or restored) at f32::MAX moving at
-// f32::MAX overflows to ∞ − ∞ = NaN in one step
-// (body_at_f32_max_moving_at_f32_max_becomes_nan, restored_body_steps_to_nan),
-// and in Q32.32 a 3.5 µg capsule body inside a static sphere collider of
-// radius Q32::MAX (2³¹ m) ends one step with |q|² ≈ 2³⁰: the body contact
-// saturates and the normalisation cannot recover
-// (q32_light_capsule_in_a_max_radius_sphere_collider_gets_non_unit_orientation).
-// Until src/body/ clamps (or rejects) such state, seeded random body
-// programs find these within the first inputs, so these two run by hand only.
+// The body step had no bounds or speed clamp, so a body added (or
+// restored) at f32::MAX moving at f32::MAX overflowed to ∞ − ∞ = NaN in one
+// step, and in Q32.32 a 3.5 µg capsule body inside a static sphere collider
+// of radius Q32::MAX (2³¹ m) ended one step with |q|² ≈ 2³⁰ (the body
+// contact saturated and the normalisation could not recover). Fixed: bodies
+// saturate their velocity update at `max_speed`, clamp positions to the
+// bounds, keep `x_prev`/`q_prev` if a pose is not finite, and limit v and ω
+// after the solve and the velocity pass, as particles do; `Quat::normalize`
+// pre-divides a quaternion with a large component.
+regression!(body_ops, body_at_f32_max_moving_at_f32_max_becomes_nan);
+regression!(body_ops, q32_light_capsule_in_a_max_radius_sphere_collider_gets_non_unit_orientation);
+regression!(body_restore, restored_body_steps_to_nan);
+
 #[test]
-#[ignore = "open findings in the body step: fuzz/open/body_ops/"]
 fn body_ops_seeded_random_programs_keep_invariants() {
     prng_run(0x5eed_0005, 300, 600, bodies::body_ops);
 }
 
 #[test]
-#[ignore = "open findings in the body step: fuzz/open/body_ops/"]
 fn body_restore_seeded_random_inputs_keep_invariants() {
     prng_run(0x5eed_0006, 300, 400, bodies::body_restore);
 }

@@ -407,10 +407,10 @@ fn rolling_back_k_frames_on_every_frame_matches_the_straight_run_for_k_1_to_8() 
 /// (∞ entered the state); with targets on frames 0, 3, 6, ... the paddle is
 /// at 3·10²⁰ m by frame 210, the box hinged to it has the zero quaternion
 /// and restore rejects it as `Invalid(InvalidSize)`. Either way the step
-/// produced a state that restore refuses: bodies are not clamped to
-/// `bounds` or `max_speed` as particles are.
+/// produced a state that restore refused: bodies were not clamped to
+/// `bounds` or `max_speed` as particles are. Fixed: they are now (the
+/// paddle's velocity still grows until the speed clamp holds it).
 #[test]
-#[ignore = "open: kinematic body velocity grows geometrically; its snapshot then fails to restore"]
 fn a_kinematic_body_targeted_every_third_frame_stays_restorable() {
     PADDLE_PERIOD.with(|p| p.set(3));
     let mut s = scene();

@@ -11,8 +11,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use smolpbd::{
     BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, ConstraintHandle, DistanceKind, Frame, JointDesc,
-    JointHandle, JointKind, MassProperties, Motor, ParticleDesc, ParticleHandle, Quat, Real, Shape, SliderMotor,
-    Stiffness, Vec3, World, WorldConfig, Q16, Q32,
+    JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat, Real, Shape,
+    SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
 };
 
 /// When set, every decoded op and the world after it are printed to stderr
@@ -300,9 +300,8 @@ pub fn check_world<
         }
     }
     // Bodies: finite, with a unit orientation (the integrator renormalises;
-    // 10⁻³ relative, the API's own tolerance). The core does not clamp
-    // bodies to `bounds` or `max_speed` (only particles), so neither is
-    // asserted here.
+    // 10⁻³ relative, the API's own tolerance); after a step also inside the
+    // bounds and no faster than `max_speed` (see `step_checked`).
     for (h, x, q, _) in w.bodies() {
         let v = w.body_velocity(h).expect("a listed body is live");
         let om = w.body_angular_velocity(h).expect("a listed body is live");
@@ -521,6 +520,13 @@ fn body_desc<R: FuzzReal>(b: &mut Bytes) -> Option<BodyDesc<R>> {
                 2 => Some(BodyShape::Cuboid { half_extents: b.vec3() }),
                 _ => Some(BodyShape::Capsule { radius: r, half_height: hh }),
             },
+            material: {
+                // Any mix of set and unset coefficients, any values
+                // (validation rejects the bad ones).
+                let mask = b.u8();
+                let mut coef = |bit: u8| if mask & bit != 0 { Some(R::from_fuzz(b.real())) } else { None };
+                Material { static_friction: coef(1), dynamic_friction: coef(2), restitution: coef(4) }
+            },
         },
     };
     let m = b.u8();
@@ -690,19 +696,33 @@ pub fn step_checked<
 ) {
     let frame = w.frame();
     let live = w.particle_count() as u64;
+    let bodies = w.body_count() as u64;
     let constraints = w.constraint_count() as u64;
     let substeps = w.config().substeps as u64;
     let passes = substeps * w.config().iterations as u64;
     let stats = unchanged_on_err(w, |w| w.state_hash(), |w| w.step());
     let Some(stats) = stats else { return };
+    // After a step every body is inside the bounds and no faster than
+    // `max_speed` in v and ω (the clamp scales to max_speed: 1e-5 slack).
+    let (bounds, vmax) = (w.config().bounds, w.config().max_speed.to_f64() * (1.0 + 1e-5));
+    for (h, x, _, _) in w.bodies() {
+        let a = x.abs();
+        assert!(a.x <= bounds && a.y <= bounds && a.z <= bounds, "body {h:?} outside the bounds: {x:?}");
+        let (v, om) = (w.body_velocity(h).expect("live"), w.body_angular_velocity(h).expect("live"));
+        let om_max = (w.config().max_speed * R::from_int(1000)).to_f64() * (1.0 + 1e-5);
+        assert!(v.length().to_f64() <= vmax && om.length().to_f64() <= om_max, "body {h:?} too fast: {v:?} {om:?}");
+    }
     assert_eq!(w.frame(), frame + 1, "a step advances the frame counter by one");
     assert_eq!(w.last_stats(), stats, "last_stats reports the step's stats");
     // Particle and body contacts count in one total.
     assert!(stats.contacts_found as u64 <= (K + BK) as u64 * substeps, "more contacts than capacity: {stats:?}");
-    // Clamped at most once after the projections and once after the velocity pass.
-    assert!(stats.speed_clamped as u64 <= 2 * live * substeps, "speed clamps: {stats:?}");
-    // Counted at most once in the prediction and once after the projections.
-    assert!(stats.bounds_clamped as u64 <= 2 * live * substeps, "bounds clamps: {stats:?}");
+    // Clamped at most once after the projections and once after the velocity
+    // pass; a body's v after the projections, then v and ω after the
+    // velocity pass.
+    assert!(stats.speed_clamped as u64 <= (2 * live + 3 * bodies) * substeps, "speed clamps: {stats:?}");
+    // Counted at most once in the prediction (integration) and once after
+    // the projections.
+    assert!(stats.bounds_clamped as u64 <= 2 * (live + bodies) * substeps, "bounds clamps: {stats:?}");
     // (Joints and body contacts may count several skipped parts per pass;
     // the bound is checked for particle worlds only.)
     if B == 0 && J == 0 {

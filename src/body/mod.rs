@@ -21,6 +21,7 @@ use crate::math::{Quat, Vec3};
 use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
+use crate::stats::StepStats;
 use heapless::Vec;
 
 /// Flag: the slot holds a live body.
@@ -408,7 +409,22 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// the way to it (position linearly, orientation by normalised linear
     /// interpolation along the shorter arc), landing on it exactly at the
     /// last substep; its velocities follow from the motion.
-    pub(crate) fn integrate(&mut self, h: R, gravity: Vec3<R>, remaining: u32) {
+    ///
+    /// Like particles, bodies are kept inside the world: the velocity update
+    /// saturates each component at `max_speed` (so `w f` cannot overflow)
+    /// and the new position is clamped to the bounds cube (counted in
+    /// `bounds_clamped`), so a body placed near the scalar's range cannot
+    /// overflow to ∞ − ∞ = NaN.
+    pub(crate) fn integrate(
+        &mut self,
+        h: R,
+        config: &crate::config::WorldConfig<R>,
+        remaining: u32,
+        stats: &mut StepStats,
+    ) {
+        let gravity = config.gravity;
+        let vmax = Vec3::splat(config.max_speed);
+        let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let half_h = h * R::HALF;
         for i in 0..self.len() {
             let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
@@ -456,9 +472,13 @@ impl<R: Real, const B: usize> Bodies<R, B> {
                 continue;
             };
             if w != R::ZERO {
-                *v_i += (gravity + force * w) * h;
+                *v_i = (*v_i + (gravity + force * w) * h).clamp(-vmax, vmax);
             }
-            *x_i += *v_i * h;
+            let x = (*x_i + *v_i * h).clamp(lo, hi);
+            if x != *x_i + *v_i * h {
+                stats.bounds_clamped += 1;
+            }
+            *x_i = x;
             if inv_i != Vec3::ZERO {
                 let q = *q_i;
                 let qc = q.conjugate();
@@ -494,14 +514,47 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// `2/h` made a free spin gain 0.37 % of ω every substep (the spin scene
     /// reached 70× its angular momentum in 10 s). In f32 `1/(h/2) = 2·(1/h)`
     /// exactly, so nothing changes there.
-    pub(crate) fn update_velocities(&mut self, h: R, inv_h: R) {
-        let pose = self.x.iter().zip(&self.x_prev).zip(self.q.iter().zip(&self.q_prev));
+    ///
+    /// The position is clamped to the bounds and must be finite (else the
+    /// body stays at `x_prev`), and the speeds are limited by
+    /// [`Bodies::clamp_speeds`] (counted in `bounds_clamped`,
+    /// `degenerate_skipped`, `speed_clamped`).
+    pub(crate) fn update_velocities(
+        &mut self,
+        h: R,
+        inv_h: R,
+        config: &crate::config::WorldConfig<R>,
+        stats: &mut StepStats,
+    ) {
+        let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
+        let pose = self.x.iter_mut().zip(&self.x_prev).zip(self.q.iter_mut().zip(&self.q_prev));
         let vel = self.v.iter_mut().zip(self.omega.iter_mut());
-        for ((&flags, ((&x, &x_prev), (&q, &q_prev))), (v_i, omega_i)) in self.flags.iter().zip(pose).zip(vel) {
+        for ((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)) in self.flags.iter().zip(pose).zip(vel) {
             if flags & ALIVE == 0 {
                 continue;
             }
-            *v_i = (x - x_prev) * inv_h;
+            let mut x = x_i.clamp(lo, hi);
+            if x != *x_i {
+                stats.bounds_clamped += 1;
+            }
+            if !x.is_finite() || !q_i.is_finite() {
+                // Last line of defence, as for particles (no known path).
+                x = x_prev;
+                *q_i = q_prev;
+                stats.degenerate_skipped += 1;
+            }
+            *x_i = x;
+            let q = *q_i;
+            let dx = x - x_prev;
+            // (x − x_prev)/h; `h·max_speed` first so the quotient of a jump
+            // across the whole bounds cube cannot overflow.
+            *v_i = match crate::step::clamp_speed(dx, config.max_speed * h) {
+                Some(c) => {
+                    stats.speed_clamped += 1;
+                    c * inv_h
+                }
+                None => dx * inv_h,
+            };
             let dq = q * q_prev.conjugate();
             let two_inv_h = (h * R::HALF).recip();
             *omega_i = if dq.w.abs() >= R::HALF {
@@ -511,6 +564,29 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             } else {
                 dq.xyz() * two_inv_h
             };
+        }
+    }
+
+    /// Limits every live body's speed to `max_speed` m/s and its angular
+    /// speed to `1000 × max_speed` rad/s (a point 1 mm from the axis at
+    /// `max_speed`; saturating in fixed point), direction kept, non-finite
+    /// → 0, after the velocity update and again after the velocity pass.
+    /// (A limit of `max_speed` rad/s was too low: the light links of a
+    /// 1000:1 chain spin faster than 1000 rad/s for a few substeps.)
+    pub(crate) fn clamp_speeds(&mut self, max_speed: R, stats: &mut StepStats) {
+        for (&flags, (v, omega)) in self.flags.iter().zip(self.v.iter_mut().zip(self.omega.iter_mut())) {
+            if flags & ALIVE == 0 {
+                continue;
+            }
+            for (u, limit) in [(v, max_speed), (omega, max_speed * R::from_int(1000))] {
+                if !u.is_finite() {
+                    *u = Vec3::ZERO;
+                    stats.speed_clamped += 1;
+                } else if let Some(c) = crate::step::clamp_speed(*u, limit) {
+                    *u = c;
+                    stats.speed_clamped += 1;
+                }
+            }
         }
     }
 

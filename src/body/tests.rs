@@ -27,8 +27,10 @@ fn kinetic_energy(b: &Bs, i: usize) -> f32 {
 fn spin(b: &mut Bs, steps: usize, substeps: usize) {
     let h = 1.0 / 60.0 / substeps as f32;
     for _ in 0..steps * substeps {
-        b.integrate(h, Vec3::ZERO, 1);
-        b.update_velocities(h, 1.0 / h);
+        let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
+        let mut stats = StepStats::default();
+        b.integrate(h, &zero_g, 1, &mut stats);
+        b.update_velocities(h, 1.0 / h, &zero_g, &mut stats);
     }
 }
 
@@ -58,8 +60,10 @@ fn quaternion_norm_stays_unit_over_1e5_steps() {
     let h = 1.0 / 240.0;
     let mut worst = 0.0f32;
     for _ in 0..100_000 {
-        b.integrate(h, Vec3::ZERO, 1);
-        b.update_velocities(h, 1.0 / h);
+        let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
+        let mut stats = StepStats::default();
+        b.integrate(h, &zero_g, 1, &mut stats);
+        b.update_velocities(h, 1.0 / h, &zero_g, &mut stats);
         worst = worst.max((b.q[0].length() - 1.0).abs());
     }
     assert!(worst < 1e-6, "worst |q| - 1 = {worst}");

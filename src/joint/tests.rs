@@ -16,13 +16,15 @@ fn run(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: usiz
 fn run_g(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: usize, g: Vec3<f32>) -> u32 {
     let h = 1.0 / 60.0 / substeps as f32;
     let mut bad = 0;
+    let config = crate::config::WorldConfig { gravity: g, ..crate::config::WorldConfig::default() };
+    let mut stats = crate::stats::StepStats::default();
     for _ in 0..frames * substeps {
-        bodies.integrate(h, g, 1);
+        bodies.integrate(h, &config, 1, &mut stats);
         for j in joints.iter_mut() {
             j.reset_lambda();
             bad += j.project(bodies, &mut [], &[], 1.0 / (h * h));
         }
-        bodies.update_velocities(h, 1.0 / h);
+        bodies.update_velocities(h, 1.0 / h, &config, &mut stats);
         for j in joints.iter_mut() {
             j.velocity(bodies, h);
         }

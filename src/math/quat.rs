@@ -112,12 +112,23 @@ impl<R: Real> Quat<R> {
     }
     /// The unit quaternion along `self`, or the identity if `self` is
     /// (nearly) zero, so it never produces NaN.
+    ///
+    /// A quaternion with a component above 2 in magnitude is first divided
+    /// by its largest component, so that `|q|²` cannot overflow (f32: ∞, so
+    /// `1/|q| = 0`; fixed point: saturation) and the result is unit (found by
+    /// the `body_ops` fuzz target: a huge angular correction gave
+    /// `|q|² ≈ 1600`). Near-unit quaternions never take that branch, so
+    /// their bits are those of the plain formula.
     #[must_use]
     pub fn normalize(self) -> Self {
-        let l = self.length();
+        let big = self.x.abs().max(self.y.abs()).max(self.z.abs()).max(self.w.abs());
+        // Divide (a fixed-point 1/big underflows to 0 for a big component).
+        let q =
+            if big > R::TWO { Self::from_xyzw(self.x / big, self.y / big, self.z / big, self.w / big) } else { self };
+        let l = q.length();
         if l > R::EPSILON {
             let s = l.recip();
-            Self::from_xyzw(self.x * s, self.y * s, self.z * s, self.w * s)
+            Self::from_xyzw(q.x * s, q.y * s, q.z * s, q.w * s)
         } else {
             Self::IDENTITY
         }
