@@ -32,7 +32,8 @@ impl<
     ///    target); bodies integrate `v`, `x`, `ω` (with the gyroscopic term)
     ///    and `q` (PHYSICS.md §2);
     /// 4. collision constraint generation for `x → p` (particles and bodies
-    ///    against the static colliders, particle pairs);
+    ///    against the static colliders, particle pairs, body pairs and
+    ///    particle–body pairs: [`crate::body`]'s `pair` module);
     /// 5. `iterations` Gauss-Seidel passes: every constraint in slot order,
     ///    every joint in slot order, then every particle contact and every
     ///    body contact in generation order;
