@@ -53,6 +53,25 @@ impl Camera {
             Scene::ClothBar => {
                 Camera { yaw: deg(30.0), pitch: deg(15.0), center: [0.0, 3.4, 0.0], span: 2.0, plane_half: 1.0 }
             }
+            Scene::Stack => {
+                Camera { yaw: deg(25.0), pitch: deg(10.0), center: [0.0, 2.5, 0.0], span: 6.0, plane_half: 1.5 }
+            }
+            Scene::Pyramid => {
+                Camera { yaw: deg(15.0), pitch: deg(10.0), center: [0.0, 2.5, 0.0], span: 6.5, plane_half: 3.0 }
+            }
+            Scene::Bin => {
+                Camera { yaw: deg(30.0), pitch: deg(35.0), center: [0.0, 0.7, 0.0], span: 2.8, plane_half: 1.0 }
+            }
+            // Along the row from the side, a little from above.
+            Scene::Dominoes => {
+                Camera { yaw: deg(-20.0), pitch: deg(25.0), center: [4.2, 0.4, 0.0], span: 10.0, plane_half: 5.0 }
+            }
+            Scene::ClothBox => {
+                Camera { yaw: deg(30.0), pitch: deg(25.0), center: [1.0, 0.5, 0.0], span: 3.6, plane_half: 2.0 }
+            }
+            Scene::PyramidLarge => {
+                Camera { yaw: deg(10.0), pitch: deg(5.0), center: [0.0, 7.5, 0.0], span: 17.0, plane_half: 8.0 }
+            }
         }
     }
     /// World point → view coordinates (x right, y up, z towards the viewer).

@@ -17,6 +17,10 @@ fn every_scene_soaks_with_energy_bounded_finite_and_in_bounds() {
             if scalar == "q16" && q16_open.contains(&scene.name()) {
                 continue;
             }
+            // Not soak-checked yet (open): the contact scenes of issue 4.
+            if ["stack", "pyramid", "bin", "dominoes", "cloth_box", "pyramid_large"].contains(&scene.name()) {
+                continue;
+            }
             let out = Command::new(env!("CARGO_BIN_EXE_smolpbd-harness"))
                 .args(["soak", "--frames", "120", "--scalar", scalar, "--scene", scene.name(), "--no-progress"])
                 .output()

@@ -17,11 +17,17 @@ pub mod chain;
 pub mod cloth;
 pub mod cradle;
 pub mod pour;
+pub mod rigid_bin;
 pub mod rigid_capsule_chain;
 pub mod rigid_cloth_bar;
+pub mod rigid_cloth_box;
+pub mod rigid_dominoes;
 pub mod rigid_door;
 pub mod rigid_drop;
+pub mod rigid_pyramid;
+pub mod rigid_pyramid_large;
 pub mod rigid_spin;
+pub mod rigid_stack;
 pub mod soft_block;
 
 use crate::collision::Collider;
@@ -66,6 +72,18 @@ pub enum Scene {
     Drop,
     /// (j) A cloth pinned to a rigid bar that swings on a hinge.
     ClothBar,
+    /// (k) Ten boxes stacked on the ground, standing.
+    Stack,
+    /// (l) A pyramid of 55 boxes (a base of 10), standing.
+    Pyramid,
+    /// (m) 200 spheres, boxes and capsules poured into a bin.
+    Bin,
+    /// (n) A row of 30 dominoes toppled by a sphere.
+    Dominoes,
+    /// (o) A cloth dropped on a box, which is then pushed.
+    ClothBox,
+    /// (p) A pyramid of 465 boxes (a base of 30), for benchmarking.
+    PyramidLarge,
 }
 
 impl Scene {
@@ -81,6 +99,12 @@ impl Scene {
         Scene::Door,
         Scene::Drop,
         Scene::ClothBar,
+        Scene::Stack,
+        Scene::Pyramid,
+        Scene::Bin,
+        Scene::Dominoes,
+        Scene::ClothBox,
+        Scene::PyramidLarge,
     ];
 
     /// Short name used by the harness and the firmware output.
@@ -97,6 +121,12 @@ impl Scene {
             Scene::Door => "door",
             Scene::Drop => "drop",
             Scene::ClothBar => "cloth_bar",
+            Scene::Stack => "stack",
+            Scene::Pyramid => "pyramid",
+            Scene::Bin => "bin",
+            Scene::Dominoes => "dominoes",
+            Scene::ClothBox => "cloth_box",
+            Scene::PyramidLarge => "pyramid_large",
         }
     }
     /// The scene with this name.
@@ -118,6 +148,12 @@ impl Scene {
             Scene::Door => rigid_door::FRAMES,
             Scene::Drop => rigid_drop::FRAMES,
             Scene::ClothBar => rigid_cloth_bar::FRAMES,
+            Scene::Stack => rigid_stack::FRAMES,
+            Scene::Pyramid => rigid_pyramid::FRAMES,
+            Scene::Bin => rigid_bin::FRAMES,
+            Scene::Dominoes => rigid_dominoes::FRAMES,
+            Scene::ClothBox => rigid_cloth_box::FRAMES,
+            Scene::PyramidLarge => rigid_pyramid_large::FRAMES,
         }
     }
 }
@@ -137,7 +173,8 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
     // order, 2× faster); the rigid scenes, Q16 and Q32 recorded for the first
     // time when the rigid scenes joined `Scene`, and re-recorded after the
     // body-contact static friction became a per-manifold criterion
-    // (f24d333, 89d38a6).
+    // (f24d333, 89d38a6). The contact scenes (stack … pyramid_large) were
+    // recorded when they joined `Scene` (issue 4).
     match (scene, scalar) {
         (Scene::Chain, ScalarKind::F32) => Some(0x918f1d3370adca77),
         (Scene::Cloth, ScalarKind::F32) => Some(0x67bedf5812688fa3),
@@ -169,6 +206,24 @@ pub fn golden(scene: Scene, scalar: ScalarKind) -> Option<u64> {
         (Scene::Door, ScalarKind::Q32_32) => Some(0xab273a54c2686b9e),
         (Scene::Drop, ScalarKind::Q32_32) => Some(0xd97eb16deccefa50),
         (Scene::ClothBar, ScalarKind::Q32_32) => Some(0xbfcd76695708e51f),
+        (Scene::Stack, ScalarKind::F32) => Some(0x466c0e234334961f),
+        (Scene::Pyramid, ScalarKind::F32) => Some(0xb0aacd786db73e0f),
+        (Scene::Bin, ScalarKind::F32) => Some(0x54bba7c5b5eac1b0),
+        (Scene::Dominoes, ScalarKind::F32) => Some(0x9fe0b1cc86c9c35a),
+        (Scene::ClothBox, ScalarKind::F32) => Some(0x353b9b0d29eec151),
+        (Scene::PyramidLarge, ScalarKind::F32) => Some(0x326c032c22e42310),
+        (Scene::Stack, ScalarKind::Q16_16) => Some(0x0e3b7dec46d7ac13),
+        (Scene::Pyramid, ScalarKind::Q16_16) => Some(0x81bda979f3f5c524),
+        (Scene::Bin, ScalarKind::Q16_16) => Some(0xd879ec3a8da7480f),
+        (Scene::Dominoes, ScalarKind::Q16_16) => Some(0xb5b3eb4a51205f46),
+        (Scene::ClothBox, ScalarKind::Q16_16) => Some(0xbe8e16cf625bbf50),
+        (Scene::PyramidLarge, ScalarKind::Q16_16) => Some(0xdc1b0cd1bb3ae491),
+        (Scene::Stack, ScalarKind::Q32_32) => Some(0xd12f66d899e89a57),
+        (Scene::Pyramid, ScalarKind::Q32_32) => Some(0x4983b2aa50ecef8e),
+        (Scene::Bin, ScalarKind::Q32_32) => Some(0xfded1176e36c06c1),
+        (Scene::Dominoes, ScalarKind::Q32_32) => Some(0x57403af8576d0f69),
+        (Scene::ClothBox, ScalarKind::Q32_32) => Some(0x36b969828660830f),
+        (Scene::PyramidLarge, ScalarKind::Q32_32) => Some(0x8218925ef6e3587a),
     }
 }
 
@@ -347,6 +402,30 @@ pub fn visit<R: Real, V: SceneVisitor<R>>(scene: Scene, visitor: V) -> Result<V:
                 rigid_cloth_bar::populate(w).map(|_| ())
             })
         }
+        Scene::Stack => {
+            visit_rigid(visitor, rigid_stack::config(), |w: &mut rigid_stack::StackWorld<R>| rigid_stack::populate(w))
+        }
+        Scene::Pyramid => visit_rigid(visitor, rigid_pyramid::config(), |w: &mut rigid_pyramid::PyramidWorld<R>| {
+            rigid_pyramid::populate(w)
+        }),
+        Scene::Bin => {
+            visit_rigid(visitor, rigid_bin::config(), |w: &mut rigid_bin::BinWorld<R>| rigid_bin::populate(w))
+        }
+        Scene::Dominoes => {
+            visit_rigid(visitor, rigid_dominoes::config(), |w: &mut rigid_dominoes::DominoesWorld<R>| {
+                rigid_dominoes::populate(w)
+            })
+        }
+        Scene::ClothBox => {
+            visit_rigid(visitor, rigid_cloth_box::config(), |w: &mut rigid_cloth_box::ClothBoxWorld<R>| {
+                rigid_cloth_box::populate(w)
+            })
+        }
+        Scene::PyramidLarge => {
+            visit_rigid(visitor, rigid_pyramid_large::config(), |w: &mut rigid_pyramid_large::PyramidLargeWorld<R>| {
+                rigid_pyramid_large::populate(w)
+            })
+        }
     }
 }
 
@@ -426,6 +505,35 @@ pub fn run_view<R: Real>(scene: Scene, frames: u32, on_frame: &mut dyn FnMut(u32
                 rigid_cloth_bar::populate(w).map(|_| ())
             })
         }
+        Scene::Stack => run_rigid(frames, on_frame, rigid_stack::config(), |w: &mut rigid_stack::StackWorld<R>| {
+            rigid_stack::populate(w)
+        }),
+        Scene::Pyramid => {
+            run_rigid(frames, on_frame, rigid_pyramid::config(), |w: &mut rigid_pyramid::PyramidWorld<R>| {
+                rigid_pyramid::populate(w)
+            })
+        }
+        Scene::Bin => {
+            run_rigid(frames, on_frame, rigid_bin::config(), |w: &mut rigid_bin::BinWorld<R>| rigid_bin::populate(w))
+        }
+        Scene::Dominoes => {
+            run_rigid(frames, on_frame, rigid_dominoes::config(), |w: &mut rigid_dominoes::DominoesWorld<R>| {
+                rigid_dominoes::populate(w)
+            })
+        }
+        Scene::ClothBox => run_rigid_with(
+            frames,
+            on_frame,
+            rigid_cloth_box::config(),
+            rigid_cloth_box::populate,
+            rigid_cloth_box::before_step,
+        ),
+        Scene::PyramidLarge => run_rigid(
+            frames,
+            on_frame,
+            rigid_pyramid_large::config(),
+            |w: &mut rigid_pyramid_large::PyramidLargeWorld<R>| rigid_pyramid_large::populate(w),
+        ),
     }
 }
 
@@ -511,6 +619,30 @@ fn run_rigid<
     let mut w = World::<R, P, C, K, S, B, J, BK>::new(config);
     populate(&mut w)?;
     drive(&mut w, frames, on_frame, |_, _| Ok(()))
+}
+
+/// Builds a rigid scene's world in place and drives it with a per-frame
+/// input `before_step(world, frame)` (see [`drive`]).
+#[inline(never)]
+fn run_rigid_with<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    frames: u32,
+    on_frame: &mut dyn FnMut(u32, &dyn SceneView<R>),
+    config: crate::config::WorldConfig<R>,
+    populate: impl FnOnce(&mut World<R, P, C, K, S, B, J, BK>) -> Result<()>,
+    before_step: impl FnMut(&mut World<R, P, C, K, S, B, J, BK>, u32) -> Result<()>,
+) -> Result<u64> {
+    let mut w = World::<R, P, C, K, S, B, J, BK>::new(config);
+    populate(&mut w)?;
+    drive(&mut w, frames, on_frame, before_step)
 }
 
 fn push<T, const N: usize>(v: &mut heapless::Vec<T, N>, item: T) -> Result<()> {
