@@ -10,15 +10,18 @@
 # (--toggle-collect), so building the world is not counted. Prints Ir per
 # frame and Ir per constraint-iteration. Output files: target/callgrind/.
 # Annotate one with: callgrind_annotate --inclusive=yes target/callgrind/<world>.out
+# BENCH=contacts scripts/callgrind.sh pyramid_large: the same from benches/contacts.rs (the
+# large pyramid of the contact scenes; "ci" is then contact-iterations).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FRAMES=${FRAMES:-20}
 worlds=("$@")
 [ ${#worlds[@]} -gt 0 ] || worlds=(chain cloth cloth_coloured cloth_distance_only kernel_chain kernel_cloth kernel_cloth_coloured)
 
-bin=$(cargo bench --bench kernels --no-run --message-format=json 2>/dev/null |
+BENCH=${BENCH:-kernels}
+bin=$(cargo bench --bench "$BENCH" --no-run --message-format=json 2>/dev/null |
     sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -1)
-[ -x "$bin" ] || { echo "could not build the kernels bench" >&2; exit 1; }
+[ -x "$bin" ] || { echo "could not build the $BENCH bench" >&2; exit 1; }
 mkdir -p target/callgrind
 
 printf '%-22s %14s %14s %10s\n' world Ir/frame ci/frame Ir/ci
