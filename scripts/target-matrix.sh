@@ -30,8 +30,8 @@
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
 #   --budget-open       report cortex-m4f-cc over its 48 KiB flash budget as an OPEN item (printed
 #                       in the footprint table and the last line) instead of failing; the footprint
-#                       growth check against firmware/footprint.txt still fails. CI passes it
-#                       while the budget is not met (firmware/README.md says why).
+#                       growth check against firmware/footprint.txt still fails. CI no longer
+#                       passes it: the budget is met (48 776 B, firmware/README.md).
 #   --self-test         only check the check: build the x86_64 runner a second time with the
 #                       chain's gravity one ulp stronger (feature perturb-gravity), and patch one
 #                       mid-run hash line of a correct run; the comparison must report each as a

@@ -207,8 +207,10 @@ impl<
             c.solve_mut().reset_lambda();
         }
         // (A no-op without `xpbd`, like the constraints' multipliers.)
-        for j in self.joints.iter_mut() {
-            j.reset_lambda();
+        if J > 0 {
+            for j in self.joints.iter_mut() {
+                j.reset_lambda();
+            }
         }
     }
 

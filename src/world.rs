@@ -146,8 +146,10 @@ impl<
             for c in self.constraints.iter_mut() {
                 c.solve_mut().refresh(passes);
             }
-            for j in self.joints.iter_mut() {
-                j.refresh(passes);
+            if J > 0 {
+                for j in self.joints.iter_mut() {
+                    j.refresh(passes);
+                }
             }
         }
     }
@@ -497,13 +499,22 @@ impl<
         for k in self.group_damping {
             s.put_real(k);
         }
-        self.bodies.write_state(s);
+        // With no body or joint capacity the sections are just their counts,
+        // 0 (the same bytes either way); the compile-time guards keep the
+        // record code out of a particle-only firmware (issue 7's flash budget).
+        if B > 0 {
+            self.bodies.write_state(s);
+        } else {
+            s.put_u32(0);
+        }
         s.put_u32(self.joints.slots().len() as u32);
-        for slot in self.joints.slots() {
-            s.put_u32(slot.generation);
-            match &slot.item {
-                None => s.put_u8(0),
-                Some(j) => j.write_state(s),
+        if J > 0 {
+            for slot in self.joints.slots() {
+                s.put_u32(slot.generation);
+                match &slot.item {
+                    None => s.put_u8(0),
+                    Some(j) => j.write_state(s),
+                }
             }
         }
     }

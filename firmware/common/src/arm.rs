@@ -1,16 +1,15 @@
 //! Cortex-M glue (QEMU `mps2-an385` / `mps2-an386`): output and exit status through semihosting.
 
-use core::fmt::Write;
 use cortex_m_semihosting::{debug, hio};
 
-use crate::{stack, BareMetal, LineWriter};
+use crate::{outln, put_panic, stack, BareMetal, Hex, LineWriter};
 
 /// Writes lines to the host's stdout through semihosting (one SYS_WRITE per line).
-pub fn stdout() -> LineWriter<impl FnMut(&str)> {
+pub fn stdout() -> LineWriter<impl FnMut(&[u8])> {
     let mut host = hio::hstdout().ok();
-    LineWriter::new(move |line: &str| {
+    LineWriter::new(move |line: &[u8]| {
         if let Some(h) = host.as_mut() {
-            let _ = h.write_all(line.as_bytes());
+            let _ = h.write_all(line);
         }
     })
 }
@@ -105,8 +104,8 @@ fn systick_up() -> u32 {
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo<'_>) -> ! {
     let mut out = stdout();
-    let _ = writeln!(out, "panic {info}");
-    let _ = writeln!(out, "done 1");
+    put_panic(&mut out, info);
+    outln!(&mut out, "done 1");
     exit(1)
 }
 
@@ -123,7 +122,8 @@ pub extern "C" fn HardFault() -> ! {
     // SAFETY: System Control Block registers, always readable in privileged mode.
     let [cfsr, mmfar, bfar] = [CFSR, MMFAR, BFAR].map(|a| unsafe { core::ptr::read_volatile(a as *const u32) });
     let mut out = stdout();
-    let _ = writeln!(out, "error - - HardFault cfsr=0x{cfsr:08x} mmfar=0x{mmfar:08x} bfar=0x{bfar:08x}");
-    let _ = writeln!(out, "done 1");
+    let h = |v: u32| Hex(u64::from(v), 8);
+    outln!(&mut out, "error - - HardFault cfsr=0x", h(cfsr), " mmfar=0x", h(mmfar), " bfar=0x", h(bfar));
+    outln!(&mut out, "done 1");
     exit(1)
 }

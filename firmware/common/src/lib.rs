@@ -46,7 +46,8 @@
 //! Hashes are lower-case hex, zero-padded to 16 digits. `scripts/target-matrix.sh` parses this.
 #![no_std]
 
-use core::fmt::{self, Write};
+mod out;
+pub use out::{put_dec, Field, Hex, Out};
 
 use smolpbd::scenes::golden;
 #[cfg(feature = "all-scenes")]
@@ -382,24 +383,46 @@ pub enum RunError {
     NotInBuild,
 }
 
+/// The name of a core error as its `Debug` form prints it (`CapacityFull`), for the `error`
+/// lines, without `core::fmt`. `Error` is `#[non_exhaustive]`: a variant added to the core after
+/// this list prints as `Error`, until its arm is added here.
+#[must_use]
+pub fn error_name(e: smolpbd::Error) -> &'static str {
+    use smolpbd::Error as E;
+    match e {
+        E::NonFinite => "NonFinite",
+        E::InvalidMass => "InvalidMass",
+        E::InvalidSize => "InvalidSize",
+        E::InvalidStiffness => "InvalidStiffness",
+        E::StaleHandle => "StaleHandle",
+        E::InvalidHandle => "InvalidHandle",
+        E::CapacityFull => "CapacityFull",
+        E::DegenerateRestShape => "DegenerateRestShape",
+        E::DuplicateParticle => "DuplicateParticle",
+        E::InvalidConfig => "InvalidConfig",
+        E::WrongKind => "WrongKind",
+        _ => "Error",
+    }
+}
+
 /// Prints the first line, `target <name>`; `info` lines may follow, then [`run_all`].
-pub fn begin(target: &dyn Target, out: &mut dyn Write) {
-    let _ = writeln!(out, "target {}", target.name());
+pub fn begin(target: &dyn Target, out: &mut dyn Out) {
+    outln!(out, "target ", target.name());
 }
 
 /// Runs every scene of this build with every scalar of this build ([`scene_in_build`],
 /// [`scalar_in_build`]), printing the lines above to `out` (after [`begin`]). Returns the number
 /// of mismatches (a golden that differs, or a run that errored).
-pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
-    let _ = write!(out, "info build scenes");
+pub fn run_all(target: &mut dyn Target, out: &mut dyn Out) -> u32 {
+    out!(out, "info build scenes");
     for &scene in Scene::ALL.iter().filter(|&&s| scene_in_build(s)) {
-        let _ = write!(out, " {}", scene.name());
+        out!(out, " ", scene.name());
     }
-    let _ = write!(out, " scalars");
+    out!(out, " scalars");
     for &scalar in ALL_SCALARS.iter().filter(|&&k| scalar_in_build(k)) {
-        let _ = write!(out, " {}", scalar_name(scalar));
+        out!(out, " ", scalar_name(scalar));
     }
-    let _ = writeln!(out);
+    outln!(out);
     let mut bad = 0u32;
     for &scene in Scene::ALL {
         for &scalar in ALL_SCALARS {
@@ -408,25 +431,25 @@ pub fn run_all(target: &mut dyn Target, out: &mut dyn Write) -> u32 {
             }
         }
     }
-    let _ = writeln!(out, "done {bad}");
+    outln!(out, "done ", bad);
     bad
 }
 
 /// Runs one (scene, scalar) pair; returns 1 if it is a mismatch or an error.
-pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scalar: ScalarKind) -> u32 {
+pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar: ScalarKind) -> u32 {
     let (sn, kn) = (scene.name(), scalar_name(scalar));
     if !scalar_available(scalar) {
-        let _ = writeln!(out, "skip {sn} {kn} scalar type not in smolpbd yet");
+        outln!(out, "skip ", sn, " ", kn, " scalar type not in smolpbd yet");
         return 0;
     }
     match target.fits(scene, scalar) {
         Fit::Run => {}
         Fit::Skip(why) => {
-            let _ = writeln!(out, "skip {sn} {kn} {why}");
+            outln!(out, "skip ", sn, " ", kn, " ", why);
             return 0;
         }
         Fit::StackTooSmall { need, have } => {
-            let _ = writeln!(out, "skip {sn} {kn} needs {need} bytes of stack, has {have}");
+            outln!(out, "skip ", sn, " ", kn, " needs ", need, " bytes of stack, has ", have);
             return 0;
         }
     }
@@ -442,7 +465,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
             _ => None,
         };
         let n = cost.map_or(1, |c| budget_frames(frames, c));
-        let _ = writeln!(out, "budget {sn} {kn} {} {} {n}", cost.unwrap_or(0), CI_BUDGET);
+        outln!(out, "budget ", sn, " ", kn, " ", cost.unwrap_or(0), " ", CI_BUDGET, " ", n);
         frames = frames.min(n);
     }
     let cut = frames < scene.frames();
@@ -460,7 +483,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
                 }
             }
             if prints_hash(frame, frames) {
-                let _ = writeln!(out, "hash {sn} {kn} {frame} {hash:016x}");
+                outln!(out, "hash ", sn, " ", kn, " ", frame, " ", Hex(hash, 16));
             }
             last = target.ticks();
         };
@@ -468,27 +491,27 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
     };
     let stack = target.after_run();
     if let Some(s) = stack {
-        let _ = writeln!(out, "stack {sn} {kn} {}", s.bytes);
+        outln!(out, "stack ", sn, " ", kn, " ", s.bytes);
     }
     if last.is_some() && frames > 1 {
-        let _ = writeln!(out, "perf {sn} {kn} {frames} {sum} {max}");
+        outln!(out, "perf ", sn, " ", kn, " ", frames, " ", sum, " ", max);
     }
     let gold = golden(scene, scalar);
     match result {
         Err(RunError::Core(e)) => {
-            let _ = writeln!(out, "error {sn} {kn} {e:?}");
+            outln!(out, "error ", sn, " ", kn, " ", error_name(e));
             1
         }
         Err(RunError::NotInBuild) => {
-            let _ = writeln!(out, "skip {sn} {kn} not in this build (features)");
+            outln!(out, "skip ", sn, " ", kn, " not in this build (features)");
             0
         }
         Ok(_) if stack.is_some_and(|s| s.overflowed) => {
-            let _ = writeln!(out, "error {sn} {kn} stack overflow (guard word overwritten)");
+            outln!(out, "error ", sn, " ", kn, " stack overflow (guard word overwritten)");
             1
         }
         Ok(h) if cut => {
-            let _ = writeln!(out, "result {sn} {kn} prefix {frames} {h:016x} -");
+            outln!(out, "result ", sn, " ", kn, " prefix ", frames, " ", Hex(h, 16), " -");
             0
         }
         Ok(h) => {
@@ -497,56 +520,65 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Write, scene: Scene, scala
                 Some(_) => ("mismatch", 1),
                 None => ("nogolden", 0),
             };
-            let _ = write!(out, "result {sn} {kn} {verdict} {frames} {h:016x} ");
-            let _ = match gold {
-                Some(g) => writeln!(out, "{g:016x}"),
-                None => writeln!(out, "-"),
-            };
+            out!(out, "result ", sn, " ", kn, " ", verdict, " ", frames, " ", Hex(h, 16), " ");
+            match gold {
+                Some(g) => outln!(out, Hex(g, 16)),
+                None => outln!(out, "-"),
+            }
             bad
         }
     }
 }
 
-/// A `fmt::Write` adaptor that collects one line and hands it to `flush` at each `\n`, so a
-/// slow sink (a semihosting call, a UART) is hit once per line, not once per fragment.
-pub struct LineWriter<F: FnMut(&str)> {
+/// An [`Out`] that collects one line and hands it to `flush` at each `\n` (or when its 160-byte
+/// buffer is full), so a slow sink (a semihosting call, a UART) is hit once per line, not once
+/// per field. The sinks take bytes, so a split line needs no UTF-8 boundary handling.
+pub struct LineWriter<F: FnMut(&[u8])> {
     buf: [u8; 160],
     len: usize,
     flush: F,
 }
 
-impl<F: FnMut(&str)> LineWriter<F> {
+impl<F: FnMut(&[u8])> LineWriter<F> {
     /// A writer that calls `flush` with each complete line (including its `\n`).
     pub const fn new(flush: F) -> Self {
         Self { buf: [0; 160], len: 0, flush }
     }
 
     fn emit(&mut self) {
-        // Only whole `&str`s are appended and a full buffer is flushed at a char boundary
-        // (see write_str), so the buffer is valid UTF-8.
-        if let Ok(s) = core::str::from_utf8(&self.buf[..self.len]) {
-            (self.flush)(s);
-        }
+        (self.flush)(self.buf.get(..self.len).unwrap_or(&[]));
         self.len = 0;
     }
 }
 
-impl<F: FnMut(&str)> Write for LineWriter<F> {
-    fn write_str(&mut self, s: &str) -> fmt::Result {
-        for c in s.chars() {
-            let mut tmp = [0u8; 4];
-            let enc = c.encode_utf8(&mut tmp).as_bytes();
-            if self.len + enc.len() > self.buf.len() {
+impl<F: FnMut(&[u8])> Out for LineWriter<F> {
+    fn put(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            if self.len >= self.buf.len() {
                 self.emit();
             }
-            self.buf[self.len..self.len + enc.len()].copy_from_slice(enc);
-            self.len += enc.len();
-            if c == '\n' {
+            if let Some(slot) = self.buf.get_mut(self.len) {
+                *slot = b;
+                self.len += 1;
+            }
+            if b == b'\n' {
                 self.emit();
             }
         }
-        Ok(())
     }
+}
+
+/// The `panic` line of the bare-metal panic handlers: `panic at <file>:<line>:<col>`. The
+/// message is not printed: the panics left in the flash-budget build are the core's bounds checks,
+/// whose message is formatted (`core::fmt`, see [`Out`]), and reading even a fixed message keeps
+/// that formatting code linked (~950 bytes: the arguments' `usize` `Display` and its digit
+/// table). The location names the source line.
+pub fn put_panic(out: &mut dyn Out, info: &core::panic::PanicInfo<'_>) {
+    out!(out, "panic");
+    if let Some(l) = info.location() {
+        out!(out, " at ", l.file(), ":", l.line(), ":", l.column());
+    }
+    outln!(out);
 }
 
 /// Stack painting for bare-metal targets: fill the unused stack with a pattern before a run,
@@ -653,8 +685,8 @@ mod perturbed {
 /// fixed part of a world and per particle, constraint, contact and collider slot (the
 /// difference of two capacities 64 apart, divided by 64, so padding does not count).
 /// Compile-time constants: no code beyond the printing.
-pub fn print_sizes(out: &mut dyn Write) {
-    fn rows<R: smolpbd::Real>(out: &mut dyn Write, scalar: &str) {
+pub fn print_sizes(out: &mut dyn Out) {
+    fn rows<R: smolpbd::Real>(out: &mut dyn Out, scalar: &str) {
         use core::mem::size_of;
         use smolpbd::World;
         let base = size_of::<World<R, 0, 0, 0, 0>>();
@@ -667,7 +699,7 @@ pub fn print_sizes(out: &mut dyn Write) {
             ("per_collider", per(size_of::<World<R, 0, 0, 0, 64>>())),
         ];
         for (what, bytes) in rows {
-            let _ = writeln!(out, "size {what} {scalar} {bytes}");
+            outln!(out, "size ", what, " ", scalar, " ", bytes);
         }
     }
     #[cfg(feature = "scalar-f32")]
@@ -680,7 +712,7 @@ pub fn print_sizes(out: &mut dyn Write) {
 
 /// The whole world of each scene, f32: `size world_<scene> f32 <bytes> particles P constraints C
 /// contacts K colliders S` (builds each scene once, on the stack: hosted targets only).
-pub fn print_world_sizes(out: &mut dyn Write) {
+pub fn print_world_sizes(out: &mut dyn Out) {
     use core::mem::size_of;
     use smolpbd::scenes::{self, SceneVisitor};
     use smolpbd::World;
@@ -704,10 +736,20 @@ pub fn print_world_sizes(out: &mut dyn Write) {
     }
     for &scene in Scene::ALL {
         if let Ok((bytes, [p, c, k, s])) = scenes::visit::<f32, _>(scene, SizeOf) {
-            let _ = writeln!(
+            outln!(
                 out,
-                "size world_{} f32 {bytes} particles {p} constraints {c} contacts {k} colliders {s}",
-                scene.name()
+                "size world_",
+                scene.name(),
+                " f32 ",
+                bytes,
+                " particles ",
+                p,
+                " constraints ",
+                c,
+                " contacts ",
+                k,
+                " colliders ",
+                s
             );
         }
     }
@@ -768,7 +810,31 @@ impl Target for BareMetal {
 
 #[cfg(test)]
 mod tests {
-    use super::{budget_frames, CI_BUDGET};
+    use super::{budget_frames, error_name, CI_BUDGET};
+
+    /// The `error` lines name a core error as its `Debug` form did before the firmware stopped
+    /// using `core::fmt` (so a variant missing from `error_name` fails here, not silently).
+    #[test]
+    fn error_name_matches_debug() {
+        extern crate std;
+        use smolpbd::Error as E;
+        let all = [
+            E::NonFinite,
+            E::InvalidMass,
+            E::InvalidSize,
+            E::InvalidStiffness,
+            E::StaleHandle,
+            E::InvalidHandle,
+            E::CapacityFull,
+            E::DegenerateRestShape,
+            E::DuplicateParticle,
+            E::InvalidConfig,
+            E::WrongKind,
+        ];
+        for e in all {
+            assert_eq!(error_name(e), std::format!("{e:?}"));
+        }
+    }
 
     /// (frames, frame-1 instructions, frames to run): the largest checkpoint (1, 10, 60k) or the
     /// whole run within CI_BUDGET at that cost; frame 1 always runs.

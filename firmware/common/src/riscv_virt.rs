@@ -1,9 +1,7 @@
 //! RISC-V glue for QEMU `virt` (`-bios none`): output on the NS16550A UART at 0x1000_0000,
 //! exit status through the "sifive_test" finisher at 0x10_0000.
 
-use core::fmt::Write;
-
-use crate::{stack, BareMetal, LineWriter};
+use crate::{outln, put_panic, stack, BareMetal, Hex, LineWriter};
 
 const UART0: usize = 0x1000_0000;
 /// Line status register offset; bit 5 = transmit holding register empty.
@@ -23,8 +21,8 @@ fn putc(b: u8) {
 }
 
 /// Writes lines to the UART (QEMU's `-nographic` serial console, i.e. its stdout).
-pub fn stdout() -> LineWriter<impl FnMut(&str)> {
-    LineWriter::new(|line: &str| line.bytes().for_each(putc))
+pub fn stdout() -> LineWriter<impl FnMut(&[u8])> {
+    LineWriter::new(|line: &[u8]| line.iter().copied().for_each(putc))
 }
 
 /// Ends the QEMU run: exit status 0 if `mismatches == 0`, else the count (capped at 255).
@@ -75,8 +73,8 @@ fn instret() -> u32 {
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo<'_>) -> ! {
     let mut out = stdout();
-    let _ = writeln!(out, "panic {info}");
-    let _ = writeln!(out, "done 1");
+    put_panic(&mut out, info);
+    outln!(&mut out, "done 1");
     exit(1)
 }
 
@@ -88,7 +86,7 @@ pub extern "C" fn abort() -> ! {
     // SAFETY: reads two machine-mode CSRs, nothing else.
     unsafe { core::arch::asm!("csrr {0}, mcause", "csrr {1}, mepc", out(reg) mcause, out(reg) mepc) };
     let mut out = stdout();
-    let _ = writeln!(out, "error - - trap mcause=0x{mcause:x} mepc=0x{mepc:08x}");
-    let _ = writeln!(out, "done 1");
+    outln!(&mut out, "error - - trap mcause=0x", Hex(mcause as u64, 1), " mepc=0x", Hex(mepc as u64, 8));
+    outln!(&mut out, "done 1");
     exit(1)
 }

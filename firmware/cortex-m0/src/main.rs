@@ -4,17 +4,16 @@
 #![no_std]
 #![no_main]
 
-use core::fmt::Write;
 use cortex_m_rt::entry;
-use smolpbd_targets::{arm, begin, run_all};
+use smolpbd_targets::{arm, begin, outln, run_all};
 
 #[entry]
 fn main() -> ! {
     let mut out = arm::stdout();
     let mut target = arm::target("cortex-m0");
     begin(&target, &mut out);
-    let _ = writeln!(out, "info float soft");
-    let _ = writeln!(out, "info stack_bytes {}", target.stack.size());
+    outln!(&mut out, "info float soft");
+    outln!(&mut out, "info stack_bytes ", target.stack.size());
     smolpbd_targets::print_sizes(&mut out);
     let bad = run_all(&mut target, &mut out);
     arm::exit(bad)

@@ -4,12 +4,24 @@
 #![no_std]
 #![no_main]
 
-use core::fmt::Write;
 use cortex_m_rt::entry;
-use smolpbd_targets::{arm, begin, run_all};
+use smolpbd_targets::{arm, begin, outln, run_all, Hex};
 
 /// FPSCR.FZ, flush-to-zero: must be off (the determinism contract forbids flushing subnormals).
 const FPSCR_FZ: u32 = 1 << 24;
+
+/// The external interrupt vectors of the mps2-an386 (QEMU gives its Cortex-M4 32 IRQ lines),
+/// all to cortex-m-rt's `DefaultHandler`: this firmware enables no interrupt. (Without a device
+/// crate cortex-m-rt would emit the architectural maximum, 240 vectors, 960 bytes of flash; a
+/// firmware for another board takes its vectors from the board's device crate instead.)
+#[link_section = ".vector_table.interrupts"]
+#[no_mangle]
+pub static __INTERRUPTS: [unsafe extern "C" fn(); 32] = [{
+    extern "C" {
+        fn DefaultHandler();
+    }
+    DefaultHandler
+}; 32];
 
 #[entry]
 fn main() -> ! {
@@ -18,13 +30,13 @@ fn main() -> ! {
     begin(&target, &mut out);
     // cortex-m-rt's reset handler enables the FPU (CPACR) on hard-float targets; we only read.
     let fpscr = cortex_m::register::fpscr::read().bits();
-    let _ = writeln!(out, "info fpscr 0x{fpscr:08x}");
+    outln!(&mut out, "info fpscr 0x", Hex(u64::from(fpscr), 8));
     if fpscr & FPSCR_FZ != 0 {
-        let _ = writeln!(out, "error - - FPSCR.FZ (flush-to-zero) is set");
-        let _ = writeln!(out, "done 1");
+        outln!(&mut out, "error - - FPSCR.FZ (flush-to-zero) is set");
+        outln!(&mut out, "done 1");
         arm::exit(1);
     }
-    let _ = writeln!(out, "info stack_bytes {}", target.stack.size());
+    outln!(&mut out, "info stack_bytes ", target.stack.size());
     smolpbd_targets::print_sizes(&mut out);
     let bad = run_all(&mut target, &mut out);
     arm::exit(bad)

@@ -6,7 +6,6 @@
 //! `x86_64`). `--prefix N` cuts every (scene, scalar) to its first `min(frames, N)` frames and
 //! prints `result ... prefix` (the matrix's `--dev-prefix`: the debug build is ~14x slower).
 
-use core::fmt::Write as _;
 use std::io::Write as _;
 
 /// Name and optional frame cap: no stack painting on a hosted OS (the OS has guard pages).
@@ -21,12 +20,14 @@ impl smolpbd_targets::Target for Host {
     }
 }
 
-/// `fmt::Write` over locked stdout.
+/// The runner's output over locked stdout.
 struct Stdout<'a>(std::io::StdoutLock<'a>);
 
-impl core::fmt::Write for Stdout<'_> {
-    fn write_str(&mut self, s: &str) -> core::fmt::Result {
-        self.0.write_all(s.as_bytes()).map_err(|_| core::fmt::Error)
+impl smolpbd_targets::Out for Stdout<'_> {
+    fn put(&mut self, bytes: &[u8]) {
+        // A closed stdout (a pipe whose reader went away) loses the rest of the output; the
+        // exit status still says whether the run passed.
+        let _ = self.0.write_all(bytes);
     }
 }
 
@@ -55,7 +56,7 @@ fn main() {
             let mut out = Stdout(std::io::stdout().lock());
             smolpbd_targets::begin(&target, &mut out);
             if let Some(n) = cap {
-                let _ = writeln!(out, "info prefix {n} frames per run (--prefix)");
+                smolpbd_targets::outln!(&mut out, "info prefix ", n, " frames per run (--prefix)");
             }
             smolpbd_targets::print_sizes(&mut out);
             smolpbd_targets::print_world_sizes(&mut out);

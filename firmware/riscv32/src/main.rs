@@ -4,16 +4,15 @@
 #![no_std]
 #![no_main]
 
-use core::fmt::Write;
-use smolpbd_targets::{begin, riscv_virt, run_all};
+use smolpbd_targets::{begin, outln, riscv_virt, run_all};
 
 #[riscv_rt::entry]
 fn main() -> ! {
     let mut out = riscv_virt::stdout();
     let mut target = riscv_virt::target("riscv32");
     begin(&target, &mut out);
-    let _ = writeln!(out, "info float soft");
-    let _ = writeln!(out, "info stack_bytes {}", target.stack.size());
+    outln!(&mut out, "info float soft");
+    outln!(&mut out, "info stack_bytes ", target.stack.size());
     smolpbd_targets::print_sizes(&mut out);
     let bad = run_all(&mut target, &mut out);
     riscv_virt::exit(bad)
