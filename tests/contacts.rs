@@ -342,3 +342,51 @@ fn touching_coincident_and_nested_shapes_give_finite_states() {
         }
     }
 }
+
+#[test]
+fn degenerate_shapes_and_bad_materials_are_rejected_and_change_nothing() {
+    // Zero or negative extents, non-finite sizes, negative friction,
+    // restitution outside [0, 1] and NaN coefficients: `add_body` returns the
+    // error and the world's state hash is unchanged (issue 4, bad input).
+    use smolpbd::{BodyShape, Error};
+    let mut w = BodyWorld::new(WorldConfig::default());
+    w.add_body(BodyDesc::sphere(Vec3::Y, 0.1, 1000.0).unwrap()).unwrap();
+    let ok = BodyDesc::dynamic(Vec3::ZERO, smolpbd::MassProperties::cuboid(Vec3::splat(0.1), 500.0).unwrap());
+    let cases: [(&str, BodyDesc<f32>, Error); 10] = [
+        ("zero radius", ok.with_shape(BodyShape::Sphere { radius: 0.0 }), Error::InvalidSize),
+        ("negative radius", ok.with_shape(BodyShape::Sphere { radius: -1.0 }), Error::InvalidSize),
+        (
+            "zero extent",
+            ok.with_shape(BodyShape::Cuboid { half_extents: Vec3::new(0.1, 0.0, 0.1) }),
+            Error::InvalidSize,
+        ),
+        (
+            "negative extent",
+            ok.with_shape(BodyShape::Cuboid { half_extents: Vec3::new(0.1, 0.1, -0.1) }),
+            Error::InvalidSize,
+        ),
+        (
+            "NaN extent",
+            ok.with_shape(BodyShape::Cuboid { half_extents: Vec3::new(f32::NAN, 0.1, 0.1) }),
+            Error::NonFinite,
+        ),
+        (
+            "negative capsule height",
+            ok.with_shape(BodyShape::Capsule { radius: 0.1, half_height: -0.2 }),
+            Error::InvalidSize,
+        ),
+        (
+            "infinite capsule radius",
+            ok.with_shape(BodyShape::Capsule { radius: f32::INFINITY, half_height: 0.2 }),
+            Error::NonFinite,
+        ),
+        ("negative friction", ok.with_material(Material::new(-0.1, 0.3, 0.0)), Error::InvalidConfig),
+        ("restitution above 1", ok.with_material(Material::new(0.5, 0.3, 1.5)), Error::InvalidConfig),
+        ("NaN restitution", ok.with_material(Material::new(0.5, 0.3, f32::NAN)), Error::NonFinite),
+    ];
+    for (name, desc, want) in cases {
+        let before = w.state_hash();
+        assert_eq!(w.add_body(desc).map(drop), Err(want), "{name}");
+        assert_eq!(w.state_hash(), before, "{name}: the world changed");
+    }
+}

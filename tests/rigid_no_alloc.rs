@@ -16,7 +16,8 @@ fn rigid_scenes_step_without_allocating() {
     // Each rigid scene built first (on the heap: the test thread's stack is
     // small), then 100 frames of `step()` and `state_hash()`: 0 allocations.
     use smolpbd::scenes::{
-        rigid_capsule_chain as cc, rigid_cloth_bar as cb, rigid_door as dr, rigid_drop as dp, rigid_spin as sp,
+        rigid_bin as bn, rigid_capsule_chain as cc, rigid_cloth_bar as cb, rigid_cloth_box as cx, rigid_dominoes as dm,
+        rigid_door as dr, rigid_drop as dp, rigid_spin as sp, rigid_stack as st,
     };
     macro_rules! check {
         ($m:ident, $t:ident) => {{
@@ -36,4 +37,10 @@ fn rigid_scenes_step_without_allocating() {
     check!(dr, DoorWorld);
     check!(dp, DropWorld);
     check!(cb, ClothBarWorld);
+    // The contact scenes (issue 4): body–body and particle–body contacts,
+    // the body broadphase and the narrow phase allocate nothing either.
+    check!(st, StackWorld);
+    check!(bn, BinWorld);
+    check!(dm, DominoesWorld);
+    check!(cx, ClothBoxWorld);
 }
