@@ -350,9 +350,7 @@ fn twist<R: Real, const B: usize>(
 ) -> bool {
     let i = m.body;
     let n = m.normal;
-    let (Some(&q), Some(&q0)) = (bodies.q.get(i), bodies.q_prev.get(i)) else { return false };
-    let dq = q * q0.conjugate();
-    let theta = n.dot(dq.xyz()) * if dq.w < R::ZERO { -R::TWO } else { R::TWO };
+    let theta = n.dot(super::pair::turned(bodies, i));
     let wa = correction::angular_weight(bodies, Some(i), n);
     let w = bodies.inv_mass_of(i);
     if theta.abs() <= R::TINY || wa <= R::TINY || w <= R::ZERO {

@@ -316,22 +316,26 @@ fn push_manifold<R: Real, const B: usize, const K: usize>(
     }
 }
 
-/// The current world positions of a contact's two points.
+/// The current world positions of a contact's two points (`p`: the
+/// particles' predicted positions).
 fn contact_points<R: Real, const B: usize>(
     bodies: &Bodies<R, B>,
     p: &[Vec3<R>],
     c: &BodyContact<R>,
 ) -> (Vec3<R>, Vec3<R>) {
-    let i = c.body as usize;
-    let p1 = match (bodies.x.get(i), bodies.q.get(i)) {
-        (Some(&x), Some(&q)) => x + q.mul_vec3(c.local),
+    points(&bodies.x, &bodies.q, p, c)
+}
+
+/// A contact's two points for body poses `(x, q)` and particle positions
+/// `p` (the current ones, or the start of the substep's).
+fn points<R: Real>(x: &[Vec3<R>], q: &[Quat<R>], p: &[Vec3<R>], c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
+    let at = |i: usize, local: Vec3<R>| match (x.get(i), q.get(i)) {
+        (Some(&x), Some(&q)) => x + q.mul_vec3(local),
         _ => Vec3::ZERO,
     };
+    let p1 = at(c.body as usize, c.local);
     let p2 = match c.other {
-        Other::Body(j) => match (bodies.x.get(j as usize), bodies.q.get(j as usize)) {
-            (Some(&x), Some(&q)) => x + q.mul_vec3(c.local_other),
-            _ => Vec3::ZERO,
-        },
+        Other::Body(j) => at(j as usize, c.local_other),
         Other::Particle(k) => p.get(k as usize).copied().unwrap_or(Vec3::ZERO) + c.local_other,
         Other::Static => Vec3::ZERO,
     };
@@ -463,23 +467,23 @@ pub(crate) fn project<R: Real, const B: usize>(
     }
 }
 
-/// The start-of-substep positions of a contact's two points.
-fn start_points<R: Real, const B: usize>(
+/// Generalised inverse mass of a point correction along `d` at the
+/// contact's offsets: both bodies' `1/m + (r × d)ᵀI⁻¹(r × d)`, or the
+/// particle's `w` as the second side.
+fn pair_weight<R: Real, const B: usize>(
     bodies: &Bodies<R, B>,
-    x_particle: &[Vec3<R>],
+    w: &[R],
     c: &BodyContact<R>,
-) -> (Vec3<R>, Vec3<R>) {
-    let at = |i: usize, local: Vec3<R>| match (bodies.x_prev.get(i), bodies.q_prev.get(i)) {
-        (Some(&x), Some(&q)) => x + q.mul_vec3(local),
-        _ => Vec3::ZERO,
+    r1: Vec3<R>,
+    r2: Vec3<R>,
+    d: Vec3<R>,
+) -> R {
+    let w1 = positional_weight(bodies, side_of(bodies, c.body as usize), r1, d);
+    let w2 = match c.other {
+        Other::Body(j) => positional_weight(bodies, side_of(bodies, j as usize), r2, d),
+        _ => particle_of(w, c).map_or(R::ZERO, |(_, wk)| wk),
     };
-    let p1 = at(c.body as usize, c.local);
-    let p2 = match c.other {
-        Other::Body(j) => at(j as usize, c.local_other),
-        Other::Particle(k) => x_particle.get(k as usize).copied().unwrap_or(Vec3::ZERO) + c.local_other,
-        Other::Static => Vec3::ZERO,
-    };
-    (p1, p2)
+    w1 + w2
 }
 
 /// The point rule of static friction at one contact (see the module docs).
@@ -492,7 +496,7 @@ fn stick_point<R: Real, const B: usize>(
     ct: &BodyContact<R>,
 ) -> bool {
     let (p1, p2) = contact_points(bodies, p, ct);
-    let (s1, s2) = start_points(bodies, x_particle, ct);
+    let (s1, s2) = points(&bodies.x_prev, &bodies.q_prev, x_particle, ct);
     let n = ct.normal;
     let dp = (p1 - s1) - (p2 - s2);
     let dt = dp - n * n.dot(dp);
@@ -502,12 +506,7 @@ fn stick_point<R: Real, const B: usize>(
     }
     let t = dt * slip.recip();
     let (r1, r2) = offsets(bodies, ct);
-    let w1 = positional_weight(bodies, side_of(bodies, ct.body as usize), r1, t);
-    let w2 = match ct.other {
-        Other::Body(j) => positional_weight(bodies, side_of(bodies, j as usize), r2, t),
-        _ => particle_of(w, ct).map_or(R::ZERO, |(_, wk)| wk),
-    };
-    if slip >= ct.static_friction * ct.lambda_n * (w1 + w2) {
+    if slip >= ct.static_friction * ct.lambda_n * pair_weight(bodies, w, ct, r1, r2, t) {
         return true;
     }
     correct(bodies, p, w, solve, ct, r1, r2, t, slip, false).is_some()
@@ -577,7 +576,7 @@ fn patch_radius<R: Real, const B: usize>(bodies: &Bodies<R, B>, members: &[BodyC
 
 /// Rotation vector of body slot `i` over the substep (`2 Δq_xyz`, sign of
 /// `Δq_w`), zero for a slot that does not exist.
-fn turned<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> Vec3<R> {
+pub(crate) fn turned<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> Vec3<R> {
     match (bodies.q.get(i), bodies.q_prev.get(i)) {
         (Some(&q), Some(&q0)) => {
             let dq = q * q0.conjugate();
@@ -645,12 +644,7 @@ pub(crate) fn velocity_pass<R: Real, const B: usize>(
         at(c.body as usize, r1) - v2
     };
     let weight = |bodies: &Bodies<R, B>, c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>, d: Vec3<R>| {
-        let w1 = positional_weight(bodies, side_of(bodies, c.body as usize), r1, d);
-        let w2 = match c.other {
-            Other::Body(j) => positional_weight(bodies, side_of(bodies, j as usize), r2, d),
-            _ => particle_of(w, c).map_or(R::ZERO, |(_, wk)| wk),
-        };
-        w1 + w2
+        pair_weight(bodies, w, c, r1, r2, d)
     };
     let apply =
         |bodies: &mut Bodies<R, B>, v: &mut [Vec3<R>], c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>, imp: Vec3<R>| {
