@@ -53,7 +53,9 @@ pub(crate) enum Other {
 pub(crate) struct BodyContact<R> {
     pub(crate) body: u32,
     /// Contact point in body coordinates (the sample point moved by its
-    /// radius toward the collider).
+    /// radius toward the collider). A pair contact that pushed holds its
+    /// world offset instead after the first sweep of its velocity pass
+    /// (and `local_other` likewise: [`super::pair::velocity_pass`]).
     pub(crate) local: Vec3<R>,
     /// Outward normal of the collider.
     pub(crate) normal: Vec3<R>,

@@ -326,6 +326,32 @@ fn contact_points<R: Real, const B: usize>(
     points(&bodies.x, &bodies.q, p, c)
 }
 
+/// A contact's current points and their offsets, `(p₁, p₂, r₁, r₂)`: the
+/// values of [`contact_points`] and [`offsets`] from one rotation per
+/// point (`p = x + r` with the same `r = q·local`, so the same bits as
+/// calling both).
+fn points_and_offsets<R: Real, const B: usize>(
+    bodies: &Bodies<R, B>,
+    p: &[Vec3<R>],
+    c: &BodyContact<R>,
+) -> (Vec3<R>, Vec3<R>, Vec3<R>, Vec3<R>) {
+    let at = |i: usize, local: Vec3<R>| match (bodies.x.get(i), bodies.q.get(i)) {
+        (Some(&x), Some(&q)) => {
+            let r = q.mul_vec3(local);
+            (x + r, r)
+        }
+        (None, Some(&q)) => (Vec3::ZERO, q.mul_vec3(local)),
+        _ => (Vec3::ZERO, Vec3::ZERO),
+    };
+    let (p1, r1) = at(c.body as usize, c.local);
+    let (p2, r2) = match c.other {
+        Other::Body(j) => at(j as usize, c.local_other),
+        Other::Particle(k) => (p.get(k as usize).copied().unwrap_or(Vec3::ZERO) + c.local_other, c.local_other),
+        Other::Static => (Vec3::ZERO, c.local_other),
+    };
+    (p1, p2, r1, r2)
+}
+
 /// A contact's two points for body poses `(x, q)` and particle positions
 /// `p` (the current ones, or the start of the substep's).
 fn points<R: Real>(x: &[Vec3<R>], q: &[Quat<R>], p: &[Vec3<R>], c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
@@ -428,12 +454,11 @@ pub(crate) fn project<R: Real, const B: usize>(
 ) {
     let mut solve = Solve::rigid();
     for ct in list.iter_mut() {
-        let (p1, p2) = contact_points(bodies, p, ct);
+        let (p1, p2, r1, r2) = points_and_offsets(bodies, p, ct);
         let depth = ct.normal.dot(p1 - p2) - ct.floor;
         if depth >= R::ZERO {
             continue;
         }
-        let (r1, r2) = offsets(bodies, ct);
         match correct(bodies, p, w, &mut solve, ct, r1, r2, ct.normal, depth, false) {
             Some(dl) => ct.lambda_n += dl,
             None => stats.degenerate_skipped += 1,
@@ -495,7 +520,7 @@ fn stick_point<R: Real, const B: usize>(
     solve: &mut Solve<R>,
     ct: &BodyContact<R>,
 ) -> bool {
-    let (p1, p2) = contact_points(bodies, p, ct);
+    let (p1, p2, r1, r2) = points_and_offsets(bodies, p, ct);
     let (s1, s2) = points(&bodies.x_prev, &bodies.q_prev, x_particle, ct);
     let n = ct.normal;
     let dp = (p1 - s1) - (p2 - s2);
@@ -505,7 +530,6 @@ fn stick_point<R: Real, const B: usize>(
         return true;
     }
     let t = dt * slip.recip();
-    let (r1, r2) = offsets(bodies, ct);
     if slip >= ct.static_friction * ct.lambda_n * pair_weight(bodies, w, ct, r1, r2, t) {
         return true;
     }
@@ -570,8 +594,21 @@ fn patch_radius<R: Real, const B: usize>(bodies: &Bodies<R, B>, members: &[BodyC
         return R::ZERO;
     }
     let inv_n = n.recip();
-    let centre = pushing().fold(Vec3::ZERO, |m, o| m + q.mul_vec3(o.local) * inv_n);
-    pushing().fold(R::ZERO, |m, o| m + (q.mul_vec3(o.local) - centre).length() * inv_n)
+    // A pair's manifold has at most `MAX_POINTS` points: their world
+    // offsets are rotated once (a longer run, which generation does not
+    // make, rotates them again in the second sum).
+    let mut arm = [Vec3::ZERO; narrow::MAX_POINTS];
+    let mut centre = Vec3::ZERO;
+    for (k, o) in pushing().enumerate() {
+        let r = q.mul_vec3(o.local);
+        if let Some(a) = arm.get_mut(k) {
+            *a = r;
+        }
+        centre += r * inv_n;
+    }
+    pushing().enumerate().fold(R::ZERO, |m, (k, o)| {
+        m + (arm.get(k).copied().unwrap_or_else(|| q.mul_vec3(o.local)) - centre).length() * inv_n
+    })
 }
 
 /// Rotation vector of body slot `i` over the substep (`2 Δq_xyz`, sign of
@@ -624,8 +661,13 @@ fn stick_twist<R: Real, const B: usize>(
 
 /// Restitution, then dynamic friction, of the pair contacts, after the
 /// velocity update (particles' velocities included).
+///
+/// The poses no longer change in this substep, so the first sweep stores
+/// each pushing contact's world offsets `r₁`, `r₂` in place of `local` and
+/// `local_other` and the friction sweep reads them back (the list is
+/// rebuilt at the next substep's generation, and nothing else reads it).
 pub(crate) fn velocity_pass<R: Real, const B: usize>(
-    list: &[BodyContact<R>],
+    list: &mut [BodyContact<R>],
     bodies: &mut Bodies<R, B>,
     v: &mut [Vec3<R>],
     w: &[R],
@@ -664,11 +706,13 @@ pub(crate) fn velocity_pass<R: Real, const B: usize>(
                 Other::Static => {}
             }
         };
-    for c in list {
+    for c in list.iter_mut() {
         if c.lambda_n <= R::ZERO {
             continue;
         }
         let (r1, r2) = offsets(bodies, c);
+        (c.local, c.local_other) = (r1, r2);
+        let c = &*c;
         let n = c.normal;
         let vn = n.dot(rel(bodies, v, c, r1, r2));
         let target = (-c.restitution * c.vn_bar).max(R::ZERO);
@@ -680,11 +724,12 @@ pub(crate) fn velocity_pass<R: Real, const B: usize>(
         apply(bodies, v, c, r1, r2, n * (dvn / wn));
     }
     let inv_h = h.recip();
-    for c in list {
+    for c in list.iter() {
         if c.lambda_n <= R::ZERO || c.dynamic_friction <= R::ZERO {
             continue;
         }
-        let (r1, r2) = offsets(bodies, c);
+        // The world offsets stored by the first sweep.
+        let (r1, r2) = (c.local, c.local_other);
         let n = c.normal;
         let vr = rel(bodies, v, c, r1, r2);
         let vt = vr - n * n.dot(vr);
