@@ -372,9 +372,14 @@ fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: 
     if c.lambda_n <= R::ZERO || bodies.inv_mass_of(c.body as usize) == R::ZERO {
         return None;
     }
+    // A body's contacts are contiguous in the list (generation is in body
+    // order), so the sum runs over that run alone, in list order: the same
+    // additions as a scan of the whole list, without its O(n²) over all
+    // the static contacts of a substep.
+    let start = k - list.get(..k)?.iter().rev().take_while(|o| o.body == c.body).count();
     let mut group = R::ZERO;
-    for o in list {
-        if o.body == c.body && o.normal == c.normal && o.lambda_n > R::ZERO {
+    for o in list.get(start..)?.iter().take_while(|o| o.body == c.body) {
+        if o.normal == c.normal && o.lambda_n > R::ZERO {
             group += o.lambda_n;
         }
     }
