@@ -37,6 +37,7 @@
 #                       mid-run hash line of a correct run; the comparison must report each as a
 #                       mismatch (exit status 0 when it does, 1 when it does not)
 #   --timeout SECS      per run (default 900)
+#   --jobs N            build and run up to N columns at once (default 2, the machine's cores)
 #   -h, --help          this text
 #
 # Columns: the six targets, plus cortex-m4f-cc in release: the Cortex-M4F firmware restricted to
@@ -71,6 +72,7 @@ self_test=0
 budget_open=0
 dev_prefix=""
 timeout_s=900
+jobs=2
 
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 while (($#)); do
@@ -91,6 +93,8 @@ while (($#)); do
                           ((dev_prefix > 0 && dev_prefix % 60 == 0)); } ||
                           { echo "target-matrix: --dev-prefix N: N = 1, 10 or a multiple of 60" >&2; exit 2; } ;;
         --timeout) timeout_s="$2"; shift 2 ;;
+        --jobs) jobs="$2"; shift 2
+                [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "target-matrix: --jobs N: N >= 1" >&2; exit 2; } ;;
         -h|--help) usage; exit 0 ;;
         *) echo "target-matrix: unknown option $1 (see --help)" >&2; exit 2 ;;
     esac
@@ -103,7 +107,7 @@ done
 OUT="$ROOT/out/targets"
 ((self_test)) && OUT="$ROOT/out/targets-self-test"
 mkdir -p "$OUT"
-rm -f "$OUT"/*.txt "$OUT"/*.rc "$OUT"/*.size "$OUT"/*.stderr "$OUT"/*.log
+rm -f "$OUT"/*.txt "$OUT"/*.rc "$OUT"/*.size "$OUT"/*.stderr "$OUT"/*.log "$OUT"/*.failed
 # One target dir for all the crates (each is its own workspace; cargo keeps triples apart).
 # Variant builds (other features, same binary name) get a directory of their own.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}/matrix"
@@ -129,8 +133,10 @@ features_of() {
 }
 # cortex-m4f-cc picks its scenes and scalar (features are additive, so the defaults go off)
 no_default_of() { case "$1" in cortex-m4f-cc) echo --no-default-features ;; esac; }
+# Each column builds in a directory of its own, so that two builds can run at once (--jobs) without
+# waiting on each other's cargo lock; the dependencies they would share are a few small crates.
 tdir_of() {
-    local d="$CARGO_TARGET_DIR"
+    local d="$CARGO_TARGET_DIR/$(base_of "$1")"
     [[ $1 == "$(base_of "$1")" ]] || d+="/variant-$1"
     if ((ci_prefix)) && is_bare "$1"; then d+="/ci-prefix"; fi
     echo "$d"
@@ -182,8 +188,25 @@ build_and_run() { # column profile
     note "build $1 ($2)"
     local t0=$SECONDS
     if build "$1" "$2"; then note "built $1 ($2) in $((SECONDS - t0)) s"; run "$1" "$2"
-    else echo 1 >"$OUT/$1.$2.rc"; : >"$OUT/$1.$2.txt"; failures+=("build $1 $2"); fi
+    else echo 1 >"$OUT/$1.$2.rc"; : >"$OUT/$1.$2.txt"; echo "build $1 $2" >"$OUT/$1.$2.failed"; fi
 }
+
+# Up to $jobs columns build and run at once (each build ends in one single-threaded LTO/codegen
+# unit, each run is one qemu or node process): background jobs, collected by collect_jobs. A
+# failed build leaves $OUT/<column>.<profile>.failed, read back into failures by collect_jobs.
+running=0
+spawn() { # column profile
+    if ((jobs <= 1)); then build_and_run "$1" "$2"; collect_failed; return; fi
+    while ((running >= jobs)); do wait -n || true; running=$((running - 1)); done
+    build_and_run "$1" "$2" &
+    running=$((running + 1))
+}
+collect_failed() {
+    local f
+    for f in "$OUT"/*.failed; do [[ -f $f ]] && failures+=("$(cat "$f")") && rm -f "$f"; done
+    return 0
+}
+collect_jobs() { wait; running=0; collect_failed; }
 
 # --- the comparison (python, below) ------------------------------------------------------------
 # compare SPEC [update_footprint] [prior_failures]: SPEC = "profile=col,col;profile=col,..."
@@ -488,9 +511,11 @@ columns_of() { # profile -> the columns that profile runs
 spec=""
 for p in "${profiles[@]}"; do
     mapfile -t cols < <(columns_of "$p")
-    for c in "${cols[@]}"; do build_and_run "$c" "$p"; done
+    for c in "${cols[@]}"; do spawn "$c" "$p"; done
     spec+="${spec:+;}$p=$(IFS=,; echo "${cols[*]}")"
 done
+
+collect_jobs
 
 # --- libm pin (checked after the builds, which may have updated the lock files) ---------------
 libm_of() { awk '/^name = "libm"$/{getline; print $3; exit}' "$1" | tr -d '"'; }

@@ -1,7 +1,7 @@
 //! The fixed-point scalars against an f64 reference: tables of
 //! (input, expected, tolerance), the edges (zero, minimum positive, maximum,
 //! negative sqrt, division by zero) and saturation. Every case is checked in
-//! debug and in release (`cargo test --test fixed_scalar [--release]`): an
+//! debug and in release (`cargo test --test suite fixed_scalar:: [--release]`): an
 //! overflow that is not saturated would panic in debug and wrap in release.
 
 use smolpbd::{Real, ScalarKind, Vec3, Q16, Q32};

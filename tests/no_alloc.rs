@@ -8,8 +8,7 @@
 use smolpbd::scenes::{self, Scene};
 use smolpbd::{DistanceKind, ParticleDesc, Stiffness, Vec3, World, WorldConfig};
 
-mod common;
-use common::alloc::count_allocs;
+use crate::common::alloc::count_allocs;
 
 /// The counter works: a `Vec` allocation inside the window is seen (so a
 /// zero below is not vacuous).

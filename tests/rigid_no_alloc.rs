@@ -2,8 +2,7 @@
 //! particle–body attachments allocates nothing (a counting global allocator,
 //! as in `tests/no_alloc.rs`).
 
-mod common;
-use common::alloc::count_allocs;
+use crate::common::alloc::count_allocs;
 
 #[test]
 fn counting_allocator_sees_an_allocation() {

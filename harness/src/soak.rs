@@ -469,7 +469,7 @@ fn v3<R: Real>(v: smolpbd::Vec3<R>) -> [f64; 3] {
 }
 
 /// Total energy of a scene's particles and bodies (see the module doc), J.
-fn view_energy<R: Real>(w: &dyn SceneView<R>) -> f64 {
+pub fn view_energy<R: Real>(w: &dyn SceneView<R>) -> f64 {
     let g = v3(w.config().gravity);
     let mut e = 0.0;
     w.for_each_particle_state(&mut |x, v, inv_m| e += item_energy(inv_m.to_f64(), v3(x), v3(v), g));
@@ -580,93 +580,4 @@ pub fn energy<
         e += body_energy(inv_m, v3(x), v, omega, l, g);
     }
     e
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use smolpbd::{ParticleDesc, Vec3, WorldConfig};
-
-    #[test]
-    fn bound_adds_solver_lattice_walk_and_motor_terms_as_documented() {
-        // (S J, q, h s, substeps, frames since the reference, K_max,
-        // motor J, travel kg·m, expected bound J), worked by hand from the
-        // module doc: solver 0.05 S; lattice q/(2h²)·travel (2⁻¹⁶·480²/2 =
-        // 1.7578125 per kg·m); walk 4·(2q/h)·√(substeps·frames)·K
-        // (2⁻¹⁶·2·480·4·√16·3 = 0.703125); motor as given. Tolerance 1e-12.
-        let q = 2f64.powi(-16);
-        let table = [
-            (10.0, q, 1.0 / 480.0, 8, 0, 0.0, 0.0, 0.0, 0.5),
-            (1.0, q, 1.0 / 480.0, 8, 0, 0.0, 0.0, 1.0, 0.05 + 1.7578125),
-            (1.0, q, 1.0 / 480.0, 8, 2, 3.0, 0.0, 0.0, 0.05 + 0.703125),
-            (1.0, q, 1.0 / 480.0, 8, 2, 3.0, 2.5, 2.0, 0.05 + 2.0 * 1.7578125 + 0.703125 + 2.5),
-            (2.0, 0.0, 1.0 / 480.0, 8, 100, 9.0, 0.0, 5.0, 0.1),
-        ];
-        for (scale, q, h, substeps, frames, k_max, motor, travel, want) in table {
-            let l = Ledger { scale, q, h, substeps, frames, k_max, motor, ..Ledger::default() };
-            let got = l.bound(travel);
-            assert!((got - want).abs() < 1e-12, "S={scale} q={q} n={frames}x{substeps} K={k_max}: {got}, want {want}");
-        }
-    }
-
-    #[test]
-    fn quantum_is_the_scalars_resolution_at_the_scenes_size() {
-        // (scalar, largest |x| m, expected q): f32 spacing 2⁻²³·max(1, |x|)
-        // (an upper bound on the ulp at |x|), fixed point its lsb. Exact.
-        let f = f64::from(f32::EPSILON);
-        let table = [
-            (quantum::<f32>(0.5), f),
-            (quantum::<f32>(8.0), 8.0 * f),
-            (quantum::<Q16>(8.0), 2f64.powi(-16)),
-            (quantum::<Q32>(1000.0), 2f64.powi(-32)),
-        ];
-        for (got, want) in table {
-            assert_eq!(got, want);
-        }
-    }
-
-    #[test]
-    fn energy_is_kinetic_plus_gravitational_potential_of_finite_mass_particles() {
-        // (mass kg, height m, speed m/s, expected J) with g = 9.81 m/s² down;
-        // a fixed particle at 10 m moving at 5 m/s is added to each world and
-        // must contribute nothing. Tolerance 1e-4 J (f32 inputs).
-        let table = [(1.0, 0.0, 0.0, 0.0), (2.0, 10.0, 0.0, 196.2), (0.5, 0.0, 4.0, 4.0), (3.0, -2.0, 1.0, -57.36)];
-        for (m, y, v, want) in table {
-            let mut w: World<f32, 4, 1, 1> = World::new(WorldConfig::default());
-            let d = ParticleDesc::new(Vec3::new(0.0, y as f32, 0.0)).with_velocity(Vec3::new(v as f32, 0.0, 0.0));
-            w.add_particle(d.with_mass(m as f32)).unwrap();
-            let fixed = ParticleDesc::new(Vec3::new(0.0, 10.0, 0.0)).with_velocity(Vec3::new(5.0, 0.0, 0.0)).fixed();
-            w.add_particle(fixed).unwrap();
-            let e = energy(&w);
-            assert!((e - want).abs() < 1e-4, "m={m} y={y} v={v}: E={e}, want {want}");
-        }
-    }
-
-    #[test]
-    fn body_energy_counts_linear_rotational_and_potential_parts_through_the_view() {
-        // A 2 m sphere-less body with explicit mass properties: (mass kg,
-        // principal inertia kg·m², height m, speed m/s, spin rad/s about x,
-        // expected J = ½ m v² + ½ I ω² + m g h). A static body moving at
-        // 3 m/s must add nothing. Tolerance 1e-3 J (f32 inputs, the spin
-        // goes through the quaternion of the body).
-        let table = [
-            (1.0, 1.0, 0.0, 0.0, 0.0, 0.0),
-            (2.0, 0.5, 3.0, 0.0, 0.0, 58.86),
-            (4.0, 2.0, 0.0, 1.5, 0.0, 4.5),
-            (1.0, 0.25, 0.0, 0.0, 4.0, 2.0),
-            (3.0, 1.0, -1.0, 2.0, 2.0, -29.43 + 6.0 + 2.0),
-        ];
-        for (m, inertia, y, v, spin, want) in table {
-            let mut w: World<f32, 1, 1, 1, 1, 2> = World::new(WorldConfig::default());
-            let props = smolpbd::MassProperties::new(m as f32, Vec3::splat(inertia as f32)).unwrap();
-            let d = smolpbd::BodyDesc::dynamic(Vec3::new(0.0, y as f32, 0.0), props)
-                .with_velocity(Vec3::new(0.0, 0.0, v as f32))
-                .with_angular_velocity(Vec3::new(spin as f32, 0.0, 0.0));
-            w.add_body(d).unwrap();
-            w.add_body(smolpbd::BodyDesc::fixed(Vec3::Y).with_velocity(Vec3::new(3.0, 0.0, 0.0))).unwrap();
-            let (direct, viewed) = (energy(&w), view_energy::<f32>(&w));
-            assert!((direct - want).abs() < 1e-3, "m={m} I={inertia} y={y} v={v} w={spin}: E={direct}, want {want}");
-            assert!((viewed - direct).abs() < 1e-9, "view {viewed} vs world {direct}");
-        }
-    }
 }
