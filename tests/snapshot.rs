@@ -13,6 +13,11 @@ use smolpbd::{
 /// where the large scenes (1024-particle cloth, 512-particle pour) in three
 /// scalars would take many minutes. CI runs both profiles.
 const STEPS: usize = if cfg!(debug_assertions) { 60 } else { 600 };
+/// pyramid_large (465 boxes, the contact benchmark) runs fewer: 600 steps
+/// of it, plus the 900 the two restored copies re-run, are 1500 frames at
+/// ~42 ms (f32, release; more in fixed point), minutes per scalar. It holds
+/// no state the 55-box pyramid (600 steps above) lacks, only more boxes.
+const LARGE_STEPS: usize = if cfg!(debug_assertions) { 6 } else { 60 };
 
 fn snap<
     R: Real,
@@ -73,19 +78,36 @@ fn check_round_trip_and_continuation<
     original: &mut World<R, P, C, K, S, B, J, BK>,
     what: &str,
 ) {
+    check_round_trip_for(original, what, STEPS);
+}
+
+fn check_round_trip_for<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    original: &mut World<R, P, C, K, S, B, J, BK>,
+    what: &str,
+    steps: usize,
+) {
     let mut copy = restored_copy(original, &format!("{what} @0"));
     let at_start = snap(original);
-    let mut hashes = Vec::with_capacity(STEPS);
+    let mut hashes = Vec::with_capacity(steps);
     let mut mid = Vec::new();
-    for step in 1..=STEPS {
-        if step == STEPS / 2 + 1 {
+    for step in 1..=steps {
+        if step == steps / 2 + 1 {
             mid = snap(original);
         }
         original.step().unwrap();
         hashes.push(original.state_hash());
     }
     let last = snap(original);
-    for (from, bytes) in [(0, &at_start), (STEPS / 2, &mid)] {
+    for (from, bytes) in [(0, &at_start), (steps / 2, &mid)] {
         copy.restore(bytes).unwrap();
         assert_eq!(snap(&copy), *bytes, "{what} @{from}: restored world re-serialises to different bytes");
         for (step, &want) in hashes.iter().enumerate().skip(from) {
@@ -113,7 +135,8 @@ impl<R: Real> SceneVisitor<R> for RoundTrip {
         w: &mut World<R, P, C, K, S, B, J, BK>,
     ) {
         let name = format!("{} ({:?})", self.0.name(), R::KIND);
-        check_round_trip_and_continuation(w, &name);
+        let steps = if self.0 == Scene::PyramidLarge { LARGE_STEPS } else { STEPS };
+        check_round_trip_for(w, &name, steps);
     }
 }
 

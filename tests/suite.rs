@@ -26,8 +26,10 @@ mod physics;
 mod rigid;
 mod rigid_no_alloc;
 mod rollback;
+mod rollback_contacts;
 mod sizes;
 mod snapshot;
+mod snapshot_format;
 mod stress;
 mod xpbd;
 
