@@ -36,6 +36,10 @@ mod record {
     pub const PLANE_OR_SPHERE: (usize, usize) = (24, 40);
     pub const BOX: (usize, usize) = (48, 88);
     pub const CAPSULE: (usize, usize) = (36, 64);
+    /// A ball joint without swing or twist limits: generation u32, kind tag
+    /// u8, the two body indices (u32), two frames (7 reals each), the
+    /// stiffness tag u8 + real, two damping reals, two absent-limit bytes.
+    pub const BALL_JOINT: (usize, usize) = (84, 152);
 }
 
 fn bytes<R: Real>(rec: (usize, usize)) -> usize {
@@ -64,8 +68,9 @@ fn snap<
 }
 
 /// The size the documented records predict for a freshly built world (no
-/// removed slots, so slot counts are live counts). `None` for a world with
-/// joints (their records vary by kind and limits; not in the table).
+/// removed slots, so slot counts are live counts) whose joints, if any, are
+/// all unlimited ball joints (`ball_joints`); `None` for other joints (their
+/// records vary by kind and limits; not in the table).
 fn predicted<
     R: Real,
     const P: usize,
@@ -77,8 +82,9 @@ fn predicted<
     const BK: usize,
 >(
     w: &World<R, P, C, K, S, B, J, BK>,
+    ball_joints: bool,
 ) -> Option<usize> {
-    if w.joint_count() > 0 {
+    if w.joint_count() > 0 && !ball_joints {
         return None;
     }
     let b = bytes::<R>;
@@ -108,7 +114,8 @@ fn predicted<
             + w.particle_count() * b(record::PARTICLE)
             + w.body_count() * b(record::BODY)
             + constraints
-            + colliders,
+            + colliders
+            + w.joint_count() * b(record::BALL_JOINT),
     )
 }
 
@@ -129,7 +136,8 @@ impl<R: Real> SceneVisitor<R> for Sizes<'_> {
         w: &mut World<R, P, C, K, S, B, J, BK>,
     ) {
         let what = format!("{} ({:?})", self.0.name(), R::KIND);
-        if let Some(want) = predicted(w) {
+        // capsule_chain's links are unlimited ball joints.
+        if let Some(want) = predicted(w, self.0 == Scene::CapsuleChain) {
             assert_eq!(snap(w).len(), want, "{what}: snapshot size vs the documented records");
             // The size is a function of the slots, not of the motion.
             w.step().unwrap();
@@ -152,7 +160,9 @@ fn snapshot_sizes_are_the_documented_fixed_part_plus_records_for_every_scene_and
         covered
     };
     let covered = std::thread::Builder::new().stack_size(64 << 20).spawn(run).unwrap().join().unwrap();
-    for name in ["chain", "cloth", "pour", "soft_block", "stack", "pyramid", "bin", "dominoes", "cloth_box"] {
+    let scenes =
+        ["chain", "cloth", "pour", "soft_block", "capsule_chain", "stack", "pyramid", "bin", "dominoes", "cloth_box"];
+    for name in scenes {
         assert_eq!(covered.iter().filter(|n| *n == name).count(), 3, "{name} checked in all three scalars");
     }
 }
@@ -179,7 +189,7 @@ fn the_size_bound_of_a_body_world_is_reached_when_every_slot_holds_its_largest_r
         w.add_body(d.with_material(Material::new(0.6, 0.5, 0.2))).unwrap();
     }
     assert_eq!(snap(&w).len(), W::SNAPSHOT_MAX_BYTES);
-    assert_eq!(Some(W::SNAPSHOT_MAX_BYTES), predicted(&w));
+    assert_eq!(Some(W::SNAPSHOT_MAX_BYTES), predicted(&w, false));
 }
 
 // ----- a small contact world, damaged and crafted -----------------------------
