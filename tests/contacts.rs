@@ -1,292 +1,427 @@
 //! Rigid contacts between bodies and between particles and bodies (issue 4),
-//! through the public World API.
+//! through the public World API, as physics in every scalar: f32, Q16.16
+//! and Q32.32 (issue 5: "the same properties as the f32 tests, with
+//! tolerances stated for each scalar").
 //!
-//! Each test states the physical or contractual property it checks and its
-//! tolerance; "measured" figures come from `--nocapture` on f32.
+//! Each physics check is one generic function `fn name<R: Real>()`;
+//! `per_scalar!` turns it into a test per scalar (`name::f32`, `name::q16`,
+//! `name::q32`), so the slow ones run on separate test threads and a
+//! failure names its scalar. Tolerances are picked per scalar with
+//! `tol::<R>([f32, Q16, Q32])`, each argued next to it. Measured figures
+//! (`--nocapture`) are quoted in the comments; the scenes are set up
+//! through `R::from_f64` (host set-up only: the solver never sees a float).
 
-use smolpbd::{BodyDesc, Collider, Material, ParticleDesc, Quat, Shape, Vec3, World, WorldConfig};
+use smolpbd::{BodyDesc, Collider, Material, ParticleDesc, Quat, Real, ScalarKind, Shape, Vec3, World, WorldConfig};
 
 /// Bodies only: 1 particle slot, 8 colliders, 64 bodies, 8 joints, 512 body contacts.
-type BodyWorld = World<f32, 1, 1, 1, 8, 64, 8, 512>;
+type BodyWorld<R> = World<R, 1, 1, 1, 8, 64, 8, 512>;
 
-fn zero_g() -> WorldConfig<f32> {
+/// `#[test]`s `f32`, `q16` and `q32` in a module named after the generic check.
+macro_rules! per_scalar {
+    ($($check:ident),* $(,)?) => {$(
+        mod $check {
+            #[test]
+            fn f32() {
+                super::$check::<f32>();
+            }
+            #[test]
+            fn q16() {
+                super::$check::<smolpbd::Q16>();
+            }
+            #[test]
+            fn q32() {
+                super::$check::<smolpbd::Q32>();
+            }
+        }
+    )*};
+}
+
+/// The tolerance for `R` from a `[f32, Q16.16, Q32.32]` row.
+fn tol<R: Real>(row: [f64; 3]) -> f64 {
+    match R::KIND {
+        ScalarKind::Q16_16 => row[1],
+        ScalarKind::Q32_32 => row[2],
+        _ => row[0],
+    }
+}
+
+/// A scalar from a host constant (set-up only).
+fn r<R: Real>(x: f64) -> R {
+    R::from_f64(x)
+}
+
+fn v3<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
+    Vec3::new(r(x), r(y), r(z))
+}
+
+/// `|a|` in f64 (measured on the host, not by the scalar under test).
+fn len<R: Real>(a: Vec3<R>) -> f64 {
+    (a.x.to_f64().powi(2) + a.y.to_f64().powi(2) + a.z.to_f64().powi(2)).sqrt()
+}
+
+/// Rotation angle of a (near-)unit quaternion, rad, in f64.
+fn angle<R: Real>(q: Quat<R>) -> f64 {
+    2.0 * q.w.to_f64().abs().min(1.0).acos()
+}
+
+fn name<R: Real>() -> &'static str {
+    match R::KIND {
+        ScalarKind::Q16_16 => "Q16.16",
+        ScalarKind::Q32_32 => "Q32.32",
+        _ => "f32",
+    }
+}
+
+fn zero_g<R: Real>() -> WorldConfig<R> {
     WorldConfig { gravity: Vec3::ZERO, ..WorldConfig::default() }
 }
 
-fn ground() -> Collider<f32> {
-    Collider::new(Shape::Plane { normal: Vec3::Y, offset: 0.0 })
+fn ground<R: Real>() -> Collider<R> {
+    Collider::new(Shape::Plane { normal: Vec3::Y, offset: R::ZERO })
 }
 
 /// Two equal spheres meeting head-on at ±1 m/s, no gravity; the x
 /// velocities after 1 s.
-fn head_on(e: f32) -> (f32, f32) {
-    let mut w = BodyWorld::new(zero_g());
-    let bouncy = Material::new(0.0, 0.0, e);
-    let a =
-        BodyDesc::sphere(Vec3::new(-0.5, 0.0, 0.0), 0.1, 1000.0).unwrap().with_velocity(Vec3::X).with_material(bouncy);
-    let b =
-        BodyDesc::sphere(Vec3::new(0.5, 0.0, 0.0), 0.1, 1000.0).unwrap().with_velocity(-Vec3::X).with_material(bouncy);
-    let (a, b) = (w.add_body(a).unwrap(), w.add_body(b).unwrap());
+fn head_on<R: Real>(e: f64, q: Quat<R>) -> (f64, f64) {
+    let mut w = BodyWorld::<R>::new(zero_g());
+    let m = Material::new(R::ZERO, R::ZERO, r(e));
+    let mk = |x: f64, v: f64| {
+        BodyDesc::sphere(v3(x, 0.0, 0.0), r(0.1), r(1000.0))
+            .unwrap()
+            .with_velocity(v3(v, 0.0, 0.0))
+            .with_material(m)
+            .with_orientation(q)
+    };
+    let a = w.add_body(mk(-0.5, 1.0)).unwrap();
+    let b = w.add_body(mk(0.5, -1.0)).unwrap();
     for _ in 0..60 {
         w.step().unwrap();
     }
-    (w.body_velocity(a).unwrap().x, w.body_velocity(b).unwrap().x)
+    (w.body_velocity(a).unwrap().x.to_f64(), w.body_velocity(b).unwrap().x.to_f64())
 }
 
-#[test]
-fn equal_spheres_with_restitution_one_exchange_velocities() {
+per_scalar!(
+    equal_spheres_with_restitution_one_exchange_velocities,
+    equal_spheres_with_restitution_zero_stick,
+    a_moving_sphere_hands_its_velocity_to_a_resting_one,
+    orientation_of_a_sphere_does_not_matter_for_a_head_on_hit,
+    deep_initial_overlap_separates_no_faster_than_the_push_speed,
+    a_sphere_rests_on_a_sphere_on_the_ground,
+    a_particle_lands_on_a_static_sphere_body_and_rests_on_top,
+    a_sphere_rolls_down_a_20_degree_incline_at_five_sevenths_g_sin_theta,
+    a_box_sliding_on_the_ground_stops_within_v_squared_over_2_mu_g,
+    a_stack_of_ten_boxes_stands_for_ten_seconds,
+    a_pyramid_of_55_boxes_stands_for_ten_seconds,
+    a_fast_small_sphere_does_not_tunnel_through_a_thin_box,
+    touching_coincident_and_nested_shapes_give_finite_states,
+);
+
+fn equal_spheres_with_restitution_one_exchange_velocities<R: Real>() {
     // e = 1, equal masses: the velocities swap, ±1 m/s → ∓1 m/s (1 %, issue 4).
-    let (va, vb) = head_on(1.0);
-    eprintln!("e = 1: va {va}, vb {vb}");
-    assert!((va + 1.0).abs() < 0.01 && (vb - 1.0).abs() < 0.01, "va {va}, vb {vb} (expected −1, +1 within 1 %)");
+    let (va, vb) = head_on::<R>(1.0, Quat::IDENTITY);
+    let t = tol::<R>([0.01, 0.01, 0.01]);
+    eprintln!("{}: e = 1: va {va}, vb {vb}", name::<R>());
+    assert!((va + 1.0).abs() < t && (vb - 1.0).abs() < t, "{}: va {va}, vb {vb} (expected −1, +1 ± {t})", name::<R>());
 }
 
-#[test]
-fn equal_spheres_with_restitution_zero_stick() {
+fn equal_spheres_with_restitution_zero_stick<R: Real>() {
     // e = 0: perfectly inelastic, both end at rest (the common velocity of
     // equal and opposite momenta), within 1 % of the approach speed.
-    let (va, vb) = head_on(0.0);
-    eprintln!("e = 0: va {va}, vb {vb}");
-    assert!(va.abs() < 0.01 && vb.abs() < 0.01, "va {va}, vb {vb} (expected 0, 0 within 0.01 m/s)");
+    let (va, vb) = head_on::<R>(0.0, Quat::IDENTITY);
+    let t = tol::<R>([0.01, 0.01, 0.01]);
+    eprintln!("{}: e = 0: va {va}, vb {vb}", name::<R>());
+    assert!(va.abs() < t && vb.abs() < t, "{}: va {va}, vb {vb} (expected 0, 0 ± {t} m/s)", name::<R>());
 }
 
-#[test]
-fn a_moving_sphere_hands_its_velocity_to_a_resting_one() {
+fn a_moving_sphere_hands_its_velocity_to_a_resting_one<R: Real>() {
     // e = 1, equal masses, one at rest: the mover stops and the other leaves
     // at its speed (Newton's cradle), 1 %.
-    let mut w = BodyWorld::new(zero_g());
-    let m = Material::new(0.0, 0.0, 1.0);
-    let a = BodyDesc::sphere(Vec3::new(-0.5, 0.0, 0.0), 0.1, 1000.0).unwrap().with_velocity(Vec3::X * 2.0);
-    let b = BodyDesc::sphere(Vec3::ZERO, 0.1, 1000.0).unwrap();
+    let mut w = BodyWorld::<R>::new(zero_g());
+    let m = Material::new(R::ZERO, R::ZERO, R::ONE);
+    let a = BodyDesc::sphere(v3(-0.5, 0.0, 0.0), r(0.1), r(1000.0)).unwrap().with_velocity(v3(2.0, 0.0, 0.0));
+    let b = BodyDesc::sphere(Vec3::ZERO, r(0.1), r(1000.0)).unwrap();
     let a = w.add_body(a.with_material(m)).unwrap();
     let b = w.add_body(b.with_material(m)).unwrap();
     for _ in 0..60 {
         w.step().unwrap();
     }
-    let (va, vb) = (w.body_velocity(a).unwrap().x, w.body_velocity(b).unwrap().x);
-    eprintln!("va {va}, vb {vb}");
-    assert!(va.abs() < 0.02 && (vb - 2.0).abs() < 0.02, "va {va}, vb {vb} (expected 0, 2 within 1 %)");
+    let (va, vb) = (w.body_velocity(a).unwrap().x.to_f64(), w.body_velocity(b).unwrap().x.to_f64());
+    let t = tol::<R>([0.02, 0.02, 0.02]);
+    eprintln!("{}: va {va}, vb {vb}", name::<R>());
+    assert!(va.abs() < t && (vb - 2.0).abs() < t, "{}: va {va}, vb {vb} (expected 0, 2 ± {t})", name::<R>());
 }
 
-#[test]
-fn deep_initial_overlap_separates_no_faster_than_the_push_speed() {
+fn orientation_of_a_sphere_does_not_matter_for_a_head_on_hit<R: Real>() {
+    // The same e = 1 exchange with both spheres rotated by 0.7 rad about z:
+    // the result equals the unrotated run within 1e-4 m/s (f32 measured
+    // 1.5e-5: rounding of the rotated contact points; a sphere's contact
+    // depends on its centre only).
+    let q = Quat::from_axis_angle(Vec3::Z, r(0.7));
+    let (va, vb) = head_on::<R>(1.0, q);
+    let (ra, rb) = head_on::<R>(1.0, Quat::IDENTITY);
+    let t = tol::<R>([1e-4, 1e-4, 1e-4]);
+    eprintln!("{}: rotated {va}, {vb} vs {ra}, {rb}", name::<R>());
+    assert!((va - ra).abs() < t && (vb - rb).abs() < t, "{}: rotated {va}, {vb} vs {ra}, {rb}", name::<R>());
+}
+
+fn deep_initial_overlap_separates_no_faster_than_the_push_speed<R: Real>() {
     // Two spheres of radius 0.5 placed with centres 0.2 m apart (0.8 m of
     // overlap), no gravity: they separate over several frames, and their
     // speed never exceeds `contact_push_speed` (3 m/s) by more than 1 %;
     // after 1 s they are apart (separation ≥ −1 mm).
-    let mut w = BodyWorld::new(zero_g());
-    let a = w.add_body(BodyDesc::sphere(Vec3::new(-0.1, 0.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
-    let b = w.add_body(BodyDesc::sphere(Vec3::new(0.1, 0.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
-    let push = WorldConfig::<f32>::default().contact_push_speed;
-    let mut fastest = 0.0f32;
+    let mut w = BodyWorld::<R>::new(zero_g());
+    let a = w.add_body(BodyDesc::sphere(v3(-0.1, 0.0, 0.0), r(0.5), r(1000.0)).unwrap()).unwrap();
+    let b = w.add_body(BodyDesc::sphere(v3(0.1, 0.0, 0.0), r(0.5), r(1000.0)).unwrap()).unwrap();
+    let push = WorldConfig::<R>::default().contact_push_speed.to_f64();
+    let mut fastest = 0.0f64;
     for _ in 0..60 {
         w.step().unwrap();
-        fastest = fastest.max(w.body_velocity(a).unwrap().length()).max(w.body_velocity(b).unwrap().length());
+        fastest = fastest.max(len(w.body_velocity(a).unwrap())).max(len(w.body_velocity(b).unwrap()));
     }
-    let gap = (w.body_position(b).unwrap() - w.body_position(a).unwrap()).length() - 1.0;
-    eprintln!("fastest {fastest} m/s, gap {gap} m");
-    assert!(fastest <= push * 1.01, "separated at {fastest} m/s (clamp {push})");
-    assert!(gap >= -1e-3, "still overlapping by {gap} m after 1 s");
+    let gap = len(w.body_position(b).unwrap() - w.body_position(a).unwrap()) - 1.0;
+    eprintln!("{}: fastest {fastest} m/s, gap {gap} m", name::<R>());
+    assert!(fastest <= push * 1.01, "{}: separated at {fastest} m/s (clamp {push})", name::<R>());
+    assert!(gap >= -1e-3, "{}: still overlapping by {gap} m after 1 s", name::<R>());
 }
 
-#[test]
-fn a_sphere_rests_on_a_sphere_on_the_ground() {
+fn a_sphere_rests_on_a_sphere_on_the_ground<R: Real>() {
     // Two spheres stacked on the ground, the top one offset by nothing:
     // after 5 s the top sphere's centre is at 3 r within 1 mm (no sinking,
     // no bouncing) and nothing moves faster than 1 cm/s.
-    let mut w = BodyWorld::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
+    let mut w = BodyWorld::<R>::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
     w.add_collider(ground()).unwrap();
-    let r = 0.25;
-    let _low = w.add_body(BodyDesc::sphere(Vec3::new(0.0, r, 0.0), r, 1000.0).unwrap()).unwrap();
-    let top = w.add_body(BodyDesc::sphere(Vec3::new(0.0, 3.0 * r + 0.01, 0.0), r, 1000.0).unwrap()).unwrap();
+    let rad = 0.25;
+    let _low = w.add_body(BodyDesc::sphere(v3(0.0, rad, 0.0), r(rad), r(1000.0)).unwrap()).unwrap();
+    let top = w.add_body(BodyDesc::sphere(v3(0.0, 3.0 * rad + 0.01, 0.0), r(rad), r(1000.0)).unwrap()).unwrap();
     for _ in 0..300 {
         w.step().unwrap();
     }
-    let y = w.body_position(top).unwrap().y;
-    let v = w.body_velocity(top).unwrap().length();
-    eprintln!("top y {y} (3r = {}), |v| {v}", 3.0 * r);
-    assert!((y - 3.0 * r).abs() < 1e-3, "top sphere at {y}, expected {} ± 1 mm", 3.0 * r);
-    assert!(v < 0.01, "top sphere moving at {v} m/s");
+    let y = w.body_position(top).unwrap().y.to_f64();
+    let v = len(w.body_velocity(top).unwrap());
+    let (ty, tv) = (tol::<R>([1e-3, 1e-3, 1e-3]), tol::<R>([0.01, 0.01, 0.01]));
+    eprintln!("{}: top y {y} (3r = {}), |v| {v}", name::<R>(), 3.0 * rad);
+    assert!((y - 3.0 * rad).abs() < ty, "{}: top sphere at {y}, expected {} ± {ty} m", name::<R>(), 3.0 * rad);
+    assert!(v < tv, "{}: top sphere moving at {v} m/s", name::<R>());
 }
 
-#[test]
-fn a_particle_lands_on_a_static_sphere_body_and_rests_on_top() {
+fn a_particle_lands_on_a_static_sphere_body_and_rests_on_top<R: Real>() {
     // A particle of radius 2 cm dropped on a static sphere body of radius
     // 0.5 m: after 2 s it rests on top, its centre 0.52 m above the body's
     // centre within 1 mm.
-    type Mixed = World<f32, 4, 1, 16, 8, 4, 4, 64>;
-    let mut w = Mixed::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
-    let body = BodyDesc::fixed(Vec3::ZERO).with_shape(smolpbd::BodyShape::Sphere { radius: 0.5 });
+    type Mixed<R> = World<R, 4, 1, 16, 8, 4, 4, 64>;
+    let mut w = Mixed::<R>::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
+    let body = BodyDesc::fixed(Vec3::ZERO).with_shape(smolpbd::BodyShape::Sphere { radius: r(0.5) });
     w.add_body(body).unwrap();
-    let p = w.add_particle(ParticleDesc::new(Vec3::new(0.0, 1.0, 0.0)).with_radius(0.02)).unwrap();
+    let p = w.add_particle(ParticleDesc::new(v3(0.0, 1.0, 0.0)).with_radius(r(0.02))).unwrap();
     for _ in 0..120 {
         w.step().unwrap();
     }
-    let y = w.position(p).unwrap().y;
-    eprintln!("particle y {y}");
-    assert!((y - 0.52).abs() < 1e-3, "particle at {y}, expected 0.52 ± 1 mm");
+    let y = w.position(p).unwrap().y.to_f64();
+    let t = tol::<R>([1e-3, 1e-3, 1e-3]);
+    eprintln!("{}: particle y {y}", name::<R>());
+    assert!((y - 0.52).abs() < t, "{}: particle at {y}, expected 0.52 ± {t} m", name::<R>());
 }
 
-#[test]
-fn orientation_of_a_sphere_does_not_matter_for_a_head_on_hit() {
-    // The same e = 1 exchange with both spheres rotated by 0.7 rad about z:
-    // the result equals the unrotated run within 1e-4 m/s (measured 1.5e-5: rounding of the rotated contact points; a sphere's
-    // contact depends on its centre only).
-    let mut w = BodyWorld::new(zero_g());
-    let q = Quat::from_axis_angle(Vec3::Z, 0.7);
-    let m = Material::new(0.0, 0.0, 1.0);
-    let mk = |x: f32, v: f32| {
-        BodyDesc::sphere(Vec3::new(x, 0.0, 0.0), 0.1, 1000.0).unwrap().with_velocity(Vec3::X * v).with_material(m)
-    };
-    let a = w.add_body(mk(-0.5, 1.0).with_orientation(q)).unwrap();
-    let b = w.add_body(mk(0.5, -1.0).with_orientation(q)).unwrap();
-    for _ in 0..60 {
-        w.step().unwrap();
-    }
-    let (va, vb) = (w.body_velocity(a).unwrap().x, w.body_velocity(b).unwrap().x);
-    let (ra, rb) = head_on(1.0);
-    assert!((va - ra).abs() < 1e-4 && (vb - rb).abs() < 1e-4, "rotated {va}, {vb} vs {ra}, {rb}");
-}
-
-#[test]
-fn a_sphere_rolls_down_a_20_degree_incline_at_five_sevenths_g_sin_theta() {
+fn a_sphere_rolls_down_a_20_degree_incline_at_five_sevenths_g_sin_theta<R: Real>() {
     // A solid sphere on a 20° plane with μ_s = μ_d = 0.6 (above the no-slip
     // threshold (2/7) tan 20° = 0.104) rolls without slipping: its centre
     // accelerates at (5/7) g sin θ = 2.396 m/s² (issue 4: within 5 %), and
     // the contact point's slip speed |v − ω × r n| stays under 2 % of v.
-    let theta = 20f32.to_radians();
-    let n = Vec3::new(-theta.sin(), theta.cos(), 0.0);
-    let mut w = BodyWorld::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
-    w.add_collider(Collider::new(Shape::Plane { normal: n, offset: 0.0 }).with_friction(0.6, 0.6)).unwrap();
-    let r = 0.1;
-    let s = w.add_body(BodyDesc::sphere(n * r, r, 1000.0).unwrap()).unwrap();
+    let theta = 20f64.to_radians();
+    let n = v3::<R>(-theta.sin(), theta.cos(), 0.0);
+    let mut w = BodyWorld::<R>::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
+    w.add_collider(Collider::new(Shape::Plane { normal: n, offset: R::ZERO }).with_friction(r(0.6), r(0.6))).unwrap();
+    let rad = 0.1;
+    let s = w.add_body(BodyDesc::sphere(n * r(rad), r(rad), r(1000.0)).unwrap()).unwrap();
     // Down the slope: tangent (−cos θ, −sin θ, 0).
-    let down = Vec3::new(-theta.cos(), -theta.sin(), 0.0);
-    let mut v_at = [0.0f32; 2];
-    let mut worst_slip = 0.0f32;
+    let down = [-theta.cos(), -theta.sin(), 0.0];
+    let nf = [-theta.sin(), theta.cos(), 0.0];
+    let mut v_at = [0.0f64; 2];
+    let mut worst_slip = 0.0f64;
     for frame in 1..=120 {
         w.step().unwrap();
         let v = w.body_velocity(s).unwrap();
         let om = w.body_angular_velocity(s).unwrap();
-        let slip = (v + om.cross(-n * r)).length();
+        let (v, om) = ([v.x.to_f64(), v.y.to_f64(), v.z.to_f64()], [om.x.to_f64(), om.y.to_f64(), om.z.to_f64()]);
+        // Contact point velocity v + ω × (−r n).
+        let c = [-rad * nf[0], -rad * nf[1], -rad * nf[2]];
+        let cross = [om[1] * c[2] - om[2] * c[1], om[2] * c[0] - om[0] * c[2], om[0] * c[1] - om[1] * c[0]];
+        let slip = ((v[0] + cross[0]).powi(2) + (v[1] + cross[1]).powi(2) + (v[2] + cross[2]).powi(2)).sqrt();
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let along = v[0] * down[0] + v[1] * down[1] + v[2] * down[2];
         if frame >= 30 {
-            worst_slip = worst_slip.max(slip / v.length());
+            worst_slip = worst_slip.max(slip / speed);
         }
         if frame == 30 {
-            v_at[0] = v.dot(down);
+            v_at[0] = along;
         }
         if frame == 120 {
-            v_at[1] = v.dot(down);
+            v_at[1] = along;
         }
     }
     let a = (v_at[1] - v_at[0]) / 1.5;
     let expected = 5.0 / 7.0 * 9.81 * theta.sin();
-    eprintln!("a {a} m/s² (expected {expected}), worst slip {worst_slip}");
-    assert!((a - expected).abs() < 0.05 * expected, "a = {a}, expected {expected} ± 5 %");
-    assert!(worst_slip < 0.02, "contact slips at {worst_slip} of v");
+    // Relative tolerance of a, and of the slip. f32 and Q32 measure a within
+    // 0.1 % and slip 2.8e-4. Q16.16 measures a 14 % high (slip 1.4 %): a
+    // resolution limit, not a bug. The friction that turns the sphere is a
+    // positional impulse of m (2/7) g sin θ h² = 1.7e-5 kg·m per substep at
+    // 60 Hz × 8, i.e. 1.1 lsb, so each substep's impulse rounds by up to
+    // ±45 % (and the 0.27-lsb translation it gives rounds away entirely);
+    // the bound is 20 %, still well short of the frictionless g sin θ (+40 %).
+    let (ta, ts) = (tol::<R>([0.05, 0.2, 0.05]), tol::<R>([0.02, 0.02, 0.02]));
+    eprintln!("{}: a {a} m/s² (expected {expected}), worst slip {worst_slip}", name::<R>());
+    assert!((a - expected).abs() < ta * expected, "{}: a = {a}, expected {expected} ± {ta}", name::<R>());
+    assert!(worst_slip < ts, "{}: contact slips at {worst_slip} of v", name::<R>());
 }
 
-#[test]
-fn a_box_sliding_on_the_ground_stops_within_v_squared_over_2_mu_g() {
+fn a_box_sliding_on_the_ground_stops_within_v_squared_over_2_mu_g<R: Real>() {
     // A 0.2 m cube launched at 3 m/s along a plane with μ_d = 0.4 stops in
     // v²/(2 μ g) = 1.147 m (issue 4: within 5 %).
-    let mut w = BodyWorld::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
-    w.add_collider(ground().with_friction(0.5, 0.4)).unwrap();
+    let mut w = BodyWorld::<R>::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
+    w.add_collider(ground().with_friction(r(0.5), r(0.4))).unwrap();
     let h = 0.1;
     let b = w
-        .add_body(BodyDesc::cuboid(Vec3::new(0.0, h, 0.0), Vec3::splat(h), 500.0).unwrap().with_velocity(Vec3::X * 3.0))
+        .add_body(
+            BodyDesc::cuboid(v3(0.0, h, 0.0), Vec3::splat(r(h)), r(500.0)).unwrap().with_velocity(v3(3.0, 0.0, 0.0)),
+        )
         .unwrap();
     for _ in 0..180 {
         w.step().unwrap();
     }
-    let d = w.body_position(b).unwrap().x;
+    let d = w.body_position(b).unwrap().x.to_f64();
+    let speed = len(w.body_velocity(b).unwrap());
     let expected = 9.0 / (2.0 * 0.4 * 9.81);
-    eprintln!("stopped after {d} m (expected {expected})");
-    assert!(w.body_velocity(b).unwrap().length() < 1e-3, "still moving");
-    assert!((d - expected).abs() < 0.05 * expected, "stopped after {d} m, expected {expected} ± 5 %");
+    let (tv, td) = (tol::<R>([1e-3, 1e-3, 1e-3]), tol::<R>([0.05, 0.05, 0.05]));
+    eprintln!("{}: stopped after {d} m (expected {expected}), |v| {speed}", name::<R>());
+    assert!(speed < tv, "{}: still moving at {speed} m/s", name::<R>());
+    assert!((d - expected).abs() < td * expected, "{}: stopped after {d} m, expected {expected} ± {td}", name::<R>());
 }
 
-/// Largest displacement of the top box and largest rotation of any box (rad)
-/// after `frames` frames of boxes `(centre, half extents)` on the ground.
-fn settle(boxes: &[Vec3<f32>], half: Vec3<f32>, frames: u32) -> (f32, f32) {
-    type Pile = World<f32, 1, 1, 1, 8, 64, 1, 1024>;
+/// Largest displacement of the top box, largest rotation of any box (rad)
+/// and the top box's final position, after `frames` frames of boxes
+/// `(centre, half extents)` on the ground.
+fn settle<R: Real>(boxes: &[[f64; 3]], half: f64, frames: u32) -> (f64, f64, [f64; 3]) {
+    type Pile<R> = World<R, 1, 1, 1, 8, 64, 1, 1024>;
     // 16 substeps: at 8 the top of the 10-box stack drifted 1.0 cm and
     // turned 0.8° in 10 s (measured), at 16 1.5 mm and 0.13° (small steps
     // [SMALL] are what holds a tall stack, not iterations: 8 × 2 gave 3.9 mm).
-    let mut w = Box::new(Pile::new(WorldConfig { substeps: 16, iterations: 1, ..WorldConfig::default() }));
+    let mut w = Box::new(Pile::<R>::new(WorldConfig { substeps: 16, iterations: 1, ..WorldConfig::default() }));
     w.add_collider(ground()).unwrap();
-    let hs: Vec<_> = boxes.iter().map(|&c| w.add_body(BodyDesc::cuboid(c, half, 500.0).unwrap()).unwrap()).collect();
+    let hs: Vec<_> = boxes
+        .iter()
+        .map(|c| w.add_body(BodyDesc::cuboid(v3(c[0], c[1], c[2]), Vec3::splat(r(half)), r(500.0)).unwrap()).unwrap())
+        .collect();
     let top = *hs.last().unwrap();
     let start = w.body_position(top).unwrap();
     for _ in 0..frames {
         w.step().unwrap();
     }
-    let moved = (w.body_position(top).unwrap() - start).length();
-    let turned = hs.iter().map(|&h| 2.0 * w.body_orientation(h).unwrap().w.abs().min(1.0).acos()).fold(0.0, f32::max);
-    (moved, turned)
+    let end = w.body_position(top).unwrap();
+    let moved = len(end - start);
+    let turned = hs.iter().map(|&h| angle(w.body_orientation(h).unwrap())).fold(0.0, f64::max);
+    (moved, turned, [end.x.to_f64(), end.y.to_f64(), end.z.to_f64()])
+}
+
+fn a_stack_of_ten_boxes_stands_for_ten_seconds<R: Real>() {
+    // Ten 0.5 m cubes stacked face to face, 10 s at 60 Hz: no box turns more
+    // than 1° and the top box stays within 1 mm of its height 4.75 m (it
+    // neither sinks nor jitters up), in every scalar. Its drift: f32 and
+    // Q32 measure 1.5 mm and 0.13° (bound 1 cm, issue 4). Q16.16 measures
+    // 5.8 cm and 0° (bound 10 cm, a fifth of the box: it stays on). Q16's
+    // drift is its velocity quantum: at 60 Hz × 16 one lsb per substep is
+    // 1.5 cm/s, and the Coulomb budget per substep μ_s g h² is 0.35 lsb, so
+    // the top box, which carries only its own weight, creeps by whole-lsb
+    // steps until friction catches it again. Regression: before rotations
+    // rounded symmetrically (src/body/correction.rs `half`), Q16's ×½ ties
+    // toward +∞ spun every box of this stack about the vertical, 77° in 10 s.
+    let boxes: Vec<_> = (0..10).map(|k| [0.0, 0.25 + k as f64 * 0.5, 0.0]).collect();
+    let (moved, turned, end) = settle::<R>(&boxes, 0.25, 600);
+    let (tm, tr, ty) = (tol::<R>([0.01, 0.1, 0.01]), 1.0, 1e-3);
+    eprintln!("{}: stack: top moved {moved} m, max rotation {}°, top at {end:?}", name::<R>(), turned.to_degrees());
+    assert!(moved < tm, "{}: top box moved {moved} m (bound {tm})", name::<R>());
+    assert!(turned.to_degrees() < tr, "{}: a box turned {}°", name::<R>(), turned.to_degrees());
+    assert!((end[1] - 4.75).abs() < ty, "{}: top box at height {} (4.75 ± {ty} m)", name::<R>(), end[1]);
 }
 
 #[test]
-fn a_stack_of_ten_boxes_stands_for_ten_seconds() {
-    // Ten 0.5 m cubes stacked face to face, 10 s at 60 Hz: the top box moves
-    // less than 1 cm and no box turns more than 1° (issue 4).
-    let half = Vec3::splat(0.25);
-    let boxes: Vec<_> = (0..10).map(|k| Vec3::new(0.0, 0.25 + k as f32 * 0.5, 0.0)).collect();
-    let (moved, turned) = settle(&boxes, half, 600);
-    eprintln!("stack: top moved {moved} m, max rotation {}°", turned.to_degrees());
-    assert!(moved < 0.01, "top box moved {moved} m");
-    assert!(turned.to_degrees() < 1.0, "a box turned {}°", turned.to_degrees());
+fn the_stack_top_after_five_seconds_stays_near_the_f32_one_in_fixed_point() {
+    // The fixed-point-vs-f32 deviation of a contact scene (README, fixed
+    // point): the top box of the 10-box stack after 5 s (300 frames), in
+    // Q16.16 and Q32.32 against f32. Measured: Q32 6.9 µm (rounding only,
+    // bound 0.1 mm); Q16 6.3 cm, its top box's creep by whole-lsb steps
+    // (see the stack test; bound 10 cm, the stack test's drift bound).
+    let boxes: Vec<_> = (0..10).map(|k| [0.0, 0.25 + k as f64 * 0.5, 0.0]).collect();
+    let reference = settle::<f32>(&boxes, 0.25, 300).2;
+    let dist = |p: [f64; 3]| {
+        ((p[0] - reference[0]).powi(2) + (p[1] - reference[1]).powi(2) + (p[2] - reference[2]).powi(2)).sqrt()
+    };
+    let table: [(&str, [f64; 3], f64); 2] = [
+        ("Q16.16", settle::<smolpbd::Q16>(&boxes, 0.25, 300).2, 0.1),
+        ("Q32.32", settle::<smolpbd::Q32>(&boxes, 0.25, 300).2, 1e-4),
+    ];
+    for (name, top, bound) in table {
+        let d = dist(top);
+        eprintln!("stack top after 5 s: {name} {top:?} vs f32 {reference:?}: {d:.3e} m");
+        assert!(d < bound, "{name}: top box {d} m from f32's (bound {bound} m)");
+    }
 }
 
-#[test]
-fn a_pyramid_of_55_boxes_stands_for_ten_seconds() {
+fn a_pyramid_of_55_boxes_stands_for_ten_seconds<R: Real>() {
     // A pyramid with a base of 10 cubes of 0.5 m (5 mm apart in a row, rows
     // face to face), 10 s: the top box moves less than 1 cm and no box turns
     // more than 1° (issue 4).
-    let half = Vec3::splat(0.25);
     let mut boxes = Vec::new();
     for row in 0..10 {
         let n = 10 - row;
         for k in 0..n {
-            let x = (k as f32 - (n - 1) as f32 / 2.0) * 0.505;
-            boxes.push(Vec3::new(x, 0.25 + row as f32 * 0.5, 0.0));
+            let x = (k as f64 - (n - 1) as f64 / 2.0) * 0.505;
+            boxes.push([x, 0.25 + row as f64 * 0.5, 0.0]);
         }
     }
-    let (moved, turned) = settle(&boxes, half, 600);
-    eprintln!("pyramid: top moved {moved} m, max rotation {}°", turned.to_degrees());
-    assert!(moved < 0.01, "top box moved {moved} m");
-    assert!(turned.to_degrees() < 1.0, "a box turned {}°", turned.to_degrees());
+    // Measured over 10 s: f32 and Q32 0.21 mm, Q16.16 2.2 mm (its velocity
+    // quantum, as for the stack), all below 0.02°; one bound for all. A
+    // debug build runs 5 s (the pyramid scene's length, and most of the
+    // drift: f32 0.2 mm by then), which keeps the three scalars' debug run
+    // near 25 s instead of 50 s on the shared 2-core machine; release
+    // runs the full 10 s.
+    let frames = if cfg!(debug_assertions) { 300 } else { 600 };
+    let (moved, turned, end) = settle::<R>(&boxes, 0.25, frames);
+    let (tm, tr) = (0.01, 1.0);
+    eprintln!(
+        "{}: pyramid after {frames} frames: top moved {moved} m, max rotation {}°, top at {end:?}",
+        name::<R>(),
+        turned.to_degrees()
+    );
+    assert!(moved < tm, "{}: top box moved {moved} m", name::<R>());
+    assert!(turned.to_degrees() < tr, "{}: a box turned {}°", name::<R>(), turned.to_degrees());
 }
 
-#[test]
-fn a_fast_small_sphere_does_not_tunnel_through_a_thin_box() {
+fn a_fast_small_sphere_does_not_tunnel_through_a_thin_box<R: Real>() {
     // A sphere of 0.1 m diameter at 20 m/s against a static 0.1 m thick
     // plate, 60 Hz with the default substeps (4: 8.3 cm per substep, more
     // than the plate is thick): it must end on the near side (issue 4).
-    let mut w = BodyWorld::new(zero_g());
-    let plate =
-        BodyDesc::fixed(Vec3::ZERO).with_shape(smolpbd::BodyShape::Cuboid { half_extents: Vec3::new(0.05, 1.0, 1.0) });
+    let mut w = BodyWorld::<R>::new(zero_g());
+    let plate = BodyDesc::fixed(Vec3::ZERO).with_shape(smolpbd::BodyShape::Cuboid { half_extents: v3(0.05, 1.0, 1.0) });
     w.add_body(plate).unwrap();
-    for (k, start) in [-1.0f32, -0.93, -0.871, -0.8333].into_iter().enumerate() {
+    for (k, start) in [-1.0f64, -0.93, -0.871, -0.8333].into_iter().enumerate() {
         let s = w
             .add_body(
-                BodyDesc::sphere(Vec3::new(start, 0.2 * k as f32 - 0.3, 0.0), 0.05, 1000.0)
+                BodyDesc::sphere(v3(start, 0.2 * k as f64 - 0.3, 0.0), r(0.05), r(1000.0))
                     .unwrap()
-                    .with_velocity(Vec3::X * 20.0),
+                    .with_velocity(v3(20.0, 0.0, 0.0)),
             )
             .unwrap();
         for _ in 0..30 {
             w.step().unwrap();
         }
-        let x = w.body_position(s).unwrap().x;
-        eprintln!("start {start}: x {x}");
-        assert!(x < -0.05, "sphere from {start} ended at x = {x}: through the plate");
+        let x = w.body_position(s).unwrap().x.to_f64();
+        eprintln!("{}: start {start}: x {x}", name::<R>());
+        assert!(x < -0.05, "{}: sphere from {start} ended at x = {x}: through the plate", name::<R>());
         w.remove_body(s).unwrap();
     }
 }
 
-#[test]
-fn touching_coincident_and_nested_shapes_give_finite_states() {
+fn touching_coincident_and_nested_shapes_give_finite_states<R: Real>() {
     // Every pair of the three shapes placed (a) exactly touching, (b) at the
     // same centre and orientation, (c) one nested inside the other, with and
     // without rotation, 1 m above the ground: over 60 frames every body
@@ -294,39 +429,36 @@ fn touching_coincident_and_nested_shapes_give_finite_states() {
     // what 1 s of gravity adds (9.81 m/s) plus 1 m/s.
     use smolpbd::BodyShape;
     let shapes = [
-        BodyShape::Sphere { radius: 0.3 },
-        BodyShape::Cuboid { half_extents: Vec3::new(0.3, 0.2, 0.1) },
-        BodyShape::Capsule { radius: 0.1, half_height: 0.3 },
+        BodyShape::Sphere { radius: r(0.3) },
+        BodyShape::Cuboid { half_extents: v3(0.3, 0.2, 0.1) },
+        BodyShape::Capsule { radius: r(0.1), half_height: r(0.3) },
     ];
-    let small = |s: BodyShape<f32>| match s {
-        BodyShape::Sphere { radius } => BodyShape::Sphere { radius: radius * 0.2 },
-        BodyShape::Cuboid { half_extents } => BodyShape::Cuboid { half_extents: half_extents * 0.2 },
+    let fifth = r::<R>(0.2);
+    let small = |s: BodyShape<R>| match s {
+        BodyShape::Sphere { radius } => BodyShape::Sphere { radius: radius * fifth },
+        BodyShape::Cuboid { half_extents } => BodyShape::Cuboid { half_extents: half_extents * fifth },
         BodyShape::Capsule { radius, half_height } => {
-            BodyShape::Capsule { radius: radius * 0.2, half_height: half_height * 0.2 }
+            BodyShape::Capsule { radius: radius * fifth, half_height: half_height * fifth }
         }
     };
-    let push = WorldConfig::<f32>::default().contact_push_speed;
+    let push = WorldConfig::<R>::default().contact_push_speed.to_f64();
+    let axis = v3::<R>(1.0, 2.0, 3.0).normalize();
     for a in shapes {
         for b in shapes {
             for (case, offset, rot, inner) in [
                 ("coincident", Vec3::ZERO, Quat::IDENTITY, false),
-                (
-                    "coincident rotated",
-                    Vec3::ZERO,
-                    Quat::from_axis_angle(Vec3::new(1.0, 2.0, 3.0).normalize(), 0.9),
-                    false,
-                ),
-                ("touching", Vec3::new(0.6, 0.0, 0.0), Quat::IDENTITY, false),
-                ("nested", Vec3::new(0.01, 0.02, 0.0), Quat::from_axis_angle(Vec3::Z, 0.3), true),
+                ("coincident rotated", Vec3::ZERO, Quat::from_axis_angle(axis, r(0.9)), false),
+                ("touching", v3(0.6, 0.0, 0.0), Quat::IDENTITY, false),
+                ("nested", v3(0.01, 0.02, 0.0), Quat::from_axis_angle(Vec3::Z, r(0.3)), true),
             ] {
-                let mut w = BodyWorld::new(WorldConfig::default());
+                let mut w = BodyWorld::<R>::new(WorldConfig::default());
                 w.add_collider(ground()).unwrap();
                 let sb = if inner { small(b) } else { b };
-                let mk = |s: BodyShape<f32>, x: Vec3<f32>, q: Quat<f32>| {
-                    let props = smolpbd::MassProperties::cuboid(Vec3::splat(0.2), 500.0).unwrap();
+                let mk = |s: BodyShape<R>, x: Vec3<R>, q: Quat<R>| {
+                    let props = smolpbd::MassProperties::cuboid(Vec3::splat(r(0.2)), r(500.0)).unwrap();
                     BodyDesc::dynamic(x, props).with_shape(s).with_orientation(q)
                 };
-                let c = Vec3::new(0.0, 1.0, 0.0);
+                let c = v3(0.0, 1.0, 0.0);
                 let ha = w.add_body(mk(a, c, Quat::IDENTITY)).unwrap();
                 let hb = w.add_body(mk(sb, c + offset, rot)).unwrap();
                 for _ in 0..60 {
@@ -334,8 +466,8 @@ fn touching_coincident_and_nested_shapes_give_finite_states() {
                     for h in [ha, hb] {
                         let (x, v) = (w.body_position(h).unwrap(), w.body_velocity(h).unwrap());
                         let fine = x.is_finite() && v.is_finite() && w.body_orientation(h).unwrap().is_finite();
-                        assert!(fine, "{a:?} vs {b:?}, {case}: non-finite state");
-                        assert!(v.length() < push + 1.0 + 10.0, "{a:?} vs {b:?}, {case}: {v:?} m/s");
+                        assert!(fine, "{}: {a:?} vs {b:?}, {case}: non-finite state", name::<R>());
+                        assert!(len(v) < push + 1.0 + 10.0, "{}: {a:?} vs {b:?}, {case}: {v:?} m/s", name::<R>());
                     }
                 }
             }
@@ -348,8 +480,9 @@ fn degenerate_shapes_and_bad_materials_are_rejected_and_change_nothing() {
     // Zero or negative extents, non-finite sizes, negative friction,
     // restitution outside [0, 1] and NaN coefficients: `add_body` returns the
     // error and the world's state hash is unchanged (issue 4, bad input).
+    // f32 only: fixed point has no NaN or infinity to reject.
     use smolpbd::{BodyShape, Error};
-    let mut w = BodyWorld::new(WorldConfig::default());
+    let mut w = BodyWorld::<f32>::new(WorldConfig::default());
     w.add_body(BodyDesc::sphere(Vec3::Y, 0.1, 1000.0).unwrap()).unwrap();
     let ok = BodyDesc::dynamic(Vec3::ZERO, smolpbd::MassProperties::cuboid(Vec3::splat(0.1), 500.0).unwrap());
     let cases: [(&str, BodyDesc<f32>, Error); 10] = [

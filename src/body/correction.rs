@@ -37,11 +37,30 @@ pub(crate) fn angular_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side: Si
     }
 }
 
+/// `x / 2`, rounded symmetrically about zero: `−half(x) = half(−x)`.
+///
+/// A fixed-point `× ½` rounds its ties toward +∞ (src/fixed/mod.rs), and
+/// every odd raw value is a tie, so `½ · (−1 lsb)` is 0 while `½ · (+1 lsb)`
+/// is +1 lsb. A resting box's corrections are a few lsb of rotation per
+/// substep (Q16 at 60 Hz × 16), and that bias alone spun a 10-box stack
+/// about the vertical by 85° in 10 s (measured, tests/contacts.rs). Halving
+/// the magnitude and restoring the sign rounds ties away from zero in both
+/// directions, so no direction of turning is preferred. In f32 `× ½` is
+/// exact and this is the plain product, bit for bit.
+#[inline]
+fn half<R: Real>(x: R) -> R {
+    if x < R::ZERO {
+        -((-x) * R::HALF)
+    } else {
+        x * R::HALF
+    }
+}
+
 /// `q += ½ [a, 0] ⊗ q`, normalised: the first-order rotation by the vector `a`.
 #[inline]
 fn rotate_by<R: Real>(q: Quat<R>, a: Vec3<R>) -> Quat<R> {
     let dq = Quat::from_xyzw(a.x, a.y, a.z, R::ZERO) * q;
-    (q + dq.scale(R::HALF)).normalize()
+    (q + Quat::from_xyzw(half(dq.x), half(dq.y), half(dq.z), half(dq.w))).normalize()
 }
 
 /// Applies the impulse `p` at offsets `r₁` (body 1, `+p`) and `r₂` (body 2,
