@@ -7,11 +7,16 @@
 //! feature, `sqrt/f32_real` and the f32 chain use it too). One scalar's
 //! scenes: `... -- 'scene_frame/.*/q16' --warm-up-time 1 --measurement-time 2`.
 //!
-//! * `scene_frame/<scene>/<scalar>`: one full canonical run
-//!   (`scenes::run_view`: build, `scene.frames()` frames, the final hash)
-//!   per iteration, flat sampling, 10 samples; throughput is in frames, so
-//!   criterion's time per element is the mean time per frame over the run
-//!   (the build is < 1 % of a run: `--profile-build` below).
+//! * `scene_frame/<scene>/<scalar>`: the first [`bench_frames`] frames of
+//!   the canonical run (`scenes::run_view`: build, 60 frames, 3 for
+//!   pyramid_large, the final hash) per iteration, flat sampling, 10 samples
+//!   (criterion's minimum); throughput is in frames, so criterion's time per
+//!   element is the mean time per frame over those frames. They are the frames
+//!   `FRAMES=60 scripts/callgrind-scenes.sh` counts (`FRAMES=3` for
+//!   pyramid_large), so time and instructions compare; the build is inside the
+//!   timing, at most 2.5 % of it (cloth_box; `--profile-build` below). Whole
+//!   canonical runs would take ~15 min per pass here (10 iterations of up to
+//!   ~30 s each for pyramid_large in Q32); the harness's `check` times those.
 //! * `--profile <scene> <scalar> [frames]` runs that canonical run (or its
 //!   first `frames` frames) once inside
 //!   `profiled_run` and `--profile-build <scene> <scalar>` only builds the
@@ -78,19 +83,28 @@ fn canonical_run<R: Real>(scene: Scene, frames: u32) -> u64 {
     scenes::run_view::<R>(scene, frames, &mut |_, _| {}).unwrap()
 }
 
+/// Frames per `scene_frame` iteration: the canonical run's first 60 (3 of
+/// pyramid_large, ~0.3 G instructions each in f32), the window the callgrind
+/// table counts.
+fn bench_frames(scene: Scene) -> u32 {
+    let frames = if scene == Scene::PyramidLarge { 3 } else { 60 };
+    scene.frames().min(frames)
+}
+
 fn scene_frames(c: &mut Criterion) {
     let mut g = c.benchmark_group("scene_frame");
     g.sample_size(10).sampling_mode(SamplingMode::Flat);
     for &scene in Scene::ALL {
-        g.throughput(Throughput::Elements(u64::from(scene.frames())));
+        let frames = bench_frames(scene);
+        g.throughput(Throughput::Elements(u64::from(frames)));
         g.bench_function(format!("{}/f32", scene.name()), |b| {
-            b.iter(|| canonical_run::<f32>(black_box(scene), scene.frames()))
+            b.iter(|| canonical_run::<f32>(black_box(scene), frames))
         });
         g.bench_function(format!("{}/q16", scene.name()), |b| {
-            b.iter(|| canonical_run::<Q16>(black_box(scene), scene.frames()))
+            b.iter(|| canonical_run::<Q16>(black_box(scene), frames))
         });
         g.bench_function(format!("{}/q32", scene.name()), |b| {
-            b.iter(|| canonical_run::<Q32>(black_box(scene), scene.frames()))
+            b.iter(|| canonical_run::<Q32>(black_box(scene), frames))
         });
     }
     g.finish();
