@@ -5,18 +5,32 @@
 //! `smolpbd-fw-host [TARGET_NAME] [--prefix N]` (default name: the build's architecture, e.g.
 //! `x86_64`). `--prefix N` cuts every (scene, scalar) to its first `min(frames, N)` frames and
 //! prints `result ... prefix` (the matrix's `--dev-prefix`: the debug build is ~14x slower).
+//! `--prefix-scene NAME N` (repeatable) cuts only that scene, in every scalar (the matrix's
+//! aarch64 column: the 465-box `pyramid_large` under qemu-user).
 
 use std::io::Write as _;
 
-/// Name and optional frame cap: no stack painting on a hosted OS (the OS has guard pages).
-struct Host(&'static str, Option<u32>);
+/// Name, optional frame cap and per-scene caps: no stack painting on a hosted OS (the OS has
+/// guard pages).
+struct Host(&'static str, Option<u32>, Vec<(String, u32)>);
 
 impl smolpbd_targets::Target for Host {
     fn name(&self) -> &'static str {
         self.0
     }
-    fn frame_cap(&mut self, _: smolpbd_targets::Scene, _: smolpbd_targets::ScalarKind) -> Option<u32> {
-        self.1
+    fn frame_cap(&mut self, scene: smolpbd_targets::Scene, _: smolpbd_targets::ScalarKind) -> Option<u32> {
+        self.2.iter().find(|(name, _)| name == scene.name()).map(|&(_, n)| n).or(self.1)
+    }
+}
+
+/// Parses a frame count >= 1 or exits with status 2.
+fn frames_arg(flag: &str, arg: Option<&String>) -> u32 {
+    match arg.and_then(|n| n.parse::<u32>().ok()).filter(|&n| n >= 1) {
+        Some(n) => n,
+        None => {
+            eprintln!("smolpbd-fw-host: {flag} needs a frame count >= 1");
+            std::process::exit(2);
+        }
     }
 }
 
@@ -35,13 +49,17 @@ fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut cap = None;
     if let Some(i) = args.iter().position(|a| a == "--prefix") {
-        let n = args.get(i + 1).and_then(|n| n.parse::<u32>().ok());
-        let Some(n) = n.filter(|&n| n >= 1) else {
-            eprintln!("smolpbd-fw-host: --prefix needs a frame count >= 1");
+        cap = Some(frames_arg("--prefix", args.get(i + 1)));
+        args.drain(i..i + 2);
+    }
+    let mut scene_caps = Vec::new();
+    while let Some(i) = args.iter().position(|a| a == "--prefix-scene") {
+        let Some(name) = args.get(i + 1).filter(|n| smolpbd_targets::Scene::from_name(n).is_some()) else {
+            eprintln!("smolpbd-fw-host: --prefix-scene needs a scene name and a frame count");
             std::process::exit(2);
         };
-        cap = Some(n);
-        args.drain(i..i + 2);
+        scene_caps.push((name.clone(), frames_arg("--prefix-scene", args.get(i + 2))));
+        args.drain(i..(i + 3).min(args.len()));
     }
     let name: &'static str = match args.into_iter().next() {
         Some(n) => Box::leak(n.into_boxed_str()),
@@ -52,11 +70,21 @@ fn main() {
     let bad = std::thread::Builder::new()
         .stack_size(64 << 20)
         .spawn(move || {
-            let mut target = Host(name, cap);
+            let mut target = Host(name, cap, scene_caps);
             let mut out = Stdout(std::io::stdout().lock());
             smolpbd_targets::begin(&target, &mut out);
             if let Some(n) = cap {
                 smolpbd_targets::outln!(&mut out, "info prefix ", n, " frames per run (--prefix)");
+            }
+            for (scene, n) in &target.2 {
+                smolpbd_targets::outln!(
+                    &mut out,
+                    "info prefix_scene ",
+                    scene.as_str(),
+                    " ",
+                    *n,
+                    " frames (--prefix-scene)"
+                );
             }
             smolpbd_targets::print_sizes(&mut out);
             smolpbd_targets::print_world_sizes(&mut out);
