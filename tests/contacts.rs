@@ -166,22 +166,33 @@ fn orientation_of_a_sphere_does_not_matter_for_a_head_on_hit<R: Real>() {
 
 fn deep_initial_overlap_separates_no_faster_than_the_push_speed<R: Real>() {
     // Two spheres of radius 0.5 placed with centres 0.2 m apart (0.8 m of
-    // overlap), no gravity: they separate over several frames, and their
-    // speed never exceeds `contact_push_speed` (3 m/s) by more than 1 %;
-    // after 1 s they are apart (separation ≥ −1 mm).
+    // overlap), no gravity: they separate over several frames at the rate
+    // `contact_push_speed` (3 m/s) allows. The rate is measured from the
+    // positions, frame to frame (the bodies' velocities end each frame at
+    // zero: the depenetration is not a bounce, restitution 0 takes the
+    // normal velocity out): it never exceeds the clamp by more than 1 %, and
+    // reaches at least 90 % of it (so the clamp, not something slower, is
+    // what limits it; 0.8 m at 3 m/s is ~16 frames). After 1 s they are
+    // apart (separation ≥ −1 mm) and at rest (< 1 mm/s).
     let mut w = BodyWorld::<R>::new(zero_g());
     let a = w.add_body(BodyDesc::sphere(v3(-0.1, 0.0, 0.0), r(0.5), r(1000.0)).unwrap()).unwrap();
     let b = w.add_body(BodyDesc::sphere(v3(0.1, 0.0, 0.0), r(0.5), r(1000.0)).unwrap()).unwrap();
-    let push = WorldConfig::<R>::default().contact_push_speed.to_f64();
-    let mut fastest = 0.0f64;
+    let config = zero_g::<R>();
+    let (push, dt) = (config.contact_push_speed.to_f64(), config.dt.to_f64());
+    let gap = |w: &BodyWorld<R>| len(w.body_position(b).unwrap() - w.body_position(a).unwrap()) - 1.0;
+    let (mut fastest, mut last) = (0.0f64, gap(&w));
     for _ in 0..60 {
         w.step().unwrap();
-        fastest = fastest.max(len(w.body_velocity(a).unwrap())).max(len(w.body_velocity(b).unwrap()));
+        let now = gap(&w);
+        fastest = fastest.max((now - last) / dt);
+        last = now;
     }
-    let gap = len(w.body_position(b).unwrap() - w.body_position(a).unwrap()) - 1.0;
-    eprintln!("{}: fastest {fastest} m/s, gap {gap} m", name::<R>());
+    let v = len(w.body_velocity(a).unwrap()).max(len(w.body_velocity(b).unwrap()));
+    eprintln!("{}: fastest separation {fastest} m/s, gap {last} m, |v| {v}", name::<R>());
     assert!(fastest <= push * 1.01, "{}: separated at {fastest} m/s (clamp {push})", name::<R>());
-    assert!(gap >= -1e-3, "{}: still overlapping by {gap} m after 1 s", name::<R>());
+    assert!(fastest >= push * 0.9, "{}: separated at only {fastest} m/s (clamp {push})", name::<R>());
+    assert!(last >= -1e-3, "{}: still overlapping by {last} m after 1 s", name::<R>());
+    assert!(v < 1e-3, "{}: still moving at {v} m/s after 1 s", name::<R>());
 }
 
 fn a_sphere_rests_on_a_sphere_on_the_ground<R: Real>() {

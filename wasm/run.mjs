@@ -25,6 +25,8 @@ if (x.smolpbd_abi_version() !== ABI_VERSION) {
 }
 say('target wasm32');
 let bad = 0;
+// Each scene's f32 trace (frame -> hash) from the whole run, for the stepping-API check below.
+const traces = new Map();
 for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const name = new TextDecoder().decode(
     new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
@@ -37,9 +39,12 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
       bad++;
       continue;
     }
+    const trace = new Map();
     for (let i = 0; i < x.smolpbd_trace_len(); i++) {
+      trace.set(x.smolpbd_trace_frame(i), hex(x.smolpbd_trace_hi(i), x.smolpbd_trace_lo(i)));
       say(`hash ${name} ${kn} ${x.smolpbd_trace_frame(i)} ${hex(x.smolpbd_trace_hi(i), x.smolpbd_trace_lo(i))}`);
     }
+    if (kind === 1) traces.set(id, trace);
     const h = hex(x.smolpbd_hash_hi(), x.smolpbd_hash_lo());
     let verdict = 'nogolden', g = '-';
     if (x.smolpbd_golden_status(id, kind) === 1) {
@@ -58,9 +63,8 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const name = new TextDecoder().decode(
     new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
   const frames = x.smolpbd_scene_frames(id);
-  if (x.smolpbd_run(id, 1, frames) !== 0) continue; // already reported above
-  const want = new Map();
-  for (let i = 0; i < x.smolpbd_trace_len(); i++) want.set(x.smolpbd_trace_frame(i), hex(x.smolpbd_trace_hi(i), x.smolpbd_trace_lo(i)));
+  const want = traces.get(id);
+  if (want === undefined) continue; // its f32 run failed: already reported above
   let status = x.smolpbd_scene_create(id, 1);
   const live = x.smolpbd_scene_live();
   const steps = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 50, frames - 60].filter((n) => n > 0);
