@@ -36,10 +36,11 @@
 #                       chain's gravity one ulp stronger (feature perturb-gravity), and patch one
 #                       mid-run hash line of a correct run; the comparison must report each as a
 #                       mismatch (exit status 0 when it does, 1 when it does not)
-#   --timeout SECS      per run (default 900)
+#   --timeout SECS      per run (default 1500: wasm32 took 855 s at load 8)
 #   --jobs N            build and run up to N columns at once (default 2, the machine's cores)
 #   -h, --help          this text
 #
+# aarch64 runs pyramid_large's first 10 frames only (pre@10, AARCH64_PYRAMID_LARGE below: qemu-user).
 # Columns: the six targets, plus cortex-m4f-cc in release: the Cortex-M4F firmware restricted to
 # the chain and the cloth in f32 (feature chain-cloth), whose flash (text + data) must stay within
 # 48 KiB (FLASH_BUDGET below).
@@ -62,6 +63,11 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ALL_TARGETS=(x86_64 aarch64 wasm32 cortex-m4f cortex-m0 riscv32)
+# The aarch64 column (qemu-user, ~10x native) runs every (scene, scalar) full length but the 465-box
+# pyramid_large benchmark, cut to its first 10 frames (pre@10): its full 120 frames in three scalars
+# were ~6 of the column's ~20 minutes at load 9; the same code runs the 55-box pyramid and the bin
+# full length there, and pyramid_large full length on x86_64 (release, small) and wasm32.
+AARCH64_PYRAMID_LARGE=10
 FLASH_BUDGET=49152   # bytes: cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
@@ -71,7 +77,7 @@ update_footprint=0
 self_test=0
 budget_open=0
 dev_prefix=""
-timeout_s=900
+timeout_s=1500
 jobs=2
 
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
@@ -127,12 +133,14 @@ base_of() { case "$1" in cortex-m4f-cc) echo cortex-m4f ;; x86_64-perturbed) ech
 is_bare() { case "$(base_of "$1")" in cortex-m4f|cortex-m0|riscv32) return 0 ;; *) return 1 ;; esac; }
 features_of() {
     local f=""
-    case "$1" in cortex-m4f-cc) f=chain-cloth ;; x86_64-perturbed) f=perturb-gravity ;; esac
+    case "$1" in cortex-m4f-cc) f=chain-cloth ;;
+        x86_64-perturbed) f=perturb-gravity,smolpbd-targets/scene-chain,smolpbd-targets/scalar-f32 ;; esac
     if ((ci_prefix)) && is_bare "$1"; then f="${f:+$f,}ci-prefix"; fi
     echo "$f"
 }
 # cortex-m4f-cc picks its scenes and scalar (features are additive, so the defaults go off)
-no_default_of() { case "$1" in cortex-m4f-cc) echo --no-default-features ;; esac; }
+# (and the self-test's perturbed build runs only the chain in f32, the run it perturbs)
+no_default_of() { case "$1" in cortex-m4f-cc|x86_64-perturbed) echo --no-default-features ;; esac; }
 # Each column builds in a directory of its own, so that two builds can run at once (--jobs) without
 # waiting on each other's cargo lock; the dependencies they would share are a few small crates.
 tdir_of() {
@@ -169,7 +177,7 @@ run() { # column profile -> writes $OUT/$c.$p.txt and .rc
     case "$(base_of "$c")" in
         x86_64)  cmd=("$bin" "$c")
                  if [[ $p == dev && -n $dev_prefix ]]; then cmd+=(--prefix "$dev_prefix"); fi ;;
-        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" "$c") ;;
+        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" "$c" --prefix-scene pyramid_large "$AARCH64_PYRAMID_LARGE") ;;
         wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin") ;;
         *)       # the runner of the crate's .cargo/config.toml, so there is one source of truth
                  local runner
@@ -220,7 +228,8 @@ bad = int(prior_failures)
 groups = [(g.split('=')[0], g.split('=')[1].split(',')) for g in spec.split(';') if g]
 BARE = ('cortex-m4f', 'cortex-m4f-cc', 'cortex-m0', 'riscv32')
 # Columns that run a subset of the (scene, scalar) pairs by design: the rest print '-'.
-SUBSET = {'cortex-m4f-cc': lambda k: k[0] in ('chain', 'cloth') and k[1] == 'f32'}
+SUBSET = {'cortex-m4f-cc': lambda k: k[0] in ('chain', 'cloth') and k[1] == 'f32',
+          'x86_64-perturbed': lambda k: k == ('chain', 'f32')}
 # perf lines: clock ticks -> instructions. Cortex-M: CMSDK timer 0 on the mps2 boards' 25 MHz clock
 # under `-icount shift=0` (1 instruction = 1 ns of virtual time, 1 tick = 40 ns). RISC-V: minstret.
 INSN_PER_TICK = {'cortex-m4f': 40, 'cortex-m4f-cc': 40, 'cortex-m0': 40, 'riscv32': 1}
