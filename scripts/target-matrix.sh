@@ -41,6 +41,9 @@
 #   -h, --help          this text
 #
 # aarch64 runs pyramid_large's first 10 frames only (pre@10, AARCH64_PYRAMID_LARGE below: qemu-user).
+# The Cortex-M0 is two columns, two firmware images: cortex-m0 (every scene in f32 and Q16.16) and
+# cortex-m0-q32 (every scene in Q32.32): all three scalars in one thumbv6m image (soft float, 64-bit
+# products by library calls) are ~4.85 MB, more than the mps2-an385's 4 MiB of code memory.
 # Columns: the six targets, plus cortex-m4f-cc in release: the Cortex-M4F firmware restricted to
 # the chain and the cloth in f32 (feature chain-cloth), whose flash (text + data) must stay within
 # 48 KiB (FLASH_BUDGET below).
@@ -129,18 +132,20 @@ profile_dir() { case "$1" in dev) echo debug ;; *) echo "$1" ;; esac; }
 profile_flag() { case "$1" in dev) echo "" ;; release) echo "--release" ;; *) echo "--profile $1" ;; esac; }
 
 # A column is a target, or a target with a variant suffix (other cargo features).
-base_of() { case "$1" in cortex-m4f-cc) echo cortex-m4f ;; x86_64-perturbed) echo x86_64 ;; *) echo "$1" ;; esac; }
+base_of() { case "$1" in cortex-m4f-cc) echo cortex-m4f ;; cortex-m0-q32) echo cortex-m0 ;; x86_64-perturbed) echo x86_64 ;; *) echo "$1" ;; esac; }
 is_bare() { case "$(base_of "$1")" in cortex-m4f|cortex-m0|riscv32) return 0 ;; *) return 1 ;; esac; }
 features_of() {
     local f=""
     case "$1" in cortex-m4f-cc) f=chain-cloth ;;
+        cortex-m0) f=smolpbd-targets/all-scenes,smolpbd-targets/scalar-f32,smolpbd-targets/scalar-q16 ;;
+        cortex-m0-q32) f=smolpbd-targets/all-scenes,smolpbd-targets/scalar-q32 ;;
         x86_64-perturbed) f=perturb-gravity,smolpbd-targets/scene-chain,smolpbd-targets/scalar-f32 ;; esac
     if ((ci_prefix)) && is_bare "$1"; then f="${f:+$f,}ci-prefix"; fi
     echo "$f"
 }
 # cortex-m4f-cc picks its scenes and scalar (features are additive, so the defaults go off)
 # (and the self-test's perturbed build runs only the chain in f32, the run it perturbs)
-no_default_of() { case "$1" in cortex-m4f-cc|x86_64-perturbed) echo --no-default-features ;; esac; }
+no_default_of() { case "$1" in cortex-m4f-cc|cortex-m0|cortex-m0-q32|x86_64-perturbed) echo --no-default-features ;; esac; }
 # Each column builds in a directory of its own, so that two builds can run at once (--jobs) without
 # waiting on each other's cargo lock; the dependencies they would share are a few small crates.
 tdir_of() {
@@ -226,13 +231,14 @@ budget = int(budget)
 open_items = []
 bad = int(prior_failures)
 groups = [(g.split('=')[0], g.split('=')[1].split(',')) for g in spec.split(';') if g]
-BARE = ('cortex-m4f', 'cortex-m4f-cc', 'cortex-m0', 'riscv32')
+BARE = ('cortex-m4f', 'cortex-m4f-cc', 'cortex-m0', 'cortex-m0-q32', 'riscv32')
 # Columns that run a subset of the (scene, scalar) pairs by design: the rest print '-'.
 SUBSET = {'cortex-m4f-cc': lambda k: k[0] in ('chain', 'cloth') and k[1] == 'f32',
-          'x86_64-perturbed': lambda k: k == ('chain', 'f32')}
+          'x86_64-perturbed': lambda k: k == ('chain', 'f32'),
+          'cortex-m0': lambda k: k[1] != 'q32_32', 'cortex-m0-q32': lambda k: k[1] == 'q32_32'}
 # perf lines: clock ticks -> instructions. Cortex-M: CMSDK timer 0 on the mps2 boards' 25 MHz clock
 # under `-icount shift=0` (1 instruction = 1 ns of virtual time, 1 tick = 40 ns). RISC-V: minstret.
-INSN_PER_TICK = {'cortex-m4f': 40, 'cortex-m4f-cc': 40, 'cortex-m0': 40, 'riscv32': 1}
+INSN_PER_TICK = {'cortex-m4f': 40, 'cortex-m4f-cc': 40, 'cortex-m0': 40, 'cortex-m0-q32': 40, 'riscv32': 1}
 
 def parse(path):
     """-> dict with runs[(scene, scalar)] = {...}, done, errors, info, sizes"""
@@ -515,6 +521,7 @@ columns_of() { # profile -> the columns that profile runs
         if [[ $1 != release && $t != x86_64 ]]; then continue; fi
         echo "$t"
         if [[ $1 == release && $t == cortex-m4f ]]; then echo cortex-m4f-cc; fi
+        if [[ $t == cortex-m0 ]]; then echo cortex-m0-q32; fi
     done
 }
 spec=""
