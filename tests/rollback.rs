@@ -12,6 +12,7 @@
 //! to the present. Both peers must end bit-identical to a run that had every
 //! input at once.
 
+use crate::common::snap::snap;
 use smolpbd::{
     Applied, BodyDesc, BodyHandle, ConstraintHandle, DistanceKind, Frame, Input, JointDesc, JointHandle, JointKind,
     Motor, ParticleDesc, ParticleHandle, Quat, Stiffness, Vec3, World, WorldConfig,
@@ -219,13 +220,6 @@ fn reference(frames: usize) -> (Vec<u64>, Vec<u8>) {
     assert_eq!((spawned, removed), (times(40), times(80)), "particle spawns and removals");
     assert_eq!((bodies, gone, joints), (times(30), times(70), times(20)), "body and joint spawns and removals");
     (hashes, snap(&s.world))
-}
-
-fn snap(w: &W) -> Vec<u8> {
-    let mut b = vec![0u8; W::SNAPSHOT_MAX_BYTES];
-    let n = w.snapshot(&mut b).unwrap();
-    b.truncate(n);
-    b
 }
 
 struct Peer {

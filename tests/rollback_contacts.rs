@@ -6,6 +6,7 @@
 //! bit-identical to the no-latency run; rolling back k = 1..8 frames on
 //! every frame re-simulates every frame to the same hash.
 
+use crate::common::snap::snap;
 use smolpbd::{BodyDesc, BodyHandle, Collider, Input, Shape, Vec3, World, WorldConfig};
 
 /// Four boxes, two thrown spheres at most, one spare slot.
@@ -89,13 +90,6 @@ fn advance(w: &mut W, inputs: [&FrameInput; 2]) {
         let _ = w.apply(i);
     }
     w.step().unwrap();
-}
-
-fn snap(w: &W) -> Vec<u8> {
-    let mut b = vec![0u8; W::SNAPSHOT_MAX_BYTES];
-    let n = w.snapshot(&mut b).unwrap();
-    b.truncate(n);
-    b
 }
 
 /// The no-latency run: hashes after every frame, the final snapshot.

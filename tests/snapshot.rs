@@ -2,8 +2,11 @@
 //! and rejection of every damaged or hostile snapshot with the world left
 //! unchanged.
 
+use crate::common::snap::{
+    assert_every_bit_flip_rejected, assert_every_truncation_rejected, put_f32, put_u32, reseal, snap,
+};
 use smolpbd::scenes::{self, Scene, SceneVisitor};
-use smolpbd::snapshot::{crc32, FORMAT_VERSION, HEADER_BYTES, TRAILER_BYTES};
+use smolpbd::snapshot::{FORMAT_VERSION, HEADER_BYTES, TRAILER_BYTES};
 use smolpbd::{
     Collider, DistanceKind, Error, ParticleDesc, Quat, Real, RestoreError, Shape, SnapshotError, Stiffness, Vec3,
     World, WorldConfig, Q16, Q32,
@@ -18,24 +21,6 @@ const STEPS: usize = if cfg!(debug_assertions) { 60 } else { 600 };
 /// ~42 ms (f32, release; more in fixed point), minutes per scalar. It holds
 /// no state the 55-box pyramid (600 steps above) lacks, only more boxes.
 const LARGE_STEPS: usize = if cfg!(debug_assertions) { 6 } else { 60 };
-
-fn snap<
-    R: Real,
-    const P: usize,
-    const C: usize,
-    const K: usize,
-    const S: usize,
-    const B: usize,
-    const J: usize,
-    const BK: usize,
->(
-    w: &World<R, P, C, K, S, B, J, BK>,
-) -> Vec<u8> {
-    let mut buf = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
-    let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
-    buf.truncate(n);
-    buf
-}
 
 /// Restores a snapshot into a fresh empty world and checks that the
 /// restored world re-serialises to the same bytes and hashes the same.
@@ -327,46 +312,12 @@ fn target() -> Small {
 
 #[test]
 fn every_single_bit_flip_is_rejected_and_leaves_the_world_unchanged() {
-    let bytes = snap(&small_world());
-    let mut w = target();
-    let before = w.state_hash();
-    let mut damaged = bytes.clone();
-    for bit in 0..bytes.len() * 8 {
-        damaged[bit / 8] ^= 1 << (bit % 8);
-        let r = w.restore(&damaged);
-        assert!(r.is_err(), "flip of bit {bit} (byte {}) accepted", bit / 8);
-        assert_eq!(w.state_hash(), before, "flip of bit {bit} changed the world ({r:?})");
-        damaged[bit / 8] ^= 1 << (bit % 8);
-    }
-    // The undamaged bytes are accepted (so the rejections above are about the flips).
-    w.restore(&bytes).unwrap();
-    assert_eq!(w.state_hash(), small_world().state_hash());
+    assert_every_bit_flip_rejected(&snap(&small_world()), &mut target(), small_world().state_hash());
 }
 
 #[test]
 fn every_truncation_is_rejected_and_leaves_the_world_unchanged() {
-    let bytes = snap(&small_world());
-    let mut w = target();
-    let before = w.state_hash();
-    for len in 0..bytes.len() {
-        let r = w.restore(&bytes[..len]);
-        assert!(r.is_err(), "truncation to {len} of {} bytes accepted", bytes.len());
-        assert_eq!(w.state_hash(), before, "truncation to {len} changed the world");
-    }
-    let mut longer = bytes.clone();
-    longer.push(0);
-    assert_eq!(w.restore(&longer), Err(RestoreError::TrailingBytes));
-    assert_eq!(w.state_hash(), before);
-}
-
-/// Rewrites the body length and the CRC so that only the deliberate change
-/// can be the reason for a rejection.
-fn reseal(b: &mut [u8]) {
-    let n = b.len();
-    let body = (n - HEADER_BYTES - TRAILER_BYTES) as u32;
-    b[HEADER_BYTES - 4..HEADER_BYTES].copy_from_slice(&body.to_le_bytes());
-    let crc = crc32(&b[..n - TRAILER_BYTES]);
-    b[n - TRAILER_BYTES..].copy_from_slice(&crc.to_le_bytes());
+    assert_every_truncation_rejected(&snap(&small_world()), &mut target());
 }
 
 /// The offset of the only occurrence of `needle`.
@@ -374,13 +325,6 @@ fn find(hay: &[u8], needle: &[u8]) -> usize {
     let hits: Vec<usize> = (0..=hay.len() - needle.len()).filter(|&i| hay[i..i + needle.len()] == *needle).collect();
     assert_eq!(hits.len(), 1, "pattern {needle:?} must occur once");
     hits[0]
-}
-
-fn put_f32(b: &mut [u8], at: usize, v: f32) {
-    b[at..at + 4].copy_from_slice(&v.to_bits().to_le_bytes());
-}
-fn put_u32(b: &mut [u8], at: usize, v: u32) {
-    b[at..at + 4].copy_from_slice(&v.to_le_bytes());
 }
 
 #[test]

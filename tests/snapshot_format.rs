@@ -7,8 +7,11 @@
 //! configuration records with a valid checksum are rejected with the named
 //! error.
 
+use crate::common::snap::{
+    assert_every_bit_flip_rejected, assert_every_truncation_rejected, get_f32, get_u32, put_f32, put_u32, reseal, snap,
+};
 use smolpbd::scenes::{self, Scene, SceneVisitor};
-use smolpbd::snapshot::{crc32, HEADER_BYTES, TRAILER_BYTES};
+use smolpbd::snapshot::HEADER_BYTES;
 use smolpbd::{
     BodyDesc, Collider, Constraint, Error, Frame, JointDesc, JointKind, Material, ParticleDesc, Quat, Real,
     RestoreError, ScalarKind, Shape, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
@@ -47,24 +50,6 @@ fn bytes<R: Real>(rec: (usize, usize)) -> usize {
         ScalarKind::Q32_32 => rec.1,
         _ => rec.0,
     }
-}
-
-fn snap<
-    R: Real,
-    const P: usize,
-    const C: usize,
-    const K: usize,
-    const S: usize,
-    const B: usize,
-    const J: usize,
-    const BK: usize,
->(
-    w: &World<R, P, C, K, S, B, J, BK>,
-) -> Vec<u8> {
-    let mut buf = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
-    let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
-    buf.truncate(n);
-    buf
 }
 
 /// The size the documented records predict for a freshly built world (no
@@ -231,50 +216,12 @@ fn target() -> Small {
 
 #[test]
 fn every_single_bit_flip_of_a_contact_world_snapshot_is_rejected_and_leaves_the_world_unchanged() {
-    let bytes = snap(&small_world());
-    let mut w = target();
-    let before = w.state_hash();
-    let mut damaged = bytes.clone();
-    for bit in 0..bytes.len() * 8 {
-        damaged[bit / 8] ^= 1 << (bit % 8);
-        let r = w.restore(&damaged);
-        assert!(r.is_err(), "flip of bit {bit} (byte {}) accepted", bit / 8);
-        assert_eq!(w.state_hash(), before, "flip of bit {bit} changed the world ({r:?})");
-        damaged[bit / 8] ^= 1 << (bit % 8);
-    }
-    w.restore(&bytes).unwrap();
-    assert_eq!(w.state_hash(), small_world().state_hash());
+    assert_every_bit_flip_rejected(&snap(&small_world()), &mut target(), small_world().state_hash());
 }
 
 #[test]
 fn every_truncation_of_a_contact_world_snapshot_is_rejected_and_leaves_the_world_unchanged() {
-    let bytes = snap(&small_world());
-    let mut w = target();
-    let before = w.state_hash();
-    for len in 0..bytes.len() {
-        assert!(w.restore(&bytes[..len]).is_err(), "truncation to {len} of {} bytes accepted", bytes.len());
-        assert_eq!(w.state_hash(), before, "truncation to {len} changed the world");
-    }
-}
-
-fn reseal(b: &mut [u8]) {
-    let n = b.len();
-    let body = (n - HEADER_BYTES - TRAILER_BYTES) as u32;
-    b[HEADER_BYTES - 4..HEADER_BYTES].copy_from_slice(&body.to_le_bytes());
-    let crc = crc32(&b[..n - TRAILER_BYTES]);
-    b[n - TRAILER_BYTES..].copy_from_slice(&crc.to_le_bytes());
-}
-fn put_f32(b: &mut [u8], at: usize, v: f32) {
-    b[at..at + 4].copy_from_slice(&v.to_bits().to_le_bytes());
-}
-fn put_u32(b: &mut [u8], at: usize, v: u32) {
-    b[at..at + 4].copy_from_slice(&v.to_le_bytes());
-}
-fn get_u32(b: &[u8], at: usize) -> u32 {
-    u32::from_le_bytes(b[at..at + 4].try_into().unwrap())
-}
-fn get_f32(b: &[u8], at: usize) -> f32 {
-    f32::from_bits(get_u32(b, at))
+    assert_every_truncation_rejected(&snap(&small_world()), &mut target());
 }
 
 #[test]

@@ -1,2 +1,3 @@
 //! Shared by the integration tests that include it.
 pub mod alloc;
+pub mod snap;
