@@ -272,14 +272,15 @@ fn a_sphere_rolls_down_a_20_degree_incline_at_five_sevenths_g_sin_theta<R: Real>
     }
     let a = (v_at[1] - v_at[0]) / 1.5;
     let expected = 5.0 / 7.0 * 9.81 * theta.sin();
-    // Relative tolerance of a, and of the slip. f32 and Q32 measure a within
-    // 0.1 % and slip 2.8e-4. Q16.16 measures a 14 % high (slip 1.4 %): a
-    // resolution limit, not a bug. The friction that turns the sphere is a
-    // positional impulse of m (2/7) g sin θ h² = 1.7e-5 kg·m per substep at
-    // 60 Hz × 8, i.e. 1.1 lsb, so each substep's impulse rounds by up to
-    // ±45 % (and the 0.27-lsb translation it gives rounds away entirely);
-    // the bound is 20 %, still well short of the frictionless g sin θ (+40 %).
-    let (ta, ts) = (tol::<R>([0.05, 0.2, 0.05]), tol::<R>([0.02, 0.02, 0.02]));
+    // Relative tolerance of a, and of the slip: 5 % and 2 % in every
+    // scalar. f32 and Q32 measure a within 0.1 % and slip 2.8e-4; Q16.16
+    // −0.6 % and 0.9 %. The friction that turns the sphere is a positional
+    // impulse of m (2/7) g sin θ h² = 1.7e-5 kg·m per substep at 60 Hz × 8,
+    // 1.1 lsb, and the translation it gives is 0.27 lsb: before fixed-point
+    // bodies kept the velocity below the position lattice
+    // (Bodies::update_velocities) that part rounded away every substep and
+    // Q16 rolled 14 % too fast (the bound was 20 % then).
+    let (ta, ts) = (0.05, 0.02);
     eprintln!("{}: a {a} m/s² (expected {expected}), worst slip {worst_slip}", name::<R>());
     assert!((a - expected).abs() < ta * expected, "{}: a = {a}, expected {expected} ± {ta}", name::<R>());
     assert!(worst_slip < ts, "{}: contact slips at {worst_slip} of v", name::<R>());
@@ -337,17 +338,17 @@ fn a_stack_of_ten_boxes_stands_for_ten_seconds<R: Real>() {
     // Ten 0.5 m cubes stacked face to face, 10 s at 60 Hz: no box turns more
     // than 1° and the top box stays within 1 mm of its height 4.75 m (it
     // neither sinks nor jitters up), in every scalar. Its drift: f32 and
-    // Q32 measure 1.5 mm and 0.13° (bound 1 cm, issue 4). Q16.16 measures
-    // 5.8 cm and 0° (bound 10 cm, a fifth of the box: it stays on). Q16's
-    // drift is its velocity quantum: at 60 Hz × 16 one lsb per substep is
-    // 1.5 cm/s, and the Coulomb budget per substep μ_s g h² is 0.35 lsb, so
-    // the top box, which carries only its own weight, creeps by whole-lsb
-    // steps until friction catches it again. Regression: before rotations
-    // rounded symmetrically (src/body/correction.rs `half`), Q16's ×½ ties
-    // toward +∞ spun every box of this stack about the vertical, 77° in 10 s.
+    // Q32 measure 1.5 mm and 0.13°, Q16.16 4.8 mm and 0° (bound 1 cm, issue
+    // 4, all three). Before fixed-point bodies kept the velocity below the
+    // position lattice (Bodies::update_velocities) Q16's top box crept by
+    // whole-lsb steps, 1.5 cm/s at 60 Hz × 16 against a Coulomb budget per
+    // substep μ_s g h² of 0.35 lsb: 5.8 cm (the bound was 10 cm then).
+    // Regression: before rotations rounded symmetrically
+    // (src/body/correction.rs `half`), Q16's ×½ ties toward +∞ spun every
+    // box of this stack about the vertical, 77° in 10 s.
     let boxes: Vec<_> = (0..10).map(|k| [0.0, 0.25 + k as f64 * 0.5, 0.0]).collect();
     let (moved, turned, end) = settle::<R>(&boxes, 0.25, 600);
-    let (tm, tr, ty) = (tol::<R>([0.01, 0.1, 0.01]), 1.0, 1e-3);
+    let (tm, tr, ty) = (0.01, 1.0, 1e-3);
     eprintln!("{}: stack: top moved {moved} m, max rotation {}°, top at {end:?}", name::<R>(), turned.to_degrees());
     assert!(moved < tm, "{}: top box moved {moved} m (bound {tm})", name::<R>());
     assert!(turned.to_degrees() < tr, "{}: a box turned {}°", name::<R>(), turned.to_degrees());
@@ -358,16 +359,16 @@ fn a_stack_of_ten_boxes_stands_for_ten_seconds<R: Real>() {
 fn the_stack_top_after_five_seconds_stays_near_the_f32_one_in_fixed_point() {
     // The fixed-point-vs-f32 deviation of a contact scene (README, fixed
     // point): the top box of the 10-box stack after 5 s (300 frames), in
-    // Q16.16 and Q32.32 against f32. Measured: Q32 6.9 µm (rounding only,
-    // bound 0.1 mm); Q16 6.3 cm, its top box's creep by whole-lsb steps
-    // (see the stack test; bound 10 cm, the stack test's drift bound).
+    // Q16.16 and Q32.32 against f32. Measured: Q32 5.1 µm (rounding only,
+    // bound 0.1 mm); Q16 3.3 mm (bound 1 cm, the stack test's drift bound;
+    // 6.3 cm before the fixed-point velocity carry, see the stack test).
     let boxes: Vec<_> = (0..10).map(|k| [0.0, 0.25 + k as f64 * 0.5, 0.0]).collect();
     let reference = settle::<f32>(&boxes, 0.25, 300).2;
     let dist = |p: [f64; 3]| {
         ((p[0] - reference[0]).powi(2) + (p[1] - reference[1]).powi(2) + (p[2] - reference[2]).powi(2)).sqrt()
     };
     let table: [(&str, [f64; 3], f64); 2] = [
-        ("Q16.16", settle::<smolpbd::Q16>(&boxes, 0.25, 300).2, 0.1),
+        ("Q16.16", settle::<smolpbd::Q16>(&boxes, 0.25, 300).2, 0.01),
         ("Q32.32", settle::<smolpbd::Q32>(&boxes, 0.25, 300).2, 1e-4),
     ];
     for (name, top, bound) in table {
@@ -389,8 +390,12 @@ fn a_pyramid_of_55_boxes_stands_for_ten_seconds<R: Real>() {
             boxes.push([x, 0.25 + row as f64 * 0.5, 0.0]);
         }
     }
-    // Measured over 10 s: f32 and Q32 0.21 mm, Q16.16 2.2 mm (its velocity
-    // quantum, as for the stack), all below 0.02°; one bound for all. A
+    // Measured over 10 s: f32 and Q32 0.21 mm, Q16.16 9.1 mm, all below
+    // 0.02°; one bound for all. (Q16 measured 2.2 mm before fixed-point
+    // bodies kept their sub-lattice velocity: a resting box's velocity now
+    // hovers within one velocity step, ±7 mm/s at 16 substeps, instead of
+    // returning to 0 with its position, and the top of the pyramid creeps
+    // more, the stack less; the closest this test comes to its bound.) A
     // debug build runs 5 s (the pyramid scene's length, and most of the
     // drift: f32 0.2 mm by then), which keeps the three scalars' debug run
     // near 25 s instead of 50 s on the shared 2-core machine; release

@@ -874,3 +874,141 @@ fn box_spinning_on_level_ground_is_stopped_by_friction() {
     assert!((early - want).abs() < 0.05 * want, "spin after 0.05 s {early} rad/s, want {want} ± 5 %");
     assert!(end < 1e-2, "box still spinning at {end} rad/s after 0.5 s");
 }
+
+/// The bar of `cloth_bar` alone on its hinge (1 m × 6 cm × 6 cm, 2 kg,
+/// hanging 0.5 m below a world-x hinge, released 1 rad from the vertical) for
+/// `frames` frames. Returns the largest `|ω_x − ω_swing|` (rad/s, `ω_swing`
+/// = the centre of mass's speed / 0.5 m: the one rotation a hinge allows),
+/// the largest anchor gap (m) and the largest energy gain (J).
+fn bar_on_hinge<R: smolpbd::Real>(substeps: u32, frames: u32) -> (f64, f64, f64) {
+    let config = WorldConfig { substeps, iterations: 1, ..WorldConfig::default() };
+    let mut w: World<R, 0, 0, 0, 1, 1, 1, 0> = World::new(config);
+    let pivot = Vec3::new(R::ZERO, R::from_int(4), R::ZERO);
+    let q = Quat::from_axis_angle(Vec3::X, R::ONE);
+    let half = Vec3::new(R::HALF, R::from_ratio(3, 100), R::from_ratio(3, 100));
+    let at = pivot + q.mul_vec3(-Vec3::Y) * R::HALF;
+    let bar = w.add_body(BodyDesc::cuboid(at, half, R::from_ratio(5000, 9)).unwrap().with_orientation(q)).unwrap();
+    let f1 = Frame::with_axis(pivot, Vec3::X);
+    let f2 = Frame::with_axis(Vec3::new(R::ZERO, R::HALF, R::ZERO), Vec3::X);
+    let kind = JointKind::Hinge { limits: None, motor: Motor::Off };
+    let hinge = w.add_joint(JointDesc::new(kind, None, f1, Some(bar), f2)).unwrap();
+    let f = |v: Vec3<R>| [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let energy = |w: &World<R, 0, 0, 0, 1, 1, 1, 0>| {
+        let m = 1.0 / w.body_inv_mass(bar).unwrap().to_f64();
+        let (x, v) = (f(w.body_position(bar).unwrap()), f(w.body_velocity(bar).unwrap()));
+        let (om, l) = (f(w.body_angular_velocity(bar).unwrap()), f(w.body_angular_momentum(bar).unwrap()));
+        0.5 * m * dot(v, v) + m * 9.81 * x[1] + 0.5 * dot(om, l)
+    };
+    let e0 = energy(&w);
+    let (mut spin, mut gap, mut gain) = (0.0f64, 0.0f64, f64::MIN);
+    for _ in 0..frames {
+        w.step().unwrap();
+        let v = f(w.body_velocity(bar).unwrap());
+        let om = f(w.body_angular_velocity(bar).unwrap());
+        spin = spin.max((om[0].abs() - dot(v, v).sqrt() / 0.5).abs());
+        let (a1, a2) = w.joint_anchors(hinge).unwrap();
+        let d = f(a1 - a2);
+        gap = gap.max(dot(d, d).sqrt());
+        gain = gain.max(energy(&w) - e0);
+    }
+    (spin, gap, gain)
+}
+
+#[test]
+fn thin_bar_on_an_off_centre_hinge_swings_without_spinning_about_its_own_axis() {
+    // The hinge sits 0.5 m off the bar's centre of mass and I_x = 1.2e-3
+    // kg m², so the anchor's mobility is 400× larger tangentially than
+    // radially. Solved along the gap direction alone, each correction pushed
+    // the anchor sideways by up to 10× the gap: the joint opened by 1-5 cm and
+    // the bar rattled about its own axis at 31 (f32) / 44 (Q16) rad/s, and in
+    // Q16 the tiny multiplier c/w rounded to 0 (the bar turned in 6e-3 rad
+    // jumps) and fed in up to +0.78 J by frame 10. Measured now (8
+    // substeps, 60 frames): f32 spin error 1e-4 rad/s, gap 3e-7 m; Q16
+    // 0.05 rad/s, 4 lsb. Tolerances (table): spin error 0.2 rad/s (5 % of
+    // the 4.1 rad/s peak swing), gap 1e-5 m (f32, Q32) / 8 lsb = 1.2e-4 m
+    // (Q16), energy gain 1e-2 J (f32, Q32: 0.2 % of the 4.5 J swing, the
+    // solver's residual-error term; measured +3.4e-3 J at 16 substeps, the
+    // spinning bar gained 0.78 J), also for Q16: since fixed-point bodies
+    // keep their sub-lattice velocity (Bodies::update_velocities) gravity no
+    // longer rounds to whole position steps (it gained +0.115 J in 60 frames
+    // at 8 substeps before; measured now −4.8e-3 / −2.9e-3 / −6.0e-4 J at
+    // 4 / 8 / 16 substeps).
+    // (scalar, substeps, measured (spin, gap, gain), spin tol, gap tol, gain tol)
+    type Row = (&'static str, u32, (f64, f64, f64), f64, f64, Option<f64>);
+    let table: [Row; 7] = [
+        ("f32", 8, bar_on_hinge::<f32>(8, 60), 0.2, 1e-5, Some(1e-2)),
+        ("f32", 16, bar_on_hinge::<f32>(16, 60), 0.2, 1e-5, Some(1e-2)),
+        ("q32", 8, bar_on_hinge::<smolpbd::Q32>(8, 60), 0.2, 1e-5, Some(1e-2)),
+        ("q16", 4, bar_on_hinge::<smolpbd::Q16>(4, 60), 0.2, 1.2e-4, Some(1e-2)),
+        ("q16", 8, bar_on_hinge::<smolpbd::Q16>(8, 60), 0.2, 1.2e-4, Some(1e-2)),
+        ("q16", 16, bar_on_hinge::<smolpbd::Q16>(16, 60), 0.2, 1.2e-4, Some(1e-2)),
+        ("f32", 4, bar_on_hinge::<f32>(4, 60), 0.2, 1e-5, Some(1e-2)),
+    ];
+    for (scalar, substeps, (spin, gap, gain), spin_tol, gap_tol, gain_tol) in table {
+        println!("{scalar} x{substeps}: spin error {spin:.3e} rad/s, gap {gap:.2e} m, gain {gain:+.3e} J");
+        assert!(spin < spin_tol, "{scalar} x{substeps}: spins {spin} rad/s about its own axis (tolerance {spin_tol})");
+        assert!(gap < gap_tol, "{scalar} x{substeps}: hinge opened {gap} m (tolerance {gap_tol})");
+        if let Some(tol) = gain_tol {
+            assert!(gain < tol, "{scalar} x{substeps}: gained {gain} J (tolerance {tol})");
+        }
+    }
+}
+
+/// A 2 kg bar (the `cloth_bar` bar) with ten 10 g particles attached along
+/// its axis, in zero gravity; the particles start at `v` ⊥ the bar, the bar
+/// at rest. Returns (the bar's velocity along `v`, the total momentum along
+/// `v`) after `frames` frames, m/s and kg m/s.
+fn bar_dragged_by_particles<R: smolpbd::Real>(frames: u32) -> (f64, f64) {
+    let config = WorldConfig { substeps: 8, iterations: 1, gravity: Vec3::ZERO, ..WorldConfig::default() };
+    let mut w: World<R, 10, 0, 0, 0, 1, 10, 0> = World::new(config);
+    let half = Vec3::new(R::HALF, R::from_ratio(3, 100), R::from_ratio(3, 100));
+    let bar = w.add_body(BodyDesc::cuboid(Vec3::ZERO, half, R::from_ratio(5000, 9)).unwrap()).unwrap();
+    let v = Vec3::new(R::ZERO, R::ZERO, R::ONE);
+    let mut particles = [None; 10];
+    for (k, slot) in particles.iter_mut().enumerate() {
+        let at = Vec3::new(R::from_ratio(2 * k as i32 - 9, 20), R::ZERO, R::ZERO);
+        let desc = smolpbd::ParticleDesc::new(at).with_mass(R::from_ratio(1, 100)).with_velocity(v);
+        let p = w.add_particle(desc).unwrap();
+        w.add_particle_attachment(p, bar, at, smolpbd::Stiffness::RIGID).unwrap();
+        *slot = Some(p);
+    }
+    for _ in 0..frames {
+        w.step().unwrap();
+    }
+    let vz = |v: Vec3<R>| v.z.to_f64();
+    let bar_v = vz(w.body_velocity(bar).unwrap());
+    let mut momentum = bar_v / w.body_inv_mass(bar).unwrap().to_f64();
+    for p in particles.into_iter().flatten() {
+        momentum += vz(w.velocity(p).unwrap()) / w.inv_mass(p).unwrap().to_f64();
+    }
+    (bar_v, momentum)
+}
+
+#[test]
+fn heavy_bar_dragged_by_light_attached_particles_takes_their_momentum_in_every_scalar() {
+    // Momentum conservation across a 1:200 mass ratio: the ten particles
+    // carry 0.1 kg m/s and nothing external acts, so after 1 s bar and
+    // particles move together at 0.1 / 2.1 = 0.04762 m/s. Every correction
+    // moves the bar by 0.5/100.5 of the particle's gap, 0.014 lsb per
+    // substep in Q16.16: it rounded to nothing, and the bar's velocity,
+    // whole position steps per substep, moved in steps of 7.3 mm/s: it
+    // ended at 0.0730 m/s with 0.153 kg m/s in total, momentum made from
+    // rounding (+53 %), the same loss that made `cloth_bar` gain 7 J in 40
+    // frames. Fixed-point bodies now keep the velocity of such corrections
+    // (Bodies::update_velocities; measured f32 and Q32 0.04762 / 0.10000,
+    // Q16 0.04774 / 0.10004). Tolerance 2 % of each (Q16: the mass 1/100 kg
+    // is 655 lsb, 0.05 % off, the correction's share 0.5/100.5 is 326 lsb,
+    // 0.15 %).
+    let want_v = 0.1 / 2.1;
+    let rows = [
+        ("f32", bar_dragged_by_particles::<f32>(60)),
+        ("q16", bar_dragged_by_particles::<smolpbd::Q16>(60)),
+        ("q32", bar_dragged_by_particles::<smolpbd::Q32>(60)),
+    ];
+    for (scalar, (bar_v, momentum)) in rows {
+        println!("{scalar}: bar {bar_v:.5} m/s (want {want_v:.5}), momentum {momentum:.5} kg m/s (want 0.1)");
+        assert!((bar_v - want_v).abs() < 0.02 * want_v, "{scalar}: bar at {bar_v} m/s, want {want_v} ± 2 %");
+        assert!((momentum - 0.1).abs() < 0.02 * 0.1, "{scalar}: total momentum {momentum}, want 0.1 ± 2 %");
+    }
+}

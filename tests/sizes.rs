@@ -69,9 +69,9 @@ fn world_storage_per_slot_has_the_documented_size() {
     // Particle: x, p, v, force, target (5 × Vec3), w, radius, generation,
     // flags, group, plus the broadphase's cell key (u64) and 3 u32 lists.
     let table = [
-        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 225, 136, 84]),
-        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 225, 136, 84]),
-        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 425, 264, 160]),
+        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 237, 136, 84]),
+        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 237, 136, 84]),
+        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 449, 264, 160]),
     ];
     for (scalar, actual, documented) in table {
         assert_eq!(actual, documented, "World<{scalar}> bytes per slot changed: update docs/BENCHMARKS.md");
@@ -89,7 +89,7 @@ fn scene_worlds_have_the_documented_sizes() {
     // (world, actual, documented), bytes.
     let table = [
         ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5144),
-        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8528),
+        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8536),
     ];
     for (name, actual, documented) in table {
         assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");

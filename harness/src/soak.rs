@@ -55,7 +55,14 @@
 //!   low; 8 substeps 2.81 q → 3, +6.8 %; 16 substeps 0.69 q → 1, +43 %). It
 //!   moves as if in a conservative field `g'`, so the energy measured with
 //!   `g` is off by `(g' − g)` times its mass-weighted vertical travel:
-//!   bounded, and at most `q/(2h²|g|)` of `S` per `L` of travel.
+//!   bounded, and at most `q/(2h²|g|)` of `S` per `L` of travel. (This is
+//!   now a margin more than a term: particles keep the part of `h v` the
+//!   position cannot hold in their velocity, `v + (p − p̃)/h`, and so do
+//!   fixed-point bodies since the velocity carry of
+//!   `Bodies::update_velocities`, which also ended the one failure of this
+//!   bound, cloth_bar in Q16.16; free flight then falls with `g` to the
+//!   velocity's resolution. Kinematic bodies and f32 bodies still use
+//!   `Δx/h`, where f32's `q` makes the term negligible.)
 //! - `Wₖ(t) = Z (2q/h) √n K_max`: the rounding walk. Each substep the
 //!   state is rounded to the quantum (a position to `q/2`, a quaternion
 //!   component to `q/2` after the product and normalisation), and the

@@ -1,6 +1,8 @@
 //! `soak` in a fresh process: every scene in every scalar, a short soak that
 //! must pass every check (finite, in bounds, energy gain within the bound of
-//! harness/src/soak.rs), and the one open finding checked to still fail.
+//! harness/src/soak.rs). (cloth_bar in Q16.16, an open finding until the
+//! fixed-point velocity carry of `Bodies::update_velocities`, is one of them:
+//! it crossed the bound by frame 40.)
 
 use std::process::{Command, Output};
 
@@ -19,12 +21,6 @@ fn frames(scene: &str) -> u32 {
     }
 }
 
-/// Open finding (README, Robustness): cloth_bar in Q16.16 gains energy
-/// faster than the resolution terms of the bound allow (1.9e-1 S at frame
-/// ~36 against a bound of 1.85e-1 S), a systematic gain that grows with the
-/// substep count; its test below checks it still fails.
-const OPEN: [(&str, &str); 1] = [("q16", "cloth_bar")];
-
 fn soak(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_smolpbd-harness")).arg("soak").args(args).arg("--no-progress").output().unwrap()
 }
@@ -34,9 +30,6 @@ fn every_scene_soaks_in_every_scalar_with_energy_bounded_finite_and_in_bounds() 
     for scalar in ["f32", "q32", "q16"] {
         for scene in smolpbd::scenes::Scene::ALL {
             let name = scene.name();
-            if OPEN.contains(&(scalar, name)) {
-                continue;
-            }
             let n = frames(name).to_string();
             let out = soak(&["--frames", &n, "--scalar", scalar, "--scene", name]);
             let text = String::from_utf8_lossy(&out.stdout);
@@ -53,18 +46,6 @@ fn every_scene_soaks_in_every_scalar_with_energy_bounded_finite_and_in_bounds() 
             assert_eq!(&words[1..5], [name, scalar, "frames", n.as_str()], "{}", lines[0]);
             assert!(lines[0].ends_with("ok"), "{}", lines[0]);
         }
-    }
-}
-
-#[test]
-fn cloth_bar_in_q16_still_gains_more_than_the_bound_open_finding() {
-    // If this starts passing, the finding is fixed: drop it from OPEN (and
-    // from the README and the CI soak's --skip).
-    for (scalar, scene) in OPEN {
-        let out = soak(&["--frames", "120", "--scalar", scalar, "--scene", scene]);
-        let text = String::from_utf8_lossy(&out.stdout);
-        assert_eq!(out.status.code(), Some(1), "{text}");
-        assert!(text.contains("FAILED: frame") && text.contains("above the bound"), "{text}");
     }
 }
 

@@ -92,6 +92,61 @@ pub(crate) fn apply_positional_impulse<R: Real, const B: usize>(
     }
 }
 
+/// Fixed point: adds the part `dv` of a correction's velocity that its
+/// rounded displacement could not carry to body `i`'s `carry_v` (see
+/// `Bodies::update_velocities`); nothing in f32 (the call folds away).
+#[inline]
+fn carry<R: Real, const B: usize>(b: &mut Bodies<R, B>, i: usize, dv: Vec3<R>) {
+    if super::sub_lattice::<R>() {
+        if let Some(v) = b.carry_v.get_mut(i) {
+            *v += dv;
+        }
+    }
+}
+
+/// Applies the impulse `u · num/den` like [`apply_positional_impulse`], but
+/// divides each body's response by `den` before multiplying by `num`
+/// ([`Solve::multiplier_parts`]): the quotient itself may be below the
+/// fixed-point resolution when `den` is large, the responses are not.
+#[inline]
+fn apply_scaled_impulse<R: Real, const B: usize>(
+    b: &mut Bodies<R, B>,
+    s1: Side,
+    s2: Side,
+    r1: Vec3<R>,
+    r2: Vec3<R>,
+    u: Vec3<R>,
+    num: R,
+    den: R,
+) {
+    // In fixed point the velocity `Δx/h` is also formed from `num/h`, at
+    // velocity resolution, so a displacement of 0.01 lsb still counts: its
+    // difference from the rounded `Δx/h` goes to the body's `carry_v`.
+    let num_v = if super::sub_lattice::<R>() { num * b.inv_h } else { R::ZERO };
+    if let Some(i) = s1 {
+        let ai = b.inv_inertia_mul(i, r1.cross(u)) / den;
+        let wi = u * (b.inv_mass_of(i) / den);
+        let (a, dx) = (ai * num, wi * num);
+        if let (Some(x), Some(q)) = (b.x.get_mut(i), b.q.get_mut(i)) {
+            *x += dx;
+            *q = rotate_by(*q, a);
+        }
+        let inv_h = b.inv_h;
+        carry(b, i, wi * num_v - dx * inv_h);
+    }
+    if let Some(j) = s2 {
+        let aj = b.inv_inertia_mul(j, r2.cross(u)) / den;
+        let wj = u * (b.inv_mass_of(j) / den);
+        let (a, dx) = (aj * num, wj * num);
+        if let (Some(x), Some(q)) = (b.x.get_mut(j), b.q.get_mut(j)) {
+            *x -= dx;
+            *q = rotate_by(*q, -a);
+        }
+        let inv_h = b.inv_h;
+        carry(b, j, -(wj * num_v - dx * inv_h));
+    }
+}
+
 /// Reduces the constraint value `c ≥ 0` along the unit direction `n`,
 /// where `n c` is the vector from attachment point 2 to attachment point 1
 /// (`c = |p₁ − p₂|` for a point joint). Returns the applied multiplier
@@ -112,10 +167,110 @@ pub(crate) fn positional<R: Real, const B: usize>(
     c: R,
 ) -> Option<R> {
     let w = positional_weight(b, s1, r1, n) + positional_weight(b, s2, r2, n);
-    let s = solve.multiplier(c, w, inv_h2)?;
-    let dl = -s;
-    apply_positional_impulse(b, s1, s2, r1, r2, n * dl);
-    Some(dl)
+    let (num, den) = solve.multiplier_parts(c, w, inv_h2)?;
+    apply_scaled_impulse(b, s1, s2, r1, r2, -n, num, den);
+    Some(-(num / den))
+}
+
+/// How far an anchor at offset `r` on `side` moves per unit impulse `a`:
+/// `a/m + (I⁻¹(r × a)) × r`, one column of the point's mobility matrix
+/// `K = (1/m) 1 + [r]ₓᵀ I⁻¹ [r]ₓ` (zero for the static world).
+#[inline]
+fn anchor_response<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, r: Vec3<R>, a: Vec3<R>) -> Vec3<R> {
+    match side {
+        None => Vec3::ZERO,
+        Some(i) => a * b.inv_mass_of(i) + b.inv_inertia_mul(i, r.cross(a)).cross(r),
+    }
+}
+
+/// Solves `K y = v` for the symmetric positive definite 3×3 `K` given by its
+/// columns, by `LDLᵀ` (no square root, no pivoting: stable for SPD
+/// matrices, and every pivot `D_k` is a Schur complement, at least `K`'s
+/// smallest eigenvalue, so fixed point keeps its absolute resolution; an
+/// adjugate would form products of two entries, which overflow Q16.16 at
+/// entries of a few hundred). `None` if a pivot is not positive (a
+/// singular `K`: the caller falls back to the scalar correction).
+fn solve_spd<R: Real>(k: [Vec3<R>; 3], v: Vec3<R>) -> Option<Vec3<R>> {
+    // Symmetrise: the columns are computed independently and may differ in
+    // the last bit.
+    let (a, d, f) = (k[0].x, k[1].y, k[2].z);
+    let b = (k[0].y + k[1].x) * R::HALF;
+    let c = (k[0].z + k[2].x) * R::HALF;
+    let e = (k[1].z + k[2].y) * R::HALF;
+    let tiny = crate::constants::min_denominator::<R>();
+    if a <= tiny {
+        return None;
+    }
+    let (l10, l20) = (b / a, c / a);
+    let d1 = d - l10 * b;
+    if d1 <= tiny {
+        return None;
+    }
+    let l21 = (e - l20 * b) / d1;
+    let d2 = f - l20 * c - l21 * (e - l20 * b);
+    if d2 <= tiny {
+        return None;
+    }
+    let z0 = v.x;
+    let z1 = v.y - l10 * z0;
+    let z2 = v.z - l20 * z0 - l21 * z1;
+    let y2 = z2 / d2;
+    let y1 = z1 / d1 - l21 * y2;
+    let y0 = z0 / a - l10 * y1 - l20 * y2;
+    let y = Vec3::new(y0, y1, y2);
+    y.is_finite().then_some(y)
+}
+
+/// Closes the gap `d = p₁ − p₂` between two anchors (a point joint, a
+/// particle pin) with one impulse whose *direction* is chosen so that the
+/// anchors move along `d`: `p ∝ −K⁻¹ d̂`, `K = w_extra 1 + K₁ + K₂` the
+/// anchors' summed mobility (`w_extra` an isotropic share, e.g. a
+/// particle's inverse mass). Returns the impulse `u · num/den` applied `+`
+/// to side 1 and `−` to side 2 as its unit direction `u` and the parts of
+/// [`Solve::multiplier_parts`] (the caller moves a particle by
+/// `u · (w_extra/den) · num`), or `None` if degenerate.
+///
+/// Why not the scalar correction along `d̂` (impulse `∝ d̂`, `w = d̂ᵀK d̂`,
+/// PHYSICS.md §6): that closes the gap along `d̂` but moves the anchor by
+/// `K d̂`, which is not parallel to `d̂` when `K` is anisotropic. An anchor
+/// far from the centre of mass of a body with a small inertia about some
+/// axis (`cloth_bar`: 0.5 m off a thin bar, `I_x = 1.2·10⁻³ kg m²`, `K`'s
+/// eigenvalues 0.5, 2 and 209) is pushed sideways by up to
+/// `(λ_max − λ_min)/(2√(λ_max λ_min))` ≈ 10 times the gap, so the joint
+/// opened to centimetres and the bar rattled about its own axis at tens of
+/// rad/s (and gained energy in Q16.16). With `p ∝ K⁻¹ d̂` the linearised
+/// gap closes exactly, the mass-weighted projection of [RIGID §3.3] for a
+/// point constraint (its three scalar rows solved as one block, as impulse
+/// solvers do for a ball joint). The multiplier keeps the scalar form
+/// `Δλ = −k'c / w` with `w = d̂ᵀ K u` (`u` the unit impulse direction), so
+/// stiffness and compliance mean what they did.
+pub(crate) fn point<R: Real, const B: usize>(
+    b: &mut Bodies<R, B>,
+    solve: &mut Solve<R>,
+    inv_h2: R,
+    s1: Side,
+    s2: Side,
+    r1: Vec3<R>,
+    r2: Vec3<R>,
+    w_extra: R,
+    d: Vec3<R>,
+) -> Option<(Vec3<R>, R, R)> {
+    let c = d.length();
+    let n = d * c.recip();
+    let response =
+        |b: &Bodies<R, B>, a: Vec3<R>| a * w_extra + anchor_response(b, s1, r1, a) + anchor_response(b, s2, r2, a);
+    let k = [response(b, Vec3::X), response(b, Vec3::Y), response(b, Vec3::Z)];
+    let dir = solve_spd(k, n).and_then(|y| {
+        let len = y.length();
+        (len > R::TINY).then(|| y * len.recip())
+    });
+    let (u, w) = match dir {
+        Some(u) => (u, n.dot(response(b, u))),
+        None => (n, w_extra + positional_weight(b, s1, r1, n) + positional_weight(b, s2, r2, n)),
+    };
+    let (num, den) = solve.multiplier_parts(c, w, inv_h2)?;
+    apply_scaled_impulse(b, s1, s2, r1, r2, -u, num, den);
+    Some((-u, num, den))
 }
 
 /// Reduces by `c` radians the rotation of body 1 relative to body 2 about the
@@ -132,21 +287,21 @@ pub(crate) fn angular<R: Real, const B: usize>(
     c: R,
 ) -> Option<R> {
     let w = angular_weight(b, s1, n) + angular_weight(b, s2, n);
-    let s = solve.multiplier(c, w, inv_h2)?;
-    let p = n * -s;
+    // `(I⁻¹n / den) · num` rather than `I⁻¹(n s)`: see `multiplier_parts`.
+    let (num, den) = solve.multiplier_parts(c, w, inv_h2)?;
     if let Some(i) = s1 {
-        let a = b.inv_inertia_mul(i, p);
+        let a = b.inv_inertia_mul(i, -n) / den * num;
         if let Some(q) = b.q.get_mut(i) {
             *q = rotate_by(*q, a);
         }
     }
     if let Some(j) = s2 {
-        let a = b.inv_inertia_mul(j, p);
+        let a = b.inv_inertia_mul(j, -n) / den * num;
         if let Some(q) = b.q.get_mut(j) {
             *q = rotate_by(*q, -a);
         }
     }
-    Some(-s)
+    Some(-(num / den))
 }
 
 /// Applies the velocity impulse `p` at offsets `r₁` (`+p`) and `r₂` (`−p`):

@@ -235,6 +235,20 @@ pub(crate) struct Bodies<R, const B: usize> {
     pub(crate) generation: Vec<u32, B>,
     pub(crate) flags: Vec<u8, B>,
     pub(crate) live: u32,
+    /// Fixed point only, within one substep: the linear velocity of the
+    /// position corrections that the position lattice could not take (each
+    /// correction's `Δx/h` formed at velocity resolution, minus the `Δx/h` of
+    /// its rounded displacement). See [`Bodies::update_velocities`].
+    pub(crate) carry_v: [Vec3<R>; B],
+    /// `1/h` of the current substep (set by [`Bodies::integrate`]).
+    pub(crate) inv_h: R,
+}
+
+/// Whether `R` is fixed point: its bodies keep the velocity of the
+/// corrections below the position lattice ([`Bodies::update_velocities`]).
+#[inline]
+pub(crate) const fn sub_lattice<R: Real>() -> bool {
+    !matches!(R::KIND, crate::real::ScalarKind::F32)
 }
 
 impl<R: Real, const B: usize> Bodies<R, B> {
@@ -257,6 +271,8 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             generation: Vec::new(),
             flags: Vec::new(),
             live: 0,
+            carry_v: [Vec3::ZERO; B],
+            inv_h: R::ZERO,
         }
     }
     #[inline]
@@ -426,6 +442,10 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         let vmax = Vec3::splat(config.max_speed);
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let half_h = h * R::HALF;
+        if sub_lattice::<R>() {
+            self.inv_h = h.recip();
+            self.carry_v = [Vec3::ZERO; B];
+        }
         for i in 0..self.len() {
             let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
                 self.x.get_mut(i),
@@ -496,7 +516,30 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     }
 
     /// After the position solve: `v = (x − x_prev)/h`, and `ω` from
-    /// `Δq = q q_prev⁻¹`.
+    /// `Δq = q q_prev⁻¹` (f32; fixed point below).
+    ///
+    /// **Fixed point keeps the velocity below the lattice.** One position
+    /// step per substep is `lsb/h` of velocity (7 mm/s in Q16.16 at 8
+    /// substeps of 1/60 s), and a correction that moves a body by less than
+    /// half an lsb is lost from `(x − x_prev)/h` altogether. A heavy body
+    /// pulled by light particles gets exactly such corrections: a 10 g cloth
+    /// particle on the 2 kg `cloth_bar` bar moves the bar by `0.5/100.5` of
+    /// each gap, 0.014 lsb per substep, so the bar never felt the cloth it
+    /// dragged along while the cloth took the full correction, and the
+    /// scene gained 7 J in 40 frames (a 1:200 mass ratio; 1:20 did not). In
+    /// fixed point a dynamic body's velocity is therefore updated like a
+    /// particle's (`step.rs`): `v = ṽ + (x − x̃)/h + carry_v`, with `ṽ` and
+    /// the prediction `x̃` of [`Bodies::integrate`] recomputed bit for bit,
+    /// so the part of `h v` the position could not represent stays in `v`;
+    /// `carry_v` adds each correction's own `Δx/h`, formed at velocity
+    /// resolution, minus what its rounded `Δx` contributed. In exact
+    /// arithmetic both are `(x − x_prev)/h`, so Q32.32 still follows f32.
+    /// Kinematic bodies (a target) keep the difference. The angular velocity
+    /// keeps the quaternion difference in every scalar: `ω̃ + Σ Δθ/h` (the
+    /// requested rotations) fixed `cloth_bar` as well, but a resting box's
+    /// ω then no longer returned to 0 with its orientation, and the Q16.16
+    /// pyramid crept 6 cm in 10 s (tests/contacts.rs, 1 cm bound); the bar's
+    /// sub-lattice rotation is not what lost the energy.
     ///
     /// The notes' `ω = 2 Δq_xyz / h` (negated if `Δq_w < 0`) is first-order:
     /// the integrator's normalised update `q ← (q + h/2 [ω,0] q)/|…|` gives
@@ -529,7 +572,8 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let pose = self.x.iter_mut().zip(&self.x_prev).zip(self.q.iter_mut().zip(&self.q_prev));
         let vel = self.v.iter_mut().zip(self.omega.iter_mut());
-        for ((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)) in self.flags.iter().zip(pose).zip(vel) {
+        let slots = self.flags.iter().zip(pose).zip(vel).zip(self.carry_v.iter());
+        for (((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)), &carry_v) in slots {
             if flags & ALIVE == 0 {
                 continue;
             }
@@ -545,16 +589,29 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             }
             *x_i = x;
             let q = *q_i;
-            let dx = x - x_prev;
-            // (x − x_prev)/h; `h·max_speed` first so the quotient of a jump
-            // across the whole bounds cube cannot overflow.
-            *v_i = match crate::step::clamp_speed(dx, config.max_speed * h) {
-                Some(c) => {
-                    stats.speed_clamped += 1;
-                    c * inv_h
-                }
-                None => dx * inv_h,
-            };
+            if sub_lattice::<R>() && flags & HAS_TARGET == 0 {
+                // The prediction of `integrate`, recomputed bit for bit.
+                let predicted = (x_prev + *v_i * h).clamp(lo, hi);
+                let v = *v_i + (x - predicted) * inv_h + carry_v;
+                *v_i = match crate::step::clamp_speed(v, config.max_speed) {
+                    Some(c) => {
+                        stats.speed_clamped += 1;
+                        c
+                    }
+                    None => v,
+                };
+            } else {
+                let dx = x - x_prev;
+                // (x − x_prev)/h; `h·max_speed` first so the quotient of a
+                // jump across the whole bounds cube cannot overflow.
+                *v_i = match crate::step::clamp_speed(dx, config.max_speed * h) {
+                    Some(c) => {
+                        stats.speed_clamped += 1;
+                        c * inv_h
+                    }
+                    None => dx * inv_h,
+                };
+            }
             let dq = q * q_prev.conjugate();
             let two_inv_h = (h * R::HALF).recip();
             *omega_i = if dq.w.abs() >= R::HALF {

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::constraint::{Solve, Stiffness};
+use crate::Q16;
 
 type Bs = Bodies<f32, 4>;
 
@@ -137,4 +138,65 @@ fn bad_body_descriptions_are_rejected() {
     let slightly_off = ok.with_orientation(Quat::from_xyzw(0.0, 0.0, 0.0, 1.0005));
     let v = slightly_off.validated().unwrap();
     assert!((v.orientation.length() - 1.0).abs() < 1e-6, "a nearly unit quaternion is normalised");
+}
+
+/// The thin bar of `cloth_bar` (1 m × 6 cm × 6 cm, 2 kg, `I_x` = 1.2·10⁻³
+/// kg m²) hanging from a static point 0.5 m off its centre of mass: the
+/// anchor's mobility `K` has eigenvalues 0.5, 2 and 209 (radial, along the
+/// bar, tangential).
+fn thin_bar<R: Real>() -> (Bodies<R, 4>, Vec3<R>) {
+    let mut b = Bodies::<R, 4>::new();
+    let half = Vec3::new(R::HALF, R::from_ratio(3, 100), R::from_ratio(3, 100));
+    let p = MassProperties::cuboid(half, R::from_ratio(5000, 9)).unwrap();
+    b.insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
+    (b, Vec3::new(R::ZERO, R::HALF, R::ZERO))
+}
+
+#[test]
+fn point_correction_on_a_thin_bar_closes_the_gap_along_any_direction() {
+    // (gap direction (y = radial, z = tangential), gap m). One projection of
+    // the linearised point constraint closes it up to the second-order term
+    // of the rotation, |Δθ|²·0.5 m/2 with Δθ ≤ gap/0.5 m: tolerance 2 % of
+    // the gap. The scalar correction along the gap (impulse ∝ d̂) left the
+    // mixed directions open by up to ~10× the gap, sideways.
+    let table: [(Vec3<f32>, f32); 5] = [
+        (Vec3::new(0.0, 1.0, 0.0), 1e-3),
+        (Vec3::new(0.0, 0.0, 1.0), 1e-3),
+        (Vec3::new(0.0, 1.0, 0.05), 1e-3),
+        (Vec3::new(0.3, 1.0, 0.02), 1e-3),
+        (Vec3::new(1.0, 0.0, 0.0), 1e-3),
+    ];
+    for (dir, gap) in table {
+        let (mut b, r) = thin_bar::<f32>();
+        let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
+        // Target point (static world) `gap` away from the anchor along `dir`:
+        // d = p_world − p_anchor is side 1 − side 2 with side 1 the world.
+        let target = r + dir.normalize() * gap;
+        let d = target - (b.x[0] + b.q[0].mul_vec3(r));
+        let rw = b.q[0].mul_vec3(r);
+        correction::point(&mut b, &mut solve, 0.0, None, Some(0), Vec3::ZERO, rw, 0.0, d).unwrap();
+        let left = (target - (b.x[0] + b.q[0].mul_vec3(r))).length();
+        assert!(left < 0.02 * gap, "dir {dir:?}: {left:e} m of {gap:e} m left");
+    }
+}
+
+#[test]
+fn point_correction_on_a_thin_bar_is_not_lost_to_fixed_point_rounding() {
+    // A 50 µm tangential gap (gravity's g h² at 8 substeps is 43 µm) on the
+    // thin bar in Q16.16: the multiplier c/w = 5·10⁻⁵/209 is 0.015 lsb and
+    // rounded to 0, so the bar did not turn until the gap reached ~3 mm (then
+    // by a 6·10⁻³ rad step). The correction forms (I⁻¹(r×n)/w)·c instead:
+    // at most 3 lsb (46 µm) left, in both directions.
+    for sign in [1, -1] {
+        let (mut b, r) = thin_bar::<Q16>();
+        let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
+        let gap = Q16::from_ratio(sign * 5, 100_000);
+        let target = r + Vec3::new(Q16::ZERO, Q16::ZERO, gap);
+        let d = target - (b.x[0] + b.q[0].mul_vec3(r));
+        let rw = b.q[0].mul_vec3(r);
+        correction::point(&mut b, &mut solve, Q16::ZERO, None, Some(0), Vec3::ZERO, rw, Q16::ZERO, d).unwrap();
+        let left = (target - (b.x[0] + b.q[0].mul_vec3(r))).length().to_f64();
+        assert!(left <= 3.0 / 65536.0, "sign {sign}: {left:e} m of 5e-5 m left");
+        assert!(b.q[0] != Quat::IDENTITY, "the bar turned");
+    }
 }

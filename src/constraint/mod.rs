@@ -145,6 +145,39 @@ impl<R: Real> Solve<R> {
             }
         }
     }
+    /// [`Solve::multiplier`] as the quotient `s = num / den`, unevaluated, so
+    /// that a rigid body's correction `s · I⁻¹(r × n)` can be formed as
+    /// `(I⁻¹(r × n) / den) · num`: with a large generalised inverse mass
+    /// (`den` = 209 for the thin bar of `cloth_bar`) `s` itself is far below
+    /// Q16.16's resolution (a 50 µm gap gives `s` = 0.015 lsb, rounded to 0)
+    /// while the rotation it stands for is 6 lsb of a quaternion.
+    #[inline]
+    pub(crate) fn multiplier_parts(&mut self, c: R, denom: R, _inv_h2: R) -> Option<(R, R)> {
+        match self.model {
+            Stiffness::Pbd(_) => {
+                if denom <= min_denominator::<R>() {
+                    return None;
+                }
+                let num = self.k_pass * c;
+                num.is_finite().then_some((num, denom))
+            }
+            #[cfg(feature = "xpbd")]
+            Stiffness::Compliance(alpha) => {
+                let at = alpha * _inv_h2;
+                let d = denom + at;
+                if d <= min_denominator::<R>() {
+                    return None;
+                }
+                let num = c + at * self.lambda;
+                let dl = -num / d;
+                if !dl.is_finite() || !num.is_finite() {
+                    return None;
+                }
+                self.lambda += dl;
+                Some((num, d))
+            }
+        }
+    }
     #[cfg_attr(not(feature = "xpbd"), allow(dead_code))]
     pub(crate) fn reset_lambda(&mut self) {
         #[cfg(feature = "xpbd")]

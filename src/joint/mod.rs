@@ -230,7 +230,7 @@ pub(crate) fn solve_point<R: Real, const B: usize>(
     if c <= R::TINY {
         return true; // coincident anchors: already satisfied, no direction needed
     }
-    correction::positional(bodies, solve, inv_h2, a.side, b.side, a.r, b.r, d * c.recip(), c).is_some()
+    correction::point(bodies, solve, inv_h2, a.side, b.side, a.r, b.r, R::ZERO, d).is_some()
 }
 
 /// Locks the relative orientation of the two frames: with

@@ -6,7 +6,7 @@
 //! [RIGID §3.3]; the particle moves by `w_p Δλ n` and the body receives the
 //! opposite impulse, so momentum is conserved.
 
-use crate::body::correction::{self, positional_weight};
+use crate::body::correction;
 use crate::body::Bodies;
 use crate::constraint::{Solve, Stiffness};
 use crate::error::{Error, Result};
@@ -46,14 +46,18 @@ impl<R: Real> ParticleAttach<R> {
         if c <= R::TINY {
             return 0;
         }
-        let n = d * c.recip();
-        let wb = positional_weight(bodies, Some(b), r, n);
-        let Some(s) = self.solve.multiplier(c, wp + wb, inv_h2) else { return 1 };
-        let dl = -s;
+        // The particle is side 1 with the isotropic mobility `w_p`: the
+        // block direction of [`correction::point`] (the bar's anchor
+        // mobility is anisotropic), then the particle takes `w_p` times the
+        // impulse the body receives, with the opposite sign.
+        let Some((u, num, den)) =
+            correction::point(bodies, &mut self.solve, inv_h2, None, Some(b), Vec3::ZERO, r, wp, d)
+        else {
+            return 1;
+        };
         if let Some(pi) = p.get_mut(i) {
-            *pi += n * (dl * wp);
+            *pi += u * (wp / den) * num;
         }
-        correction::apply_positional_impulse(bodies, None, Some(b), Vec3::ZERO, r, n * dl);
         0
     }
 }
