@@ -1,17 +1,9 @@
-//! Rollback netcode on top of snapshots and inputs, after GGRS's
-//! `P2PSession` and `SyncTestSession`.
-//!
-//! Two simulated peers each own one input stream and send every frame's
-//! input (encoded with `Input::encode`) to the other over a link with a fixed
-//! delay. A peer does not wait: it predicts the remote input (the last one
-//! it received), simulates, and saves a snapshot at the start of every
-//! frame in a ring. When a remote input arrives that differs from the
-//! prediction used for its frame, the peer restores the snapshot of that
-//! frame (the state at the first mispredicted frame is confirmed: every
-//! input before it is known and was applied correctly) and re-simulates up
-//! to the present. Both peers must end bit-identical to a run that had every
-//! input at once.
+//! Rollback netcode on top of snapshots and inputs (the session of
+//! `tests/common/peer.rs`, after GGRS's `P2PSession` and `SyncTestSession`)
+//! on a scene with particles, constraints, bodies and joints: both peers must
+//! end bit-identical to a run that had every input at once.
 
+use crate::common::peer::{game, run_peers, sync_test, FrameInput, RING};
 use crate::common::snap::snap;
 use smolpbd::{
     Applied, BodyDesc, BodyHandle, ConstraintHandle, DistanceKind, Frame, Input, JointDesc, JointHandle, JointKind,
@@ -19,9 +11,6 @@ use smolpbd::{
 };
 
 type W = World<f32, 24, 24, 8, 1, 4, 4, 4>;
-/// Snapshots kept: the most frames a peer may run ahead of its confirmed
-/// frame (GGRS's `max_prediction` + 1).
-const RING: usize = 8;
 const FRAMES: usize = 600;
 const LINKS: usize = 16;
 
@@ -75,9 +64,6 @@ fn scene() -> Scene {
     let hinge = world.add_joint(desc).unwrap();
     Scene { world, top, middle, attachment, paddle, boxb, hinge }
 }
-
-/// A frame's input from one peer (or nothing).
-type FrameInput = Option<Input<f32>>;
 
 /// A deterministic "player": mostly held inputs (so predicting "same as
 /// last" is often right), with changes, impulses, spawns and removals that
@@ -152,30 +138,6 @@ fn player_input(peer: usize, f: usize, s: &Scene) -> FrameInput {
     }
 }
 
-fn encode(i: &FrameInput) -> Vec<u8> {
-    let mut b = vec![0u8; 1 + Input::<f32>::MAX_ENCODED_BYTES];
-    match i {
-        None => b.truncate(1),
-        Some(i) => {
-            b[0] = 1;
-            let n = i.encode(&mut b[1..]).unwrap();
-            b.truncate(1 + n);
-        }
-    }
-    b
-}
-
-fn decode(b: &[u8]) -> FrameInput {
-    match b[0] {
-        0 => None,
-        _ => {
-            let (i, n) = Input::decode(&b[1..]).unwrap();
-            assert_eq!(n + 1, b.len(), "message fully consumed");
-            Some(i)
-        }
-    }
-}
-
 /// Applies both peers' inputs (peer 0 first: the order is part of the
 /// protocol) and steps. An input the world rejects (say, removing a particle
 /// that a mispredicted frame never spawned) is an error that leaves the
@@ -222,113 +184,15 @@ fn reference(frames: usize) -> (Vec<u64>, Vec<u8>) {
     (hashes, snap(&s.world))
 }
 
-struct Peer {
-    id: usize,
-    s: Scene,
-    /// Next frame to simulate (the world is at its start).
-    frame: usize,
-    local: Vec<FrameInput>,
-    /// Remote inputs received so far (they arrive in order).
-    remote: Vec<FrameInput>,
-    /// The remote input each simulated frame used (received or predicted).
-    used: Vec<FrameInput>,
-    /// `ring[f % RING]`: snapshot at the start of frame `f`.
-    ring: Vec<Vec<u8>>,
-    rollbacks: usize,
-    resimulated: usize,
-}
-
-impl Peer {
-    fn new(id: usize) -> Self {
-        Peer {
-            id,
-            s: scene(),
-            frame: 0,
-            local: Vec::new(),
-            remote: Vec::new(),
-            used: Vec::new(),
-            ring: vec![Vec::new(); RING],
-            rollbacks: 0,
-            resimulated: 0,
-        }
-    }
-    /// The remote input for frame `f`: received, else the last received
-    /// ("repeat last", GGRS's default prediction), else nothing.
-    fn remote_for(&self, f: usize) -> FrameInput {
-        match self.remote.get(f) {
-            Some(i) => *i,
-            None => self.remote.last().copied().flatten(),
-        }
-    }
-    /// Saves a snapshot, applies the frame's inputs in peer order, steps.
-    fn simulate(&mut self, f: usize) {
-        self.ring[f % RING] = snap(&self.s.world);
-        let remote = self.remote_for(f);
-        let (mine, theirs) = (self.local[f], remote);
-        let inputs = if self.id == 0 { [&mine, &theirs] } else { [&theirs, &mine] };
-        advance(&mut self.s.world, inputs);
-        if self.used.len() == f {
-            self.used.push(remote);
-        } else {
-            self.used[f] = remote;
-        }
-    }
-    /// Takes in a remote input (for the next frame in order); rolls back and
-    /// re-simulates if the prediction used for that frame was wrong.
-    fn receive(&mut self, bytes: &[u8]) {
-        let f = self.remote.len();
-        let input = decode(bytes);
-        self.remote.push(input);
-        if f < self.frame && self.used[f] != input {
-            assert!(self.frame - f < RING, "peer {} ran {} frames ahead of frame {f}", self.id, self.frame - f);
-            self.s.world.restore(&self.ring[f % RING]).expect("own snapshot restores");
-            self.rollbacks += 1;
-            for g in f..self.frame {
-                self.simulate(g);
-                self.resimulated += 1;
-            }
-        }
-    }
-    /// Produces this frame's local input (to send) and simulates the frame.
-    fn tick(&mut self) -> Vec<u8> {
-        let f = self.frame;
-        let mine = player_input(self.id, f, &self.s);
-        self.local.push(mine);
-        self.simulate(f);
-        self.frame += 1;
-        encode(&mine)
-    }
-}
-
-/// Runs two peers over a link with `delay` frames of latency each way.
-fn run_peers(delay: usize, frames: usize) -> [Peer; 2] {
-    let mut peers = [Peer::new(0), Peer::new(1)];
-    // In flight: (arrival frame, destination, bytes), in sending order.
-    let mut wire: Vec<(usize, usize, Vec<u8>)> = Vec::new();
-    for t in 0..frames {
-        // Deliver what arrives by now, in order.
-        let (now, later): (Vec<_>, Vec<_>) = wire.drain(..).partition(|m| m.0 <= t);
-        wire = later;
-        for (_, to, bytes) in now {
-            peers[to].receive(&bytes);
-        }
-        for (p, peer) in peers.iter_mut().enumerate() {
-            let bytes = peer.tick();
-            wire.push((t + delay, 1 - p, bytes));
-        }
-    }
-    // The link drains: the last inputs arrive and the last corrections run.
-    for (_, to, bytes) in wire {
-        peers[to].receive(&bytes);
-    }
-    peers
-}
+/// The game of this file for the session of `tests/common/peer.rs`.
+struct Rigid;
+game!(Rigid);
 
 #[test]
 fn two_peers_with_input_delay_and_rollback_end_identical_to_the_no_latency_run() {
     let (hashes, bytes) = reference(FRAMES);
     for delay in [1, 2, 4, RING - 1] {
-        let peers = run_peers(delay, FRAMES);
+        let peers = run_peers::<Rigid>(delay, FRAMES);
         for p in &peers {
             assert_eq!(p.frame, FRAMES);
             assert_eq!(p.remote.len(), FRAMES, "every remote input arrived");
@@ -358,38 +222,11 @@ fn without_rollback_a_misprediction_desyncs_the_peers() {
     assert_ne!(s.world.state_hash(), hashes[FRAMES - 1]);
 }
 
-/// GGRS's SyncTest: on every frame, roll back `k` frames, re-simulate them
-/// with the same inputs and compare every re-simulated hash with the one
-/// first computed; the end state must equal the straight-through run.
-fn sync_test(k: usize, hashes: &[u64], bytes: &[u8]) {
-    let mut s = scene();
-    let mut ring: Vec<Vec<u8>> = vec![Vec::new(); k + 1];
-    let mut inputs = Vec::new();
-    let mut first = Vec::new();
-    for t in 0..FRAMES {
-        inputs.push([player_input(0, t, &s), player_input(1, t, &s)]);
-        ring[t % (k + 1)] = snap(&s.world);
-        advance(&mut s.world, [&inputs[t][0], &inputs[t][1]]);
-        first.push(s.world.state_hash());
-        assert_eq!(first[t], hashes[t], "k={k}: frame {t} differs from the straight run");
-        if t + 1 >= k {
-            let from = t + 1 - k;
-            s.world.restore(&ring[from % (k + 1)]).unwrap();
-            for g in from..=t {
-                ring[g % (k + 1)] = snap(&s.world);
-                advance(&mut s.world, [&inputs[g][0], &inputs[g][1]]);
-                assert_eq!(s.world.state_hash(), first[g], "k={k}: re-simulated frame {g} (at {t}) differs");
-            }
-        }
-    }
-    assert_eq!(snap(&s.world), bytes, "k={k}: final state");
-}
-
 #[test]
 fn rolling_back_k_frames_on_every_frame_matches_the_straight_run_for_k_1_to_8() {
     let (hashes, bytes) = reference(FRAMES);
     for k in 1..=8 {
-        sync_test(k, &hashes, &bytes);
+        sync_test::<Rigid>(k, &hashes, &bytes);
     }
 }
 

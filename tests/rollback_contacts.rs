@@ -6,6 +6,7 @@
 //! bit-identical to the no-latency run; rolling back k = 1..8 frames on
 //! every frame re-simulates every frame to the same hash.
 
+use crate::common::peer::{game, run_peers, sync_test, FrameInput, RING};
 use crate::common::snap::snap;
 use smolpbd::{BodyDesc, BodyHandle, Collider, Input, Shape, Vec3, World, WorldConfig};
 
@@ -16,8 +17,6 @@ const BOXES: usize = 4;
 /// contact step with 16-point manifolds is ~30× slower.
 const FRAMES: usize = if cfg!(debug_assertions) { 150 } else { 600 };
 const SYNC_FRAMES: usize = if cfg!(debug_assertions) { 60 } else { 300 };
-/// The snapshot ring: GGRS's `max_prediction` + 1.
-const RING: usize = 8;
 
 struct Scene {
     world: W,
@@ -35,8 +34,6 @@ fn scene() -> Scene {
     });
     Scene { world, boxes }
 }
-
-type FrameInput = Option<Input<f32>>;
 
 /// Each input is a function of the frame number and the handles the peer
 /// sees (never of its predicted state: that would differ between peers).
@@ -60,27 +57,6 @@ fn player_input(peer: usize, f: usize, s: &Scene) -> FrameInput {
         }
         _ => None,
     }
-}
-
-fn encode(i: &FrameInput) -> Vec<u8> {
-    let mut b = vec![0u8; 1 + Input::<f32>::MAX_ENCODED_BYTES];
-    match i {
-        None => b.truncate(1),
-        Some(i) => {
-            b[0] = 1;
-            let n = i.encode(&mut b[1..]).unwrap();
-            b.truncate(1 + n);
-        }
-    }
-    b
-}
-
-fn decode(b: &[u8]) -> FrameInput {
-    (b[0] != 0).then(|| {
-        let (i, n) = Input::decode(&b[1..]).unwrap();
-        assert_eq!(n + 1, b.len(), "message fully consumed");
-        i
-    })
 }
 
 /// Peer 0's input first, then peer 1's (the order is part of the protocol);
@@ -112,80 +88,15 @@ fn reference(frames: usize) -> (Vec<u64>, Vec<u8>) {
     (hashes, snap(&s.world))
 }
 
-struct Peer {
-    id: usize,
-    s: Scene,
-    frame: usize,
-    local: Vec<FrameInput>,
-    remote: Vec<FrameInput>,
-    /// The remote input each simulated frame used (received or predicted).
-    used: Vec<FrameInput>,
-    ring: Vec<Vec<u8>>,
-    rollbacks: usize,
-}
-
-impl Peer {
-    fn new(id: usize) -> Self {
-        let s = scene();
-        Peer { id, s, frame: 0, local: vec![], remote: vec![], used: vec![], ring: vec![vec![]; RING], rollbacks: 0 }
-    }
-    fn simulate(&mut self, f: usize) {
-        self.ring[f % RING] = snap(&self.s.world);
-        let theirs = match self.remote.get(f) {
-            Some(i) => *i,
-            None => self.remote.last().copied().flatten(),
-        };
-        let mine = self.local[f];
-        let inputs = if self.id == 0 { [&mine, &theirs] } else { [&theirs, &mine] };
-        advance(&mut self.s.world, inputs);
-        if self.used.len() == f {
-            self.used.push(theirs);
-        } else {
-            self.used[f] = theirs;
-        }
-    }
-    fn receive(&mut self, bytes: &[u8]) {
-        let f = self.remote.len();
-        let input = decode(bytes);
-        self.remote.push(input);
-        if f < self.frame && self.used[f] != input {
-            assert!(self.frame - f < RING, "peer {} ran {} frames ahead of frame {f}", self.id, self.frame - f);
-            self.s.world.restore(&self.ring[f % RING]).expect("own snapshot restores");
-            self.rollbacks += 1;
-            for g in f..self.frame {
-                self.simulate(g);
-            }
-        }
-    }
-    fn tick(&mut self) -> Vec<u8> {
-        let mine = player_input(self.id, self.frame, &self.s);
-        self.local.push(mine);
-        self.simulate(self.frame);
-        self.frame += 1;
-        encode(&mine)
-    }
-}
+/// The game of this file for the session of `tests/common/peer.rs`.
+struct Stack;
+game!(Stack);
 
 #[test]
 fn two_peers_with_input_delay_and_rollback_in_a_contact_scene_end_identical_to_the_no_latency_run() {
     let (hashes, bytes) = reference(FRAMES);
     for delay in [1, 3, RING - 1] {
-        let mut peers = [Peer::new(0), Peer::new(1)];
-        let mut wire: Vec<(usize, usize, Vec<u8>)> = Vec::new();
-        for t in 0..FRAMES {
-            let (now, later): (Vec<_>, Vec<_>) = wire.drain(..).partition(|m| m.0 <= t);
-            wire = later;
-            for (_, to, b) in now {
-                peers[to].receive(&b);
-            }
-            for (p, peer) in peers.iter_mut().enumerate() {
-                let b = peer.tick();
-                wire.push((t + delay, 1 - p, b));
-            }
-        }
-        for (_, to, b) in wire {
-            peers[to].receive(&b);
-        }
+        let peers = run_peers::<Stack>(delay, FRAMES);
         for p in &peers {
             assert_eq!(p.s.world.state_hash(), hashes[FRAMES - 1], "peer {} with delay {delay}: final hash", p.id);
             assert_eq!(snap(&p.s.world), bytes, "peer {} with delay {delay}: final snapshot", p.id);
@@ -201,24 +112,6 @@ fn two_peers_with_input_delay_and_rollback_in_a_contact_scene_end_identical_to_t
 fn rolling_back_k_frames_on_every_frame_of_a_contact_scene_matches_the_straight_run_for_k_1_to_8() {
     let (hashes, bytes) = reference(SYNC_FRAMES);
     for k in 1..=8 {
-        let mut s = scene();
-        let mut ring: Vec<Vec<u8>> = vec![Vec::new(); k + 1];
-        let mut inputs = Vec::new();
-        for t in 0..SYNC_FRAMES {
-            inputs.push([player_input(0, t, &s), player_input(1, t, &s)]);
-            ring[t % (k + 1)] = snap(&s.world);
-            advance(&mut s.world, [&inputs[t][0], &inputs[t][1]]);
-            assert_eq!(s.world.state_hash(), hashes[t], "k={k}: frame {t} differs from the straight run");
-            if t + 1 >= k {
-                let from = t + 1 - k;
-                s.world.restore(&ring[from % (k + 1)]).unwrap();
-                for g in from..=t {
-                    ring[g % (k + 1)] = snap(&s.world);
-                    advance(&mut s.world, [&inputs[g][0], &inputs[g][1]]);
-                    assert_eq!(s.world.state_hash(), hashes[g], "k={k}: re-simulated frame {g} (at {t}) differs");
-                }
-            }
-        }
-        assert_eq!(snap(&s.world), bytes, "k={k}: final state");
+        sync_test::<Stack>(k, &hashes, &bytes);
     }
 }
