@@ -108,6 +108,7 @@ per_scalar!(
     deep_initial_overlap_separates_no_faster_than_the_push_speed,
     a_sphere_rests_on_a_sphere_on_the_ground,
     a_particle_lands_on_a_static_sphere_body_and_rests_on_top,
+    a_light_particle_rests_on_a_heavy_free_box_without_sinking,
     a_sphere_rolls_down_a_20_degree_incline_at_five_sevenths_g_sin_theta,
     a_box_sliding_on_the_ground_stops_within_v_squared_over_2_mu_g,
     a_stack_of_ten_boxes_stands_for_ten_seconds,
@@ -231,6 +232,38 @@ fn a_particle_lands_on_a_static_sphere_body_and_rests_on_top<R: Real>() {
     let t = tol::<R>([1e-3, 1e-3, 1e-3]);
     eprintln!("{}: particle y {y}", name::<R>());
     assert!((y - 0.52).abs() < t, "{}: particle at {y}, expected 0.52 ± {t} m", name::<R>());
+}
+
+fn a_light_particle_rests_on_a_heavy_free_box_without_sinking<R: Real>() {
+    // A 10 g particle of radius 2 cm dropped on a free 2 kg, 0.2 m box
+    // resting on the ground: over the second second the particle's centre
+    // stays 0.22 m above the ground (the box's top plus its radius) and the
+    // box stays down, both within 0.1 mm (6.5 lsb of Q16.16). The contact's
+    // multiplier c/(w_body + w_particle) = c/100.5 is below Q16's resolution
+    // for any gap under 50 lsb, so the particle's correction, formed as
+    // that multiplier times w_p = 100, moved in steps of 100 lsb (1.5 mm)
+    // and the particle sank up to 0.73 mm (measured); it is now formed as
+    // (w_p/w)·c, and the box's share goes through the fixed-point velocity
+    // carry like a joint's. Measured now: f32 and Q32 2e-7 m, Q16 3.2e-5 m
+    // (particle) and 2.1e-5 m (box).
+    type Mixed<R> = World<R, 4, 1, 16, 8, 4, 4, 64>;
+    let mut w = Mixed::<R>::new(WorldConfig { substeps: 8, iterations: 1, ..WorldConfig::default() });
+    w.add_collider(ground()).unwrap();
+    let b = w.add_body(BodyDesc::cuboid(v3(0.0, 0.1, 0.0), Vec3::splat(r(0.1)), r(250.0)).unwrap()).unwrap();
+    let desc = ParticleDesc::new(v3(0.0, 0.3, 0.0)).with_radius(r(0.02)).with_mass(r(0.01));
+    let p = w.add_particle(desc).unwrap();
+    let (mut worst_p, mut worst_b) = (0.0f64, 0.0f64);
+    for f in 0..120 {
+        w.step().unwrap();
+        if f >= 60 {
+            worst_p = worst_p.max((w.position(p).unwrap().y.to_f64() - 0.22).abs());
+            worst_b = worst_b.max((w.body_position(b).unwrap().y.to_f64() - 0.1).abs());
+        }
+    }
+    let t = 1e-4;
+    eprintln!("{}: particle off 0.22 m by up to {worst_p:.2e} m, box off 0.1 m by {worst_b:.2e} m", name::<R>());
+    assert!(worst_p < t, "{}: particle off its rest height by {worst_p} m (± {t})", name::<R>());
+    assert!(worst_b < t, "{}: box off its rest height by {worst_b} m (± {t})", name::<R>());
 }
 
 fn a_sphere_rolls_down_a_20_degree_incline_at_five_sevenths_g_sin_theta<R: Real>() {

@@ -109,7 +109,7 @@ fn carry<R: Real, const B: usize>(b: &mut Bodies<R, B>, i: usize, dv: Vec3<R>) {
 /// ([`Solve::multiplier_parts`]): the quotient itself may be below the
 /// fixed-point resolution when `den` is large, the responses are not.
 #[inline]
-fn apply_scaled_impulse<R: Real, const B: usize>(
+pub(crate) fn apply_scaled_impulse<R: Real, const B: usize>(
     b: &mut Bodies<R, B>,
     s1: Side,
     s2: Side,

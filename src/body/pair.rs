@@ -430,14 +430,18 @@ fn correct<R: Real, const B: usize>(
             correction::positional(bodies, solve, R::ZERO, s1, s2, r1, r2, dir, c)
         }
         Some((k, wk)) => {
+            // Both shares formed as `(w/den)·num`, not `w·(num/den)`: with a
+            // 10 g particle on a 2 kg body `num/den = c/100.5` is below Q16's
+            // resolution for any gap under 50 lsb, and the particle moved in
+            // steps of 100 lsb; the body's share also feeds the fixed-point
+            // velocity carry (`correction::apply_scaled_impulse`).
             let w1 = positional_weight(bodies, s1, r1, dir);
-            let s = solve.multiplier(c, w1 + wk, R::ZERO)?;
-            let dl = -s;
-            correction::apply_positional_impulse(bodies, s1, None, r1, Vec3::ZERO, dir * dl);
+            let (num, den) = solve.multiplier_parts(c, w1 + wk, R::ZERO)?;
+            correction::apply_scaled_impulse(bodies, s1, None, r1, Vec3::ZERO, -dir, num, den);
             if let Some(pk) = p.get_mut(k) {
-                *pk -= dir * (dl * wk);
+                *pk += dir * (wk / den) * num;
             }
-            Some(dl)
+            Some(-(num / den))
         }
     }
 }
