@@ -63,35 +63,6 @@ fn rotate_by<R: Real>(q: Quat<R>, a: Vec3<R>) -> Quat<R> {
     (q + Quat::from_xyzw(half(dq.x), half(dq.y), half(dq.z), half(dq.w))).normalize()
 }
 
-/// Applies the impulse `p` at offsets `r₁` (body 1, `+p`) and `r₂` (body 2,
-/// `−p`): `x₁ += p/m₁`, `q₁ += ½[I₁⁻¹(r₁ × p), 0] q₁`, and the opposite on 2.
-#[inline]
-pub(crate) fn apply_positional_impulse<R: Real, const B: usize>(
-    b: &mut Bodies<R, B>,
-    s1: Side,
-    s2: Side,
-    r1: Vec3<R>,
-    r2: Vec3<R>,
-    p: Vec3<R>,
-) {
-    if let Some(i) = s1 {
-        let a = b.inv_inertia_mul(i, r1.cross(p));
-        let w = b.inv_mass_of(i);
-        if let (Some(x), Some(q)) = (b.x.get_mut(i), b.q.get_mut(i)) {
-            *x += p * w;
-            *q = rotate_by(*q, a);
-        }
-    }
-    if let Some(j) = s2 {
-        let a = b.inv_inertia_mul(j, r2.cross(p));
-        let w = b.inv_mass_of(j);
-        if let (Some(x), Some(q)) = (b.x.get_mut(j), b.q.get_mut(j)) {
-            *x -= p * w;
-            *q = rotate_by(*q, -a);
-        }
-    }
-}
-
 /// Fixed point: adds the part `dv` of a correction's velocity that its
 /// rounded displacement could not carry to body `i`'s `carry_v` (see
 /// `Bodies::update_velocities`); nothing in f32 (the call folds away).
@@ -104,8 +75,9 @@ fn carry<R: Real, const B: usize>(b: &mut Bodies<R, B>, i: usize, dv: Vec3<R>) {
     }
 }
 
-/// Applies the impulse `u · num/den` like [`apply_positional_impulse`], but
-/// divides each body's response by `den` before multiplying by `num`
+/// Applies the impulse `u · num/den` at offsets `r₁` (body 1, `+`) and `r₂`
+/// (body 2, `−`): `x₁ += (u/m₁)·num/den`, `q₁ += ½[I₁⁻¹(r₁ × u)·num/den, 0] q₁`,
+/// the opposite on 2, dividing each body's response by `den` before multiplying by `num`
 /// ([`Solve::multiplier_parts`]): the quotient itself may be below the
 /// fixed-point resolution when `den` is large, the responses are not.
 #[inline]
