@@ -19,7 +19,8 @@ scalars=(${SCALARS:-f32 q16 q32})
 scenes=("$@")
 [ ${#scenes[@]} -gt 0 ] || scenes=(chain cloth pour soft_block cradle spin capsule_chain door drop cloth_bar)
 
-bin=$(cargo bench --bench scalar --no-run --message-format=json 2>/dev/null |
+# FEATURES (e.g. FEATURES=micromath) builds the bench with those core features.
+bin=$(cargo bench --bench scalar --no-run ${FEATURES:+--features "$FEATURES"} --message-format=json 2>/dev/null |
     sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -1)
 [ -x "$bin" ] || { echo "could not build the scalar bench" >&2; exit 1; }
 mkdir -p target/callgrind

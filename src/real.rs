@@ -216,9 +216,9 @@ pub fn per_pass_stiffness<R: Real>(k: R, n: u32) -> R {
 }
 
 /// `√x` for `x > 0` (feature `micromath`): micromath's bit-trick estimate
-/// (exponent halved in the bit pattern, ~6 % error) refined by one Newton
-/// step `y' = (y + x/y)/2`, which squares the relative error (≤ ~2·10⁻³,
-/// always from above). Only IEEE `+ × ÷` and integer bit operations, so it is
+/// (exponent halved in the bit pattern, ~6 % error) refined by three Newton
+/// steps `y' = (y + x/y)/2`, each of which squares the relative error
+/// (2·10⁻³, 2·10⁻⁶, then f32 rounding: ≤ 2·10⁻⁷ measured, ~3 ulp). Only IEEE `+ × ÷` and integer bit operations, so it is
 /// deterministic; but it is not libm's correctly rounded result, so it
 /// changes every f32 golden hash. The estimate is a positive normal number
 /// for every positive `x`, so `x / y` is finite. The bit trick reads a
@@ -228,6 +228,11 @@ pub fn per_pass_stiffness<R: Real>(k: R, n: u32) -> R {
 #[inline]
 #[must_use]
 pub fn sqrt_micromath(x: f32) -> f32 {
+    if x == f32::INFINITY {
+        // √∞ = ∞ (a Newton step would form ∞/∞ = NaN; the Jacobi rotation
+        // of `principal_axes` takes √(θ² + 1) of an overflowed θ²).
+        return x;
+    }
     if x < f32::MIN_POSITIVE {
         return sqrt_micromath_normal(x * 16_777_216.0) * (1.0 / 4096.0);
     }
@@ -238,6 +243,11 @@ pub fn sqrt_micromath(x: f32) -> f32 {
 #[inline]
 fn sqrt_micromath_normal(x: f32) -> f32 {
     let y = micromath::F32(x).sqrt().0;
+    // Three Newton steps: 6 % → 2·10⁻³ → 2·10⁻⁶ → ~3 ulp. One step (the
+    // original) left lengths 0.2 % off, and a quaternion normalised with it
+    // missed the 10⁻³ unit test that every restore applies.
+    let y = 0.5 * (y + x / y);
+    let y = 0.5 * (y + x / y);
     0.5 * (y + x / y)
 }
 

@@ -1,5 +1,5 @@
 //! Accuracy of the `micromath` feature's f32 square root (micromath's
-//! estimate + one Newton step) against f64, as a table of (input, expected,
+//! estimate + three Newton steps) against f64, as a table of (input, expected,
 //! tolerance) and a log-spaced sweep. Speed: `cargo bench --bench scalar
 //! --features micromath`.
 #![cfg(feature = "micromath")]
@@ -7,9 +7,13 @@
 use smolpbd::real::sqrt_micromath;
 use smolpbd::Real;
 
-/// One Newton step from an estimate with relative error e gives e²/2; the
-/// estimate's worst case is ~6 %, so ≤ 2·10⁻³ relative (measured below).
-const REL_TOL: f64 = 2e-3;
+/// A Newton step from an estimate with relative error e leaves e²/2; from
+/// the estimate's ~6 %: 2·10⁻³, 2·10⁻⁶, then f32 rounding (2⁻²⁴ ≈ 6·10⁻⁸
+/// per operation): measured worst 8.9·10⁻⁸ (below), bound 2·10⁻⁷, ~3 ulp.
+/// (With one step, as first built, the error was 2·10⁻³ and 20 of the core's
+/// unit tests and many integration tests failed: quaternions normalised with
+/// it missed the 10⁻³ unit-length check.)
+const REL_TOL: f64 = 2e-7;
 
 #[test]
 fn micromath_sqrt_is_within_its_stated_relative_error() {
@@ -49,7 +53,7 @@ fn micromath_sqrt_accuracy_sweep() {
         n += 1;
     }
     println!(
-        "micromath + 1 Newton step: worst relative error {worst:.3e}, mean {:.3e} over {n} inputs",
+        "micromath + 3 Newton steps: worst relative error {worst:.3e}, mean {:.3e} over {n} inputs",
         sum / n as f64
     );
     assert!(worst <= REL_TOL, "worst {worst}");
