@@ -116,41 +116,18 @@ impl<R: Real> Solve<R> {
     /// PBD: `s = k' c / denom`. XPBD: `Δλ = (−c − α̃λ)/(denom + α̃)`,
     /// `λ += Δλ`, `s = −Δλ` with `α̃ = α / h²`.
     #[inline]
-    pub(crate) fn multiplier(&mut self, c: R, denom: R, _inv_h2: R) -> Option<R> {
-        match self.model {
-            Stiffness::Pbd(_) => {
-                if denom <= min_denominator::<R>() {
-                    return None;
-                }
-                let s = self.k_pass * c / denom;
-                if s.is_finite() {
-                    Some(s)
-                } else {
-                    None
-                }
-            }
-            #[cfg(feature = "xpbd")]
-            Stiffness::Compliance(alpha) => {
-                let at = alpha * _inv_h2;
-                let d = denom + at;
-                if d <= min_denominator::<R>() {
-                    return None;
-                }
-                let dl = (-c - at * self.lambda) / d;
-                if !dl.is_finite() {
-                    return None;
-                }
-                self.lambda += dl;
-                Some(-dl)
-            }
-        }
+    pub(crate) fn multiplier(&mut self, c: R, denom: R, inv_h2: R) -> Option<R> {
+        let (num, den) = self.multiplier_parts(c, denom, inv_h2)?;
+        let s = num / den;
+        s.is_finite().then_some(s)
     }
     /// [`Solve::multiplier`] as the quotient `s = num / den`, unevaluated, so
     /// that a rigid body's correction `s · I⁻¹(r × n)` can be formed as
     /// `(I⁻¹(r × n) / den) · num`: with a large generalised inverse mass
     /// (`den` = 209 for the thin bar of `cloth_bar`) `s` itself is far below
     /// Q16.16's resolution (a 50 µm gap gives `s` = 0.015 lsb, rounded to 0)
-    /// while the rotation it stands for is 6 lsb of a quaternion.
+    /// while the rotation it stands for is 6 lsb of a quaternion. XPBD:
+    /// `num = c + α̃λ`, `den = denom + α̃`, and `λ += Δλ = −num/den`.
     #[inline]
     pub(crate) fn multiplier_parts(&mut self, c: R, denom: R, _inv_h2: R) -> Option<(R, R)> {
         match self.model {
