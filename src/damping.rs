@@ -7,12 +7,12 @@ use crate::particle::{Particles, ALIVE};
 use crate::real::Real;
 
 /// `v ← v (1 − k)` for every particle with finite mass.
-pub(crate) fn global<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: R) {
+pub(crate) fn global<R: Real>(ps: &mut Particles<'_, R>, k: R) {
     if k == R::ZERO {
         return;
     }
     let s = R::ONE - k;
-    for (v, &w) in ps.v.iter_mut().zip(&ps.w) {
+    for (v, &w) in ps.v.iter_mut().zip(ps.w.iter()) {
         if w != R::ZERO {
             *v *= s;
         }
@@ -25,7 +25,7 @@ pub(crate) fn global<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: R) {
 /// `L = Σ rᵢ × mᵢ vᵢ` and inertia `I = Σ mᵢ [rᵢ]× [rᵢ]×ᵀ`. Rigid motion
 /// (translation and rotation) is untouched; only deformation is damped.
 /// Infinite-mass particles neither contribute nor are changed.
-pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: &[R; DAMPING_GROUPS]) {
+pub(crate) fn rigid_modes<R: Real>(ps: &mut Particles<'_, R>, k: &[R; DAMPING_GROUPS]) {
     for (gi, &kg) in k.iter().enumerate() {
         if kg == R::ZERO {
             continue;
@@ -75,7 +75,7 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
         if !omega.is_finite() {
             continue;
         }
-        let tags = ps.flags.iter().zip(&ps.group);
+        let tags = ps.flags.iter().zip(ps.group.iter());
         for (t, (&w, (&x, vi))) in tags.zip(ps.w.iter().zip(ps.x.iter().zip(ps.v.iter_mut()))) {
             if member(t, w) {
                 let r = x - x_cm;
@@ -91,9 +91,9 @@ pub(crate) fn rigid_modes<R: Real, const P: usize>(ps: &mut Particles<R, P>, k: 
 
 /// (inverse mass, position, velocity) of the live, finite-mass particles of
 /// group `g`, in slot order.
-fn members<R: Real, const P: usize>(ps: &Particles<R, P>, g: u8) -> impl Iterator<Item = (R, Vec3<R>, Vec3<R>)> + '_ {
-    let tags = ps.flags.iter().zip(&ps.group);
-    tags.zip(ps.w.iter().zip(ps.x.iter().zip(&ps.v)))
+fn members<'a, R: Real>(ps: &'a Particles<'_, R>, g: u8) -> impl Iterator<Item = (R, Vec3<R>, Vec3<R>)> + 'a {
+    let tags = ps.flags.iter().zip(ps.group.iter());
+    tags.zip(ps.w.iter().zip(ps.x.iter().zip(ps.v.iter())))
         .filter(move |&((&f, &gr), (&w, _))| f & ALIVE != 0 && gr == g && w != R::ZERO)
         .map(|(_, (&w, (&x, &v)))| (w, x, v))
 }

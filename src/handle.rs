@@ -11,7 +11,9 @@
 //! insertions and removals is fully determined by that sequence.
 
 use crate::error::{Error, Result};
-use heapless::Vec;
+use core::marker::PhantomData;
+use core::ops::{Deref, DerefMut};
+use heapless::{Vec, VecView};
 
 macro_rules! handle_type {
     ($(#[$m:meta])* $name:ident) => {
@@ -65,16 +67,41 @@ pub(crate) struct Slot<T> {
 }
 
 /// Fixed-capacity generational storage, iterated in slot order.
+///
+/// `Slots<T>` is the capacity-free view the solver works on; a world owns a
+/// [`SlotStore<T, N>`], which unsizes to it (and derefs to it).
 #[derive(Clone, Debug)]
-pub(crate) struct Slots<T, const N: usize> {
-    slots: Vec<Slot<T>, N>,
+pub(crate) struct Slots<T, V: ?Sized = VecView<Slot<T>>> {
     live: u32,
+    _item: PhantomData<T>,
+    slots: V,
 }
 
-impl<T, const N: usize> Slots<T, N> {
+/// [`Slots`] that own `N` slots.
+pub(crate) type SlotStore<T, const N: usize> = Slots<T, Vec<Slot<T>, N>>;
+
+impl<T, const N: usize> SlotStore<T, N> {
     pub(crate) const fn new() -> Self {
-        Self { slots: Vec::new(), live: 0 }
+        Self { live: 0, _item: PhantomData, slots: Vec::new() }
     }
+}
+
+impl<T, const N: usize> Deref for SlotStore<T, N> {
+    type Target = Slots<T>;
+    #[inline]
+    fn deref(&self) -> &Slots<T> {
+        self
+    }
+}
+
+impl<T, const N: usize> DerefMut for SlotStore<T, N> {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut Slots<T> {
+        self
+    }
+}
+
+impl<T> Slots<T> {
     /// Number of live items.
     pub(crate) fn len(&self) -> usize {
         self.live as usize
@@ -84,7 +111,7 @@ impl<T, const N: usize> Slots<T, N> {
         if let Some(i) = self.slots.iter().position(|s| s.item.is_none()) {
             return Some(i);
         }
-        if self.slots.len() < N {
+        if self.slots.len() < self.slots.capacity() {
             Some(self.slots.len())
         } else {
             None
@@ -171,7 +198,7 @@ mod tests {
 
     #[test]
     fn stale_handle_is_rejected_after_slot_reuse() {
-        let mut s: Slots<u8, 4> = Slots::new();
+        let mut s: SlotStore<u8, 4> = SlotStore::new();
         let (a, ga) = s.insert(1).unwrap();
         let (b, _) = s.insert(2).unwrap();
         assert_eq!((a, b), (0, 1));
@@ -186,7 +213,7 @@ mod tests {
 
     #[test]
     fn insert_into_full_storage_is_an_error() {
-        let mut s: Slots<u8, 2> = Slots::new();
+        let mut s: SlotStore<u8, 2> = SlotStore::new();
         s.insert(1).unwrap();
         s.insert(2).unwrap();
         assert_eq!(s.insert(3), Err(Error::CapacityFull));

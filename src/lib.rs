@@ -50,6 +50,8 @@ pub mod config;
 pub mod constants;
 pub mod constraint;
 mod damping;
+mod engine;
+pub(crate) use engine::with_core;
 pub mod error;
 pub mod fixed;
 pub mod handle;
@@ -64,6 +66,7 @@ pub mod snapshot;
 pub(crate) mod state;
 pub mod stats;
 mod step;
+mod store;
 pub mod world;
 
 pub use body::api::{JointDesc, JointKind};

@@ -10,7 +10,7 @@ use crate::math::Vec3;
 use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
-use heapless::Vec;
+use crate::store::{Access, Unique};
 
 /// Flag: the slot holds a live particle.
 pub(crate) const ALIVE: u8 = 1;
@@ -100,49 +100,37 @@ impl<R: Real> ParticleDesc<R> {
     }
 }
 
-/// Structure-of-arrays particle storage; slots `0..len()` (live or dead).
-#[derive(Clone, Debug)]
-pub(crate) struct Particles<R, const P: usize> {
-    /// Position at the start of the substep (after the step: the state).
-    pub(crate) x: Vec<Vec3<R>, P>,
-    /// Predicted position during a substep (scratch between substeps).
-    pub(crate) p: Vec<Vec3<R>, P>,
-    /// Velocity.
-    pub(crate) v: Vec<Vec3<R>, P>,
-    /// Inverse mass (0 for static, kinematic and dead slots).
-    pub(crate) w: Vec<R, P>,
-    /// Collision radius.
-    pub(crate) radius: Vec<R, P>,
-    /// External force accumulated for the coming step (cleared by `step`).
-    pub(crate) force: Vec<Vec3<R>, P>,
-    /// Kinematic target for the coming step (valid when `HAS_TARGET`).
-    pub(crate) target: Vec<Vec3<R>, P>,
-    /// Generation of the slot.
-    pub(crate) generation: Vec<u32, P>,
-    /// `ALIVE | HAS_TARGET` bits.
-    pub(crate) flags: Vec<u8, P>,
-    /// Rigid-mode damping group (0 = none).
-    pub(crate) group: Vec<u8, P>,
-    /// Number of live particles.
-    pub(crate) live: u32,
+crate::store::soa! {
+    /// Structure-of-arrays particle storage; slots `0..len()` (live or dead).
+    struct Particles / ParticleStore<R> {
+        /// Position at the start of the substep (after the step: the state).
+        x: Vec3<R>,
+        /// Predicted position during a substep (scratch between substeps).
+        p: Vec3<R>,
+        /// Velocity.
+        v: Vec3<R>,
+        /// Inverse mass (0 for static, kinematic and dead slots).
+        w: R,
+        /// Collision radius.
+        radius: R,
+        /// External force accumulated for the coming step (cleared by `step`).
+        force: Vec3<R>,
+        /// Kinematic target for the coming step (valid when `HAS_TARGET`).
+        target: Vec3<R>,
+        /// Generation of the slot.
+        generation: u32,
+        /// `ALIVE | HAS_TARGET` bits.
+        flags: u8,
+        /// Rigid-mode damping group (0 = none).
+        group: u8,
+    }
+    extra {
+        /// Number of live particles.
+        live: u32 => u32 = 0,
+    }
 }
 
-impl<R: Real, const P: usize> Particles<R, P> {
-    pub(crate) const fn new() -> Self {
-        Self {
-            x: Vec::new(),
-            p: Vec::new(),
-            v: Vec::new(),
-            w: Vec::new(),
-            radius: Vec::new(),
-            force: Vec::new(),
-            target: Vec::new(),
-            generation: Vec::new(),
-            flags: Vec::new(),
-            group: Vec::new(),
-            live: 0,
-        }
-    }
+impl<R: Real, A: Access> Particles<'_, R, A> {
     /// Number of slots in use (live and dead): the loop bound of the solver.
     #[inline]
     pub(crate) fn len(&self) -> usize {
@@ -156,12 +144,46 @@ impl<R: Real, const P: usize> Particles<R, P> {
     pub(crate) fn next_free(&self) -> Option<usize> {
         if let Some(i) = self.flags.iter().position(|f| f & ALIVE == 0) {
             Some(i)
-        } else if self.len() < P {
+        } else if self.len() < self.x.capacity() {
             Some(self.len())
         } else {
             None
         }
     }
+    /// Checks a handle's (index, generation).
+    pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
+        let i = index as usize;
+        if i >= self.len() {
+            return Err(Error::InvalidHandle);
+        }
+        if self.generation[i] != generation || !self.is_alive(i) {
+            return Err(Error::StaleHandle);
+        }
+        Ok(i)
+    }
+    /// Writes the state of every slot, in slot order.
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        s.put_u32(self.len() as u32);
+        // Zipped rather than indexed: all arrays have `len()` elements, but
+        // the optimiser cannot prove it, and indexing would leave a panic
+        // path in `snapshot` (see `panic-never/`). Same bytes.
+        let cold = self.generation.iter().zip(self.flags.iter()).zip(self.group.iter());
+        let hot = self.x.iter().zip(self.v.iter()).zip(self.w.iter()).zip(self.radius.iter()).zip(self.force.iter()).zip(self.target.iter());
+        for (((&generation, &flags), &group), (((((&x, &v), &w), &radius), &force), &target)) in cold.zip(hot) {
+            s.put_u32(generation);
+            s.put_u8(flags);
+            s.put_u8(group);
+            s.put_vec3(x);
+            s.put_vec3(v);
+            s.put_real(w);
+            s.put_real(radius);
+            s.put_vec3(force);
+            s.put_vec3(target);
+        }
+    }
+}
+
+impl<R: Real> Particles<'_, R, Unique> {
     /// Inserts a validated description; returns (index, generation).
     pub(crate) fn insert(&mut self, d: &ParticleDesc<R>) -> Result<(u32, u32)> {
         let i = self.next_free().ok_or(Error::CapacityFull)?;
@@ -189,19 +211,8 @@ impl<R: Real, const P: usize> Particles<R, P> {
             self.flags[i] = ALIVE;
             self.group[i] = d.group;
         }
-        self.live += 1;
+        *self.live += 1;
         Ok((i as u32, self.generation[i]))
-    }
-    /// Checks a handle's (index, generation).
-    pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
-        let i = index as usize;
-        if i >= self.len() {
-            return Err(Error::InvalidHandle);
-        }
-        if self.generation[i] != generation || !self.is_alive(i) {
-            return Err(Error::StaleHandle);
-        }
-        Ok(i)
     }
     /// Kills slot `i`: zeroes its state so dead slots hash canonically.
     pub(crate) fn kill(&mut self, i: usize) {
@@ -215,37 +226,19 @@ impl<R: Real, const P: usize> Particles<R, P> {
         self.flags[i] = 0;
         self.group[i] = 0;
         self.generation[i] = self.generation[i].wrapping_add(1);
-        self.live -= 1;
-    }
-    /// Writes the state of every slot, in slot order.
-    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
-        s.put_u32(self.len() as u32);
-        // Zipped rather than indexed: all arrays have `len()` elements, but
-        // the optimiser cannot prove it, and indexing would leave a panic
-        // path in `snapshot` (see `panic-never/`). Same bytes.
-        let cold = self.generation.iter().zip(&self.flags).zip(&self.group);
-        let hot = self.x.iter().zip(&self.v).zip(&self.w).zip(&self.radius).zip(&self.force).zip(&self.target);
-        for (((&generation, &flags), &group), (((((&x, &v), &w), &radius), &force), &target)) in cold.zip(hot) {
-            s.put_u32(generation);
-            s.put_u8(flags);
-            s.put_u8(group);
-            s.put_vec3(x);
-            s.put_vec3(v);
-            s.put_real(w);
-            s.put_real(radius);
-            s.put_vec3(force);
-            s.put_vec3(target);
-        }
+        *self.live -= 1;
     }
     /// Bytes [`Particles::write_state`] writes per slot (keep in sync with it).
     pub(crate) const SLOT_BYTES: usize = 6 + 14 * R::BYTES;
     /// Offset of the flags byte inside a slot record.
     const FLAGS_OFFSET: usize = 4;
-    /// Bytes of the whole section at full capacity.
-    pub(crate) const MAX_STATE_BYTES: usize = 4 + P * Self::SLOT_BYTES;
+    /// Bytes of the whole section at capacity `cap`.
+    pub(crate) const fn max_state_bytes(cap: usize) -> usize {
+        4 + cap * Self::SLOT_BYTES
+    }
 
     /// Reads what [`Particles::write_state`] wrote, validating every slot:
-    /// at most `P` slots; flags only `ALIVE | HAS_TARGET`; a live slot has
+    /// at most `cap` slots; flags only `ALIVE | HAS_TARGET`; a live slot has
     /// finite values, inverse mass and radius `≥ 0` and a group in `0..=16`;
     /// a dead slot is all zero, as [`Particles::kill`] leaves it (only its
     /// generation survives). With `out`, the validated slots replace its
@@ -255,10 +248,11 @@ impl<R: Real, const P: usize> Particles<R, P> {
     /// Returns the number of slots.
     pub(crate) fn read_state(
         r: &mut StateReader<'_>,
+        cap: usize,
         mut out: Option<&mut Self>,
     ) -> core::result::Result<u32, RestoreError> {
         let n = r.get_u32()?;
-        if n as usize > P {
+        if n as usize > cap {
             return Err(RestoreError::CapacityExceeded);
         }
         if let Some(ps) = out.as_deref_mut() {
@@ -273,7 +267,7 @@ impl<R: Real, const P: usize> Particles<R, P> {
             ps.generation.clear();
             ps.flags.clear();
             ps.group.clear();
-            ps.live = 0;
+            *ps.live = 0;
         }
         for _ in 0..n {
             let generation = r.get_u32()?;
@@ -303,7 +297,7 @@ impl<R: Real, const P: usize> Particles<R, P> {
                 }
             }
             if let Some(ps) = out.as_deref_mut() {
-                // Cannot fail: n <= P was checked above.
+                // Cannot fail: n <= cap (the store's capacity) was checked above.
                 let full = ps.x.push(x).is_err()
                     | ps.p.push(x).is_err()
                     | ps.v.push(v).is_err()
@@ -317,7 +311,7 @@ impl<R: Real, const P: usize> Particles<R, P> {
                 if full {
                     return Err(RestoreError::CapacityExceeded);
                 }
-                ps.live += alive as u32;
+                *ps.live += alive as u32;
             }
         }
         Ok(n)

@@ -40,6 +40,8 @@
 use crate::error::Error;
 use crate::real::Real;
 use crate::state::{StateReader, StateSink};
+use crate::engine::{Caps, Core};
+use crate::store::Shared;
 use crate::world::World;
 use core::fmt;
 
@@ -235,91 +237,18 @@ impl<
     /// ```
     pub const SNAPSHOT_MAX_BYTES: usize = HEADER_BYTES + Self::STATE_MAX_BYTES + TRAILER_BYTES;
 
-    fn header(body_len: u32) -> [u8; HEADER_BYTES] {
-        let mut h = [0u8; HEADER_BYTES];
-        h[0..4].copy_from_slice(&MAGIC);
-        h[4..8].copy_from_slice(&FORMAT_VERSION.to_le_bytes());
-        h[8] = R::KIND as u8;
-        h[9] = R::BYTES as u8;
-        h[10] = FEATURES;
-        for (i, v) in VERSION.iter().enumerate() {
-            h[12 + 2 * i..14 + 2 * i].copy_from_slice(&v.to_le_bytes());
-        }
-        for (i, cap) in [P, C, K, S, B, J, BK].iter().enumerate() {
-            // Capacities beyond u32 cannot be restored on a 32-bit target
-            // anyway; saturate rather than wrap.
-            let c = u32::try_from(*cap).unwrap_or(u32::MAX);
-            h[20 + 4 * i..24 + 4 * i].copy_from_slice(&c.to_le_bytes());
-        }
-        h[48..52].copy_from_slice(&body_len.to_le_bytes());
-        h
-    }
-
     /// Writes the world into `buf` and returns the bytes written (at most
     /// [`World::SNAPSHOT_MAX_BYTES`]). The format is described in
     /// [`crate::snapshot`]. The world is not changed; on
     /// [`SnapshotError::BufferTooSmall`] the buffer's contents are unspecified.
     pub fn snapshot(&self, buf: &mut [u8]) -> Result<usize, SnapshotError> {
-        let mut sink = SliceSink { buf: buf.get_mut(HEADER_BYTES..).unwrap_or_default(), len: 0 };
-        self.write_state(&mut sink);
-        let body = sink.len;
-        let total = HEADER_BYTES + body + TRAILER_BYTES;
-        let too_small = SnapshotError::BufferTooSmall { needed: total };
-        let body_len = u32::try_from(body).map_err(|_| too_small)?;
-        let (sealed, trailer) = buf.split_at_mut_checked(HEADER_BYTES + body).ok_or(too_small)?;
-        let trailer = trailer.get_mut(..TRAILER_BYTES).ok_or(too_small)?;
-        let header = sealed.get_mut(..HEADER_BYTES).ok_or(too_small)?;
-        header.copy_from_slice(&Self::header(body_len));
-        trailer.copy_from_slice(&crc32(sealed).to_le_bytes());
-        Ok(total)
-    }
-
-    /// Checks a snapshot completely (header, fingerprint, checksum, and every
-    /// value of the body) without touching any world, and returns its body.
-    ///
-    /// Written with `get`, `split_at_checked` and fixed-size arrays (no
-    /// indexing that could fail), so untrusted bytes have no panic path.
-    fn checked_body(buf: &[u8]) -> Result<&[u8], RestoreError> {
-        let Some((header, rest)) = buf.split_at_checked(HEADER_BYTES) else {
-            // A prefix of the magic is still a (short) snapshot; anything else is not.
-            let n = buf.len().min(4);
-            let short = buf.get(..n) == MAGIC.get(..n);
-            return Err(if short { RestoreError::Truncated } else { RestoreError::BadMagic });
-        };
-        let h: &[u8; HEADER_BYTES] = header.try_into().map_err(|_| RestoreError::Truncated)?;
-        if h[0..4] != MAGIC {
-            return Err(RestoreError::BadMagic);
-        }
-        if h[4..8] != FORMAT_VERSION.to_le_bytes() {
-            return Err(RestoreError::UnsupportedVersion);
-        }
-        let expect = Self::header(0);
-        if h[8..48] != expect[8..48] {
-            return Err(RestoreError::LayoutMismatch);
-        }
-        let body_len = u32::from_le_bytes([h[48], h[49], h[50], h[51]]) as usize;
-        let (body, crc) = rest.split_at_checked(body_len).ok_or(RestoreError::Truncated)?;
-        let crc: [u8; TRAILER_BYTES] = match crc.len() {
-            TRAILER_BYTES => crc.try_into().map_err(|_| RestoreError::Truncated)?,
-            n if n < TRAILER_BYTES => return Err(RestoreError::Truncated),
-            _ => return Err(RestoreError::TrailingBytes),
-        };
-        let sealed = buf.get(..HEADER_BYTES + body_len).ok_or(RestoreError::Truncated)?;
-        if crc32(sealed) != u32::from_le_bytes(crc) {
-            return Err(RestoreError::ChecksumMismatch);
-        }
-        let mut r = StateReader::new(body);
-        Self::read_state(&mut r, None)?;
-        if r.remaining() != 0 {
-            return Err(RestoreError::TrailingBytes);
-        }
-        Ok(body)
+        crate::with_core!(&self, c => write_snapshot::<R, RIGID>(&c, &Self::CAPS, buf))
     }
 
     /// Whether `buf` is a snapshot that [`World::restore`] would accept into
     /// a world of this type (every check, nothing changed).
     pub fn check_snapshot(buf: &[u8]) -> Result<(), RestoreError> {
-        Self::checked_body(buf).map(|_| ())
+        checked_body::<R>(&Self::CAPS, buf).map(|_| ())
     }
 
     /// Replaces the whole world state with the snapshot in `buf` (exactly
@@ -333,14 +262,98 @@ impl<
     /// world is unchanged. The restored world re-serialises to the same
     /// bytes and steps on with the same bits as the world that was saved.
     ///
-    /// Memory: validation and application are two passes over `buf` (see
-    /// `World::read_state`), so no second world is built on the stack; cost
-    /// is about twice a snapshot's.
+    /// Memory: validation and application are two passes over `buf`, so no
+    /// second world is built on the stack; cost is about twice a snapshot's.
     pub fn restore(&mut self, buf: &[u8]) -> Result<(), RestoreError> {
-        let body = Self::checked_body(buf)?;
+        let body = checked_body::<R>(&Self::CAPS, buf)?;
         // Cannot fail: the same bytes passed the same checks just above.
-        Self::read_state(&mut StateReader::new(body), Some(self))
+        crate::with_core!(self, c => Core::read_state(&mut StateReader::new(body), &Self::CAPS, Some(&mut c)))
     }
+}
+
+/// The header of a snapshot of a world of scalar `R` and capacities `caps`.
+fn header<R: Real>(caps: &Caps, body_len: u32) -> [u8; HEADER_BYTES] {
+    let mut h = [0u8; HEADER_BYTES];
+    h[0..4].copy_from_slice(&MAGIC);
+    h[4..8].copy_from_slice(&FORMAT_VERSION.to_le_bytes());
+    h[8] = R::KIND as u8;
+    h[9] = R::BYTES as u8;
+    h[10] = FEATURES;
+    for (i, v) in VERSION.iter().enumerate() {
+        h[12 + 2 * i..14 + 2 * i].copy_from_slice(&v.to_le_bytes());
+    }
+    let caps =
+        [caps.particles, caps.constraints, caps.contacts, caps.colliders, caps.bodies, caps.joints, caps.body_contacts];
+    for (i, cap) in caps.iter().enumerate() {
+        // Capacities beyond u32 cannot be restored on a 32-bit target
+        // anyway; saturate rather than wrap.
+        let c = u32::try_from(*cap).unwrap_or(u32::MAX);
+        h[20 + 4 * i..24 + 4 * i].copy_from_slice(&c.to_le_bytes());
+    }
+    h[48..52].copy_from_slice(&body_len.to_le_bytes());
+    h
+}
+
+/// [`World::snapshot`] (one copy per scalar).
+fn write_snapshot<R: Real, const RIGID: bool>(
+    core: &Core<'_, R, Shared>,
+    caps: &Caps,
+    buf: &mut [u8],
+) -> Result<usize, SnapshotError> {
+    let mut sink = SliceSink { buf: buf.get_mut(HEADER_BYTES..).unwrap_or_default(), len: 0 };
+    core.write_state::<RIGID, _>(&mut sink);
+    let body = sink.len;
+    let total = HEADER_BYTES + body + TRAILER_BYTES;
+    let too_small = SnapshotError::BufferTooSmall { needed: total };
+    let body_len = u32::try_from(body).map_err(|_| too_small)?;
+    let (sealed, trailer) = buf.split_at_mut_checked(HEADER_BYTES + body).ok_or(too_small)?;
+    let trailer = trailer.get_mut(..TRAILER_BYTES).ok_or(too_small)?;
+    let header_bytes = sealed.get_mut(..HEADER_BYTES).ok_or(too_small)?;
+    header_bytes.copy_from_slice(&header::<R>(caps, body_len));
+    trailer.copy_from_slice(&crc32(sealed).to_le_bytes());
+    Ok(total)
+}
+
+/// Checks a snapshot completely (header, fingerprint, checksum, and every
+/// value of the body) without touching any world, and returns its body.
+///
+/// Written with `get`, `split_at_checked` and fixed-size arrays (no
+/// indexing that could fail), so untrusted bytes have no panic path.
+fn checked_body<'b, R: Real>(caps: &Caps, buf: &'b [u8]) -> Result<&'b [u8], RestoreError> {
+    let Some((header_bytes, rest)) = buf.split_at_checked(HEADER_BYTES) else {
+        // A prefix of the magic is still a (short) snapshot; anything else is not.
+        let n = buf.len().min(4);
+        let short = buf.get(..n) == MAGIC.get(..n);
+        return Err(if short { RestoreError::Truncated } else { RestoreError::BadMagic });
+    };
+    let h: &[u8; HEADER_BYTES] = header_bytes.try_into().map_err(|_| RestoreError::Truncated)?;
+    if h[0..4] != MAGIC {
+        return Err(RestoreError::BadMagic);
+    }
+    if h[4..8] != FORMAT_VERSION.to_le_bytes() {
+        return Err(RestoreError::UnsupportedVersion);
+    }
+    let expect = header::<R>(caps, 0);
+    if h[8..48] != expect[8..48] {
+        return Err(RestoreError::LayoutMismatch);
+    }
+    let body_len = u32::from_le_bytes([h[48], h[49], h[50], h[51]]) as usize;
+    let (body, crc) = rest.split_at_checked(body_len).ok_or(RestoreError::Truncated)?;
+    let crc: [u8; TRAILER_BYTES] = match crc.len() {
+        TRAILER_BYTES => crc.try_into().map_err(|_| RestoreError::Truncated)?,
+        n if n < TRAILER_BYTES => return Err(RestoreError::Truncated),
+        _ => return Err(RestoreError::TrailingBytes),
+    };
+    let sealed = buf.get(..HEADER_BYTES + body_len).ok_or(RestoreError::Truncated)?;
+    if crc32(sealed) != u32::from_le_bytes(crc) {
+        return Err(RestoreError::ChecksumMismatch);
+    }
+    let mut r = StateReader::new(body);
+    Core::<R>::read_state(&mut r, caps, None)?;
+    if r.remaining() != 0 {
+        return Err(RestoreError::TrailingBytes);
+    }
+    Ok(body)
 }
 
 #[cfg(test)]

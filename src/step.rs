@@ -10,6 +10,7 @@ use crate::math::Vec3;
 use crate::particle::{ALIVE, HAS_TARGET};
 use crate::real::{per_pass_stiffness, Real};
 use crate::stats::StepStats;
+use crate::engine::{Core, Scratch};
 use crate::world::World;
 
 impl<
@@ -48,16 +49,27 @@ impl<
     /// Never panics and never produces NaN or infinity for a world built
     /// through the API. Returns [`crate::Error::InvalidConfig`] (or
     /// `NonFinite`) and changes nothing if the configuration is out of range.
+    ///
+    /// One copy of the solver serves every world shape of a scalar (two:
+    /// one for worlds with body or joint capacity, one for particle-only
+    /// worlds, which link no body code).
     pub fn step(&mut self) -> Result<StepStats> {
+        crate::with_core!(self, c, scratch => c.step::<RIGID>(&mut scratch))
+    }
+}
+
+impl<R: Real> Core<'_, R> {
+    /// The step of [`World::step`] (see there).
+    pub(crate) fn step<const RIGID: bool>(&mut self, scratch: &mut Scratch<'_, R>) -> Result<StepStats> {
         self.config.validate()?;
-        self.refresh_stiffness();
+        self.refresh_stiffness::<RIGID>();
         let mut stats = StepStats::default();
         let n = self.config.substeps;
         let h = self.config.substep();
         let ctx = SolveCtx { inv_h2: (h * h).recip() };
         let inv_h = h.recip();
         let damp = per_pass_stiffness(self.config.damping, n);
-        let mut group_damp = self.group_damping;
+        let mut group_damp = *self.group_damping;
         for g in group_damp.iter_mut() {
             *g = per_pass_stiffness(*g, n);
         }
@@ -69,10 +81,10 @@ impl<
             damping::rigid_modes(&mut self.particles, &group_damp);
             // 3. Prediction (particles), integration (bodies, PHYSICS.md §2).
             self.predict(h, n - sub, &mut stats);
-            // (Every body and joint stage is behind `B > 0` / `J > 0`: a
-            // particle-only world compiles none of their code, which is what
-            // keeps a Cortex-M firmware of particle scenes small.)
-            if B > 0 {
+            // (Every body and joint stage is behind `RIGID`: a particle-only
+            // world compiles none of their code, which is what keeps a
+            // Cortex-M firmware of particle scenes small.)
+            if RIGID {
                 self.bodies.integrate(h, &self.config, n - sub, &mut stats);
             }
             // 4. Collision constraints for x → p.
@@ -81,11 +93,11 @@ impl<
                 &self.colliders,
                 &self.config,
                 &mut self.contacts,
-                &mut self.broadphase,
+                &mut scratch.broadphase,
                 h,
                 &mut stats,
             );
-            if B > 0 {
+            if RIGID {
                 body_contact::generate(
                     &self.bodies,
                     &self.colliders,
@@ -100,20 +112,21 @@ impl<
                     &self.joints,
                     &self.config,
                     &mut self.body_contacts,
-                    &mut self.body_pairs,
+                    &mut scratch.body_grid,
+                    &mut scratch.body_pairs,
                     h,
                     &mut stats,
                 );
             }
             // 5. Gauss-Seidel passes.
-            self.reset_multipliers();
+            self.reset_multipliers::<RIGID>();
             for _ in 0..self.config.iterations {
                 self.project_constraints(&ctx, &mut stats);
-                if J > 0 {
+                if RIGID {
                     self.project_joints(&ctx, &mut stats);
                 }
                 collision::project(&mut self.contacts, &mut self.particles, &mut stats);
-                if B > 0 {
+                if RIGID {
                     let ps = &mut self.particles;
                     let particles = (&mut ps.p[..], &ps.w[..], &ps.x[..]);
                     body_contact::project(&mut self.body_contacts, &mut self.bodies, particles, &mut stats);
@@ -121,16 +134,16 @@ impl<
             }
             // 6. Velocity and position update.
             self.update_velocities(h, inv_h, &mut stats);
-            if B > 0 {
+            if RIGID {
                 self.bodies.update_velocities(h, inv_h, &self.config, &mut stats);
             }
             // 7. Friction and restitution; joint motors and damping.
             collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
-            if B > 0 {
+            if RIGID {
                 let ps = &mut self.particles;
                 body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, (&mut ps.v[..], &ps.w[..]), h);
             }
-            if J > 0 {
+            if RIGID {
                 for j in self.joints.iter_mut() {
                     j.velocity(&mut self.bodies, h);
                 }
@@ -139,16 +152,16 @@ impl<
             // stage-6 clamp; the config promises `|v| ≤ max_speed` after every
             // substep (found by the `world_ops` fuzz target).
             self.clamp_speeds(&mut stats);
-            if B > 0 {
+            if RIGID {
                 self.bodies.clamp_speeds(self.config.max_speed, &mut stats);
             }
         }
         self.clear_inputs();
-        if B > 0 {
+        if RIGID {
             self.bodies.clear_inputs();
         }
-        self.frame = self.frame.wrapping_add(1);
-        self.last_stats = stats;
+        *self.frame = self.frame.wrapping_add(1);
+        *self.last_stats = stats;
         Ok(stats)
     }
 
@@ -164,7 +177,7 @@ impl<
         // Zipped iterators over the SoA arrays (here and in the stages
         // below): the same slot order as indexing, without a bounds check
         // per array per particle.
-        for ((v, &w), &f) in ps.v.iter_mut().zip(&ps.w).zip(&ps.force) {
+        for ((v, &w), &f) in ps.v.iter_mut().zip(ps.w.iter()).zip(ps.force.iter()) {
             if w != R::ZERO {
                 *v = (*v + (g + f * w) * h).clamp(-vmax, vmax);
             }
@@ -184,7 +197,7 @@ impl<
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
         let ps = &mut self.particles;
         let frac = R::from_int(remaining as i32).recip();
-        let moving = ps.x.iter().zip(&ps.v).zip(ps.flags.iter().zip(&ps.target));
+        let moving = ps.x.iter().zip(ps.v.iter()).zip(ps.flags.iter().zip(ps.target.iter()));
         for (pi, ((&x, &v), (&flags, &t))) in ps.p.iter_mut().zip(moving) {
             let p = if flags & HAS_TARGET == 0 {
                 x + v * h
@@ -201,13 +214,13 @@ impl<
         }
     }
 
-    fn reset_multipliers(&mut self) {
+    fn reset_multipliers<const RIGID: bool>(&mut self) {
         #[cfg(feature = "xpbd")]
         for c in self.constraints.iter_mut() {
             c.solve_mut().reset_lambda();
         }
         // (A no-op without `xpbd`, like the constraints' multipliers.)
-        if J > 0 {
+        if RIGID {
             for j in self.joints.iter_mut() {
                 j.reset_lambda();
             }
@@ -261,7 +274,7 @@ impl<
         let b = self.config.bounds;
         let (lo, hi) = (Vec3::splat(-b), Vec3::splat(b));
         let ps = &mut self.particles;
-        let slots = ps.p.iter_mut().zip(ps.x.iter_mut()).zip(ps.v.iter_mut().zip(&ps.flags));
+        let slots = ps.p.iter_mut().zip(ps.x.iter_mut()).zip(ps.v.iter_mut().zip(ps.flags.iter()));
         for ((pi, xi), (vi, &flags)) in slots {
             if flags & ALIVE == 0 {
                 continue;
@@ -306,7 +319,7 @@ impl<
     fn clamp_speeds(&mut self, stats: &mut StepStats) {
         let max_speed = self.config.max_speed;
         let ps = &mut self.particles;
-        for (v, &flags) in ps.v.iter_mut().zip(&ps.flags) {
+        for (v, &flags) in ps.v.iter_mut().zip(ps.flags.iter()) {
             if flags & ALIVE != 0 {
                 if let Some(c) = clamp_speed(*v, max_speed) {
                     *v = c;

@@ -4,22 +4,25 @@
 //! anything, so on `Err` the world (and its [`World::state_hash`]) is
 //! unchanged.
 
-use crate::body::contact::BodyContacts;
-use crate::body::pair::PairScratch;
-use crate::body::Bodies;
-use crate::collision::{Broadphase, Collider, ContactInfo, Contacts};
+use crate::body::contact::BodyContactStore;
+use crate::body::pair::PairScratchStore;
+use crate::body::BodyStore;
+use crate::collision::broadphase::BroadphaseStore;
+use crate::collision::contact::ContactStore;
+use crate::collision::{Collider, ContactInfo};
 use crate::config::WorldConfig;
 use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
-use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, ReadCtx, Stiffness, Volume};
+use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, Stiffness, Volume};
+use crate::engine::{Caps, Core, Scratch};
 use crate::error::{Error, Result};
-use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, Slots};
+use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, SlotStore};
 use crate::joint::Joint;
 use crate::math::Vec3;
-use crate::particle::{ParticleDesc, Particles, ALIVE, HAS_TARGET};
+use crate::particle::{ParticleDesc, ParticleStore, ALIVE, HAS_TARGET};
 use crate::real::Real;
-use crate::snapshot::RestoreError;
-use crate::state::{Fnv1a, StateReader, StateSink};
+use crate::state::Fnv1a;
 use crate::stats::StepStats;
+use crate::store::{Shared, Unique};
 
 /// `x` clamped to `1..=max` in a `const` context.
 const fn clamp_const(x: u32, max: u32) -> u32 {
@@ -56,17 +59,19 @@ pub struct World<
     const BODY_CONTACTS: usize = 0,
 > {
     pub(crate) config: WorldConfig<R>,
-    pub(crate) particles: Particles<R, PARTICLES>,
-    pub(crate) constraints: Slots<Constraint<R>, CONSTRAINTS>,
-    pub(crate) colliders: Slots<Collider<R>, COLLIDERS>,
-    pub(crate) contacts: Contacts<R, CONTACTS>,
-    pub(crate) bodies: Bodies<R, BODIES>,
-    pub(crate) joints: Slots<Joint<R>, JOINTS>,
-    pub(crate) body_contacts: BodyContacts<R, BODY_CONTACTS>,
+    pub(crate) particles: ParticleStore<R, PARTICLES>,
+    pub(crate) constraints: SlotStore<Constraint<R>, CONSTRAINTS>,
+    pub(crate) colliders: SlotStore<Collider<R>, COLLIDERS>,
+    pub(crate) contacts: ContactStore<R, CONTACTS>,
+    pub(crate) bodies: BodyStore<R, BODIES>,
+    pub(crate) joints: SlotStore<Joint<R>, JOINTS>,
+    pub(crate) body_contacts: BodyContactStore<R, BODY_CONTACTS>,
     /// Broadphase scratch (not state: rebuilt every substep).
-    pub(crate) broadphase: Broadphase<PARTICLES>,
+    pub(crate) broadphase: BroadphaseStore<PARTICLES>,
     /// Body broadphase scratch (not state).
-    pub(crate) body_pairs: PairScratch<R, BODIES>,
+    pub(crate) body_grid: BroadphaseStore<BODIES>,
+    /// Body broadphase scratch (not state).
+    pub(crate) body_pairs: PairScratchStore<R, BODIES>,
     /// Rigid-mode damping coefficient of groups `1..=16` (index `g − 1`).
     pub(crate) group_damping: [R; DAMPING_GROUPS],
     pub(crate) frame: u64,
@@ -97,15 +102,16 @@ impl<
             // Must equal `config.passes()` (not callable in a const fn).
             passes: clamp_const(config.substeps, MAX_SUBSTEPS) * clamp_const(config.iterations, MAX_ITERATIONS),
             config,
-            particles: Particles::new(),
-            constraints: Slots::new(),
-            colliders: Slots::new(),
-            contacts: Contacts::new(),
-            bodies: Bodies::new(),
-            joints: Slots::new(),
-            body_contacts: BodyContacts::new(),
-            broadphase: Broadphase::new(),
-            body_pairs: PairScratch::new(),
+            particles: ParticleStore::new(),
+            constraints: SlotStore::new(),
+            colliders: SlotStore::new(),
+            contacts: ContactStore::new(),
+            bodies: BodyStore::new(),
+            joints: SlotStore::new(),
+            body_contacts: BodyContactStore::new(),
+            broadphase: BroadphaseStore::new(),
+            body_grid: BroadphaseStore::new(),
+            body_pairs: PairScratchStore::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
             last_stats: StepStats {
@@ -140,18 +146,7 @@ impl<
     }
     /// Recomputes every constraint's `k'` if the pass count changed.
     pub(crate) fn refresh_stiffness(&mut self) {
-        let passes = self.config.passes();
-        if passes != self.passes {
-            self.passes = passes;
-            for c in self.constraints.iter_mut() {
-                c.solve_mut().refresh(passes);
-            }
-            if J > 0 {
-                for j in self.joints.iter_mut() {
-                    j.refresh(passes);
-                }
-            }
-        }
+        crate::with_core!(self, c => c.refresh_stiffness::<RIGID>());
     }
     /// Sets the rigid-mode damping of group `group ∈ 1..=16` to `k ∈ [0, 1]`
     /// (fraction of the non-rigid velocity removed per step) [PBD07 §3.5].
@@ -185,7 +180,7 @@ impl<
     /// radius, group in range).
     pub fn add_particle(&mut self, desc: ParticleDesc<R>) -> Result<ParticleHandle> {
         desc.validate()?;
-        let (index, generation) = self.particles.insert(&desc)?;
+        let (index, generation) = self.particles.view_mut().insert(&desc)?;
         Ok(ParticleHandle { index, generation })
     }
     /// Removes a particle and every constraint (and particle attachment)
@@ -193,28 +188,7 @@ impl<
     /// how many constraints and attachments were removed with it. The slot is reused by a later
     /// `add_particle` with a new generation.
     pub fn remove_particle(&mut self, h: ParticleHandle) -> Result<u32> {
-        let i = self.particles.check(h.index, h.generation)?;
-        let mut removed = 0;
-        for slot in 0..self.constraints.slots().len() {
-            let uses = match &self.constraints.slots()[slot].item {
-                Some(c) => {
-                    let (idx, n) = c.particle_indices();
-                    idx[..n].contains(&(i as u32))
-                }
-                None => false,
-            };
-            if uses && self.constraints.remove_at(slot).is_some() {
-                removed += 1;
-            }
-        }
-        for slot in 0..self.joints.slots().len() {
-            let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| j.particle() == Some(i as u32));
-            if uses && self.joints.remove_at(slot).is_some() {
-                removed += 1;
-            }
-        }
-        self.particles.kill(i);
-        Ok(removed)
+        crate::with_core!(self, c => c.remove_particle(h))
     }
     /// Live particles.
     #[must_use]
@@ -227,7 +201,7 @@ impl<
         self.constraints.len()
     }
     fn pidx(&self, h: ParticleHandle) -> Result<usize> {
-        self.particles.check(h.index, h.generation)
+        self.particles.view().check(h.index, h.generation)
     }
     /// Position, m.
     pub fn position(&self, h: ParticleHandle) -> Result<Vec3<R>> {
@@ -323,7 +297,7 @@ impl<
     /// Live particles in slot order: handle, position, radius.
     pub fn particles(&self) -> impl Iterator<Item = (ParticleHandle, Vec3<R>, R)> + '_ {
         let ps = &self.particles;
-        (0..ps.len())
+        (0..ps.x.len())
             .filter(move |&i| ps.flags[i] & ALIVE != 0)
             .map(move |i| (ParticleHandle { index: i as u32, generation: ps.generation[i] }, ps.x[i], ps.radius[i]))
     }
@@ -332,7 +306,7 @@ impl<
     #[must_use]
     pub fn position_at(&self, index: u32) -> Option<Vec3<R>> {
         let i = index as usize;
-        if i < self.particles.len() && self.particles.is_alive(i) {
+        if i < self.particles.x.len() && self.particles.view().is_alive(i) {
             Some(self.particles.x[i])
         } else {
             None
@@ -475,189 +449,66 @@ impl<
 
     // ----- determinism ---------------------------------------------------
 
-    /// Writes everything that influences the future, in canonical order.
-    pub(crate) fn write_state<W: StateSink>(&self, s: &mut W) {
-        s.put_u64(self.frame);
-        self.config.write_state(s);
-        self.particles.write_state(s);
-        s.put_u32(self.constraints.slots().len() as u32);
-        for slot in self.constraints.slots() {
-            s.put_u32(slot.generation);
-            match &slot.item {
-                None => s.put_u8(0),
-                Some(c) => c.write_state(s),
-            }
-        }
-        s.put_u32(self.colliders.slots().len() as u32);
-        for slot in self.colliders.slots() {
-            s.put_u32(slot.generation);
-            match &slot.item {
-                None => s.put_u8(0),
-                Some(c) => c.write_state(s),
-            }
-        }
-        for k in self.group_damping {
-            s.put_real(k);
-        }
-        // With no body or joint capacity the sections are just their counts,
-        // 0 (the same bytes either way); the compile-time guards keep the
-        // record code out of a particle-only firmware (issue 7's flash budget).
-        if B > 0 {
-            self.bodies.write_state(s);
-        } else {
-            s.put_u32(0);
-        }
-        s.put_u32(self.joints.slots().len() as u32);
-        if J > 0 {
-            for slot in self.joints.slots() {
-                s.put_u32(slot.generation);
-                match &slot.item {
-                    None => s.put_u8(0),
-                    Some(j) => j.write_state(s),
-                }
-            }
-        }
-    }
-    /// Bytes [`World::write_state`] writes at most (keep in sync with it).
-    pub(crate) const STATE_MAX_BYTES: usize = 8
-        + WorldConfig::<R>::STATE_BYTES
-        + Particles::<R, P>::MAX_STATE_BYTES
-        + 4
-        + C * (4 + Constraint::<R>::MAX_STATE_BYTES)
-        + 4
-        + S * (4 + Collider::<R>::MAX_STATE_BYTES)
-        + DAMPING_GROUPS * R::BYTES
-        + Bodies::<R, B>::MAX_STATE_BYTES
-        + 4
-        + J * (4 + Joint::<R>::MAX_STATE_BYTES);
+    /// The capacities as run-time values.
+    pub(crate) const CAPS: Caps = Caps {
+        particles: P,
+        constraints: C,
+        contacts: K,
+        colliders: S,
+        bodies: B,
+        joints: J,
+        body_contacts: BK,
+    };
+    /// Whether the world has room for bodies or joints: if not, none of
+    /// their code is instantiated for it (a particle-only firmware links no
+    /// body code).
+    pub(crate) const RIGID: bool = B > 0 || J > 0;
+    /// Bytes [`Core::write_state`] writes at most.
+    pub(crate) const STATE_MAX_BYTES: usize = Self::CAPS.state_max_bytes::<R>();
 
-    /// Reads what [`World::write_state`] wrote, in the same order, and
-    /// validates all of it; with `out`, also stores it there.
-    ///
-    /// Restore runs this twice over the same bytes: first with `None`
-    /// (validate only: nothing is touched, so an error leaves the world
-    /// unchanged), then with `Some(world)`, which cannot fail because every
-    /// check is a pure function of the bytes already accepted. No temporary
-    /// world is built, so restoring needs no stack beyond a few scalars.
-    /// Liveness of the particles a constraint names is read straight from
-    /// the particle records in the stream (they have a fixed size).
-    ///
-    /// Derived data is recomputed, not read: each constraint's per-pass
-    /// stiffness `k'` and the pass count. Scratch (predicted positions,
-    /// contacts of the last substep, last step's statistics) is reset.
-    pub(crate) fn read_state(
-        r: &mut StateReader<'_>,
-        mut out: Option<&mut Self>,
-    ) -> core::result::Result<(), RestoreError> {
-        let frame = r.get_u64()?;
-        let config = WorldConfig::read_state(r)?;
-        let passes = config.passes();
-        if let Some(w) = out.as_deref_mut() {
-            w.frame = frame;
-            w.config = config;
-            w.passes = passes;
-            w.contacts.list.clear();
-            w.last_stats = StepStats::default();
+    /// A shared view of the whole world (see [`crate::store`]).
+    #[inline]
+    pub(crate) fn core(&self) -> Core<'_, R, Shared> {
+        Core {
+            config: &self.config,
+            particles: self.particles.view(),
+            constraints: &self.constraints,
+            colliders: &self.colliders,
+            contacts: &self.contacts,
+            bodies: self.bodies.view(),
+            joints: &self.joints,
+            body_contacts: &self.body_contacts,
+            group_damping: &self.group_damping,
+            frame: &self.frame,
+            passes: &self.passes,
+            last_stats: &self.last_stats,
         }
-        let section = r.pos();
-        let n = Particles::read_state(r, out.as_deref_mut().map(|w| &mut w.particles))?;
-        let stream = r.stream();
-        let slots = r.get_u32()?;
-        if slots as usize > C {
-            return Err(RestoreError::CapacityExceeded);
-        }
-        if let Some(w) = out.as_deref_mut() {
-            w.constraints.clear();
-        }
-        let mut ctx = ReadCtx::new(passes);
-        for _ in 0..slots {
-            let generation = r.get_u32()?;
-            let item = if r.peek_u8()? == 0 {
-                r.get_u8()?;
-                None
-            } else {
-                let c = Constraint::read_state(r, &mut ctx)?;
-                let (idx, k) = c.particle_indices();
-                for &i in &idx[..k] {
-                    if i >= n {
-                        return Err(RestoreError::IndexOutOfRange);
-                    }
-                    if !Particles::<R, P>::alive_in_stream(stream, section, n, i) {
-                        return Err(RestoreError::DeadParticle);
-                    }
-                }
-                Some(c)
-            };
-            if let Some(w) = out.as_deref_mut() {
-                w.constraints.push_slot(generation, item).map_err(|_| RestoreError::CapacityExceeded)?;
-            }
-        }
-        let slots = r.get_u32()?;
-        if slots as usize > S {
-            return Err(RestoreError::CapacityExceeded);
-        }
-        if let Some(w) = out.as_deref_mut() {
-            w.colliders.clear();
-        }
-        for _ in 0..slots {
-            let generation = r.get_u32()?;
-            let item = if r.peek_u8()? == 0 {
-                r.get_u8()?;
-                None
-            } else {
-                Some(Collider::read_state(r)?)
-            };
-            if let Some(w) = out.as_deref_mut() {
-                w.colliders.push_slot(generation, item).map_err(|_| RestoreError::CapacityExceeded)?;
-            }
-        }
-        for g in 0..DAMPING_GROUPS {
-            let k = r.get_real::<R>()?;
-            if k < R::ZERO || k > R::ONE {
-                return Err(RestoreError::Invalid(Error::InvalidStiffness));
-            }
-            if let Some(w) = out.as_deref_mut() {
-                w.group_damping[g] = k;
-            }
-        }
-        let body_section = r.pos();
-        let nb = Bodies::read_state(r, out.as_deref_mut().map(|w| &mut w.bodies))?;
-        let slots = r.get_u32()?;
-        if slots as usize > J {
-            return Err(RestoreError::CapacityExceeded);
-        }
-        if let Some(w) = out.as_deref_mut() {
-            w.joints.clear();
-            w.body_contacts.list.clear();
-        }
-        let body_ok = |b: u32| b == crate::joint::WORLD || Bodies::<R, B>::alive_in_stream(stream, body_section, nb, b);
-        for _ in 0..slots {
-            let generation = r.get_u32()?;
-            let item = if r.peek_u8()? == 0 {
-                r.get_u8()?;
-                None
-            } else {
-                let j = Joint::read_state(r, passes)?;
-                let (b1, b2) = j.bodies();
-                if !body_ok(b1) || !body_ok(b2) {
-                    return Err(RestoreError::DeadBody);
-                }
-                if let Some(i) = j.particle() {
-                    if i >= n {
-                        return Err(RestoreError::IndexOutOfRange);
-                    }
-                    if !Particles::<R, P>::alive_in_stream(stream, section, n, i) {
-                        return Err(RestoreError::DeadParticle);
-                    }
-                }
-                Some(j)
-            };
-            if let Some(w) = out.as_deref_mut() {
-                w.joints.push_slot(generation, item).map_err(|_| RestoreError::CapacityExceeded)?;
-            }
-        }
-        Ok(())
     }
+    /// An exclusive view of the whole world, and the step's scratch.
+    #[inline]
+    pub(crate) fn core_mut(&mut self) -> (Core<'_, R, Unique>, Scratch<'_, R>) {
+        let core = Core {
+            config: &mut self.config,
+            particles: self.particles.view_mut(),
+            constraints: &mut *self.constraints,
+            colliders: &mut *self.colliders,
+            contacts: &mut *self.contacts,
+            bodies: self.bodies.view_mut(),
+            joints: &mut *self.joints,
+            body_contacts: &mut *self.body_contacts,
+            group_damping: &mut self.group_damping,
+            frame: &mut self.frame,
+            passes: &mut self.passes,
+            last_stats: &mut self.last_stats,
+        };
+        let scratch = Scratch {
+            broadphase: self.broadphase.view_mut(),
+            body_grid: self.body_grid.view_mut(),
+            body_pairs: self.body_pairs.view_mut(),
+        };
+        (core, scratch)
+    }
+
     /// A 64-bit FNV-1a hash of every value that influences the future
     /// (the configuration, positions, velocities, masses, radii, pending
     /// forces and kinematic targets, constraints, colliders, damping groups,
@@ -666,7 +517,7 @@ impl<
     #[must_use]
     pub fn state_hash(&self) -> u64 {
         let mut h = Fnv1a::new();
-        self.write_state(&mut h);
+        crate::with_core!(&self, c => c.write_state::<RIGID, _>(&mut h));
         h.0
     }
 }

@@ -107,14 +107,14 @@ impl<
     > World<R, P, C, K, S, B, J, BK>
 {
     fn bidx(&self, h: BodyHandle) -> Result<usize> {
-        self.bodies.check(h.index, h.generation)
+        self.bodies.view().check(h.index, h.generation)
     }
 
     /// Adds a rigid body (validated: finite values, non-negative inverse
     /// mass and inertia, a unit orientation within 1e-3, a valid shape).
     pub fn add_body(&mut self, desc: BodyDesc<R>) -> Result<BodyHandle> {
         let d = desc.validated()?;
-        let (index, generation) = self.bodies.insert(&d)?;
+        let (index, generation) = self.bodies.view_mut().insert(&d)?;
         Ok(BodyHandle { index, generation })
     }
     /// Removes a body and every joint that uses it; returns how many joints
@@ -131,7 +131,7 @@ impl<
                 removed += 1;
             }
         }
-        self.bodies.kill(i as usize);
+        self.bodies.view_mut().kill(i as usize);
         Ok(removed)
     }
     /// Live bodies.
@@ -142,7 +142,7 @@ impl<
     /// Live bodies in slot order: handle, position, orientation, shape.
     pub fn bodies(&self) -> impl Iterator<Item = (BodyHandle, Vec3<R>, Quat<R>, Option<BodyShape<R>>)> + '_ {
         let b = &self.bodies;
-        (0..b.len())
+        (0..b.x.len())
             .filter(move |&i| b.flags[i] & ALIVE != 0)
             .map(move |i| (BodyHandle { index: i as u32, generation: b.generation[i] }, b.x[i], b.q[i], b.shape[i]))
     }
@@ -237,7 +237,7 @@ impl<
             return Err(Error::NonFinite);
         }
         let dv = j * self.bodies.inv_mass[i];
-        let dw = self.bodies.inv_inertia_mul(i, (point - self.bodies.x[i]).cross(j));
+        let dw = self.bodies.view().inv_inertia_mul(i, (point - self.bodies.x[i]).cross(j));
         let (v, w) = (self.bodies.v[i] + dv, self.bodies.omega[i] + dw);
         if !v.is_finite() || !w.is_finite() {
             return Err(Error::NonFinite);
@@ -319,7 +319,7 @@ impl<
         anchor: Vec3<R>,
         stiffness: Stiffness<R>,
     ) -> Result<JointHandle> {
-        let p = self.particles.check(particle.index, particle.generation)? as u32;
+        let p = self.particles.view().check(particle.index, particle.generation)? as u32;
         let b = self.bidx(body)? as u32;
         let j = ParticleAttach::new(p, b, anchor, stiffness, self.config.passes())?;
         let (index, generation) = self.joints.insert(Joint::Particle(j))?;
@@ -371,14 +371,14 @@ impl<
     /// The current angle of a hinge, rad.
     pub fn hinge_angle(&self, h: JointHandle) -> Result<R> {
         match self.joints.get(h.index, h.generation)? {
-            Joint::Hinge(j) => Ok(j.angle(&self.bodies)),
+            Joint::Hinge(j) => Ok(j.angle(&self.bodies.view())),
             _ => Err(Error::WrongKind),
         }
     }
     /// The current position of a slider, m.
     pub fn slider_position(&self, h: JointHandle) -> Result<R> {
         match self.joints.get(h.index, h.generation)? {
-            Joint::Prismatic(j) => Ok(j.position(&self.bodies)),
+            Joint::Prismatic(j) => Ok(j.position(&self.bodies.view())),
             _ => Err(Error::WrongKind),
         }
     }
@@ -394,7 +394,7 @@ impl<
             }
             _ => match j.base() {
                 Some(base) => {
-                    let (p1, p2) = base.poses(&self.bodies);
+                    let (p1, p2) = base.poses(&self.bodies.view());
                     (p1.p, p2.p)
                 }
                 None => (Vec3::ZERO, Vec3::ZERO),

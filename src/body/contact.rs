@@ -34,7 +34,7 @@ use crate::handle::Slots;
 use crate::math::Vec3;
 use crate::real::Real;
 use crate::stats::StepStats;
-use heapless::Vec;
+use heapless::{Vec, VecView};
 
 /// What a body contact's second side is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,28 +85,48 @@ pub(crate) struct BodyContact<R> {
     pub(crate) floor: R,
 }
 
-/// The body contacts of the current substep.
+/// The body contacts of the current substep (`BodyContacts<R>`: the view
+/// the solver works on; a world owns a [`BodyContactStore<R, K>`]).
 #[derive(Clone, Debug)]
-pub(crate) struct BodyContacts<R, const K: usize> {
-    /// The contacts with static colliders (`..statics`), then the body–body
-    /// and particle–body contacts ([`super::pair`]).
-    pub(crate) list: Vec<BodyContact<R>, K>,
+pub(crate) struct BodyContacts<R, V: ?Sized = VecView<BodyContact<R>>> {
     /// How many of `list` are static contacts.
     pub(crate) statics: usize,
+    pub(crate) _scalar: core::marker::PhantomData<R>,
+    /// The contacts with static colliders (`..statics`), then the body–body
+    /// and particle–body contacts ([`super::pair`]).
+    pub(crate) list: V,
 }
 
-impl<R: Real, const K: usize> BodyContacts<R, K> {
+/// [`BodyContacts`] with room for `K`.
+pub(crate) type BodyContactStore<R, const K: usize> = BodyContacts<R, Vec<BodyContact<R>, K>>;
+
+impl<R: Real, const K: usize> BodyContactStore<R, K> {
     pub(crate) const fn new() -> Self {
-        Self { list: Vec::new(), statics: 0 }
+        Self { statics: 0, _scalar: core::marker::PhantomData, list: Vec::new() }
+    }
+}
+
+impl<R: Real, const K: usize> core::ops::Deref for BodyContactStore<R, K> {
+    type Target = BodyContacts<R>;
+    #[inline]
+    fn deref(&self) -> &BodyContacts<R> {
+        self
+    }
+}
+
+impl<R: Real, const K: usize> core::ops::DerefMut for BodyContactStore<R, K> {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut BodyContacts<R> {
+        self
     }
 }
 
 /// Fills `contacts` for the bodies' motion `x_prev → x` of this substep.
-pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
-    bodies: &Bodies<R, B>,
-    colliders: &Slots<Collider<R>, S>,
+pub(crate) fn generate<R: Real>(
+    bodies: &Bodies<'_, R>,
+    colliders: &Slots<Collider<R>>,
     config: &WorldConfig<R>,
-    contacts: &mut BodyContacts<R, K>,
+    contacts: &mut BodyContacts<R>,
     h: R,
     stats: &mut StepStats,
 ) {
@@ -188,9 +208,9 @@ pub(crate) fn generate<R: Real, const B: usize, const S: usize, const K: usize>(
 /// tilt of the corners not yet visited, and with one iteration per substep
 /// that residual has the same sign every substep — the box walks (measured:
 /// 3 mm/s). Friction after all the pushes sees the settled pose.
-pub(crate) fn project<R: Real, const B: usize, const K: usize>(
-    contacts: &mut BodyContacts<R, K>,
-    bodies: &mut Bodies<R, B>,
+pub(crate) fn project<R: Real>(
+    contacts: &mut BodyContacts<R>,
+    bodies: &mut Bodies<'_, R>,
     particles: (&mut [Vec3<R>], &[R], &[Vec3<R>]),
     stats: &mut StepStats,
 ) {
@@ -201,9 +221,9 @@ pub(crate) fn project<R: Real, const B: usize, const K: usize>(
 }
 
 /// [`project`] for the static contacts.
-fn project_static<R: Real, const B: usize>(
+fn project_static<R: Real>(
     list: &mut [BodyContact<R>],
-    bodies: &mut Bodies<R, B>,
+    bodies: &mut Bodies<'_, R>,
     stats: &mut StepStats,
 ) {
     let mut solve = Solve::rigid();
@@ -304,7 +324,7 @@ fn manifold<R: Real>(list: &[BodyContact<R>], k: usize) -> Option<Manifold<R>> {
 /// `μ_s ≥ (2/7) tan θ` (the translation rule would stop it rolling). A body
 /// with infinite mass but finite inertia also takes the point rule. Returns `false` if the correction was degenerate
 /// (and skipped).
-fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R) -> bool {
+fn stick<R: Real>(bodies: &mut Bodies<'_, R>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R) -> bool {
     let i = m.body;
     let n = m.normal;
     let Some((x, q, x_prev, q_prev)) = bodies.pose(i) else { return false };
@@ -343,8 +363,8 @@ fn stick<R: Real, const B: usize>(bodies: &mut Bodies<R, B>, solve: &mut Solve<R
 /// a box (or a stack) resting on the ground can turn freely about the
 /// normal, and the second-order coupling of the corners' tilt corrections
 /// turns it slowly (measured: 0.4° in 10 s at the bottom of a 10-box stack).
-fn twist<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+fn twist<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     m: &Manifold<R>,
     mu_s: R,
@@ -367,7 +387,7 @@ fn twist<R: Real, const B: usize>(
 /// Contact `k`'s share `λ_k / Σλ` of its body's normal impulse, over the
 /// body's contacts with the same normal (`None` if it did not push, or the
 /// body has infinite mass).
-fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: &Bodies<R, B>) -> Option<R> {
+fn share_of<R: Real>(list: &[BodyContact<R>], k: usize, bodies: &Bodies<'_, R>) -> Option<R> {
     let c = list.get(k)?;
     if c.lambda_n <= R::ZERO || bodies.inv_mass_of(c.body as usize) == R::ZERO {
         return None;
@@ -407,9 +427,9 @@ fn share_of<R: Real, const B: usize>(list: &[BodyContact<R>], k: usize, bodies: 
 /// tangential velocity change is then bounded by `μ_d J_i w_t` (`w_t` the
 /// generalised inverse mass along the slip); friction is a separate impulse
 /// along `v_t`, so the coupling of `w` between `n` and `t` does not scale it.
-pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
-    contacts: &mut BodyContacts<R, K>,
-    bodies: &mut Bodies<R, B>,
+pub(crate) fn velocity_pass<R: Real>(
+    contacts: &mut BodyContacts<R>,
+    bodies: &mut Bodies<'_, R>,
     particles: (&mut [Vec3<R>], &[R]),
     h: R,
 ) {
@@ -420,7 +440,7 @@ pub(crate) fn velocity_pass<R: Real, const B: usize, const K: usize>(
 }
 
 /// [`velocity_pass`] for the static contacts.
-fn velocity_static<R: Real, const B: usize>(list: &mut [BodyContact<R>], bodies: &mut Bodies<R, B>, h: R) {
+fn velocity_static<R: Real>(list: &mut [BodyContact<R>], bodies: &mut Bodies<'_, R>, h: R) {
     // Normal velocities (restitution, or stop) first, at every contact that pushed.
     for c in list.iter() {
         if c.lambda_n <= R::ZERO {

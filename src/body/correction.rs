@@ -21,7 +21,7 @@ pub(crate) type Side = Option<usize>;
 /// Generalised inverse mass of a point correction along `n` at offset `r`:
 /// `w = 1/m + (r × n)ᵀ I⁻¹ (r × n)`.
 #[inline]
-pub(crate) fn positional_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, r: Vec3<R>, n: Vec3<R>) -> R {
+pub(crate) fn positional_weight<R: Real>(b: &Bodies<'_, R>, side: Side, r: Vec3<R>, n: Vec3<R>) -> R {
     match side {
         None => R::ZERO,
         Some(i) => b.inv_mass_of(i) + b.inv_inertia_quadratic(i, r.cross(n)),
@@ -30,7 +30,7 @@ pub(crate) fn positional_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side:
 
 /// Generalised inverse mass of a rotation about `n`: `w = nᵀ I⁻¹ n`.
 #[inline]
-pub(crate) fn angular_weight<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, n: Vec3<R>) -> R {
+pub(crate) fn angular_weight<R: Real>(b: &Bodies<'_, R>, side: Side, n: Vec3<R>) -> R {
     match side {
         None => R::ZERO,
         Some(i) => b.inv_inertia_quadratic(i, n),
@@ -67,7 +67,7 @@ fn rotate_by<R: Real>(q: Quat<R>, a: Vec3<R>) -> Quat<R> {
 /// rounded displacement could not carry to body `i`'s `carry_v` (see
 /// `Bodies::update_velocities`); nothing in f32 (the call folds away).
 #[inline]
-fn carry<R: Real, const B: usize>(b: &mut Bodies<R, B>, i: usize, dv: Vec3<R>) {
+fn carry<R: Real>(b: &mut Bodies<'_, R>, i: usize, dv: Vec3<R>) {
     if super::sub_lattice::<R>() {
         if let Some(v) = b.carry_v.get_mut(i) {
             *v += dv;
@@ -81,8 +81,8 @@ fn carry<R: Real, const B: usize>(b: &mut Bodies<R, B>, i: usize, dv: Vec3<R>) {
 /// ([`Solve::multiplier_parts`]): the quotient itself may be below the
 /// fixed-point resolution when `den` is large, the responses are not.
 #[inline]
-pub(crate) fn apply_scaled_impulse<R: Real, const B: usize>(
-    b: &mut Bodies<R, B>,
+pub(crate) fn apply_scaled_impulse<R: Real>(
+    b: &mut Bodies<'_, R>,
     s1: Side,
     s2: Side,
     r1: Vec3<R>,
@@ -94,7 +94,7 @@ pub(crate) fn apply_scaled_impulse<R: Real, const B: usize>(
     // In fixed point the velocity `Δx/h` is also formed from `num/h`, at
     // velocity resolution, so a displacement of 0.01 lsb still counts: its
     // difference from the rounded `Δx/h` goes to the body's `carry_v`.
-    let num_v = if super::sub_lattice::<R>() { num * b.inv_h } else { R::ZERO };
+    let num_v = if super::sub_lattice::<R>() { num * *b.inv_h } else { R::ZERO };
     if let Some(i) = s1 {
         let ai = b.inv_inertia_mul(i, r1.cross(u)) / den;
         let wi = u * (b.inv_mass_of(i) / den);
@@ -103,7 +103,7 @@ pub(crate) fn apply_scaled_impulse<R: Real, const B: usize>(
             *x += dx;
             *q = rotate_by(*q, a);
         }
-        let inv_h = b.inv_h;
+        let inv_h = *b.inv_h;
         carry(b, i, wi * num_v - dx * inv_h);
     }
     if let Some(j) = s2 {
@@ -114,7 +114,7 @@ pub(crate) fn apply_scaled_impulse<R: Real, const B: usize>(
             *x -= dx;
             *q = rotate_by(*q, -a);
         }
-        let inv_h = b.inv_h;
+        let inv_h = *b.inv_h;
         carry(b, j, -(wj * num_v - dx * inv_h));
     }
 }
@@ -127,8 +127,8 @@ pub(crate) fn apply_scaled_impulse<R: Real, const B: usize>(
 ///
 /// `Δλ = −k'c / (w₁ + w₂)` (PBD) or `(−c − α̃λ)/(w₁ + w₂ + α̃)` (XPBD);
 /// impulse `p = Δλ n`, applied `+p` to body 1 and `−p` to body 2.
-pub(crate) fn positional<R: Real, const B: usize>(
-    b: &mut Bodies<R, B>,
+pub(crate) fn positional<R: Real>(
+    b: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     s1: Side,
@@ -148,7 +148,7 @@ pub(crate) fn positional<R: Real, const B: usize>(
 /// `a/m + (I⁻¹(r × a)) × r`, one column of the point's mobility matrix
 /// `K = (1/m) 1 + [r]ₓᵀ I⁻¹ [r]ₓ` (zero for the static world).
 #[inline]
-fn anchor_response<R: Real, const B: usize>(b: &Bodies<R, B>, side: Side, r: Vec3<R>, a: Vec3<R>) -> Vec3<R> {
+fn anchor_response<R: Real>(b: &Bodies<'_, R>, side: Side, r: Vec3<R>, a: Vec3<R>) -> Vec3<R> {
     match side {
         None => Vec3::ZERO,
         Some(i) => a * b.inv_mass_of(i) + b.inv_inertia_mul(i, r.cross(a)).cross(r),
@@ -216,8 +216,8 @@ fn solve_spd<R: Real>(k: [Vec3<R>; 3], v: Vec3<R>) -> Option<Vec3<R>> {
 /// solvers do for a ball joint). The multiplier keeps the scalar form
 /// `Δλ = −k'c / w` with `w = d̂ᵀ K u` (`u` the unit impulse direction), so
 /// stiffness and compliance mean what they did.
-pub(crate) fn point<R: Real, const B: usize>(
-    b: &mut Bodies<R, B>,
+pub(crate) fn point<R: Real>(
+    b: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     s1: Side,
@@ -230,7 +230,7 @@ pub(crate) fn point<R: Real, const B: usize>(
     let c = d.length();
     let n = d * c.recip();
     let response =
-        |b: &Bodies<R, B>, a: Vec3<R>| a * w_extra + anchor_response(b, s1, r1, a) + anchor_response(b, s2, r2, a);
+        |b: &Bodies<'_, R>, a: Vec3<R>| a * w_extra + anchor_response(b, s1, r1, a) + anchor_response(b, s2, r2, a);
     let k = [response(b, Vec3::X), response(b, Vec3::Y), response(b, Vec3::Z)];
     let dir = solve_spd(k, n).and_then(|y| {
         let len = y.length();
@@ -249,8 +249,8 @@ pub(crate) fn point<R: Real, const B: usize>(
 /// unit axis `n` (body 1 turns about `−n`, body 2 about `+n`, weighted):
 /// `w = nᵀI₁⁻¹n + nᵀI₂⁻¹n`, `p = Δλ n`, `q₁ += ½[I₁⁻¹p, 0]q₁`,
 /// `q₂ −= ½[I₂⁻¹p, 0]q₂`.
-pub(crate) fn angular<R: Real, const B: usize>(
-    b: &mut Bodies<R, B>,
+pub(crate) fn angular<R: Real>(
+    b: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     s1: Side,
@@ -278,8 +278,8 @@ pub(crate) fn angular<R: Real, const B: usize>(
 
 /// Applies the velocity impulse `p` at offsets `r₁` (`+p`) and `r₂` (`−p`):
 /// `v₁ += p/m₁`, `ω₁ += I₁⁻¹(r₁ × p)`, and the opposite on body 2.
-pub(crate) fn velocity_impulse<R: Real, const B: usize>(
-    b: &mut Bodies<R, B>,
+pub(crate) fn velocity_impulse<R: Real>(
+    b: &mut Bodies<'_, R>,
     s1: Side,
     s2: Side,
     r1: Vec3<R>,
@@ -305,7 +305,7 @@ pub(crate) fn velocity_impulse<R: Real, const B: usize>(
 }
 
 /// Applies the angular velocity impulse `l`: `ω₁ += I₁⁻¹ l`, `ω₂ −= I₂⁻¹ l`.
-pub(crate) fn angular_velocity_impulse<R: Real, const B: usize>(b: &mut Bodies<R, B>, s1: Side, s2: Side, l: Vec3<R>) {
+pub(crate) fn angular_velocity_impulse<R: Real>(b: &mut Bodies<'_, R>, s1: Side, s2: Side, l: Vec3<R>) {
     if let Some(i) = s1 {
         let dw = b.inv_inertia_mul(i, l);
         if let Some(omega) = b.omega.get_mut(i) {

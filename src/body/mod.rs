@@ -22,7 +22,7 @@ use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
 use crate::stats::StepStats;
-use heapless::Vec;
+use crate::store::{Access, Unique};
 
 /// Flag: the slot holds a live body.
 pub(crate) const ALIVE: u8 = 1;
@@ -212,36 +212,39 @@ impl<R: Real> BodyDesc<R> {
     }
 }
 
-/// Structure-of-arrays body storage; slots `0..len()` (live or dead).
-#[derive(Clone, Debug)]
-pub(crate) struct Bodies<R, const B: usize> {
-    pub(crate) x: Vec<Vec3<R>, B>,
-    pub(crate) q: Vec<Quat<R>, B>,
-    pub(crate) v: Vec<Vec3<R>, B>,
-    pub(crate) omega: Vec<Vec3<R>, B>,
-    /// Position and orientation at the start of the substep.
-    pub(crate) x_prev: Vec<Vec3<R>, B>,
-    pub(crate) q_prev: Vec<Quat<R>, B>,
-    pub(crate) inv_mass: Vec<R, B>,
-    /// Inverse principal moments (body frame).
-    pub(crate) inv_inertia: Vec<Vec3<R>, B>,
-    pub(crate) force: Vec<Vec3<R>, B>,
-    pub(crate) torque: Vec<Vec3<R>, B>,
-    pub(crate) shape: Vec<Option<BodyShape<R>>, B>,
-    pub(crate) material: Vec<Material<R>, B>,
-    /// Kinematic target pose for the coming step (valid with `HAS_TARGET`).
-    pub(crate) target_x: Vec<Vec3<R>, B>,
-    pub(crate) target_q: Vec<Quat<R>, B>,
-    pub(crate) generation: Vec<u32, B>,
-    pub(crate) flags: Vec<u8, B>,
-    pub(crate) live: u32,
-    /// Fixed point only, within one substep: the linear velocity of the
-    /// position corrections that the position lattice could not take (each
-    /// correction's `Δx/h` formed at velocity resolution, minus the `Δx/h` of
-    /// its rounded displacement). See [`Bodies::update_velocities`].
-    pub(crate) carry_v: [Vec3<R>; B],
-    /// `1/h` of the current substep (set by [`Bodies::integrate`]).
-    pub(crate) inv_h: R,
+crate::store::soa! {
+    /// Structure-of-arrays body storage; slots `0..len()` (live or dead).
+    struct Bodies / BodyStore<R> {
+        x: Vec3<R>,
+        q: Quat<R>,
+        v: Vec3<R>,
+        omega: Vec3<R>,
+        /// Position and orientation at the start of the substep.
+        x_prev: Vec3<R>,
+        q_prev: Quat<R>,
+        inv_mass: R,
+        /// Inverse principal moments (body frame).
+        inv_inertia: Vec3<R>,
+        force: Vec3<R>,
+        torque: Vec3<R>,
+        shape: Option<BodyShape<R>>,
+        material: Material<R>,
+        /// Kinematic target pose for the coming step (valid with `HAS_TARGET`).
+        target_x: Vec3<R>,
+        target_q: Quat<R>,
+        generation: u32,
+        flags: u8,
+    }
+    extra {
+        live: u32 => u32 = 0,
+        /// Fixed point only, within one substep: the linear velocity of the
+        /// position corrections that the position lattice could not take (each
+        /// correction's `Δx/h` formed at velocity resolution, minus the `Δx/h` of
+        /// its rounded displacement). See [`Bodies::update_velocities`].
+        carry_v: [Vec3<R>; N] => [Vec3<R>] = [Vec3::ZERO; N],
+        /// `1/h` of the current substep (set by [`Bodies::integrate`]).
+        inv_h: R => R = R::ZERO,
+    }
 }
 
 /// Whether `R` is fixed point: its bodies keep the velocity of the
@@ -251,30 +254,7 @@ pub(crate) const fn sub_lattice<R: Real>() -> bool {
     !matches!(R::KIND, crate::real::ScalarKind::F32)
 }
 
-impl<R: Real, const B: usize> Bodies<R, B> {
-    pub(crate) const fn new() -> Self {
-        Self {
-            x: Vec::new(),
-            q: Vec::new(),
-            v: Vec::new(),
-            omega: Vec::new(),
-            x_prev: Vec::new(),
-            q_prev: Vec::new(),
-            inv_mass: Vec::new(),
-            inv_inertia: Vec::new(),
-            force: Vec::new(),
-            torque: Vec::new(),
-            shape: Vec::new(),
-            material: Vec::new(),
-            target_x: Vec::new(),
-            target_q: Vec::new(),
-            generation: Vec::new(),
-            flags: Vec::new(),
-            live: 0,
-            carry_v: [Vec3::ZERO; B],
-            inv_h: R::ZERO,
-        }
-    }
+impl<R: Real, A: Access> Bodies<'_, R, A> {
     #[inline]
     pub(crate) fn len(&self) -> usize {
         self.x.len()
@@ -282,51 +262,6 @@ impl<R: Real, const B: usize> Bodies<R, B> {
     /// Whether slot `i` exists and holds a live body.
     pub(crate) fn is_alive(&self, i: usize) -> bool {
         self.flags.get(i).is_some_and(|f| f & ALIVE != 0)
-    }
-    /// Inserts a validated description into the lowest free slot.
-    pub(crate) fn insert(&mut self, d: &BodyDesc<R>) -> Result<(u32, u32)> {
-        let free = self.flags.iter().position(|f| f & ALIVE == 0);
-        let i = match free {
-            Some(i) => i,
-            None if self.len() < B => self.len(),
-            None => return Err(Error::CapacityFull),
-        };
-        if i == self.len() {
-            self.x.push(d.position).map_err(|_| Error::CapacityFull)?;
-            self.q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
-            self.v.push(d.velocity).map_err(|_| Error::CapacityFull)?;
-            self.omega.push(d.angular_velocity).map_err(|_| Error::CapacityFull)?;
-            self.x_prev.push(d.position).map_err(|_| Error::CapacityFull)?;
-            self.q_prev.push(d.orientation).map_err(|_| Error::CapacityFull)?;
-            self.inv_mass.push(d.inv_mass).map_err(|_| Error::CapacityFull)?;
-            self.inv_inertia.push(d.inv_inertia).map_err(|_| Error::CapacityFull)?;
-            self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
-            self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
-            self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
-            self.material.push(d.material).map_err(|_| Error::CapacityFull)?;
-            self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
-            self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
-            self.generation.push(0).map_err(|_| Error::CapacityFull)?;
-            self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
-        } else {
-            self.x[i] = d.position;
-            self.q[i] = d.orientation;
-            self.v[i] = d.velocity;
-            self.omega[i] = d.angular_velocity;
-            self.x_prev[i] = d.position;
-            self.q_prev[i] = d.orientation;
-            self.inv_mass[i] = d.inv_mass;
-            self.inv_inertia[i] = d.inv_inertia;
-            self.force[i] = Vec3::ZERO;
-            self.torque[i] = Vec3::ZERO;
-            self.shape[i] = d.shape;
-            self.material[i] = d.material;
-            self.target_x[i] = d.position;
-            self.target_q[i] = d.orientation;
-            self.flags[i] = ALIVE;
-        }
-        self.live += 1;
-        Ok((i as u32, self.generation[i]))
     }
     /// Checks a handle's (index, generation).
     pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
@@ -338,43 +273,6 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             return Err(Error::StaleHandle);
         }
         Ok(i)
-    }
-
-    /// Kills slot `i`: zeroes its state so dead slots hash canonically.
-    pub(crate) fn kill(&mut self, i: usize) {
-        self.x[i] = Vec3::ZERO;
-        self.q[i] = Quat::IDENTITY;
-        self.v[i] = Vec3::ZERO;
-        self.omega[i] = Vec3::ZERO;
-        self.x_prev[i] = Vec3::ZERO;
-        self.q_prev[i] = Quat::IDENTITY;
-        self.inv_mass[i] = R::ZERO;
-        self.inv_inertia[i] = Vec3::ZERO;
-        self.force[i] = Vec3::ZERO;
-        self.torque[i] = Vec3::ZERO;
-        self.shape[i] = None;
-        self.material[i] = Material::default();
-        self.target_x[i] = Vec3::ZERO;
-        self.target_q[i] = Quat::IDENTITY;
-        self.flags[i] = 0;
-        self.generation[i] = self.generation[i].wrapping_add(1);
-        self.live -= 1;
-    }
-    /// Pending forces, torques and kinematic targets apply to one step only.
-    pub(crate) fn clear_inputs(&mut self) {
-        // Zipped / `get` access here and in the stages below: every array
-        // has `len()` entries, but the optimiser cannot see that across
-        // calls, and an index would leave a panic path (panic-never/README.md).
-        self.force.fill(Vec3::ZERO);
-        self.torque.fill(Vec3::ZERO);
-        let targets = self.target_x.iter_mut().zip(self.target_q.iter_mut());
-        for (f, (tx, tq)) in self.flags.iter_mut().zip(targets) {
-            if *f & HAS_TARGET != 0 {
-                *f &= !HAS_TARGET;
-                *tx = Vec3::ZERO;
-                *tq = Quat::IDENTITY;
-            }
-        }
     }
 
     /// World-frame `I⁻¹ a` for body `i`: `R (I_b⁻¹ ⊙ (Rᵀ a))`.
@@ -413,6 +311,152 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         self.inv_mass.get(i).copied().unwrap_or(R::ZERO)
     }
 
+    /// Writes the state of every slot, in slot order.
+    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
+        s.put_u32(self.len() as u32);
+        for i in 0..self.len() {
+            let (Some(&generation), Some(&flags), Some(&x), Some(&q), Some(&v), Some(&omega), Some(&inv_mass)) = (
+                self.generation.get(i),
+                self.flags.get(i),
+                self.x.get(i),
+                self.q.get(i),
+                self.v.get(i),
+                self.omega.get(i),
+                self.inv_mass.get(i),
+            ) else {
+                continue;
+            };
+            let (Some(&inv_inertia), Some(&force), Some(&torque), Some(&shape), Some(&target_x), Some(&target_q)) = (
+                self.inv_inertia.get(i),
+                self.force.get(i),
+                self.torque.get(i),
+                self.shape.get(i),
+                self.target_x.get(i),
+                self.target_q.get(i),
+            ) else {
+                continue;
+            };
+            s.put_u32(generation);
+            s.put_u8(flags);
+            s.put_vec3(x);
+            s.put_quat(q);
+            s.put_vec3(v);
+            s.put_vec3(omega);
+            s.put_real(inv_mass);
+            s.put_vec3(inv_inertia);
+            s.put_vec3(force);
+            s.put_vec3(torque);
+            // Fixed-size record: the shape is a tag and three reals (unused
+            // ones zero), so a body's liveness can be read at a known offset.
+            let (tag, a, b, c) = match shape {
+                None => (0, R::ZERO, R::ZERO, R::ZERO),
+                Some(BodyShape::Sphere { radius }) => (1, radius, R::ZERO, R::ZERO),
+                Some(BodyShape::Cuboid { half_extents: e }) => (2, e.x, e.y, e.z),
+                Some(BodyShape::Capsule { radius, half_height }) => (3, radius, half_height, R::ZERO),
+            };
+            s.put_u8(tag);
+            s.put_real(a);
+            s.put_real(b);
+            s.put_real(c);
+            s.put_vec3(target_x);
+            s.put_quat(target_q);
+            // Material: a presence mask (bit 0 μ_s, 1 μ_d, 2 e) and three
+            // reals (zero when absent).
+            let m = self.material.get(i).copied().unwrap_or_default();
+            let vals = [m.static_friction, m.dynamic_friction, m.restitution];
+            let mask = vals.iter().enumerate().fold(0u8, |acc, (k, v)| acc | (u8::from(v.is_some()) << k));
+            s.put_u8(mask);
+            for v in vals {
+                s.put_real(v.unwrap_or(R::ZERO));
+            }
+        }
+    }
+}
+
+impl<R: Real> Bodies<'_, R, Unique> {
+    /// Inserts a validated description into the lowest free slot.
+    pub(crate) fn insert(&mut self, d: &BodyDesc<R>) -> Result<(u32, u32)> {
+        let free = self.flags.iter().position(|f| f & ALIVE == 0);
+        let i = match free {
+            Some(i) => i,
+            None if self.len() < self.x.capacity() => self.len(),
+            None => return Err(Error::CapacityFull),
+        };
+        if i == self.len() {
+            self.x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.v.push(d.velocity).map_err(|_| Error::CapacityFull)?;
+            self.omega.push(d.angular_velocity).map_err(|_| Error::CapacityFull)?;
+            self.x_prev.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.q_prev.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.inv_mass.push(d.inv_mass).map_err(|_| Error::CapacityFull)?;
+            self.inv_inertia.push(d.inv_inertia).map_err(|_| Error::CapacityFull)?;
+            self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
+            self.material.push(d.material).map_err(|_| Error::CapacityFull)?;
+            self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.generation.push(0).map_err(|_| Error::CapacityFull)?;
+            self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
+        } else {
+            self.x[i] = d.position;
+            self.q[i] = d.orientation;
+            self.v[i] = d.velocity;
+            self.omega[i] = d.angular_velocity;
+            self.x_prev[i] = d.position;
+            self.q_prev[i] = d.orientation;
+            self.inv_mass[i] = d.inv_mass;
+            self.inv_inertia[i] = d.inv_inertia;
+            self.force[i] = Vec3::ZERO;
+            self.torque[i] = Vec3::ZERO;
+            self.shape[i] = d.shape;
+            self.material[i] = d.material;
+            self.target_x[i] = d.position;
+            self.target_q[i] = d.orientation;
+            self.flags[i] = ALIVE;
+        }
+        *self.live += 1;
+        Ok((i as u32, self.generation[i]))
+    }
+
+    /// Kills slot `i`: zeroes its state so dead slots hash canonically.
+    pub(crate) fn kill(&mut self, i: usize) {
+        self.x[i] = Vec3::ZERO;
+        self.q[i] = Quat::IDENTITY;
+        self.v[i] = Vec3::ZERO;
+        self.omega[i] = Vec3::ZERO;
+        self.x_prev[i] = Vec3::ZERO;
+        self.q_prev[i] = Quat::IDENTITY;
+        self.inv_mass[i] = R::ZERO;
+        self.inv_inertia[i] = Vec3::ZERO;
+        self.force[i] = Vec3::ZERO;
+        self.torque[i] = Vec3::ZERO;
+        self.shape[i] = None;
+        self.material[i] = Material::default();
+        self.target_x[i] = Vec3::ZERO;
+        self.target_q[i] = Quat::IDENTITY;
+        self.flags[i] = 0;
+        self.generation[i] = self.generation[i].wrapping_add(1);
+        *self.live -= 1;
+    }
+    /// Pending forces, torques and kinematic targets apply to one step only.
+    pub(crate) fn clear_inputs(&mut self) {
+        // Zipped / `get` access here and in the stages below: every array
+        // has `len()` entries, but the optimiser cannot see that across
+        // calls, and an index would leave a panic path (panic-never/README.md).
+        self.force.fill(Vec3::ZERO);
+        self.torque.fill(Vec3::ZERO);
+        let targets = self.target_x.iter_mut().zip(self.target_q.iter_mut());
+        for (f, (tx, tq)) in self.flags.iter_mut().zip(targets) {
+            if *f & HAS_TARGET != 0 {
+                *f &= !HAS_TARGET;
+                *tx = Vec3::ZERO;
+                *tq = Quat::IDENTITY;
+            }
+        }
+    }
+
     /// Symplectic Euler over one substep `h` (PHYSICS.md §2):
     /// `v += h (g + f/m)`, `x += h v`,
     /// `ω += h I⁻¹(τ − ω × (I ω))` with the world inertia `I = R I_b Rᵀ`
@@ -443,8 +487,8 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let half_h = h * R::HALF;
         if sub_lattice::<R>() {
-            self.inv_h = h.recip();
-            self.carry_v = [Vec3::ZERO; B];
+            *self.inv_h = h.recip();
+            self.carry_v.fill(Vec3::ZERO);
         }
         for i in 0..self.len() {
             let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
@@ -570,7 +614,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
         stats: &mut StepStats,
     ) {
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
-        let pose = self.x.iter_mut().zip(&self.x_prev).zip(self.q.iter_mut().zip(&self.q_prev));
+        let pose = self.x.iter_mut().zip(self.x_prev.iter()).zip(self.q.iter_mut().zip(self.q_prev.iter()));
         let vel = self.v.iter_mut().zip(self.omega.iter_mut());
         let slots = self.flags.iter().zip(pose).zip(vel).zip(self.carry_v.iter());
         for (((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)), &carry_v) in slots {
@@ -646,87 +690,30 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             }
         }
     }
-
-    /// Writes the state of every slot, in slot order.
-    pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
-        s.put_u32(self.len() as u32);
-        for i in 0..self.len() {
-            let (Some(&generation), Some(&flags), Some(&x), Some(&q), Some(&v), Some(&omega), Some(&inv_mass)) = (
-                self.generation.get(i),
-                self.flags.get(i),
-                self.x.get(i),
-                self.q.get(i),
-                self.v.get(i),
-                self.omega.get(i),
-                self.inv_mass.get(i),
-            ) else {
-                continue;
-            };
-            let (Some(&inv_inertia), Some(&force), Some(&torque), Some(&shape), Some(&target_x), Some(&target_q)) = (
-                self.inv_inertia.get(i),
-                self.force.get(i),
-                self.torque.get(i),
-                self.shape.get(i),
-                self.target_x.get(i),
-                self.target_q.get(i),
-            ) else {
-                continue;
-            };
-            s.put_u32(generation);
-            s.put_u8(flags);
-            s.put_vec3(x);
-            s.put_quat(q);
-            s.put_vec3(v);
-            s.put_vec3(omega);
-            s.put_real(inv_mass);
-            s.put_vec3(inv_inertia);
-            s.put_vec3(force);
-            s.put_vec3(torque);
-            // Fixed-size record: the shape is a tag and three reals (unused
-            // ones zero), so a body's liveness can be read at a known offset.
-            let (tag, a, b, c) = match shape {
-                None => (0, R::ZERO, R::ZERO, R::ZERO),
-                Some(BodyShape::Sphere { radius }) => (1, radius, R::ZERO, R::ZERO),
-                Some(BodyShape::Cuboid { half_extents: e }) => (2, e.x, e.y, e.z),
-                Some(BodyShape::Capsule { radius, half_height }) => (3, radius, half_height, R::ZERO),
-            };
-            s.put_u8(tag);
-            s.put_real(a);
-            s.put_real(b);
-            s.put_real(c);
-            s.put_vec3(target_x);
-            s.put_quat(target_q);
-            // Material: a presence mask (bit 0 μ_s, 1 μ_d, 2 e) and three
-            // reals (zero when absent).
-            let m = self.material.get(i).copied().unwrap_or_default();
-            let vals = [m.static_friction, m.dynamic_friction, m.restitution];
-            let mask = vals.iter().enumerate().fold(0u8, |acc, (k, v)| acc | (u8::from(v.is_some()) << k));
-            s.put_u8(mask);
-            for v in vals {
-                s.put_real(v.unwrap_or(R::ZERO));
-            }
-        }
-    }
 }
 
-impl<R: Real, const B: usize> Bodies<R, B> {
+impl<R: Real> Bodies<'_, R, Unique> {
     /// Bytes [`Bodies::write_state`] writes per slot (keep in sync with it).
     pub(crate) const SLOT_BYTES: usize = 4 + 1 + 1 + 33 * R::BYTES + 1 + 3 * R::BYTES;
     const FLAGS_OFFSET: usize = 4;
-    /// Bytes of the whole section at full capacity.
-    pub(crate) const MAX_STATE_BYTES: usize = 4 + B * Self::SLOT_BYTES;
+    /// Bytes of the whole section at capacity `cap`.
+    pub(crate) const fn max_state_bytes(cap: usize) -> usize {
+        4 + cap * Self::SLOT_BYTES
+    }
 
     /// Reads what [`Bodies::write_state`] wrote, validating every slot the
     /// way [`crate::World::add_body`] validates a description (a live
     /// body's orientation and target must be unit quaternions within 1e-5,
     /// kept bit for bit); a dead slot must be as [`Bodies::kill`] leaves it.
-    /// With `out`, the slots replace its contents. Returns the slot count.
+    /// At most `cap` slots. With `out`, the slots replace its contents.
+    /// Returns the slot count.
     pub(crate) fn read_state(
         r: &mut StateReader<'_>,
+        cap: usize,
         mut out: Option<&mut Self>,
     ) -> core::result::Result<u32, RestoreError> {
         let n = r.get_u32()?;
-        if n as usize > B {
+        if n as usize > cap {
             return Err(RestoreError::CapacityExceeded);
         }
         if let Some(b) = out.as_deref_mut() {
@@ -746,7 +733,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
             b.target_q.clear();
             b.generation.clear();
             b.flags.clear();
-            b.live = 0;
+            *b.live = 0;
         }
         // 1e-5, or 16 LSB for fixed point (whose normalisation is coarser).
         let tol = R::from_ratio(1, 100_000).max(R::EPSILON * R::from_int(16));
@@ -836,7 +823,7 @@ impl<R: Real, const B: usize> Bodies<R, B> {
                 if full {
                     return Err(RestoreError::CapacityExceeded);
                 }
-                bs.live += u32::from(flags & ALIVE != 0);
+                *bs.live += u32::from(flags & ALIVE != 0);
             }
         }
         Ok(n)

@@ -69,32 +69,26 @@ use crate::math::{Quat, Vec3};
 use crate::particle::{Particles, ALIVE};
 use crate::real::Real;
 use crate::stats::StepStats;
-use heapless::Vec;
 
 /// Speculative slop of a pair's margin, as a fraction of the smaller
 /// bounding radius (added to the motion bound).
 pub(crate) const SLOP_FRACTION: (i32, i32) = (1, 8);
 
-/// Scratch of the body broadphase (not state: rebuilt every substep).
-#[derive(Clone, Debug)]
-pub(crate) struct PairScratch<R, const B: usize> {
-    grid: Broadphase<B>,
-    /// Bounding radius plus motion bound of each slot (0: takes no part).
-    reach: Vec<R, B>,
-    /// Motion bound of each slot over the substep.
-    motion: Vec<R, B>,
-    /// 1 for a body that moves under contacts, 0 otherwise.
-    dynamic: Vec<R, B>,
-}
-
-impl<R: Real, const B: usize> PairScratch<R, B> {
-    pub(crate) const fn new() -> Self {
-        Self { grid: Broadphase::new(), reach: Vec::new(), motion: Vec::new(), dynamic: Vec::new() }
+crate::store::soa! {
+    /// Scratch of the body broadphase (not state: rebuilt every substep).
+    struct PairScratch / PairScratchStore<R> {
+        /// Bounding radius plus motion bound of each slot (0: takes no part).
+        reach: R,
+        /// Motion bound of each slot over the substep.
+        motion: R,
+        /// 1 for a body that moves under contacts, 0 otherwise.
+        dynamic: R,
     }
+    extra {}
 }
 
 /// Whether body slot `i` moves under contacts (finite mass or inertia).
-fn is_dynamic<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> bool {
+fn is_dynamic<R: Real>(bodies: &Bodies<'_, R>, i: usize) -> bool {
     bodies.is_alive(i)
         && (bodies.inv_mass_of(i) != R::ZERO || bodies.inv_inertia.get(i).is_some_and(|v| *v != Vec3::ZERO))
 }
@@ -102,7 +96,7 @@ fn is_dynamic<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> bool 
 /// The side a correction acts on: the slot if it is dynamic, else the
 /// static world (so static and kinematic bodies are never rotated by a
 /// no-op renormalisation).
-fn side_of<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> Side {
+fn side_of<R: Real>(bodies: &Bodies<'_, R>, i: usize) -> Side {
     if is_dynamic(bodies, i) {
         Some(i)
     } else {
@@ -111,7 +105,7 @@ fn side_of<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> Side {
 }
 
 /// Whether a joint connects bodies `i` and `j`.
-fn jointed<R: Real, const J: usize>(joints: &Slots<Joint<R>, J>, i: u32, j: u32) -> bool {
+fn jointed<R: Real>(joints: &Slots<Joint<R>>, i: u32, j: u32) -> bool {
     joints.iter().any(|(_, _, jt)| {
         let (a, b) = jt.bodies();
         jt.particle().is_none() && ((a == i && b == j) || (a == j && b == i))
@@ -119,7 +113,7 @@ fn jointed<R: Real, const J: usize>(joints: &Slots<Joint<R>, J>, i: u32, j: u32)
 }
 
 /// Whether particle `k` is attached to body `i` by a joint.
-fn attached<R: Real, const J: usize>(joints: &Slots<Joint<R>, J>, k: u32, i: u32) -> bool {
+fn attached<R: Real>(joints: &Slots<Joint<R>>, k: u32, i: u32) -> bool {
     joints.iter().any(|(_, _, jt)| jt.particle() == Some(k) && jt.bodies().0 == i)
 }
 
@@ -132,13 +126,14 @@ fn floor_of<R: Real>(s0: R, push_h: R) -> R {
 /// Appends the body–body and particle–body contacts of this substep to
 /// `contacts` (after the static ones).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, const K: usize>(
-    bodies: &Bodies<R, B>,
-    particles: &Particles<R, P>,
-    joints: &Slots<Joint<R>, J>,
+pub(crate) fn generate<R: Real>(
+    bodies: &Bodies<'_, R>,
+    particles: &Particles<'_, R>,
+    joints: &Slots<Joint<R>>,
     config: &WorldConfig<R>,
-    contacts: &mut BodyContacts<R, K>,
-    scratch: &mut PairScratch<R, B>,
+    contacts: &mut BodyContacts<R>,
+    grid: &mut Broadphase<'_>,
+    scratch: &mut PairScratch<'_, R>,
     h: R,
     stats: &mut StepStats,
 ) {
@@ -173,7 +168,7 @@ pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, 
     let mut dropped = 0u32;
     let before = contacts.list.len();
     {
-        let PairScratch { grid, reach, motion, dynamic } = scratch;
+        let PairScratch { reach, motion, dynamic } = scratch;
         let (reach, motion) = (&reach[..], &motion[..]);
         grid.pairs(&bodies.x_prev[..], reach, &dynamic[..], &bodies.flags[..], |i, j| {
             if jointed(joints, i as u32, j as u32) {
@@ -205,7 +200,7 @@ pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, 
         });
     }
     // Particle–body pairs.
-    let pr = particles.x.iter().zip(&particles.p).zip(particles.radius.iter().zip(&particles.flags));
+    let pr = particles.x.iter().zip(particles.p.iter()).zip(particles.radius.iter().zip(particles.flags.iter()));
     for i in 0..n {
         let Some(&Some(shape)) = bodies.shape.get(i) else { continue };
         let Some((_, _, xb, qb)) = bodies.pose(i) else { continue };
@@ -274,9 +269,9 @@ pub(crate) fn generate<R: Real, const P: usize, const B: usize, const J: usize, 
 /// Pushes a body–body manifold between body `i` (shape A) and `other`
 /// (shape B), with the normal turned to point toward body `i`.
 #[allow(clippy::too_many_arguments)]
-fn push_manifold<R: Real, const B: usize, const K: usize>(
-    bodies: &Bodies<R, B>,
-    contacts: &mut BodyContacts<R, K>,
+fn push_manifold<R: Real>(
+    bodies: &Bodies<'_, R>,
+    contacts: &mut BodyContacts<R>,
     m: &Manifold<R>,
     i: usize,
     other: Other,
@@ -318,8 +313,8 @@ fn push_manifold<R: Real, const B: usize, const K: usize>(
 
 /// The current world positions of a contact's two points (`p`: the
 /// particles' predicted positions).
-fn contact_points<R: Real, const B: usize>(
-    bodies: &Bodies<R, B>,
+fn contact_points<R: Real>(
+    bodies: &Bodies<'_, R>,
     p: &[Vec3<R>],
     c: &BodyContact<R>,
 ) -> (Vec3<R>, Vec3<R>) {
@@ -330,8 +325,8 @@ fn contact_points<R: Real, const B: usize>(
 /// values of [`contact_points`] and [`offsets`] from one rotation per
 /// point (`p = x + r` with the same `r = q·local`, so the same bits as
 /// calling both).
-fn points_and_offsets<R: Real, const B: usize>(
-    bodies: &Bodies<R, B>,
+fn points_and_offsets<R: Real>(
+    bodies: &Bodies<'_, R>,
     p: &[Vec3<R>],
     c: &BodyContact<R>,
 ) -> (Vec3<R>, Vec3<R>, Vec3<R>, Vec3<R>) {
@@ -370,7 +365,7 @@ fn points<R: Real>(x: &[Vec3<R>], q: &[Quat<R>], p: &[Vec3<R>], c: &BodyContact<
 
 /// World offsets of a contact's points from their centres (the particle's
 /// is its fixed offset).
-fn offsets<R: Real, const B: usize>(bodies: &Bodies<R, B>, c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
+fn offsets<R: Real>(bodies: &Bodies<'_, R>, c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
     let r1 = bodies.q.get(c.body as usize).map_or(Vec3::ZERO, |q| q.mul_vec3(c.local));
     let r2 = match c.other {
         Other::Body(j) => bodies.q.get(j as usize).map_or(Vec3::ZERO, |q| q.mul_vec3(c.local_other)),
@@ -392,8 +387,8 @@ fn particle_of<R: Real>(w: &[R], c: &BodyContact<R>) -> Option<(usize, R)> {
 /// or for a particle the same with the particle's `w` as the second weight.
 /// Returns the multiplier, or `None` if degenerate.
 #[allow(clippy::too_many_arguments)]
-fn correct<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+fn correct<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     p: &mut [Vec3<R>],
     w: &[R],
     solve: &mut Solve<R>,
@@ -448,9 +443,9 @@ fn correct<R: Real, const B: usize>(
 
 /// One Gauss-Seidel pass over the pair contacts: every normal correction,
 /// then the static friction of every manifold.
-pub(crate) fn project<R: Real, const B: usize>(
+pub(crate) fn project<R: Real>(
     list: &mut [BodyContact<R>],
-    bodies: &mut Bodies<R, B>,
+    bodies: &mut Bodies<'_, R>,
     p: &mut [Vec3<R>],
     w: &[R],
     x_particle: &[Vec3<R>],
@@ -499,8 +494,8 @@ pub(crate) fn project<R: Real, const B: usize>(
 /// Generalised inverse mass of a point correction along `d` at the
 /// contact's offsets: both bodies' `1/m + (r × d)ᵀI⁻¹(r × d)`, or the
 /// particle's `w` as the second side.
-fn pair_weight<R: Real, const B: usize>(
-    bodies: &Bodies<R, B>,
+fn pair_weight<R: Real>(
+    bodies: &Bodies<'_, R>,
     w: &[R],
     c: &BodyContact<R>,
     r1: Vec3<R>,
@@ -516,8 +511,8 @@ fn pair_weight<R: Real, const B: usize>(
 }
 
 /// The point rule of static friction at one contact (see the module docs).
-fn stick_point<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+fn stick_point<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     p: &mut [Vec3<R>],
     w: &[R],
     x_particle: &[Vec3<R>],
@@ -542,8 +537,8 @@ fn stick_point<R: Real, const B: usize>(
 
 /// The translation rule of static friction for a manifold of several
 /// pushing points carrying `sum = Σλ_n` (see the module docs).
-fn stick_translation<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+fn stick_translation<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     p: &mut [Vec3<R>],
     w: &[R],
     x_particle: &[Vec3<R>],
@@ -552,7 +547,7 @@ fn stick_translation<R: Real, const B: usize>(
     sum: R,
 ) -> bool {
     let i = ct.body as usize;
-    let moved = |b: &Bodies<R, B>, i: usize| match (b.x.get(i), b.x_prev.get(i)) {
+    let moved = |b: &Bodies<'_, R>, i: usize| match (b.x.get(i), b.x_prev.get(i)) {
         (Some(&x), Some(&x0)) => x - x0,
         _ => Vec3::ZERO,
     };
@@ -589,7 +584,7 @@ fn stick_translation<R: Real, const B: usize>(
 
 /// Mean distance of a manifold's pushing points from their centroid (the
 /// lever arm of torsional friction), on the first body.
-fn patch_radius<R: Real, const B: usize>(bodies: &Bodies<R, B>, members: &[BodyContact<R>]) -> R {
+fn patch_radius<R: Real>(bodies: &Bodies<'_, R>, members: &[BodyContact<R>]) -> R {
     let i = members.first().map_or(0, |c| c.body as usize);
     let Some(&q) = bodies.q.get(i) else { return R::ZERO };
     let pushing = || members.iter().filter(|o| o.lambda_n > R::ZERO);
@@ -617,7 +612,7 @@ fn patch_radius<R: Real, const B: usize>(bodies: &Bodies<R, B>, members: &[BodyC
 
 /// Rotation vector of body slot `i` over the substep (`2 Δq_xyz`, sign of
 /// `Δq_w`), zero for a slot that does not exist.
-pub(crate) fn turned<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -> Vec3<R> {
+pub(crate) fn turned<R: Real>(bodies: &Bodies<'_, R>, i: usize) -> Vec3<R> {
     match (bodies.q.get(i), bodies.q_prev.get(i)) {
         (Some(&q), Some(&q0)) => {
             let dq = q * q0.conjugate();
@@ -641,8 +636,8 @@ pub(crate) fn turned<R: Real, const B: usize>(bodies: &Bodies<R, B>, i: usize) -
 /// leaves the rotation free, and the Gauss-Seidel corner pushes of a
 /// slightly tilted box carry a small torque about the normal (measured: the
 /// top of a 10-box stack turned 1.3° in 10 s).
-fn stick_twist<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+fn stick_twist<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     ct: &BodyContact<R>,
     sum: R,
@@ -670,14 +665,14 @@ fn stick_twist<R: Real, const B: usize>(
 /// each pushing contact's world offsets `r₁`, `r₂` in place of `local` and
 /// `local_other` and the friction sweep reads them back (the list is
 /// rebuilt at the next substep's generation, and nothing else reads it).
-pub(crate) fn velocity_pass<R: Real, const B: usize>(
+pub(crate) fn velocity_pass<R: Real>(
     list: &mut [BodyContact<R>],
-    bodies: &mut Bodies<R, B>,
+    bodies: &mut Bodies<'_, R>,
     v: &mut [Vec3<R>],
     w: &[R],
     h: R,
 ) {
-    let rel = |bodies: &Bodies<R, B>, v: &[Vec3<R>], c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>| {
+    let rel = |bodies: &Bodies<'_, R>, v: &[Vec3<R>], c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>| {
         let at = |i: usize, r: Vec3<R>| match (bodies.v.get(i), bodies.omega.get(i)) {
             (Some(&v), Some(&o)) => v + o.cross(r),
             _ => Vec3::ZERO,
@@ -689,11 +684,11 @@ pub(crate) fn velocity_pass<R: Real, const B: usize>(
         };
         at(c.body as usize, r1) - v2
     };
-    let weight = |bodies: &Bodies<R, B>, c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>, d: Vec3<R>| {
+    let weight = |bodies: &Bodies<'_, R>, c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>, d: Vec3<R>| {
         pair_weight(bodies, w, c, r1, r2, d)
     };
     let apply =
-        |bodies: &mut Bodies<R, B>, v: &mut [Vec3<R>], c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>, imp: Vec3<R>| {
+        |bodies: &mut Bodies<'_, R>, v: &mut [Vec3<R>], c: &BodyContact<R>, r1: Vec3<R>, r2: Vec3<R>, imp: Vec3<R>| {
             let s1 = side_of(bodies, c.body as usize);
             match c.other {
                 Other::Body(j) => {

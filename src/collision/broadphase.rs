@@ -24,7 +24,6 @@
 use crate::math::Vec3;
 use crate::particle::ALIVE;
 use crate::real::Real;
-use heapless::Vec;
 
 /// The distance below which two particles of radii `ra`, `rb` get a
 /// contact: `(ra + rb)(1 + m)` with the speculative margin `m = 1/8`, so a
@@ -43,24 +42,22 @@ pub fn pair_reach<R: Real>(ra: R, rb: R) -> R {
 const GRID_BITS: u32 = 15;
 const GRID_MAX: i32 = (1 << GRID_BITS) - 1;
 
-/// Scratch of the broadphase, capacity `P` (20 bytes per particle slot).
-#[derive(Clone, Debug)]
-pub(crate) struct Broadphase<const P: usize> {
-    /// Packed cell coordinates of each slot (`u64::MAX`: not in the grid).
-    cell: Vec<u64, P>,
-    /// First entry of each bucket (after the counting sort).
-    start: Vec<u32, P>,
-    /// Slot indices grouped by bucket, ascending within a bucket.
-    entries: Vec<u32, P>,
-    /// Candidates of the particle being queried.
-    cand: Vec<u32, P>,
+crate::store::soa! {
+    /// Scratch of the broadphase, capacity `P` (20 bytes per particle slot).
+    struct Broadphase / BroadphaseStore<> {
+        /// Packed cell coordinates of each slot (`u64::MAX`: not in the grid).
+        cell: u64,
+        /// First entry of each bucket (after the counting sort).
+        start: u32,
+        /// Slot indices grouped by bucket, ascending within a bucket.
+        entries: u32,
+        /// Candidates of the particle being queried.
+        cand: u32,
+    }
+    extra {}
 }
 
-impl<const P: usize> Broadphase<P> {
-    pub(crate) const fn new() -> Self {
-        Self { cell: Vec::new(), start: Vec::new(), entries: Vec::new(), cand: Vec::new() }
-    }
-
+impl Broadphase<'_> {
     /// Calls `emit(i, j)` for every pair `i < j` of live particles with
     /// positive radii, not both of infinite mass, closer than
     /// `(r_i + r_j)(1 + m)`, in `(i, j)` order.
@@ -72,7 +69,9 @@ impl<const P: usize> Broadphase<P> {
         flags: &[u8],
         mut emit: impl FnMut(usize, usize),
     ) {
-        let n = p.len().min(P);
+        // `P`: the capacity (every array has it).
+        let cap = self.cell.capacity();
+        let n = p.len().min(cap);
         self.cell.clear();
         self.start.clear();
         self.entries.clear();
@@ -93,7 +92,7 @@ impl<const P: usize> Broadphase<P> {
                 any = true;
             }
         }
-        if !any || P == 0 {
+        if !any || cap == 0 {
             return;
         }
         // s = 2 r_max (1 + m) · 17/16 (slack against rounding of p/s).
@@ -112,7 +111,7 @@ impl<const P: usize> Broadphase<P> {
         }
         // Table size: the largest power of two ≤ P (load factor 1–2), so the
         // bucket is a mask, not a division.
-        let table = 1usize << (usize::BITS - 1 - P.leading_zeros());
+        let table = 1usize << (usize::BITS - 1 - cap.leading_zeros());
         let mask = table - 1;
         // Count per bucket (`start` holds counts first; capacity P ≥ table,
         // so the pushes cannot fail).

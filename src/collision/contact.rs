@@ -53,7 +53,7 @@ use crate::particle::{Particles, ALIVE};
 use crate::real::Real;
 use crate::slice::pair_mut;
 use crate::stats::StepStats;
-use heapless::Vec;
+use heapless::{Vec, VecView};
 
 /// Bit of [`Contact::b`] marking a collider (the low bits are its slot).
 const STATIC: u32 = 1 << 31;
@@ -105,16 +105,39 @@ pub struct ContactInfo<R> {
     pub normal_correction: R,
 }
 
-/// The contacts of the current substep.
+/// The contacts of the current substep (`Contacts<R>`: the view the
+/// solver works on; a world owns a [`ContactStore<R, K>`]).
 #[derive(Clone, Debug)]
-pub(crate) struct Contacts<R, const K: usize> {
-    pub(crate) list: Vec<Contact<R>, K>,
+pub(crate) struct Contacts<R, V: ?Sized = VecView<Contact<R>>> {
+    pub(crate) _scalar: core::marker::PhantomData<R>,
+    pub(crate) list: V,
 }
 
-impl<R: Real, const K: usize> Contacts<R, K> {
+/// [`Contacts`] with room for `K`.
+pub(crate) type ContactStore<R, const K: usize> = Contacts<R, Vec<Contact<R>, K>>;
+
+impl<R: Real, const K: usize> ContactStore<R, K> {
     pub(crate) const fn new() -> Self {
-        Self { list: Vec::new() }
+        Self { _scalar: core::marker::PhantomData, list: Vec::new() }
     }
+}
+
+impl<R: Real, const K: usize> core::ops::Deref for ContactStore<R, K> {
+    type Target = Contacts<R>;
+    #[inline]
+    fn deref(&self) -> &Contacts<R> {
+        self
+    }
+}
+
+impl<R: Real, const K: usize> core::ops::DerefMut for ContactStore<R, K> {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut Contacts<R> {
+        self
+    }
+}
+
+impl<R: Real> Contacts<R> {
     /// Views in canonical order.
     pub(crate) fn infos(&self) -> impl Iterator<Item = ContactInfo<R>> + '_ {
         self.list.iter().map(|c| ContactInfo {
@@ -141,12 +164,12 @@ fn bounce<R: Real>(e: R, vn_bar: R, threshold: R) -> R {
 }
 
 /// Fills `contacts` for the motion `x → p` (see the module doc for the order).
-pub(crate) fn generate<R: Real, const P: usize, const S: usize, const K: usize>(
-    particles: &Particles<R, P>,
-    colliders: &Slots<Collider<R>, S>,
+pub(crate) fn generate<R: Real>(
+    particles: &Particles<'_, R>,
+    colliders: &Slots<Collider<R>>,
     config: &WorldConfig<R>,
-    contacts: &mut Contacts<R, K>,
-    broadphase: &mut Broadphase<P>,
+    contacts: &mut Contacts<R>,
+    broadphase: &mut Broadphase<'_>,
     h: R,
     stats: &mut StepStats,
 ) {
@@ -162,7 +185,7 @@ pub(crate) fn generate<R: Real, const P: usize, const S: usize, const K: usize>(
     // in free space); skipping it saves a pass over every particle per substep.
     let particle_count = if colliders.len() == 0 { 0 } else { ps.len() };
     // Zipped SoA slices: slot order, and no bounds-check panic path.
-    let slots = ps.flags.iter().zip(&ps.w).zip(ps.x.iter().zip(&ps.p)).zip(&ps.radius);
+    let slots = ps.flags.iter().zip(ps.w.iter()).zip(ps.x.iter().zip(ps.p.iter())).zip(ps.radius.iter());
     for (i, (((&flags, &w), (&x, &p)), &r)) in slots.enumerate().take(particle_count) {
         if flags & ALIVE == 0 || w == R::ZERO {
             continue;
@@ -234,9 +257,9 @@ pub(crate) fn generate<R: Real, const P: usize, const S: usize, const K: usize>(
 
 /// One Gauss-Seidel pass over the contacts in canonical order:
 /// non-penetration, then static friction (see the module doc).
-pub(crate) fn project<R: Real, const P: usize, const K: usize>(
-    contacts: &mut Contacts<R, K>,
-    particles: &mut Particles<R, P>,
+pub(crate) fn project<R: Real>(
+    contacts: &mut Contacts<R>,
+    particles: &mut Particles<'_, R>,
     stats: &mut StepStats,
 ) {
     let ps = particles;
@@ -335,9 +358,9 @@ fn response<R: Real>(v: Vec3<R>, n: Vec3<R>, friction: R, bounce: R) -> Vec3<R> 
 
 /// Dynamic friction and restitution after the velocity update, over the
 /// contacts that acted, in canonical order.
-pub(crate) fn velocity_pass<R: Real, const P: usize, const K: usize>(
-    contacts: &Contacts<R, K>,
-    particles: &mut Particles<R, P>,
+pub(crate) fn velocity_pass<R: Real>(
+    contacts: &Contacts<R>,
+    particles: &mut Particles<'_, R>,
     _config: &WorldConfig<R>,
     h: R,
 ) {

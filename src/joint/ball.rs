@@ -60,7 +60,7 @@ impl<R: Real> Ball<R> {
     pub(crate) fn reset_lambda(&mut self) {
         self.limit.reset_lambda();
     }
-    pub(crate) fn project<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, inv_h2: R) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, inv_h2: R) -> u32 {
         let mut bad = 0;
         if let Some(cone) = self.swing {
             let (a, b) = self.base.poses(bodies);

@@ -35,7 +35,7 @@ impl<R: Real> BodyDistance<R> {
         Ok(Self { base: JointBase::new(b1, b2, f1, f2, k, passes)?, rest, kind })
     }
     /// `C = |p₁ − p₂| − d`, active on the sides `kind` enforces.
-    pub(crate) fn project<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, inv_h2: R) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, inv_h2: R) -> u32 {
         let (a, b) = self.base.poses(bodies);
         let d = a.p - b.p;
         let len = d.length();

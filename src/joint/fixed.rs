@@ -18,7 +18,7 @@ impl<R: Real> Fixed<R> {
     }
     /// Orientation first, then the anchor (the anchor offsets depend on the
     /// orientation, so this order leaves the smaller residual).
-    pub(crate) fn project<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, inv_h2: R) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, inv_h2: R) -> u32 {
         let (a, b) = self.base.poses(bodies);
         let mut bad = count(solve_orientation(bodies, &mut self.base.ang, inv_h2, &a, &b));
         let (a, b) = self.base.poses(bodies);

@@ -10,6 +10,7 @@ use crate::body::Bodies;
 use crate::constraint::{Solve, Stiffness};
 use crate::error::{Error, Result};
 use crate::real::Real;
+use crate::store::Access;
 
 /// How a hinge is driven.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,7 +91,7 @@ impl<R: Real> Hinge<R> {
         Ok(())
     }
     /// The current hinge angle, rad.
-    pub(crate) fn angle<const B: usize>(&self, bodies: &Bodies<R, B>) -> R {
+    pub(crate) fn angle<A: Access>(&self, bodies: &Bodies<'_, R, A>) -> R {
         let (a, b) = self.base.poses(bodies);
         signed_angle(a.axis(0), a.axis(1), b.axis(1))
     }
@@ -104,7 +105,7 @@ impl<R: Real> Hinge<R> {
     }
     /// Axis alignment, then the motor's target angle, then the limits, then
     /// the anchor.
-    pub(crate) fn project<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, inv_h2: R) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, inv_h2: R) -> u32 {
         let (a, b) = self.base.poses(bodies);
         let mut bad = count(solve_axis(bodies, &mut self.base.ang, inv_h2, &a, &b));
         if let Motor::Angle { target, .. } = self.motor {
@@ -124,7 +125,7 @@ impl<R: Real> Hinge<R> {
     /// Target-velocity motor: changes the relative angular velocity about the
     /// axis, `(ω₂ − ω₁)·n`, toward `speed` with an angular impulse of at most
     /// `max_torque · h`.
-    pub(crate) fn velocity<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, h: R) {
+    pub(crate) fn velocity(&mut self, bodies: &mut Bodies<'_, R>, h: R) {
         let Motor::Velocity { speed, max_torque } = self.motor else {
             return;
         };

@@ -31,6 +31,7 @@ use crate::constraint::{Solve, Stiffness};
 use crate::error::{Error, Result};
 use crate::math::{Quat, Vec3};
 use crate::real::Real;
+use crate::store::Access;
 
 /// Body slot value meaning "the static world".
 pub(crate) const WORLD: u32 = u32::MAX;
@@ -145,7 +146,7 @@ impl<R: Real> JointBase<R> {
             Some(b as usize)
         }
     }
-    pub(crate) fn pose<const B: usize>(&self, bodies: &Bodies<R, B>, first: bool) -> Pose<R> {
+    pub(crate) fn pose<A: Access>(&self, bodies: &Bodies<'_, R, A>, first: bool) -> Pose<R> {
         let (b, f) = if first { (self.b1, &self.f1) } else { (self.b2, &self.f2) };
         // Joint bodies are validated at insertion; a slot that does not
         // exist reads as the static world (`get`: no panic path).
@@ -157,7 +158,7 @@ impl<R: Real> JointBase<R> {
             }
         }
     }
-    pub(crate) fn poses<const B: usize>(&self, bodies: &Bodies<R, B>) -> (Pose<R>, Pose<R>) {
+    pub(crate) fn poses<A: Access>(&self, bodies: &Bodies<'_, R, A>) -> (Pose<R>, Pose<R>) {
         (self.pose(bodies, true), self.pose(bodies, false))
     }
     pub(crate) fn refresh(&mut self, passes: u32) {
@@ -173,13 +174,13 @@ impl<R: Real> JointBase<R> {
     /// `Δv = (v₂ − v₁) min(μ_lin h, 1)` at the anchors and
     /// `Δω = (ω₂ − ω₁) min(μ_ang h, 1)`, applied as impulses with the
     /// generalised inverse masses so momentum is conserved.
-    pub(crate) fn damp<const B: usize>(&self, bodies: &mut Bodies<R, B>, h: R) {
+    pub(crate) fn damp(&self, bodies: &mut Bodies<'_, R>, h: R) {
         let (lin, ang) = self.damping;
         if lin == R::ZERO && ang == R::ZERO {
             return;
         }
         let (a, b) = self.poses(bodies);
-        let vel = |bodies: &Bodies<R, B>, p: &Pose<R>| match p
+        let vel = |bodies: &Bodies<'_, R>, p: &Pose<R>| match p
             .side
             .and_then(|i| Some((*bodies.v.get(i)?, *bodies.omega.get(i)?)))
         {
@@ -218,8 +219,8 @@ impl<R: Real> JointBase<R> {
 
 /// Closes the gap between the two anchors (a spherical attachment).
 /// Returns `false` if the correction was degenerate.
-pub(crate) fn solve_point<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+pub(crate) fn solve_point<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     a: &Pose<R>,
@@ -236,8 +237,8 @@ pub(crate) fn solve_point<R: Real, const B: usize>(
 /// Locks the relative orientation of the two frames: with
 /// `Δq = q₁ q₂⁻¹` (shortest way), rotates by the angle `2 atan2(|Δq_xyz|, Δq_w)`
 /// about `Δq_xyz`.
-pub(crate) fn solve_orientation<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+pub(crate) fn solve_orientation<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     a: &Pose<R>,
@@ -259,8 +260,8 @@ pub(crate) fn solve_orientation<R: Real, const B: usize>(
 /// Aligns the x axes of the two frames (a hinge's axis constraint):
 /// the rotation of frame 1 relative to frame 2 is about `a₂ × a₁` by
 /// `atan2(|a₂ × a₁|, a₂·a₁)`.
-pub(crate) fn solve_axis<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+pub(crate) fn solve_axis<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     a: &Pose<R>,
@@ -286,8 +287,8 @@ pub(crate) fn signed_angle<R: Real>(n: Vec3<R>, u1: Vec3<R>, u2: Vec3<R>) -> R {
 /// `[lo, hi]` [RIGID §3.4.2 `limitAngle`]: if `φ` is outside, rotates by the
 /// excess. `φ` grows when frame 1 turns about `−n` relative to frame 2, so
 /// reducing `φ` by `e` is an angular correction of `−e` about `n`.
-pub(crate) fn limit_angle<R: Real, const B: usize>(
-    bodies: &mut Bodies<R, B>,
+pub(crate) fn limit_angle<R: Real>(
+    bodies: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,
     inv_h2: R,
     a: &Pose<R>,
@@ -362,9 +363,9 @@ impl<R: Real> Joint<R> {
     }
     /// One projection of the joint on the bodies' (and particles')
     /// predicted poses. Returns the number of degenerate (skipped) corrections.
-    pub(crate) fn project<const B: usize>(
+    pub(crate) fn project(
         &mut self,
-        bodies: &mut Bodies<R, B>,
+        bodies: &mut Bodies<'_, R>,
         p: &mut [Vec3<R>],
         w: &[R],
         inv_h2: R,
@@ -379,7 +380,7 @@ impl<R: Real> Joint<R> {
         }
     }
     /// Velocity pass: motors and damping.
-    pub(crate) fn velocity<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, h: R) {
+    pub(crate) fn velocity(&mut self, bodies: &mut Bodies<'_, R>, h: R) {
         match self {
             Joint::Hinge(j) => j.velocity(bodies, h),
             Joint::Prismatic(j) => j.velocity(bodies, h),

@@ -30,9 +30,9 @@ impl<R: Real> ParticleAttach<R> {
         }
         Ok(Self { particle, body, anchor, solve: Solve::new(k, passes)? })
     }
-    pub(crate) fn project<const B: usize>(
+    pub(crate) fn project(
         &mut self,
-        bodies: &mut Bodies<R, B>,
+        bodies: &mut Bodies<'_, R>,
         p: &mut [Vec3<R>],
         w: &[R],
         inv_h2: R,

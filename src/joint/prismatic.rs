@@ -11,6 +11,7 @@ use crate::constraint::{Solve, Stiffness};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::Real;
+use crate::store::Access;
 
 /// How a slider is driven.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,7 +89,7 @@ impl<R: Real> Prismatic<R> {
         Ok(())
     }
     /// The current slider position, m.
-    pub(crate) fn position<const B: usize>(&self, bodies: &Bodies<R, B>) -> R {
+    pub(crate) fn position<A: Access>(&self, bodies: &Bodies<'_, R, A>) -> R {
         let (a, b) = self.base.poses(bodies);
         (b.p - a.p).dot(a.axis(0))
     }
@@ -103,8 +104,8 @@ impl<R: Real> Prismatic<R> {
     /// Moves the slider position `s` to `goal`: `p₁ − p₂` has `−s` along the
     /// axis and should have `−goal`, so the positional correction closes
     /// `n c = (goal − s) a`.
-    fn drive_to<const B: usize>(
-        bodies: &mut Bodies<R, B>,
+    fn drive_to(
+        bodies: &mut Bodies<'_, R>,
         solve: &mut Solve<R>,
         inv_h2: R,
         base: &JointBase<R>,
@@ -120,7 +121,7 @@ impl<R: Real> Prismatic<R> {
         let (n, c) = if err > R::ZERO { (axis, err) } else { (-axis, -err) };
         correction::positional(bodies, solve, inv_h2, a.side, b.side, a.r, b.r, n, c).is_some()
     }
-    pub(crate) fn project<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, inv_h2: R) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, inv_h2: R) -> u32 {
         let (a, b) = self.base.poses(bodies);
         let mut bad = count(solve_orientation(bodies, &mut self.base.ang, inv_h2, &a, &b));
         // Perpendicular offset: p₁ − p₂ minus its component along the axis.
@@ -149,7 +150,7 @@ impl<R: Real> Prismatic<R> {
     }
     /// Velocity motor: relative speed along the axis toward `speed`, with an
     /// impulse of at most `max_force · h`.
-    pub(crate) fn velocity<const B: usize>(&mut self, bodies: &mut Bodies<R, B>, h: R) {
+    pub(crate) fn velocity(&mut self, bodies: &mut Bodies<'_, R>, h: R) {
         let SliderMotor::Velocity { speed, max_force } = self.motor else {
             return;
         };
