@@ -69,6 +69,23 @@ impl<R: Real> Default for WorldConfig<R> {
 }
 
 impl<R: Real> WorldConfig<R> {
+    /// Every field zero (`dt = 0`, `substeps = 0`, ...): not a valid
+    /// configuration, the configuration of [`crate::World::zeroed`] until
+    /// one is set.
+    pub const UNSET: Self = Self {
+        gravity: Vec3::ZERO,
+        dt: R::ZERO,
+        substeps: 0,
+        iterations: 0,
+        damping: R::ZERO,
+        static_friction: R::ZERO,
+        dynamic_friction: R::ZERO,
+        restitution: R::ZERO,
+        particle_collisions: false,
+        max_speed: R::ZERO,
+        bounds: R::ZERO,
+        contact_push_speed: R::ZERO,
+    };
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {
         let finite = self.gravity.is_finite()

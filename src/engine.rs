@@ -160,7 +160,37 @@ impl<R: Real, A: Access> Core<'_, R, A> {
     }
 }
 
+impl<R: Real> Scratch<'_, R> {
+    /// Empties the scratch arrays.
+    pub(crate) fn clear(&mut self) {
+        self.broadphase.clear_arrays();
+        self.body_grid.clear_arrays();
+        self.body_pairs.clear_arrays();
+    }
+}
+
 impl<R: Real> Core<'_, R, Unique> {
+    /// Empties everything and sets `config` (valid): the state of
+    /// `World::new(config)`.
+    pub(crate) fn clear(&mut self, config: WorldConfig<R>) {
+        *self.passes = config.passes();
+        *self.config = config;
+        self.particles.clear_arrays();
+        *self.particles.live = 0;
+        self.constraints.clear();
+        self.colliders.clear();
+        self.contacts.list.clear();
+        self.bodies.clear_arrays();
+        *self.bodies.live = 0;
+        self.bodies.carry_v.fill(crate::math::Vec3::ZERO);
+        *self.bodies.inv_h = R::ZERO;
+        self.joints.clear();
+        self.body_contacts.list.clear();
+        self.body_contacts.statics = 0;
+        *self.group_damping = [R::ZERO; DAMPING_GROUPS];
+        *self.frame = 0;
+        *self.last_stats = StepStats::default();
+    }
     /// Recomputes every constraint's `k'` if the pass count changed.
     pub(crate) fn refresh_stiffness<const RIGID: bool>(&mut self) {
         let passes = self.config.passes();

@@ -45,6 +45,7 @@
 #![allow(clippy::too_many_arguments)]
 
 pub mod body;
+pub mod capacities;
 pub mod collision;
 pub mod config;
 pub mod constants;
@@ -71,6 +72,7 @@ pub mod world;
 
 pub use body::api::{JointDesc, JointKind};
 pub use body::{BodyDesc, BodyShape, MassProperties, Material};
+pub use capacities::Capacities;
 pub use collision::{Collider, Shape};
 pub use config::WorldConfig;
 pub use constraint::{Constraint, DistanceKind, Stiffness};
@@ -84,7 +86,7 @@ pub use particle::ParticleDesc;
 pub use real::{Real, ScalarKind};
 pub use snapshot::{RestoreError, SnapshotError};
 pub use stats::StepStats;
-pub use world::World;
+pub use world::{ParticleWorld, RigidWorld, World};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -168,7 +168,14 @@ impl<R: Real, A: Access> Particles<'_, R, A> {
         // the optimiser cannot prove it, and indexing would leave a panic
         // path in `snapshot` (see `panic-never/`). Same bytes.
         let cold = self.generation.iter().zip(self.flags.iter()).zip(self.group.iter());
-        let hot = self.x.iter().zip(self.v.iter()).zip(self.w.iter()).zip(self.radius.iter()).zip(self.force.iter()).zip(self.target.iter());
+        let hot = self
+            .x
+            .iter()
+            .zip(self.v.iter())
+            .zip(self.w.iter())
+            .zip(self.radius.iter())
+            .zip(self.force.iter())
+            .zip(self.target.iter());
         for (((&generation, &flags), &group), (((((&x, &v), &w), &radius), &force), &target)) in cold.zip(hot) {
             s.put_u32(generation);
             s.put_u8(flags);

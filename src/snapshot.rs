@@ -37,10 +37,10 @@
 //! verify a snapshot file. It detects every single-bit and every burst error
 //! up to 32 bits; it is not a defence against deliberate tampering.
 
+use crate::engine::{Caps, Core};
 use crate::error::Error;
 use crate::real::Real;
 use crate::state::{StateReader, StateSink};
-use crate::engine::{Caps, Core};
 use crate::store::Shared;
 use crate::world::World;
 use core::fmt;

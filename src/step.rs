@@ -5,12 +5,12 @@ use crate::body::pair as body_pair;
 use crate::collision;
 use crate::constraint::{Constraint, Outcome, SolveCtx};
 use crate::damping;
+use crate::engine::{Core, Scratch};
 use crate::error::Result;
 use crate::math::Vec3;
 use crate::particle::{ALIVE, HAS_TARGET};
 use crate::real::{per_pass_stiffness, Real};
 use crate::stats::StepStats;
-use crate::engine::{Core, Scratch};
 use crate::world::World;
 
 impl<

@@ -88,6 +88,10 @@ macro_rules! soa {
             pub(crate) fn reborrow(&mut self) -> $view<'_, $($g,)* $crate::store::Unique> {
                 $view { $( $f: &mut *self.$f, )* $( $e: &mut *self.$e, )* }
             }
+            /// Empties every array (the extras are left as they are).
+            pub(crate) fn clear_arrays(&mut self) {
+                $( self.$f.clear(); )*
+            }
             /// A shared view of the same arrays.
             #[inline]
             pub(crate) fn shared(&self) -> $view<'_, $($g,)* $crate::store::Shared> {

@@ -7,6 +7,7 @@
 use crate::body::contact::BodyContactStore;
 use crate::body::pair::PairScratchStore;
 use crate::body::BodyStore;
+use crate::capacities::Capacities;
 use crate::collision::broadphase::BroadphaseStore;
 use crate::collision::contact::ContactStore;
 use crate::collision::{Collider, ContactInfo};
@@ -35,18 +36,35 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
     }
 }
 
-/// A simulation world with fixed capacities:
-/// `PARTICLES` particles, `CONSTRAINTS` constraints, `CONTACTS` particle
-/// contacts per substep, `COLLIDERS` static colliders (default 8), and for
-/// rigid bodies `BODIES` bodies, `JOINTS` joints and `BODY_CONTACTS` body
-/// contacts per substep (all default 0, so a particle-only world pays nothing
-/// for them).
+/// A simulation world with fixed capacities: `PARTICLES` particles,
+/// `CONSTRAINTS` constraints, `CONTACTS` particle contacts per substep,
+/// `COLLIDERS` static colliders (default 8), and for rigid bodies `BODIES`
+/// bodies, `JOINTS` joints and `BODY_CONTACTS` body contacts per substep (all
+/// default 0, so a particle-only world pays nothing for them).
 ///
-/// `World::new` is a `const fn`, so a world can live in a `static` (wrapped
-/// in whatever cell your platform uses) with no allocation. Its size for
-/// `f32` is `536 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 × CONTACTS +
-/// 72 × COLLIDERS + 225 × BODIES + 136 × JOINTS + 84 × BODY_CONTACTS` bytes,
-/// up to alignment padding (`tests/sizes.rs`, `docs/BENCHMARKS.md`).
+/// Name the capacities instead of listing them with [`world!`](crate::world!)
+/// and [`crate::Capacities`] (`world!(f32 { bodies: 55, body_contacts: 1024,
+/// colliders: 1 })`), or use [`ParticleWorld`] / [`RigidWorld`].
+///
+/// Every world shape of one scalar shares one copy of the solver: the
+/// capacities only size the storage.
+///
+/// Where the world lives is up to you, and nothing is copied through the
+/// stack to put it there:
+/// - in a `static` (wrapped in whatever cell your platform uses):
+///   [`World::zeroed`] is a `const fn` whose value is all zero bytes, so the
+///   world lands in `.bss` (no flash image of it); configure it at run time
+///   with [`World::set_config`] (or [`World::reset`]);
+/// - in a field of your own struct, re-initialised in place by
+///   [`World::reset`];
+/// - on the heap: the all-zero bytes of a `World` are [`World::zeroed`]
+///   (guaranteed, and checked by the tests), so zeroed memory from
+///   `Box::new_zeroed` is a valid world; see `tests/storage.rs`;
+/// - on the stack, `World::new(config)` (a `const fn` too).
+///
+/// Its size for `f32` is `536 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 ×
+/// CONTACTS + 72 × COLLIDERS + 237 × BODIES + 136 × JOINTS + 84 ×
+/// BODY_CONTACTS` bytes, up to alignment padding (`tests/sizes.rs`).
 #[derive(Clone, Debug)]
 pub struct World<
     R: Real,
@@ -128,6 +146,49 @@ impl<
         config.validate()?;
         Ok(Self::new(config))
     }
+    /// An empty world with an unset (all-zero) configuration, every byte of
+    /// which is zero: a `static` initialised with it is placed in `.bss`
+    /// (zero-initialised at boot, no copy in flash), and zeroed heap memory
+    /// is this value. [`World::step`] returns [`Error::InvalidConfig`] until
+    /// a configuration is set with [`World::set_config`] or [`World::reset`].
+    ///
+    /// ```
+    /// use core::cell::RefCell;
+    /// use smolpbd::{world, WorldConfig, ParticleDesc, Vec3, Error};
+    ///
+    /// type Rope = world!(f32 { particles: 64, constraints: 63 });
+    /// // (On a single-core MCU use your platform's mutex instead of a
+    /// // thread-local cell.)
+    /// std::thread_local! {
+    ///     static WORLD: RefCell<Rope> = const { RefCell::new(Rope::zeroed()) };
+    /// }
+    /// WORLD.with_borrow_mut(|w| {
+    ///     assert_eq!(w.step(), Err(Error::InvalidConfig));
+    ///     w.set_config(WorldConfig::default()).unwrap();
+    ///     w.add_particle(ParticleDesc::new(Vec3::ZERO)).unwrap();
+    ///     w.step().unwrap();
+    /// });
+    /// ```
+    #[must_use]
+    pub const fn zeroed() -> Self {
+        let mut w = Self::new(WorldConfig::UNSET);
+        w.passes = 0;
+        w
+    }
+    /// Empties the world in place and sets `config` (validated first; on
+    /// `Err` nothing changes): afterwards it is equal to
+    /// `World::new(config)` (the same [`World::state_hash`], the same
+    /// future), without a world-sized temporary.
+    pub fn reset(&mut self, config: WorldConfig<R>) -> Result<()> {
+        config.validate()?;
+        let (mut c, mut s) = self.core_mut();
+        c.clear(config);
+        s.clear();
+        Ok(())
+    }
+    /// This world type's capacities.
+    pub const CAPACITIES: Capacities =
+        Capacities { particles: P, constraints: C, contacts: K, colliders: S, bodies: B, joints: J, body_contacts: BK };
 
     // ----- configuration -------------------------------------------------
 
@@ -450,15 +511,8 @@ impl<
     // ----- determinism ---------------------------------------------------
 
     /// The capacities as run-time values.
-    pub(crate) const CAPS: Caps = Caps {
-        particles: P,
-        constraints: C,
-        contacts: K,
-        colliders: S,
-        bodies: B,
-        joints: J,
-        body_contacts: BK,
-    };
+    pub(crate) const CAPS: Caps =
+        Caps { particles: P, constraints: C, contacts: K, colliders: S, bodies: B, joints: J, body_contacts: BK };
     /// Whether the world has room for bodies or joints: if not, none of
     /// their code is instantiated for it (a particle-only firmware links no
     /// body code).
@@ -521,3 +575,15 @@ impl<
         h.0
     }
 }
+
+/// A world of particles only (no body or joint capacity, so no body code is
+/// linked): `P` particles, `C` constraints, `K` contacts per substep and `S`
+/// colliders (default 8).
+pub type ParticleWorld<R, const P: usize, const C: usize, const K: usize, const S: usize = 8> =
+    World<R, P, C, K, S, 0, 0, 0>;
+
+/// A world of rigid bodies only: `B` bodies, `BK` body contacts per substep,
+/// `J` joints (default 0) and `S` colliders (default 8); no particle
+/// capacity.
+pub type RigidWorld<R, const B: usize, const BK: usize, const J: usize = 0, const S: usize = 8> =
+    World<R, 0, 0, 0, S, B, J, BK>;

@@ -30,6 +30,7 @@ mod rollback_contacts;
 mod sizes;
 mod snapshot;
 mod snapshot_format;
+mod storage;
 mod stress;
 mod xpbd;
 

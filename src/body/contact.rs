@@ -221,11 +221,7 @@ pub(crate) fn project<R: Real>(
 }
 
 /// [`project`] for the static contacts.
-fn project_static<R: Real>(
-    list: &mut [BodyContact<R>],
-    bodies: &mut Bodies<'_, R>,
-    stats: &mut StepStats,
-) {
+fn project_static<R: Real>(list: &mut [BodyContact<R>], bodies: &mut Bodies<'_, R>, stats: &mut StepStats) {
     let mut solve = Solve::rigid();
     for c in list.iter_mut() {
         let i = c.body as usize;
@@ -363,13 +359,7 @@ fn stick<R: Real>(bodies: &mut Bodies<'_, R>, solve: &mut Solve<R>, m: &Manifold
 /// a box (or a stack) resting on the ground can turn freely about the
 /// normal, and the second-order coupling of the corners' tilt corrections
 /// turns it slowly (measured: 0.4° in 10 s at the bottom of a 10-box stack).
-fn twist<R: Real>(
-    bodies: &mut Bodies<'_, R>,
-    solve: &mut Solve<R>,
-    m: &Manifold<R>,
-    mu_s: R,
-    pushed: R,
-) -> bool {
+fn twist<R: Real>(bodies: &mut Bodies<'_, R>, solve: &mut Solve<R>, m: &Manifold<R>, mu_s: R, pushed: R) -> bool {
     let i = m.body;
     let n = m.normal;
     let theta = n.dot(super::pair::turned(bodies, i));

@@ -313,11 +313,7 @@ fn push_manifold<R: Real>(
 
 /// The current world positions of a contact's two points (`p`: the
 /// particles' predicted positions).
-fn contact_points<R: Real>(
-    bodies: &Bodies<'_, R>,
-    p: &[Vec3<R>],
-    c: &BodyContact<R>,
-) -> (Vec3<R>, Vec3<R>) {
+fn contact_points<R: Real>(bodies: &Bodies<'_, R>, p: &[Vec3<R>], c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
     points(&bodies.x, &bodies.q, p, c)
 }
 

@@ -4,14 +4,15 @@ use super::*;
 use crate::constraint::{Solve, Stiffness};
 use crate::Q16;
 
-type Bs = Bodies<f32, 4>;
+type Bs<'a> = Bodies<'a, f32>;
+type Store = BodyStore<f32, 4>;
 
 fn box_props() -> MassProperties<f32> {
     // Asymmetric box: moments 1 : 2 : 3-ish.
     MassProperties::cuboid(Vec3::new(0.1, 0.2, 0.3), 1000.0).unwrap()
 }
 
-fn angular_momentum(b: &Bs, i: usize) -> Vec3<f32> {
+fn angular_momentum(b: &Bs<'_>, i: usize) -> Vec3<f32> {
     // L = R I_b Rᵀ ω
     let q = b.q[i];
     let wb = q.conjugate().mul_vec3(b.omega[i]);
@@ -19,13 +20,13 @@ fn angular_momentum(b: &Bs, i: usize) -> Vec3<f32> {
     q.mul_vec3(wb.mul_elem(ib))
 }
 
-fn kinetic_energy(b: &Bs, i: usize) -> f32 {
+fn kinetic_energy(b: &Bs<'_>, i: usize) -> f32 {
     let wb = b.q[i].conjugate().mul_vec3(b.omega[i]);
     let ib = Vec3::new(1.0 / b.inv_inertia[i].x, 1.0 / b.inv_inertia[i].y, 1.0 / b.inv_inertia[i].z);
     0.5 * wb.mul_elem(wb).dot(ib)
 }
 
-fn spin(b: &mut Bs, steps: usize, substeps: usize) {
+fn spin(b: &mut Bs<'_>, steps: usize, substeps: usize) {
     let h = 1.0 / 60.0 / substeps as f32;
     for _ in 0..steps * substeps {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
@@ -40,7 +41,8 @@ fn spin_about_a_principal_axis_conserves_angular_momentum_and_energy() {
     // Symmetric body about its symmetry axis: ω × Iω = 0, so the spin must
     // stay put. Tolerance: |ΔL|/|L| < 0.5% over 10 s at 60 Hz (issue 3).
     let props = MassProperties::cylinder(0.2f32, 0.05, 1000.0).unwrap();
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let q0 = Quat::from_axis_angle(Vec3::new(1.0, 0.0, 1.0), 0.4);
     let d =
         BodyDesc::dynamic(Vec3::ZERO, props).with_orientation(q0).with_angular_velocity(q0.mul_vec3(Vec3::Y * 10.0));
@@ -55,7 +57,8 @@ fn spin_about_a_principal_axis_conserves_angular_momentum_and_energy() {
 
 #[test]
 fn quaternion_norm_stays_unit_over_1e5_steps() {
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let d = BodyDesc::dynamic(Vec3::ZERO, box_props()).with_angular_velocity(Vec3::new(3.0, -7.0, 11.0));
     b.insert(&d.validated().unwrap()).unwrap();
     let h = 1.0 / 240.0;
@@ -79,7 +82,8 @@ fn spin_near_the_intermediate_axis_flips() {
     let props = box_props();
     let i = props.inertia;
     assert!(i.x > i.y && i.y > i.z, "y must be the intermediate axis: {i:?}");
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let d = BodyDesc::dynamic(Vec3::ZERO, props).with_angular_velocity(Vec3::new(0.01, 6.0, 0.01));
     b.insert(&d.validated().unwrap()).unwrap();
     let l0 = angular_momentum(&b, 0);
@@ -100,13 +104,14 @@ fn spin_near_the_intermediate_axis_flips() {
 #[test]
 fn positional_correction_closes_a_gap_and_conserves_momentum() {
     // Two free bodies, attachment points 0.1 m off-centre, 0.05 m apart.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let p = MassProperties::sphere(0.1f32, 1000.0).unwrap();
     b.insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
     b.insert(&BodyDesc::dynamic(Vec3::new(0.25, 0.0, 0.0), p)).unwrap();
     let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
     let (r1, r2) = (Vec3::new(0.1, 0.0, 0.0), Vec3::new(-0.1, 0.0, 0.0));
-    let momentum = |b: &Bs| b.x[0] / b.inv_mass[0] + b.x[1] / b.inv_mass[1];
+    let momentum = |b: &Bs<'_>| b.x[0] / b.inv_mass[0] + b.x[1] / b.inv_mass[1];
     let m0 = momentum(&b);
     for _ in 0..20 {
         let p1 = b.x[0] + b.q[0].mul_vec3(r1);
@@ -144,11 +149,11 @@ fn bad_body_descriptions_are_rejected() {
 /// kg m²) hanging from a static point 0.5 m off its centre of mass: the
 /// anchor's mobility `K` has eigenvalues 0.5, 2 and 209 (radial, along the
 /// bar, tangential).
-fn thin_bar<R: Real>() -> (Bodies<R, 4>, Vec3<R>) {
-    let mut b = Bodies::<R, 4>::new();
+fn thin_bar<R: Real>() -> (BodyStore<R, 4>, Vec3<R>) {
+    let mut b = BodyStore::<R, 4>::new();
     let half = Vec3::new(R::HALF, R::from_ratio(3, 100), R::from_ratio(3, 100));
     let p = MassProperties::cuboid(half, R::from_ratio(5000, 9)).unwrap();
-    b.insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
+    b.view_mut().insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
     (b, Vec3::new(R::ZERO, R::HALF, R::ZERO))
 }
 
@@ -167,7 +172,8 @@ fn point_correction_on_a_thin_bar_closes_the_gap_along_any_direction() {
         (Vec3::new(1.0, 0.0, 0.0), 1e-3),
     ];
     for (dir, gap) in table {
-        let (mut b, r) = thin_bar::<f32>();
+        let (mut store, r) = thin_bar::<f32>();
+        let mut b = store.view_mut();
         let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
         // Target point (static world) `gap` away from the anchor along `dir`:
         // d = p_world − p_anchor is side 1 − side 2 with side 1 the world.
@@ -188,7 +194,8 @@ fn point_correction_on_a_thin_bar_is_not_lost_to_fixed_point_rounding() {
     // by a 6·10⁻³ rad step). The correction forms (I⁻¹(r×n)/w)·c instead:
     // at most 3 lsb (46 µm) left, in both directions.
     for sign in [1, -1] {
-        let (mut b, r) = thin_bar::<Q16>();
+        let (mut store, r) = thin_bar::<Q16>();
+        let mut b = store.view_mut();
         let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
         let gap = Q16::from_ratio(sign * 5, 100_000);
         let target = r + Vec3::new(Q16::ZERO, Q16::ZERO, gap);

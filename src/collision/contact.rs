@@ -257,11 +257,7 @@ pub(crate) fn generate<R: Real>(
 
 /// One Gauss-Seidel pass over the contacts in canonical order:
 /// non-penetration, then static friction (see the module doc).
-pub(crate) fn project<R: Real>(
-    contacts: &mut Contacts<R>,
-    particles: &mut Particles<'_, R>,
-    stats: &mut StepStats,
-) {
+pub(crate) fn project<R: Real>(contacts: &mut Contacts<R>, particles: &mut Particles<'_, R>, stats: &mut StepStats) {
     let ps = particles;
     let (p, x, w) = (&mut ps.p[..], &ps.x[..], &ps.w[..]);
     let tiny = degenerate_length::<R>();

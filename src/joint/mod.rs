@@ -363,13 +363,7 @@ impl<R: Real> Joint<R> {
     }
     /// One projection of the joint on the bodies' (and particles')
     /// predicted poses. Returns the number of degenerate (skipped) corrections.
-    pub(crate) fn project(
-        &mut self,
-        bodies: &mut Bodies<'_, R>,
-        p: &mut [Vec3<R>],
-        w: &[R],
-        inv_h2: R,
-    ) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, p: &mut [Vec3<R>], w: &[R], inv_h2: R) -> u32 {
         match self {
             Joint::Ball(j) => j.project(bodies, inv_h2),
             Joint::Hinge(j) => j.project(bodies, inv_h2),

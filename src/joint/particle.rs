@@ -30,13 +30,7 @@ impl<R: Real> ParticleAttach<R> {
         }
         Ok(Self { particle, body, anchor, solve: Solve::new(k, passes)? })
     }
-    pub(crate) fn project(
-        &mut self,
-        bodies: &mut Bodies<'_, R>,
-        p: &mut [Vec3<R>],
-        w: &[R],
-        inv_h2: R,
-    ) -> u32 {
+    pub(crate) fn project(&mut self, bodies: &mut Bodies<'_, R>, p: &mut [Vec3<R>], w: &[R], inv_h2: R) -> u32 {
         let (i, b) = (self.particle as usize, self.body as usize);
         let (Some(&wp), Some(&xp)) = (w.get(i), p.get(i)) else { return 1 };
         let Some((xb, qb, _, _)) = bodies.pose(b) else { return 1 };

@@ -104,13 +104,7 @@ impl<R: Real> Prismatic<R> {
     /// Moves the slider position `s` to `goal`: `p₁ − p₂` has `−s` along the
     /// axis and should have `−goal`, so the positional correction closes
     /// `n c = (goal − s) a`.
-    fn drive_to(
-        bodies: &mut Bodies<'_, R>,
-        solve: &mut Solve<R>,
-        inv_h2: R,
-        base: &JointBase<R>,
-        goal: R,
-    ) -> bool {
+    fn drive_to(bodies: &mut Bodies<'_, R>, solve: &mut Solve<R>, inv_h2: R, base: &JointBase<R>, goal: R) -> bool {
         let (a, b) = base.poses(bodies);
         let axis = a.axis(0);
         let s = (b.p - a.p).dot(axis);

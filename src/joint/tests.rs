@@ -3,17 +3,18 @@
 
 use super::hinge::Motor;
 use super::*;
-use crate::body::{BodyDesc, MassProperties};
+use crate::body::{BodyDesc, BodyStore, MassProperties};
 use crate::constraint::DistanceKind;
 
-type Bs = Bodies<f32, 32>;
+type Bs<'a> = Bodies<'a, f32>;
+type Store = BodyStore<f32, 32>;
 const G: Vec3<f32> = Vec3 { x: 0.0, y: -9.81, z: 0.0 };
 
-fn run(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: usize) -> u32 {
+fn run(bodies: &mut Bs<'_>, joints: &mut [Joint<f32>], frames: usize, substeps: usize) -> u32 {
     run_g(bodies, joints, frames, substeps, G)
 }
 
-fn run_g(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: usize, g: Vec3<f32>) -> u32 {
+fn run_g(bodies: &mut Bs<'_>, joints: &mut [Joint<f32>], frames: usize, substeps: usize, g: Vec3<f32>) -> u32 {
     let h = 1.0 / 60.0 / substeps as f32;
     let mut bad = 0;
     let config = crate::config::WorldConfig { gravity: g, ..crate::config::WorldConfig::default() };
@@ -32,7 +33,7 @@ fn run_g(bodies: &mut Bs, joints: &mut [Joint<f32>], frames: usize, substeps: us
     bad
 }
 
-fn rod(bodies: &mut Bs, center: Vec3<f32>, mass_scale: f32) -> u32 {
+fn rod(bodies: &mut Bs<'_>, center: Vec3<f32>, mass_scale: f32) -> u32 {
     // A 0.5 m rod along x (box 0.25 × 0.02 × 0.02 half extents).
     let props = MassProperties::cuboid(Vec3::new(0.25, 0.02, 0.02), 500.0 * mass_scale).unwrap();
     bodies.insert(&BodyDesc::dynamic(center, props)).unwrap().0
@@ -42,7 +43,8 @@ fn rod(bodies: &mut Bs, center: Vec3<f32>, mass_scale: f32) -> u32 {
 fn ball_joint_chain_keeps_its_links_attached() {
     // 10 rods hanging from the world at 45°; joint error < 1% of the link
     // length (0.5 m → 5 mm) after 3 s of swinging.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let mut joints = heapless::Vec::<Joint<f32>, 16>::new();
     let dir = Vec3::new(1.0, -1.0, 0.0).normalize();
     let q = Quat::from_axis_angle(Vec3::Z, -core::f32::consts::FRAC_PI_4);
@@ -71,7 +73,8 @@ fn hinge_keeps_its_axis_and_respects_its_limits() {
     // A rod on a hinge about z at the world origin, with limits ±0.5 rad,
     // released horizontally: it falls and must stop at −0.5 rad (tolerance
     // 0.02 rad), with the axis misaligned by < 1e-3 rad.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Z);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Z);
@@ -97,7 +100,8 @@ fn hinge_keeps_its_axis_and_respects_its_limits() {
 fn hinge_angle_motor_reaches_and_holds_its_target() {
     // A soft drive (k = 0.2) about a vertical axis without gravity, with
     // joint damping: within 0.01 rad of the 1.0 rad target after 2.5 s.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Y);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Y);
@@ -115,7 +119,8 @@ fn hinge_angle_motor_reaches_and_holds_its_target() {
 fn rigid_hinge_motor_holds_a_horizontal_arm_against_gravity() {
     // A horizontal hinge (axis z) driven to 0.5 rad by a rigid drive holds
     // the arm there under gravity within 0.01 rad.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Z);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Z);
@@ -130,7 +135,8 @@ fn rigid_hinge_motor_holds_a_horizontal_arm_against_gravity() {
 #[test]
 fn hinge_velocity_motor_reaches_its_speed() {
     // Vertical axis, target 2 rad/s, ample torque: within 1% after 1 s.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Y);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Y);
@@ -146,7 +152,8 @@ fn hinge_velocity_motor_reaches_its_speed() {
 #[test]
 fn fixed_joint_holds_a_cantilever() {
     // A rod welded to the world at its end: the tip sags < 2 mm.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let j = Fixed::new(WORLD, idx, Frame::at(Vec3::ZERO), Frame::at(Vec3::new(-0.25, 0.0, 0.0)), Stiffness::RIGID, 8)
         .unwrap();
@@ -161,7 +168,8 @@ fn prismatic_slides_along_its_axis_within_limits() {
     // A block on a vertical slider (axis −y from the world anchor) falls
     // until the limit s ∈ [0, 0.3] m stops it; the perpendicular offset stays
     // below 1 mm and the orientation is locked.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let props = MassProperties::cuboid(Vec3::splat(0.05), 1000.0).unwrap();
     let idx =
         b.insert(&BodyDesc::dynamic(Vec3::ZERO, props).with_angular_velocity(Vec3::new(0.0, 0.0, 3.0))).unwrap().0;
@@ -181,7 +189,8 @@ fn prismatic_slides_along_its_axis_within_limits() {
 
 #[test]
 fn rope_distance_joint_allows_slack_but_not_stretch() {
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let props = MassProperties::sphere(0.05, 1000.0).unwrap();
     let idx = b.insert(&BodyDesc::dynamic(Vec3::new(0.3, 0.0, 0.0), props)).unwrap().0;
     let j = BodyDistance::new(
@@ -209,7 +218,8 @@ fn rope_distance_joint_allows_slack_but_not_stretch() {
 fn ball_joint_swing_cone_is_respected() {
     // A rod hanging from a ball joint with a 0.3 rad swing cone about −y,
     // started horizontal: its axis stays within the cone + 0.02 rad.
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     // Frame x axes: world frame points along x (the cone axis), the body frame along body x.
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::X);
@@ -228,7 +238,7 @@ fn ball_joint_swing_cone_is_respected() {
 }
 
 /// Total mechanical energy (kinetic + potential, gravity along −y).
-fn energy(b: &Bs) -> f32 {
+fn energy(b: &Bs<'_>) -> f32 {
     let mut e = 0.0;
     for i in 0..b.len() {
         if b.inv_mass[i] == 0.0 {
@@ -253,7 +263,8 @@ fn chain_with_1000_to_1_mass_ratio_stays_stable_with_substeps() {
     // non-finite. This is a known weakness of Gauss-Seidel PBD at extreme
     // mass ratios (README, "Limits"). (16 substeps are not enough at this ratio:
     // see the README's note on mass ratios.)
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let mut joints = heapless::Vec::<Joint<f32>, 16>::new();
     let mut prev = WORLD;
     for i in 0..8 {
@@ -282,7 +293,8 @@ fn chain_with_1000_to_1_mass_ratio_stays_stable_with_substeps() {
 
 #[test]
 fn coincident_anchors_and_degenerate_frames_produce_no_nan() {
-    let mut b = Bs::new();
+    let mut store = Store::new();
+    let mut b = store.view_mut();
     let idx = rod(&mut b, Vec3::ZERO, 1.0);
     let idx2 = rod(&mut b, Vec3::ZERO, 1.0);
     let j = Fixed::new(idx, idx2, Frame::at(Vec3::ZERO), Frame::at(Vec3::ZERO), Stiffness::RIGID, 8).unwrap();

@@ -332,7 +332,13 @@ mod picked {
             #[cfg(feature = "scene-chain")]
             Scene::Chain => drive(sc::chain::config::<R>(), sc::chain::populate, none, f, on_frame),
             #[cfg(feature = "scene-cloth")]
-            Scene::Cloth => drive(sc::cloth::config::<R>(), sc::cloth::populate, none, f, on_frame),
+            Scene::Cloth => {
+                #[cfg(feature = "scalar-f32")]
+                if matches!(R::KIND, smolpbd::ScalarKind::F32) {
+                    return super::static_cloth::run(f, on_frame).map_err(RunError::Core);
+                }
+                drive(sc::cloth::config::<R>(), sc::cloth::populate, none, f, on_frame)
+            }
             #[cfg(feature = "scene-pour")]
             Scene::Pour => drive(sc::pour::config::<R>(), sc::pour::populate, sc::pour::before_step, f, on_frame),
             #[cfg(feature = "scene-soft-block")]
@@ -371,6 +377,35 @@ mod picked {
             _ => return Err(RunError::NotInBuild),
         };
         r.map_err(RunError::Core)
+    }
+}
+
+/// The picked cloth scene in f32 runs in a `static` world instead of on the stack: the 0.5 MB
+/// world is `World::zeroed()`, all zero bytes, so it is placed in `.bss` (zeroed at boot, no copy
+/// in flash; the footprint's data column stays near 0), and it is configured at run time with
+/// `World::reset`. The same calls as `drive`, so the same hashes.
+#[cfg(all(feature = "scene-cloth", feature = "scalar-f32", not(feature = "all-scenes")))]
+mod static_cloth {
+    use core::cell::UnsafeCell;
+    use smolpbd::scenes::{cloth, ClothWorld};
+
+    struct Slot(UnsafeCell<ClothWorld<f32>>);
+    // SAFETY: the firmware is single-threaded and `run` is never re-entered, so the world has
+    // one user at a time.
+    unsafe impl Sync for Slot {}
+
+    static CLOTH: Slot = Slot(UnsafeCell::new(ClothWorld::zeroed()));
+
+    pub fn run(frames: u32, on_frame: &mut dyn FnMut(u32, u64)) -> smolpbd::Result<u64> {
+        // SAFETY: see `Slot`: this is the only reference to the world while it lives.
+        let w = unsafe { &mut *CLOTH.0.get() };
+        w.reset(cloth::config())?;
+        cloth::populate(w)?;
+        for f in 1..=frames {
+            w.step()?;
+            on_frame(f, w.state_hash());
+        }
+        Ok(w.state_hash())
     }
 }
 
