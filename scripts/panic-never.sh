@@ -1,29 +1,52 @@
 #!/usr/bin/env bash
-# Link-time proof that World::step (and restore, once wired in) cannot panic:
-# builds panic-never/ for thumbv7em-none-eabihf in release with LTO; its panic
-# handler references an undefined symbol, so the link fails if any panic path
-# survives optimisation. Exit status 0 = proved panic-free.
-#   scripts/panic-never.sh            the proof (fails while a panic path remains)
-#   scripts/panic-never.sh --locate   links anyway and lists the remaining
-#                                     panic call sites by source line
+# Link-time proof that World::step, World::restore and World::snapshot cannot
+# panic: builds panic-never/ for thumbv7em-none-eabihf in release with LTO at
+# opt-level 3, "s" and "z" (each in its own target dir, panic-never/target/opt-*);
+# its panic handler references an undefined symbol, so the link fails if any
+# panic path survives optimisation. Exit status 0 = proved at every level.
+#   scripts/panic-never.sh                  the proof at opt-level 3, s and z
+#   scripts/panic-never.sh --locate [LEVEL] links anyway (LEVEL 3, s or z;
+#                                           default 3) and lists the remaining
+#                                           panic call sites by source line
 set -euo pipefail
 cd "$(dirname "$0")/../panic-never"
-# The log goes into target/, which a fresh checkout does not have yet.
+# The logs go into target/, which a fresh checkout does not have yet.
 mkdir -p target
 rustup target add thumbv7em-none-eabihf >/dev/null 2>&1 || true
+levels="3 s z"
+check_level() {
+  case "$1" in
+    3 | s | z) ;;
+    *)
+      echo "panic-never: unknown opt-level '$1' (expected one of: $levels)" >&2
+      exit 2
+      ;;
+  esac
+}
 if [ "${1:-}" = "--locate" ]; then
-  cargo build --release --features locate
-  bin=target/thumbv7em-none-eabihf/release/smolpbd-panic-never
+  level=${2:-3}
+  check_level "$level"
+  dir=target/opt-$level
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=$level cargo build --release --features locate --target-dir "$dir"
+  bin=$dir/thumbv7em-none-eabihf/release/smolpbd-panic-never
   objdump=$(command -v llvm-objdump || echo "$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin/llvm-objdump")
-  "$objdump" -d -C -l --no-show-raw-insn "$bin" > target/panic-never.asm
+  "$objdump" -d -C -l --no-show-raw-insn "$bin" > "$dir/panic-never.asm"
   a2l=$(command -v addr2line || command -v llvm-addr2line)
-  python3 locate.py target/panic-never.asm "$(cd .. && pwd)/" "$bin" "$a2l"
+  echo "panic-never: opt-level $level"
+  python3 locate.py "$dir/panic-never.asm" "$(cd .. && pwd)/" "$bin" "$a2l"
   exit 0
 fi
-if cargo build --release 2>target/panic-never.log; then
-  echo "panic-never: OK, no panic path in the linked step/restore"
-else
-  grep -m3 'undefined symbol\|referenced by' target/panic-never.log || tail -20 target/panic-never.log
-  echo "panic-never: FAILED, a panic path remains (run with --locate to list them)"
-  exit 1
-fi
+[ $# -eq 0 ] || { echo "usage: $0 [--locate [3|s|z]]" >&2; exit 2; }
+failed=0
+for level in $levels; do
+  dir=target/opt-$level
+  log=target/panic-never-opt-$level.log
+  if CARGO_PROFILE_RELEASE_OPT_LEVEL=$level cargo build --release --target-dir "$dir" 2>"$log"; then
+    echo "panic-never: opt-level $level OK, no panic path in the linked step/restore/snapshot"
+  else
+    grep -m3 'undefined symbol\|referenced by' "$log" || tail -20 "$log"
+    echo "panic-never: opt-level $level FAILED, a panic path remains (run with --locate $level to list them)"
+    failed=1
+  fi
+done
+exit "$failed"

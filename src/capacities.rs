@@ -65,7 +65,11 @@ impl Capacities {
 #[macro_export]
 macro_rules! world {
     ($r:ty { $($name:ident : $val:expr),* $(,)? }) => {
-        $crate::world!($r, $crate::Capacities { $($name: $val,)* ..$crate::Capacities::NONE })
+        $crate::world!($r, {
+            #[allow(clippy::needless_update)] // (when all seven are named)
+            let caps = $crate::Capacities { $($name: $val,)* ..$crate::Capacities::NONE };
+            caps
+        })
     };
     ($r:ty, $caps:expr $(,)?) => {
         $crate::World<

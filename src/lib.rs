@@ -2,14 +2,15 @@
 //!
 //! Allocation-free, deterministic Position-Based Dynamics [PBD07] for
 //! `no_std` targets: particles, distance / attachment / bending / volume
-//! constraints, static colliders and particle self-collision, with
-//! fixed-capacity storage and the same bits on every target.
+//! constraints, static colliders and particle self-collision, rigid bodies
+//! with joints and contacts, with fixed-capacity storage (sized by named
+//! [`Capacities`], see [`capacities`]) and the same bits on every target.
 //!
 //! ```
-//! use smolpbd::{World, WorldConfig, ParticleDesc, Stiffness, DistanceKind, Vec3};
+//! use smolpbd::{world, WorldConfig, ParticleDesc, Stiffness, DistanceKind, Vec3};
 //!
-//! // 8 particles, 8 constraints, 16 contacts per substep, 8 colliders.
-//! let mut world: World<f32, 8, 8, 16> = World::new(WorldConfig::default());
+//! // 8 particles, 8 constraints, 16 contacts per substep (every other capacity 0).
+//! let mut world = <world!(f32 { particles: 8, constraints: 8, contacts: 16 })>::new(WorldConfig::default());
 //! let pin = world.add_particle(ParticleDesc::new(Vec3::new(0.0, 2.0, 0.0)).fixed()).unwrap();
 //! let bob = world.add_particle(ParticleDesc::new(Vec3::new(1.0, 2.0, 0.0)).with_mass(0.5)).unwrap();
 //! world.add_distance(pin, bob, DistanceKind::Equal, Stiffness::RIGID).unwrap();

@@ -209,7 +209,11 @@ impl StateSink for SliceSink<'_> {
     fn put_bytes(&mut self, b: &[u8]) {
         let end = self.len + b.len();
         if let Some(dst) = self.buf.get_mut(self.len..end) {
-            dst.copy_from_slice(b);
+            // Zipped (`dst.len() == b.len()`), not `copy_from_slice`: its
+            // length check is out-of-line, so a panic path, at opt-level "z".
+            for (d, &x) in dst.iter_mut().zip(b) {
+                *d = x;
+            }
         }
         self.len = end;
     }
@@ -271,16 +275,25 @@ impl<
     }
 }
 
+/// Copies `src` into `h` from byte `at` on. A zipped copy, not a range
+/// index and `copy_from_slice` (their checks are out-of-line, and so a
+/// panic path, at opt-level "z"); every `at` below is a constant in range.
+fn put_at(h: &mut [u8], at: usize, src: &[u8]) {
+    for (d, &b) in h.iter_mut().skip(at).zip(src) {
+        *d = b;
+    }
+}
+
 /// The header of a snapshot of a world of scalar `R` and capacities `caps`.
 fn header<R: Real>(caps: &Caps, body_len: u32) -> [u8; HEADER_BYTES] {
     let mut h = [0u8; HEADER_BYTES];
-    h[0..4].copy_from_slice(&MAGIC);
-    h[4..8].copy_from_slice(&FORMAT_VERSION.to_le_bytes());
+    put_at(&mut h, 0, &MAGIC);
+    put_at(&mut h, 4, &FORMAT_VERSION.to_le_bytes());
     h[8] = R::KIND as u8;
     h[9] = R::BYTES as u8;
     h[10] = FEATURES;
     for (i, v) in VERSION.iter().enumerate() {
-        h[12 + 2 * i..14 + 2 * i].copy_from_slice(&v.to_le_bytes());
+        put_at(&mut h, 12 + 2 * i, &v.to_le_bytes());
     }
     let caps =
         [caps.particles, caps.constraints, caps.contacts, caps.colliders, caps.bodies, caps.joints, caps.body_contacts];
@@ -288,9 +301,9 @@ fn header<R: Real>(caps: &Caps, body_len: u32) -> [u8; HEADER_BYTES] {
         // Capacities beyond u32 cannot be restored on a 32-bit target
         // anyway; saturate rather than wrap.
         let c = u32::try_from(*cap).unwrap_or(u32::MAX);
-        h[20 + 4 * i..24 + 4 * i].copy_from_slice(&c.to_le_bytes());
+        put_at(&mut h, 20 + 4 * i, &c.to_le_bytes());
     }
-    h[48..52].copy_from_slice(&body_len.to_le_bytes());
+    put_at(&mut h, 48, &body_len.to_le_bytes());
     h
 }
 

@@ -85,33 +85,26 @@ impl<R: Real> Core<'_, R> {
             // world compiles none of their code, which is what keeps a
             // Cortex-M firmware of particle scenes small.)
             if RIGID {
-                self.bodies.integrate(h, &self.config, n - sub, &mut stats);
+                self.bodies.integrate(h, self.config, n - sub, &mut stats);
             }
             // 4. Collision constraints for x → p.
             collision::generate(
                 &self.particles,
-                &self.colliders,
-                &self.config,
-                &mut self.contacts,
+                self.colliders,
+                self.config,
+                self.contacts,
                 &mut scratch.broadphase,
                 h,
                 &mut stats,
             );
             if RIGID {
-                body_contact::generate(
-                    &self.bodies,
-                    &self.colliders,
-                    &self.config,
-                    &mut self.body_contacts,
-                    h,
-                    &mut stats,
-                );
+                body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, h, &mut stats);
                 body_pair::generate(
                     &self.bodies,
                     &self.particles,
-                    &self.joints,
-                    &self.config,
-                    &mut self.body_contacts,
+                    self.joints,
+                    self.config,
+                    self.body_contacts,
                     &mut scratch.body_grid,
                     &mut scratch.body_pairs,
                     h,
@@ -125,23 +118,23 @@ impl<R: Real> Core<'_, R> {
                 if RIGID {
                     self.project_joints(&ctx, &mut stats);
                 }
-                collision::project(&mut self.contacts, &mut self.particles, &mut stats);
+                collision::project(self.contacts, &mut self.particles, &mut stats);
                 if RIGID {
                     let ps = &mut self.particles;
                     let particles = (&mut ps.p[..], &ps.w[..], &ps.x[..]);
-                    body_contact::project(&mut self.body_contacts, &mut self.bodies, particles, &mut stats);
+                    body_contact::project(self.body_contacts, &mut self.bodies, particles, &mut stats);
                 }
             }
             // 6. Velocity and position update.
             self.update_velocities(h, inv_h, &mut stats);
             if RIGID {
-                self.bodies.update_velocities(h, inv_h, &self.config, &mut stats);
+                self.bodies.update_velocities(h, inv_h, self.config, &mut stats);
             }
             // 7. Friction and restitution; joint motors and damping.
-            collision::velocity_pass(&self.contacts, &mut self.particles, &self.config, h);
+            collision::velocity_pass(self.contacts, &mut self.particles, self.config, h);
             if RIGID {
                 let ps = &mut self.particles;
-                body_contact::velocity_pass(&mut self.body_contacts, &mut self.bodies, (&mut ps.v[..], &ps.w[..]), h);
+                body_contact::velocity_pass(self.body_contacts, &mut self.bodies, (&mut ps.v[..], &ps.w[..]), h);
             }
             if RIGID {
                 for j in self.joints.iter_mut() {
@@ -240,10 +233,13 @@ impl<R: Real> Core<'_, R> {
     fn project_constraints(&mut self, ctx: &SolveCtx<R>, stats: &mut StepStats) {
         // Both arrays hold one entry per particle slot; cutting them to one
         // length lets the compiler prove `i < w.len()` from `i < p.len()`,
-        // so each index is bounds-checked once, not once per array.
+        // so each index is bounds-checked once, not once per array. `get`:
+        // `n` is in range of both, and the cut has no panic path at any
+        // opt-level (the `else` is unreachable).
         let n = self.particles.p.len().min(self.particles.w.len());
-        let p = &mut self.particles.p[..n];
-        let w = &self.particles.w[..n];
+        let (Some(p), Some(w)) = (self.particles.p.get_mut(..n), self.particles.w.get(..n)) else {
+            return;
+        };
         for slot in self.constraints.slots_mut() {
             // Distance constraints are most of the work (ropes, cloth), so
             // their projection is inlined into this loop; the other kinds go

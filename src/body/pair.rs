@@ -314,7 +314,7 @@ fn push_manifold<R: Real>(
 /// The current world positions of a contact's two points (`p`: the
 /// particles' predicted positions).
 fn contact_points<R: Real>(bodies: &Bodies<'_, R>, p: &[Vec3<R>], c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
-    points(&bodies.x, &bodies.q, p, c)
+    points(bodies.x, bodies.q, p, c)
 }
 
 /// A contact's current points and their offsets, `(p₁, p₂, r₁, r₂)`: the
@@ -516,7 +516,7 @@ fn stick_point<R: Real>(
     ct: &BodyContact<R>,
 ) -> bool {
     let (p1, p2, r1, r2) = points_and_offsets(bodies, p, ct);
-    let (s1, s2) = points(&bodies.x_prev, &bodies.q_prev, x_particle, ct);
+    let (s1, s2) = points(bodies.x_prev, bodies.q_prev, x_particle, ct);
     let n = ct.normal;
     let dp = (p1 - s1) - (p2 - s2);
     let dt = dp - n * n.dot(dp);

@@ -196,7 +196,7 @@ impl Broadphase<'_> {
                     }
                 }
             }
-            insertion_sort(&mut self.cand);
+            insertion_sort(self.cand);
             for &j in self.cand.iter() {
                 emit(i, j as usize);
             }

@@ -217,7 +217,7 @@ pub(crate) fn generate<R: Real>(
     if config.particle_collisions {
         let (mu_s, mu_d, e) = (config.static_friction, config.dynamic_friction, config.restitution);
         let list = &mut contacts.list;
-        broadphase.pairs(&ps.p, &ps.radius, &ps.w, &ps.flags, |i, j| {
+        broadphase.pairs(ps.p, ps.radius, ps.w, ps.flags, |i, j| {
             // The broadphase only emits slots of these arrays; `get` keeps
             // that invariant from being a panic path.
             let (Some(&pi), Some(&pj), Some(&xi), Some(&xj), Some(&ri), Some(&rj)) =
@@ -380,7 +380,7 @@ pub(crate) fn velocity_pass<R: Real>(
             if wsum <= min_denominator::<R>() {
                 continue;
             }
-            let Some((va, vb)) = pair_mut(&mut ps.v, a, b) else { continue };
+            let Some((va, vb)) = pair_mut(ps.v, a, b) else { continue };
             let inv_w = wsum.recip();
             let dv = response(*va - *vb, c.normal, friction, c.bounce);
             *va += dv * (wa * inv_w);

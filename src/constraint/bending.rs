@@ -93,22 +93,26 @@ impl<R: Real> Bending<R> {
 
     #[inline]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
-        // Indices validated at insertion; re-checked here against one common
-        // length so that the indexing below has no panic path.
-        let n = p.len().min(w.len());
-        let (p, w) = (&mut p[..n], &w[..n]);
+        // Indices validated at insertion; re-checked here with `get` (a
+        // stale index is a skipped constraint) so that nothing below indexes
+        // `p` or `w` with a run-time index (no panic path at any opt-level).
         let idx = self.idx.map(|j| j as usize);
-        if idx.iter().any(|&j| j >= n) {
+        let (Some(&w0), Some(&w1), Some(&w2), Some(&w3)) = (w.get(idx[0]), w.get(idx[1]), w.get(idx[2]), w.get(idx[3]))
+        else {
+            return Outcome::Degenerate;
+        };
+        if idx.iter().any(|&j| j >= p.len()) {
             return Outcome::Degenerate;
         }
+        let ws = [w0, w1, w2, w3];
         let u = self.curvature(p);
         let len = u.length();
         if len <= degenerate_length::<R>() {
             return Outcome::Done; // flat: nothing to correct
         }
         let mut denom = R::ZERO;
-        for (&j, &k) in idx.iter().zip(&self.k) {
-            denom += w[j] * k * k;
+        for (&wj, &k) in ws.iter().zip(&self.k) {
+            denom += wj * k * k;
         }
         if denom == R::ZERO {
             return Outcome::Done;
@@ -117,8 +121,10 @@ impl<R: Real> Bending<R> {
             return Outcome::Degenerate;
         };
         let n = u * len.recip();
-        for (&j, &k) in idx.iter().zip(&self.k) {
-            p[j] -= n * (s * w[j] * k);
+        for ((&j, &k), &wj) in idx.iter().zip(&self.k).zip(&ws) {
+            if let Some(pj) = p.get_mut(j) {
+                *pj -= n * (s * wj * k);
+            }
         }
         Outcome::Done
     }

@@ -140,20 +140,23 @@ impl<R: Real> Volume<R> {
 
     #[inline]
     pub(crate) fn project(&mut self, p: &mut [Vec3<R>], w: &[R], ctx: &SolveCtx<R>) -> Outcome {
-        // Indices validated at insertion; re-checked against one common
-        // length so that the indexing below has no panic path.
-        let n = p.len().min(w.len());
-        let (p, w) = (&mut p[..n], &w[..n]);
+        // Indices validated at insertion; re-checked here with `get` (a
+        // stale index is a skipped constraint) so that nothing below indexes
+        // `p` or `w` with a run-time index (no panic path at any opt-level).
         let i = self.idx.map(|j| j as usize);
-        if i.iter().any(|&j| j >= n) {
+        let (Some(&x0), Some(&x1), Some(&x2), Some(&x3)) = (p.get(i[0]), p.get(i[1]), p.get(i[2]), p.get(i[3])) else {
             return Outcome::Degenerate;
-        }
-        let x = [p[i[0]], p[i[1]], p[i[2]], p[i[3]]];
+        };
+        let (Some(&w0), Some(&w1), Some(&w2), Some(&w3)) = (w.get(i[0]), w.get(i[1]), w.get(i[2]), w.get(i[3])) else {
+            return Outcome::Degenerate;
+        };
+        let x = [x0, x1, x2, x3];
+        let wi = [w0, w1, w2, w3];
         let mut w_sum = R::ZERO;
         let mut w_max = R::ZERO;
-        for k in 0..4 {
-            w_sum += w[i[k]];
-            w_max = w_max.max(w[i[k]]);
+        for &wk in &wi {
+            w_sum += wk;
+            w_max = w_max.max(wk);
         }
         if w_sum == R::ZERO {
             return Outcome::Done; // all four immovable: nothing the solver may do
@@ -176,10 +179,10 @@ impl<R: Real> Volume<R> {
         let g3 = d[0].cross(d[1]) * sixth;
         let g0 = -(g1 + g2 + g3);
         let g = [g0, g1, g2, g3];
-        let ws = [w[i[0]] * mu, w[i[1]] * mu, w[i[2]] * mu, w[i[3]] * mu];
+        let ws = [w0 * mu, w1 * mu, w2 * mu, w3 * mu];
         let mut denom = R::ZERO;
-        for k in 0..4 {
-            denom += ws[k] * g[k].length_squared();
+        for (&wk, gk) in ws.iter().zip(&g) {
+            denom += wk * gk.length_squared();
         }
         // A tetrahedron collapsed to a point or a line has ∇V = 0 at every
         // corner (denom ~ 0): there is no direction to restore the volume
@@ -194,8 +197,10 @@ impl<R: Real> Volume<R> {
         // of every particle per substep (the block fell 11 % faster than g,
         // measured). A tie in `g·(1/σ)` only scales one gradient by
         // 1 ± 2⁻¹⁷; the product with `s·w` then rounds without bias.
-        for k in 0..4 {
-            p[i[k]] -= (g[k] * ip) * (s * ws[k]);
+        for ((&j, &gk), &wk) in i.iter().zip(&g).zip(&ws) {
+            if let Some(pj) = p.get_mut(j) {
+                *pj -= (gk * ip) * (s * wk);
+            }
         }
         Outcome::Done
     }
