@@ -17,7 +17,7 @@ use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
 use crate::stats::StepStats;
-use crate::store::{Access, Unique};
+use crate::store::{Access, Grow, Unique};
 
 /// A world's capacities as run-time values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,15 +70,17 @@ pub(crate) struct Core<'a, R: Real, A: Access = Unique> {
 /// The step's scratch (not state: rebuilt every substep).
 pub(crate) struct Scratch<'a, R: Real> {
     /// Particle broadphase.
-    pub(crate) broadphase: Broadphase<'a>,
+    pub(crate) broadphase: Broadphase<'a, Grow>,
     /// Body broadphase.
-    pub(crate) body_grid: Broadphase<'a>,
-    pub(crate) body_pairs: PairScratch<'a, R>,
+    pub(crate) body_grid: Broadphase<'a, Grow>,
+    pub(crate) body_pairs: PairScratch<'a, R, Grow>,
 }
 
 /// `with_core!(&self, c => expr)` / `with_core!(self, c => expr)` /
-/// `with_core!(self, c, scratch => expr)`: evaluates `expr` with `c` the
-/// world's [`Core`] (shared, or exclusive with the step's scratch) and a
+/// `with_core!(self, c, scratch => expr)` / `with_core!(grow self, c =>
+/// expr)`: evaluates `expr` with `c` the world's [`Core`] (shared;
+/// exclusive, with the step's scratch; or exclusive with lengths that may
+/// change) and a
 /// `const RIGID: bool` in scope, true when the world has body or joint
 /// capacity. Each world shape instantiates one of the two branches, so a
 /// scalar links at most two copies of the solver (particle-only and rigid).
@@ -111,6 +113,19 @@ macro_rules! with_core {
     ($w:ident, $c:ident => $e:expr) => {
         $crate::with_core!($w, $c, _scratch => $e)
     };
+    (grow $w:ident, $c:ident => $e:expr) => {{
+        #[allow(unused_mut)]
+        let mut $c = $w.core_grow();
+        if Self::RIGID {
+            #[allow(dead_code)]
+            const RIGID: bool = true;
+            $e
+        } else {
+            #[allow(dead_code)]
+            const RIGID: bool = false;
+            $e
+        }
+    }};
 }
 pub(crate) use with_core;
 
@@ -170,27 +185,6 @@ impl<R: Real> Scratch<'_, R> {
 }
 
 impl<R: Real> Core<'_, R, Unique> {
-    /// Empties everything and sets `config` (valid): the state of
-    /// `World::new(config)`.
-    pub(crate) fn clear(&mut self, config: WorldConfig<R>) {
-        *self.passes = config.passes();
-        *self.config = config;
-        self.particles.clear_arrays();
-        *self.particles.live = 0;
-        self.constraints.clear();
-        self.colliders.clear();
-        self.contacts.list.clear();
-        self.bodies.clear_arrays();
-        *self.bodies.live = 0;
-        self.bodies.carry_v.fill(crate::math::Vec3::ZERO);
-        *self.bodies.inv_h = R::ZERO;
-        self.joints.clear();
-        self.body_contacts.list.clear();
-        self.body_contacts.statics = 0;
-        *self.group_damping = [R::ZERO; DAMPING_GROUPS];
-        *self.frame = 0;
-        *self.last_stats = StepStats::default();
-    }
     /// Recomputes every constraint's `k'` if the pass count changed.
     pub(crate) fn refresh_stiffness<const RIGID: bool>(&mut self) {
         let passes = self.config.passes();
@@ -230,6 +224,30 @@ impl<R: Real> Core<'_, R, Unique> {
         }
         self.particles.kill(i);
         Ok(removed)
+    }
+}
+
+impl<R: Real> Core<'_, R, Grow> {
+    /// Empties everything and sets `config` (valid): the state of
+    /// `World::new(config)`.
+    pub(crate) fn clear(&mut self, config: WorldConfig<R>) {
+        *self.passes = config.passes();
+        *self.config = config;
+        self.particles.clear_arrays();
+        *self.particles.live = 0;
+        self.constraints.clear();
+        self.colliders.clear();
+        self.contacts.list.clear();
+        self.bodies.clear_arrays();
+        *self.bodies.live = 0;
+        self.bodies.carry_v.fill(crate::math::Vec3::ZERO);
+        *self.bodies.inv_h = R::ZERO;
+        self.joints.clear();
+        self.body_contacts.list.clear();
+        self.body_contacts.statics = 0;
+        *self.group_damping = [R::ZERO; DAMPING_GROUPS];
+        *self.frame = 0;
+        *self.last_stats = StepStats::default();
     }
     /// Reads what [`Core::write_state`] wrote, in the same order, and
     /// validates all of it; with `out`, also stores it there.

@@ -10,7 +10,7 @@ use crate::math::Vec3;
 use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
-use crate::store::{Access, Unique};
+use crate::store::{Access, Grow, Unique};
 
 /// Flag: the slot holds a live particle.
 pub(crate) const ALIVE: u8 = 1;
@@ -140,16 +140,6 @@ impl<R: Real, A: Access> Particles<'_, R, A> {
     pub(crate) fn is_alive(&self, i: usize) -> bool {
         self.flags[i] & ALIVE != 0
     }
-    /// The slot (index) for a new particle: the lowest dead slot, else a new one.
-    pub(crate) fn next_free(&self) -> Option<usize> {
-        if let Some(i) = self.flags.iter().position(|f| f & ALIVE == 0) {
-            Some(i)
-        } else if self.len() < self.x.capacity() {
-            Some(self.len())
-        } else {
-            None
-        }
-    }
     /// Checks a handle's (index, generation).
     pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
         let i = index as usize;
@@ -191,6 +181,53 @@ impl<R: Real, A: Access> Particles<'_, R, A> {
 }
 
 impl<R: Real> Particles<'_, R, Unique> {
+    /// Kills slot `i`: zeroes its state so dead slots hash canonically.
+    pub(crate) fn kill(&mut self, i: usize) {
+        self.x[i] = Vec3::ZERO;
+        self.p[i] = Vec3::ZERO;
+        self.v[i] = Vec3::ZERO;
+        self.w[i] = R::ZERO;
+        self.radius[i] = R::ZERO;
+        self.force[i] = Vec3::ZERO;
+        self.target[i] = Vec3::ZERO;
+        self.flags[i] = 0;
+        self.group[i] = 0;
+        self.generation[i] = self.generation[i].wrapping_add(1);
+        *self.live -= 1;
+    }
+    /// Bytes [`Particles::write_state`] writes per slot (keep in sync with it).
+    pub(crate) const SLOT_BYTES: usize = 6 + 14 * R::BYTES;
+    /// Offset of the flags byte inside a slot record.
+    const FLAGS_OFFSET: usize = 4;
+    /// Bytes of the whole section at capacity `cap`.
+    pub(crate) const fn max_state_bytes(cap: usize) -> usize {
+        4 + cap * Self::SLOT_BYTES
+    }
+
+    /// Whether slot `i` of a particle section that starts at `section` in
+    /// `stream` (already validated by [`Particles::read_state`], `n` slots)
+    /// is alive. Random access into the fixed-size records, so restoring
+    /// needs no per-particle scratch memory.
+    pub(crate) fn alive_in_stream(stream: &[u8], section: usize, n: u32, i: u32) -> bool {
+        if i >= n {
+            return false;
+        }
+        let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
+        stream.get(at).is_some_and(|f| f & ALIVE != 0)
+    }
+}
+
+impl<R: Real> Particles<'_, R, Grow> {
+    /// The slot (index) for a new particle: the lowest dead slot, else a new one.
+    pub(crate) fn next_free(&self) -> Option<usize> {
+        if let Some(i) = self.flags.iter().position(|f| f & ALIVE == 0) {
+            Some(i)
+        } else if self.len() < self.x.capacity() {
+            Some(self.len())
+        } else {
+            None
+        }
+    }
     /// Inserts a validated description; returns (index, generation).
     pub(crate) fn insert(&mut self, d: &ParticleDesc<R>) -> Result<(u32, u32)> {
         let i = self.next_free().ok_or(Error::CapacityFull)?;
@@ -221,29 +258,6 @@ impl<R: Real> Particles<'_, R, Unique> {
         *self.live += 1;
         Ok((i as u32, self.generation[i]))
     }
-    /// Kills slot `i`: zeroes its state so dead slots hash canonically.
-    pub(crate) fn kill(&mut self, i: usize) {
-        self.x[i] = Vec3::ZERO;
-        self.p[i] = Vec3::ZERO;
-        self.v[i] = Vec3::ZERO;
-        self.w[i] = R::ZERO;
-        self.radius[i] = R::ZERO;
-        self.force[i] = Vec3::ZERO;
-        self.target[i] = Vec3::ZERO;
-        self.flags[i] = 0;
-        self.group[i] = 0;
-        self.generation[i] = self.generation[i].wrapping_add(1);
-        *self.live -= 1;
-    }
-    /// Bytes [`Particles::write_state`] writes per slot (keep in sync with it).
-    pub(crate) const SLOT_BYTES: usize = 6 + 14 * R::BYTES;
-    /// Offset of the flags byte inside a slot record.
-    const FLAGS_OFFSET: usize = 4;
-    /// Bytes of the whole section at capacity `cap`.
-    pub(crate) const fn max_state_bytes(cap: usize) -> usize {
-        4 + cap * Self::SLOT_BYTES
-    }
-
     /// Reads what [`Particles::write_state`] wrote, validating every slot:
     /// at most `cap` slots; flags only `ALIVE | HAS_TARGET`; a live slot has
     /// finite values, inverse mass and radius `≥ 0` and a group in `0..=16`;
@@ -322,17 +336,6 @@ impl<R: Real> Particles<'_, R, Unique> {
             }
         }
         Ok(n)
-    }
-    /// Whether slot `i` of a particle section that starts at `section` in
-    /// `stream` (already validated by [`Particles::read_state`], `n` slots)
-    /// is alive. Random access into the fixed-size records, so restoring
-    /// needs no per-particle scratch memory.
-    pub(crate) fn alive_in_stream(stream: &[u8], section: usize, n: u32, i: u32) -> bool {
-        if i >= n {
-            return false;
-        }
-        let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
-        stream.get(at).is_some_and(|f| f & ALIVE != 0)
     }
 }
 

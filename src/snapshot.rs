@@ -41,7 +41,7 @@ use crate::engine::{Caps, Core};
 use crate::error::Error;
 use crate::real::Real;
 use crate::state::{StateReader, StateSink};
-use crate::store::Shared;
+use crate::store::{Grow, Shared};
 use crate::world::World;
 use core::fmt;
 
@@ -271,7 +271,7 @@ impl<
     pub fn restore(&mut self, buf: &[u8]) -> Result<(), RestoreError> {
         let body = checked_body::<R>(&Self::CAPS, buf)?;
         // Cannot fail: the same bytes passed the same checks just above.
-        crate::with_core!(self, c => Core::read_state(&mut StateReader::new(body), &Self::CAPS, Some(&mut c)))
+        crate::with_core!(grow self, c => Core::read_state(&mut StateReader::new(body), &Self::CAPS, Some(&mut c)))
     }
 }
 
@@ -362,7 +362,7 @@ fn checked_body<'b, R: Real>(caps: &Caps, buf: &'b [u8]) -> Result<&'b [u8], Res
         return Err(RestoreError::ChecksumMismatch);
     }
     let mut r = StateReader::new(body);
-    Core::<R>::read_state(&mut r, caps, None)?;
+    Core::<R, Grow>::read_state(&mut r, caps, None)?;
     if r.remaining() != 0 {
         return Err(RestoreError::TrailingBytes);
     }

@@ -142,7 +142,9 @@ impl Fnv1a {
 }
 
 impl StateSink for Fnv1a {
-    #[inline]
+    // Out of line: the state traversal calls it for every field, and one
+    // shared loop is ~2 KB less flash than a copy at every call site.
+    #[inline(never)]
     fn put_bytes(&mut self, b: &[u8]) {
         for &x in b {
             self.0 ^= x as u64;

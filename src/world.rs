@@ -23,7 +23,7 @@ use crate::particle::{ParticleDesc, ParticleStore, ALIVE, HAS_TARGET};
 use crate::real::Real;
 use crate::state::Fnv1a;
 use crate::stats::StepStats;
-use crate::store::{Shared, Unique};
+use crate::store::{Grow, Shared, Unique};
 
 /// `x` clamped to `1..=max` in a `const` context.
 const fn clamp_const(x: u32, max: u32) -> u32 {
@@ -181,8 +181,8 @@ impl<
     /// future), without a world-sized temporary.
     pub fn reset(&mut self, config: WorldConfig<R>) -> Result<()> {
         config.validate()?;
-        let (mut c, mut s) = self.core_mut();
-        c.clear(config);
+        self.core_grow().clear(config);
+        let (_, mut s) = self.core_mut();
         s.clear();
         Ok(())
     }
@@ -241,7 +241,7 @@ impl<
     /// radius, group in range).
     pub fn add_particle(&mut self, desc: ParticleDesc<R>) -> Result<ParticleHandle> {
         desc.validate()?;
-        let (index, generation) = self.particles.view_mut().insert(&desc)?;
+        let (index, generation) = self.particles.grow().insert(&desc)?;
         Ok(ParticleHandle { index, generation })
     }
     /// Removes a particle and every constraint (and particle attachment)
@@ -538,6 +538,25 @@ impl<
             last_stats: &self.last_stats,
         }
     }
+    /// An exclusive view of the whole world whose lengths may change
+    /// (restore, reset).
+    #[inline]
+    pub(crate) fn core_grow(&mut self) -> Core<'_, R, Grow> {
+        Core {
+            config: &mut self.config,
+            particles: self.particles.grow(),
+            constraints: &mut *self.constraints,
+            colliders: &mut *self.colliders,
+            contacts: &mut *self.contacts,
+            bodies: self.bodies.grow(),
+            joints: &mut *self.joints,
+            body_contacts: &mut *self.body_contacts,
+            group_damping: &mut self.group_damping,
+            frame: &mut self.frame,
+            passes: &mut self.passes,
+            last_stats: &mut self.last_stats,
+        }
+    }
     /// An exclusive view of the whole world, and the step's scratch.
     #[inline]
     pub(crate) fn core_mut(&mut self) -> (Core<'_, R, Unique>, Scratch<'_, R>) {
@@ -556,9 +575,9 @@ impl<
             last_stats: &mut self.last_stats,
         };
         let scratch = Scratch {
-            broadphase: self.broadphase.view_mut(),
-            body_grid: self.body_grid.view_mut(),
-            body_pairs: self.body_pairs.view_mut(),
+            broadphase: self.broadphase.grow(),
+            body_grid: self.body_grid.grow(),
+            body_pairs: self.body_pairs.grow(),
         };
         (core, scratch)
     }

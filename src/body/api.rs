@@ -114,7 +114,7 @@ impl<
     /// mass and inertia, a unit orientation within 1e-3, a valid shape).
     pub fn add_body(&mut self, desc: BodyDesc<R>) -> Result<BodyHandle> {
         let d = desc.validated()?;
-        let (index, generation) = self.bodies.view_mut().insert(&d)?;
+        let (index, generation) = self.bodies.grow().insert(&d)?;
         Ok(BodyHandle { index, generation })
     }
     /// Removes a body and every joint that uses it; returns how many joints

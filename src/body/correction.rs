@@ -127,6 +127,7 @@ pub(crate) fn apply_scaled_impulse<R: Real>(
 ///
 /// `Δλ = −k'c / (w₁ + w₂)` (PBD) or `(−c − α̃λ)/(w₁ + w₂ + α̃)` (XPBD);
 /// impulse `p = Δλ n`, applied `+p` to body 1 and `−p` to body 2.
+#[inline]
 pub(crate) fn positional<R: Real>(
     b: &mut Bodies<'_, R>,
     solve: &mut Solve<R>,

@@ -22,7 +22,7 @@ use crate::real::Real;
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
 use crate::stats::StepStats;
-use crate::store::{Access, Unique};
+use crate::store::{Access, Grow, Unique};
 
 /// Flag: the slot holds a live body.
 pub(crate) const ALIVE: u8 = 1;
@@ -374,52 +374,6 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
 }
 
 impl<R: Real> Bodies<'_, R, Unique> {
-    /// Inserts a validated description into the lowest free slot.
-    pub(crate) fn insert(&mut self, d: &BodyDesc<R>) -> Result<(u32, u32)> {
-        let free = self.flags.iter().position(|f| f & ALIVE == 0);
-        let i = match free {
-            Some(i) => i,
-            None if self.len() < self.x.capacity() => self.len(),
-            None => return Err(Error::CapacityFull),
-        };
-        if i == self.len() {
-            self.x.push(d.position).map_err(|_| Error::CapacityFull)?;
-            self.q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
-            self.v.push(d.velocity).map_err(|_| Error::CapacityFull)?;
-            self.omega.push(d.angular_velocity).map_err(|_| Error::CapacityFull)?;
-            self.x_prev.push(d.position).map_err(|_| Error::CapacityFull)?;
-            self.q_prev.push(d.orientation).map_err(|_| Error::CapacityFull)?;
-            self.inv_mass.push(d.inv_mass).map_err(|_| Error::CapacityFull)?;
-            self.inv_inertia.push(d.inv_inertia).map_err(|_| Error::CapacityFull)?;
-            self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
-            self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
-            self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
-            self.material.push(d.material).map_err(|_| Error::CapacityFull)?;
-            self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
-            self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
-            self.generation.push(0).map_err(|_| Error::CapacityFull)?;
-            self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
-        } else {
-            self.x[i] = d.position;
-            self.q[i] = d.orientation;
-            self.v[i] = d.velocity;
-            self.omega[i] = d.angular_velocity;
-            self.x_prev[i] = d.position;
-            self.q_prev[i] = d.orientation;
-            self.inv_mass[i] = d.inv_mass;
-            self.inv_inertia[i] = d.inv_inertia;
-            self.force[i] = Vec3::ZERO;
-            self.torque[i] = Vec3::ZERO;
-            self.shape[i] = d.shape;
-            self.material[i] = d.material;
-            self.target_x[i] = d.position;
-            self.target_q[i] = d.orientation;
-            self.flags[i] = ALIVE;
-        }
-        *self.live += 1;
-        Ok((i as u32, self.generation[i]))
-    }
-
     /// Kills slot `i`: zeroes its state so dead slots hash canonically.
     pub(crate) fn kill(&mut self, i: usize) {
         self.x[i] = Vec3::ZERO;
@@ -701,6 +655,64 @@ impl<R: Real> Bodies<'_, R, Unique> {
         4 + cap * Self::SLOT_BYTES
     }
 
+    /// Whether slot `i` of a body section starting at `section` in `stream`
+    /// (already validated, `n` slots) is alive.
+    pub(crate) fn alive_in_stream(stream: &[u8], section: usize, n: u32, i: u32) -> bool {
+        if i >= n {
+            return false;
+        }
+        let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
+        stream.get(at).is_some_and(|f| f & ALIVE != 0)
+    }
+}
+
+impl<R: Real> Bodies<'_, R, Grow> {
+    /// Inserts a validated description into the lowest free slot.
+    pub(crate) fn insert(&mut self, d: &BodyDesc<R>) -> Result<(u32, u32)> {
+        let free = self.flags.iter().position(|f| f & ALIVE == 0);
+        let i = match free {
+            Some(i) => i,
+            None if self.len() < self.x.capacity() => self.len(),
+            None => return Err(Error::CapacityFull),
+        };
+        if i == self.len() {
+            self.x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.v.push(d.velocity).map_err(|_| Error::CapacityFull)?;
+            self.omega.push(d.angular_velocity).map_err(|_| Error::CapacityFull)?;
+            self.x_prev.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.q_prev.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.inv_mass.push(d.inv_mass).map_err(|_| Error::CapacityFull)?;
+            self.inv_inertia.push(d.inv_inertia).map_err(|_| Error::CapacityFull)?;
+            self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
+            self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
+            self.material.push(d.material).map_err(|_| Error::CapacityFull)?;
+            self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
+            self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
+            self.generation.push(0).map_err(|_| Error::CapacityFull)?;
+            self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
+        } else {
+            self.x[i] = d.position;
+            self.q[i] = d.orientation;
+            self.v[i] = d.velocity;
+            self.omega[i] = d.angular_velocity;
+            self.x_prev[i] = d.position;
+            self.q_prev[i] = d.orientation;
+            self.inv_mass[i] = d.inv_mass;
+            self.inv_inertia[i] = d.inv_inertia;
+            self.force[i] = Vec3::ZERO;
+            self.torque[i] = Vec3::ZERO;
+            self.shape[i] = d.shape;
+            self.material[i] = d.material;
+            self.target_x[i] = d.position;
+            self.target_q[i] = d.orientation;
+            self.flags[i] = ALIVE;
+        }
+        *self.live += 1;
+        Ok((i as u32, self.generation[i]))
+    }
+
     /// Reads what [`Bodies::write_state`] wrote, validating every slot the
     /// way [`crate::World::add_body`] validates a description (a live
     /// body's orientation and target must be unit quaternions within 1e-5,
@@ -827,15 +839,6 @@ impl<R: Real> Bodies<'_, R, Unique> {
             }
         }
         Ok(n)
-    }
-    /// Whether slot `i` of a body section starting at `section` in `stream`
-    /// (already validated, `n` slots) is alive.
-    pub(crate) fn alive_in_stream(stream: &[u8], section: usize, n: u32, i: u32) -> bool {
-        if i >= n {
-            return false;
-        }
-        let at = section + 4 + i as usize * Self::SLOT_BYTES + Self::FLAGS_OFFSET;
-        stream.get(at).is_some_and(|f| f & ALIVE != 0)
     }
 }
 

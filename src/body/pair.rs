@@ -69,6 +69,7 @@ use crate::math::{Quat, Vec3};
 use crate::particle::{Particles, ALIVE};
 use crate::real::Real;
 use crate::stats::StepStats;
+use crate::store::Grow;
 
 /// Speculative slop of a pair's margin, as a fraction of the smaller
 /// bounding radius (added to the motion bound).
@@ -132,8 +133,8 @@ pub(crate) fn generate<R: Real>(
     joints: &Slots<Joint<R>>,
     config: &WorldConfig<R>,
     contacts: &mut BodyContacts<R>,
-    grid: &mut Broadphase<'_>,
-    scratch: &mut PairScratch<'_, R>,
+    grid: &mut Broadphase<'_, Grow>,
+    scratch: &mut PairScratch<'_, R, Grow>,
     h: R,
     stats: &mut StepStats,
 ) {
@@ -321,6 +322,7 @@ fn contact_points<R: Real>(bodies: &Bodies<'_, R>, p: &[Vec3<R>], c: &BodyContac
 /// values of [`contact_points`] and [`offsets`] from one rotation per
 /// point (`p = x + r` with the same `r = q·local`, so the same bits as
 /// calling both).
+#[inline]
 fn points_and_offsets<R: Real>(
     bodies: &Bodies<'_, R>,
     p: &[Vec3<R>],

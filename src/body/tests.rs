@@ -4,7 +4,7 @@ use super::*;
 use crate::constraint::{Solve, Stiffness};
 use crate::Q16;
 
-type Bs<'a> = Bodies<'a, f32>;
+type Bs<'a> = Bodies<'a, f32, crate::store::Grow>;
 type Store = BodyStore<f32, 4>;
 
 fn box_props() -> MassProperties<f32> {
@@ -31,8 +31,8 @@ fn spin(b: &mut Bs<'_>, steps: usize, substeps: usize) {
     for _ in 0..steps * substeps {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
         let mut stats = StepStats::default();
-        b.integrate(h, &zero_g, 1, &mut stats);
-        b.update_velocities(h, 1.0 / h, &zero_g, &mut stats);
+        b.unique().integrate(h, &zero_g, 1, &mut stats);
+        b.unique().update_velocities(h, 1.0 / h, &zero_g, &mut stats);
     }
 }
 
@@ -42,7 +42,7 @@ fn spin_about_a_principal_axis_conserves_angular_momentum_and_energy() {
     // stay put. Tolerance: |ΔL|/|L| < 0.5% over 10 s at 60 Hz (issue 3).
     let props = MassProperties::cylinder(0.2f32, 0.05, 1000.0).unwrap();
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let q0 = Quat::from_axis_angle(Vec3::new(1.0, 0.0, 1.0), 0.4);
     let d =
         BodyDesc::dynamic(Vec3::ZERO, props).with_orientation(q0).with_angular_velocity(q0.mul_vec3(Vec3::Y * 10.0));
@@ -58,7 +58,7 @@ fn spin_about_a_principal_axis_conserves_angular_momentum_and_energy() {
 #[test]
 fn quaternion_norm_stays_unit_over_1e5_steps() {
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let d = BodyDesc::dynamic(Vec3::ZERO, box_props()).with_angular_velocity(Vec3::new(3.0, -7.0, 11.0));
     b.insert(&d.validated().unwrap()).unwrap();
     let h = 1.0 / 240.0;
@@ -66,8 +66,8 @@ fn quaternion_norm_stays_unit_over_1e5_steps() {
     for _ in 0..100_000 {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
         let mut stats = StepStats::default();
-        b.integrate(h, &zero_g, 1, &mut stats);
-        b.update_velocities(h, 1.0 / h, &zero_g, &mut stats);
+        b.unique().integrate(h, &zero_g, 1, &mut stats);
+        b.unique().update_velocities(h, 1.0 / h, &zero_g, &mut stats);
         worst = worst.max((b.q[0].length() - 1.0).abs());
     }
     assert!(worst < 1e-6, "worst |q| - 1 = {worst}");
@@ -83,7 +83,7 @@ fn spin_near_the_intermediate_axis_flips() {
     let i = props.inertia;
     assert!(i.x > i.y && i.y > i.z, "y must be the intermediate axis: {i:?}");
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let d = BodyDesc::dynamic(Vec3::ZERO, props).with_angular_velocity(Vec3::new(0.01, 6.0, 0.01));
     b.insert(&d.validated().unwrap()).unwrap();
     let l0 = angular_momentum(&b, 0);
@@ -105,7 +105,7 @@ fn spin_near_the_intermediate_axis_flips() {
 fn positional_correction_closes_a_gap_and_conserves_momentum() {
     // Two free bodies, attachment points 0.1 m off-centre, 0.05 m apart.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let p = MassProperties::sphere(0.1f32, 1000.0).unwrap();
     b.insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
     b.insert(&BodyDesc::dynamic(Vec3::new(0.25, 0.0, 0.0), p)).unwrap();
@@ -122,7 +122,7 @@ fn positional_correction_closes_a_gap_and_conserves_momentum() {
             break;
         }
         let (wr1, wr2) = (b.q[0].mul_vec3(r1), b.q[1].mul_vec3(r2));
-        correction::positional(&mut b, &mut solve, 0.0, Some(0), Some(1), wr1, wr2, d / c, c).unwrap();
+        correction::positional(&mut b.unique(), &mut solve, 0.0, Some(0), Some(1), wr1, wr2, d / c, c).unwrap();
     }
     let gap = (b.x[0] + b.q[0].mul_vec3(r1)) - (b.x[1] + b.q[1].mul_vec3(r2));
     assert!(gap.length() < 1e-5, "gap {gap:?}");
@@ -153,7 +153,7 @@ fn thin_bar<R: Real>() -> (BodyStore<R, 4>, Vec3<R>) {
     let mut b = BodyStore::<R, 4>::new();
     let half = Vec3::new(R::HALF, R::from_ratio(3, 100), R::from_ratio(3, 100));
     let p = MassProperties::cuboid(half, R::from_ratio(5000, 9)).unwrap();
-    b.view_mut().insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
+    b.grow().insert(&BodyDesc::dynamic(Vec3::ZERO, p)).unwrap();
     (b, Vec3::new(R::ZERO, R::HALF, R::ZERO))
 }
 
@@ -173,14 +173,14 @@ fn point_correction_on_a_thin_bar_closes_the_gap_along_any_direction() {
     ];
     for (dir, gap) in table {
         let (mut store, r) = thin_bar::<f32>();
-        let mut b = store.view_mut();
+        let mut b = store.grow();
         let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
         // Target point (static world) `gap` away from the anchor along `dir`:
         // d = p_world − p_anchor is side 1 − side 2 with side 1 the world.
         let target = r + dir.normalize() * gap;
         let d = target - (b.x[0] + b.q[0].mul_vec3(r));
         let rw = b.q[0].mul_vec3(r);
-        correction::point(&mut b, &mut solve, 0.0, None, Some(0), Vec3::ZERO, rw, 0.0, d).unwrap();
+        correction::point(&mut b.unique(), &mut solve, 0.0, None, Some(0), Vec3::ZERO, rw, 0.0, d).unwrap();
         let left = (target - (b.x[0] + b.q[0].mul_vec3(r))).length();
         assert!(left < 0.02 * gap, "dir {dir:?}: {left:e} m of {gap:e} m left");
     }
@@ -195,13 +195,13 @@ fn point_correction_on_a_thin_bar_is_not_lost_to_fixed_point_rounding() {
     // at most 3 lsb (46 µm) left, in both directions.
     for sign in [1, -1] {
         let (mut store, r) = thin_bar::<Q16>();
-        let mut b = store.view_mut();
+        let mut b = store.grow();
         let mut solve = Solve::new(Stiffness::RIGID, 1).unwrap();
         let gap = Q16::from_ratio(sign * 5, 100_000);
         let target = r + Vec3::new(Q16::ZERO, Q16::ZERO, gap);
         let d = target - (b.x[0] + b.q[0].mul_vec3(r));
         let rw = b.q[0].mul_vec3(r);
-        correction::point(&mut b, &mut solve, Q16::ZERO, None, Some(0), Vec3::ZERO, rw, Q16::ZERO, d).unwrap();
+        correction::point(&mut b.unique(), &mut solve, Q16::ZERO, None, Some(0), Vec3::ZERO, rw, Q16::ZERO, d).unwrap();
         let left = (target - (b.x[0] + b.q[0].mul_vec3(r))).length().to_f64();
         assert!(left <= 3.0 / 65536.0, "sign {sign}: {left:e} m of 5e-5 m left");
         assert!(b.q[0] != Quat::IDENTITY, "the bar turned");

@@ -57,7 +57,7 @@ crate::store::soa! {
     extra {}
 }
 
-impl Broadphase<'_> {
+impl Broadphase<'_, crate::store::Grow> {
     /// Calls `emit(i, j)` for every pair `i < j` of live particles with
     /// positive radii, not both of infinite mass, closer than
     /// `(r_i + r_j)(1 + m)`, in `(i, j)` order.
@@ -196,7 +196,7 @@ impl Broadphase<'_> {
                     }
                 }
             }
-            insertion_sort(self.cand);
+            insertion_sort(&mut self.cand);
             for &j in self.cand.iter() {
                 emit(i, j as usize);
             }

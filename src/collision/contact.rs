@@ -169,7 +169,7 @@ pub(crate) fn generate<R: Real>(
     colliders: &Slots<Collider<R>>,
     config: &WorldConfig<R>,
     contacts: &mut Contacts<R>,
-    broadphase: &mut Broadphase<'_>,
+    broadphase: &mut Broadphase<'_, crate::store::Grow>,
     h: R,
     stats: &mut StepStats,
 ) {

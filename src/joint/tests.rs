@@ -6,7 +6,7 @@ use super::*;
 use crate::body::{BodyDesc, BodyStore, MassProperties};
 use crate::constraint::DistanceKind;
 
-type Bs<'a> = Bodies<'a, f32>;
+type Bs<'a> = Bodies<'a, f32, crate::store::Grow>;
 type Store = BodyStore<f32, 32>;
 const G: Vec3<f32> = Vec3 { x: 0.0, y: -9.81, z: 0.0 };
 
@@ -20,14 +20,14 @@ fn run_g(bodies: &mut Bs<'_>, joints: &mut [Joint<f32>], frames: usize, substeps
     let config = crate::config::WorldConfig { gravity: g, ..crate::config::WorldConfig::default() };
     let mut stats = crate::stats::StepStats::default();
     for _ in 0..frames * substeps {
-        bodies.integrate(h, &config, 1, &mut stats);
+        bodies.unique().integrate(h, &config, 1, &mut stats);
         for j in joints.iter_mut() {
             j.reset_lambda();
-            bad += j.project(bodies, &mut [], &[], 1.0 / (h * h));
+            bad += j.project(&mut bodies.unique(), &mut [], &[], 1.0 / (h * h));
         }
-        bodies.update_velocities(h, 1.0 / h, &config, &mut stats);
+        bodies.unique().update_velocities(h, 1.0 / h, &config, &mut stats);
         for j in joints.iter_mut() {
-            j.velocity(bodies, h);
+            j.velocity(&mut bodies.unique(), h);
         }
     }
     bad
@@ -44,7 +44,7 @@ fn ball_joint_chain_keeps_its_links_attached() {
     // 10 rods hanging from the world at 45°; joint error < 1% of the link
     // length (0.5 m → 5 mm) after 3 s of swinging.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let mut joints = heapless::Vec::<Joint<f32>, 16>::new();
     let dir = Vec3::new(1.0, -1.0, 0.0).normalize();
     let q = Quat::from_axis_angle(Vec3::Z, -core::f32::consts::FRAC_PI_4);
@@ -74,7 +74,7 @@ fn hinge_keeps_its_axis_and_respects_its_limits() {
     // released horizontally: it falls and must stop at −0.5 rad (tolerance
     // 0.02 rad), with the axis misaligned by < 1e-3 rad.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Z);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Z);
@@ -101,7 +101,7 @@ fn hinge_angle_motor_reaches_and_holds_its_target() {
     // A soft drive (k = 0.2) about a vertical axis without gravity, with
     // joint damping: within 0.01 rad of the 1.0 rad target after 2.5 s.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Y);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Y);
@@ -120,7 +120,7 @@ fn rigid_hinge_motor_holds_a_horizontal_arm_against_gravity() {
     // A horizontal hinge (axis z) driven to 0.5 rad by a rigid drive holds
     // the arm there under gravity within 0.01 rad.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Z);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Z);
@@ -136,7 +136,7 @@ fn rigid_hinge_motor_holds_a_horizontal_arm_against_gravity() {
 fn hinge_velocity_motor_reaches_its_speed() {
     // Vertical axis, target 2 rad/s, ample torque: within 1% after 1 s.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::Y);
     let f2 = Frame::with_axis(Vec3::new(-0.25, 0.0, 0.0), Vec3::Y);
@@ -153,7 +153,7 @@ fn hinge_velocity_motor_reaches_its_speed() {
 fn fixed_joint_holds_a_cantilever() {
     // A rod welded to the world at its end: the tip sags < 2 mm.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     let j = Fixed::new(WORLD, idx, Frame::at(Vec3::ZERO), Frame::at(Vec3::new(-0.25, 0.0, 0.0)), Stiffness::RIGID, 8)
         .unwrap();
@@ -169,7 +169,7 @@ fn prismatic_slides_along_its_axis_within_limits() {
     // until the limit s ∈ [0, 0.3] m stops it; the perpendicular offset stays
     // below 1 mm and the orientation is locked.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let props = MassProperties::cuboid(Vec3::splat(0.05), 1000.0).unwrap();
     let idx =
         b.insert(&BodyDesc::dynamic(Vec3::ZERO, props).with_angular_velocity(Vec3::new(0.0, 0.0, 3.0))).unwrap().0;
@@ -190,7 +190,7 @@ fn prismatic_slides_along_its_axis_within_limits() {
 #[test]
 fn rope_distance_joint_allows_slack_but_not_stretch() {
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let props = MassProperties::sphere(0.05, 1000.0).unwrap();
     let idx = b.insert(&BodyDesc::dynamic(Vec3::new(0.3, 0.0, 0.0), props)).unwrap().0;
     let j = BodyDistance::new(
@@ -219,7 +219,7 @@ fn ball_joint_swing_cone_is_respected() {
     // A rod hanging from a ball joint with a 0.3 rad swing cone about −y,
     // started horizontal: its axis stays within the cone + 0.02 rad.
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::new(0.25, 0.0, 0.0), 1.0);
     // Frame x axes: world frame points along x (the cone axis), the body frame along body x.
     let f1 = Frame::with_axis(Vec3::ZERO, Vec3::X);
@@ -264,7 +264,7 @@ fn chain_with_1000_to_1_mass_ratio_stays_stable_with_substeps() {
     // mass ratios (README, "Limits"). (16 substeps are not enough at this ratio:
     // see the README's note on mass ratios.)
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let mut joints = heapless::Vec::<Joint<f32>, 16>::new();
     let mut prev = WORLD;
     for i in 0..8 {
@@ -294,7 +294,7 @@ fn chain_with_1000_to_1_mass_ratio_stays_stable_with_substeps() {
 #[test]
 fn coincident_anchors_and_degenerate_frames_produce_no_nan() {
     let mut store = Store::new();
-    let mut b = store.view_mut();
+    let mut b = store.grow();
     let idx = rod(&mut b, Vec3::ZERO, 1.0);
     let idx2 = rod(&mut b, Vec3::ZERO, 1.0);
     let j = Fixed::new(idx, idx2, Frame::at(Vec3::ZERO), Frame::at(Vec3::ZERO), Stiffness::RIGID, 8).unwrap();
