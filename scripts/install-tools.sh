@@ -20,7 +20,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TOOLS="$ROOT/.tools"
 TARGETS=(thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
          riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu)
-APT_PKGS=(qemu-user gcc-aarch64-linux-gnu libc6-dev-arm64-cross)
+# llvm: llvm-dwarfdump for scripts/size-report.sh (rustup's llvm-tools does not ship it).
+APT_PKGS=(qemu-user gcc-aarch64-linux-gnu libc6-dev-arm64-cross llvm)
 QEMU_SYSTEM_PKGS=(qemu-system-arm qemu-system-misc)
 
 step() { echo "install-tools: $*"; }

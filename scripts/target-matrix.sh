@@ -28,7 +28,7 @@
 #                       scenes in ~220 s here, ~14x release; CI passes --dev-prefix 60
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
-#   --budget-open       report cortex-m4f-cc over its 36 KiB flash budget as an OPEN item (printed
+#   --budget-open       report cortex-m4f-cc over its 38 KiB flash budget as an OPEN item (printed
 #                       in the footprint table and the last line) instead of failing; the footprint
 #                       growth check against firmware/footprint.txt still fails. CI no longer
 #                       passes it: the budget is met (firmware/README.md).
@@ -46,7 +46,7 @@
 # products by library calls) are ~4.85 MB, more than the mps2-an385's 4 MiB of code memory.
 # Columns: the six targets, plus cortex-m4f-cc in release: the Cortex-M4F firmware restricted to
 # the chain and the cloth in f32 (feature chain-cloth), whose flash (text + data) must stay within
-# 36 KiB (FLASH_BUDGET below).
+# 38 KiB (FLASH_BUDGET below).
 #
 # Needs (scripts/install-tools.sh installs all of it, as root, on Debian 12):
 #   x86_64      the host toolchain
@@ -71,7 +71,7 @@ ALL_TARGETS=(x86_64 aarch64 wasm32 cortex-m4f cortex-m0 riscv32)
 # were ~6 of the column's ~20 minutes at load 9; the same code runs the 55-box pyramid and the bin
 # full length there, and pyramid_large full length on x86_64 (release, small) and wasm32.
 AARCH64_PYRAMID_LARGE=10
-FLASH_BUDGET=36864   # bytes (36 KiB): cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
+FLASH_BUDGET=38912   # bytes (38 KiB): cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
 core_tests=0

@@ -4,7 +4,7 @@
 //!
 //! Why not `write!`: `core::fmt` (`fmt::write`, `Formatter::pad`/`pad_integral`, the integer
 //! `Display`/`LowerHex` impls, their digit tables and the 64-bit division they call) is ~3 KB of
-//! flash, too much for the Cortex-M4F's 48 KiB chain + cloth build (firmware/README.md). The line
+//! flash, too much for the Cortex-M4F's chain + cloth flash budget build (firmware/README.md). The line
 //! format needs only strings, unsigned decimals and zero-padded lower-case hex, which these
 //! writers print exactly as `{}` and `{:0Nx}` do.
 
