@@ -199,6 +199,14 @@ fn open_findings_still_fail_until_fixed() {
 regression!(body_ops, body_at_f32_max_moving_at_f32_max_becomes_nan);
 regression!(body_ops, q32_light_capsule_in_a_max_radius_sphere_collider_gets_non_unit_orientation);
 regression!(body_restore, restored_body_steps_to_nan);
+// A restored fixed body (inverse mass and inertia 0) at y = 10⁶ m with a
+// joint anchor far out: the anchor's inertia quadratic form computed
+// ∞ · 0 = NaN, the `denom <= min_denominator` guard is false for NaN, the
+// NaN reached the body's pose, and the last-resort fallback put the body
+// back at its pre-clamp position, outside the bounds. Fixed: the
+// multiplier's guards reject a NaN denominator, and the
+// fallback clamps to the bounds, as for particles.
+regression!(body_restore, restored_fixed_body_far_anchor_left_outside_bounds);
 
 #[test]
 fn body_ops_seeded_random_programs_keep_invariants() {

@@ -580,8 +580,10 @@ impl<R: Real> Bodies<'_, R, Unique> {
                 stats.bounds_clamped += 1;
             }
             if !x.is_finite() || !q_i.is_finite() {
-                // Last line of defence, as for particles (no known path).
-                x = x_prev;
+                // Last line of defence, as for particles: the pose of the
+                // substep's start, inside the bounds (a restored or
+                // teleported body may start outside).
+                x = x_prev.clamp(lo, hi);
                 *q_i = q_prev;
                 stats.degenerate_skipped += 1;
             }

@@ -19,6 +19,7 @@ pub use distance::{Distance, DistanceKind};
 pub use volume::Volume;
 
 use crate::constants::min_denominator;
+use core::cmp::Ordering;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::{per_pass_stiffness, Real};
@@ -132,7 +133,9 @@ impl<R: Real> Solve<R> {
     pub(crate) fn multiplier_parts(&mut self, c: R, denom: R, _inv_h2: R) -> Option<(R, R)> {
         match self.model {
             Stiffness::Pbd(_) => {
-                if denom <= min_denominator::<R>() {
+                // Not `denom <= min`: a NaN denominator (∞ · 0 in a weight)
+                // compares as neither, and must be rejected too.
+                if denom.partial_cmp(&min_denominator::<R>()) != Some(Ordering::Greater) {
                     return None;
                 }
                 let num = self.k_pass * c;
@@ -142,7 +145,7 @@ impl<R: Real> Solve<R> {
             Stiffness::Compliance(alpha) => {
                 let at = alpha * _inv_h2;
                 let d = denom + at;
-                if d <= min_denominator::<R>() {
+                if d.partial_cmp(&min_denominator::<R>()) != Some(Ordering::Greater) {
                     return None;
                 }
                 let num = c + at * self.lambda;
