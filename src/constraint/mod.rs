@@ -19,12 +19,12 @@ pub use distance::{Distance, DistanceKind};
 pub use volume::Volume;
 
 use crate::constants::min_denominator;
-use core::cmp::Ordering;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::real::{per_pass_stiffness, Real};
 use crate::snapshot::RestoreError;
 use crate::state::{StateReader, StateSink};
+use core::cmp::Ordering;
 
 /// How stiff a constraint is.
 #[derive(Clone, Copy, Debug, PartialEq)]
