@@ -21,12 +21,20 @@ pub static TRACE: AtomicBool = AtomicBool::new(false);
 
 /// The world the `world_ops` and `determinism` targets drive: small
 /// capacities so that `CapacityFull` is reached often.
-pub type OpsWorld<R> = World<R, 12, 16, 8, 3>;
+pub type OpsWorld<R> = smolpbd::world!(R { particles: 12, constraints: 16, contacts: 8, colliders: 3 });
 
 /// The world the body half of `world_ops`, `determinism` and
 /// `restore_bytes` drives: particles, bodies, joints (including particle
 /// attachments) and body contacts, with small capacities.
-pub type BodyWorld<R> = World<R, 6, 6, 6, 3, 4, 6, 8>;
+pub type BodyWorld<R> = smolpbd::world!(R {
+    particles: 6,
+    constraints: 6,
+    contacts: 6,
+    colliders: 3,
+    bodies: 4,
+    joints: 6,
+    body_contacts: 8
+});
 
 /// Steps per input are bounded so that one input runs in milliseconds even
 /// with 64 substeps × 64 iterations.
@@ -141,7 +149,9 @@ struct Pool {
 impl Pool {
     fn new<R: FuzzReal>() -> Self {
         // Handles from a bigger world: indices 12.. are out of range for OpsWorld.
-        let mut big: World<R, 16, 1, 1, 4> = World::new(WorldConfig::default());
+        let mut big = <smolpbd::world!(R { particles: 16, constraints: 1, contacts: 1, colliders: 4 })>::new(
+            WorldConfig::default(),
+        );
         let mut particles = Vec::new();
         for i in 0..16 {
             if let Ok(h) = big.add_particle(ParticleDesc::new(Vec3::splat(R::from_int(i)))) {
@@ -161,7 +171,14 @@ impl Pool {
         }
         // Body and joint handles from a bigger world: indices 4.. (bodies)
         // and 6.. (joints) are out of range for BodyWorld.
-        let mut big: World<R, 1, 1, 1, 1, 6, 8> = World::new(WorldConfig::default());
+        let mut big = <smolpbd::world!(R {
+            particles: 1,
+            constraints: 1,
+            contacts: 1,
+            colliders: 1,
+            bodies: 6,
+            joints: 8
+        })>::new(WorldConfig::default());
         let mut bodies = Vec::new();
         for i in 0..6 {
             if let Ok(h) = big.add_body(BodyDesc::fixed(Vec3::splat(R::from_int(i)))) {

@@ -15,12 +15,19 @@
 
 use core::hint::black_box;
 use smolpbd::scenes::ChainWorld;
-use smolpbd::World;
 
 /// A world type with every feature: particles, constraints of every kind,
 /// particle contacts, colliders, rigid bodies, joints and body contacts
 /// (every capacity non-zero, so no stage is compiled out).
-type FullWorld = World<f32, 16, 16, 16, 4, 4, 4, 8>;
+type FullWorld = smolpbd::world!(f32 {
+    particles: 16,
+    constraints: 16,
+    contacts: 16,
+    colliders: 4,
+    bodies: 4,
+    joints: 4,
+    body_contacts: 8
+});
 
 extern "Rust" {
     /// Defined nowhere: referencing it makes the link fail.
