@@ -5,7 +5,8 @@
 //! the harness picture; it is too slow for a debug test.)
 //!
 //! Each world is boxed (a `Box::new(World::new(..))` still builds the value
-//! on the stack first: `.cargo/config.toml` gives test threads 16 MiB).
+//! on the stack first; the largest here, the bin's 0.4 MB, fits a default
+//! 2 MiB test thread).
 
 use smolpbd::scenes::{rigid_bin, rigid_cloth_box, rigid_dominoes, rigid_pyramid, rigid_stack};
 use smolpbd::{Quat, Vec3, World};

@@ -4,8 +4,8 @@
 //!
 //! Stack: the world is large (465 bodies and 8192 body contacts: about
 //! 0.8 MiB for `f32`, 1.5 MiB for `Q32`, `size_of`), built in place by
-//! [`super::run`]; the harness and its tests run the scenes on a 64 MiB
-//! thread, the core tests on the 16 MiB of `.cargo/config.toml`.
+//! [`super::run`]: it fits a default 2 MiB thread stack (the core tests
+//! run it there); the harness runs the scenes on a 64 MiB thread.
 //!
 //! Cost: ~60 ms per frame in a release build and ~150 ms (f32) / ~220 ms
 //! (Q32) in a debug build (opt-level 1) on the shared 2-core machine at load
