@@ -179,7 +179,14 @@ fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
 /// `fuzz/regressions/` with a named test) or the target changed.
 #[test]
 fn open_findings_still_fail_until_fixed() {
-    for (target, body) in [("body_ops", bodies::body_ops as fn(&[u8])), ("body_restore", bodies::body_restore)] {
+    // restore_bytes: a world whose own snapshot is rejected as NonFinite (found
+    // by a 30-min campaign; it fails on the previous main too).
+    let targets = [
+        ("body_ops", bodies::body_ops as fn(&[u8])),
+        ("body_restore", bodies::body_restore),
+        ("restore_bytes", bodies::restore_bytes),
+    ];
+    for (target, body) in targets {
         for (name, data) in inputs("open", target) {
             let r = std::panic::catch_unwind(|| body(&data));
             assert!(r.is_err(), "fuzz/open/{target}/{name} no longer fails: move it to fuzz/regressions/");
