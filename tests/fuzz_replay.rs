@@ -179,8 +179,9 @@ fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
 /// `fuzz/regressions/` with a named test) or the target changed.
 #[test]
 fn open_findings_still_fail_until_fixed() {
-    // restore_bytes: a world whose own snapshot is rejected as NonFinite (found
-    // by a 30-min campaign; it fails on the previous main too).
+    // restore_bytes: a world whose own snapshot is rejected as NonFinite;
+    // body_restore: a restored body at -3.4e38 m/s after a step (both found
+    // by 30-min campaigns; both fail on the previous main too).
     let targets = [
         ("body_ops", bodies::body_ops as fn(&[u8])),
         ("body_restore", bodies::body_restore),
