@@ -85,8 +85,7 @@ pub(crate) struct Scratch<'a, R: Real> {
 /// capacity. Each world shape instantiates one of the two branches, so a
 /// scalar links at most two copies of the solver (particle-only and rigid).
 macro_rules! with_core {
-    (&$w:ident, $c:ident => $e:expr) => {{
-        let $c = $w.core();
+    (@rigid $e:expr) => {
         if Self::RIGID {
             #[allow(dead_code)]
             const RIGID: bool = true;
@@ -96,19 +95,15 @@ macro_rules! with_core {
             const RIGID: bool = false;
             $e
         }
+    };
+    (&$w:ident, $c:ident => $e:expr) => {{
+        let $c = $w.core();
+        $crate::with_core!(@rigid $e)
     }};
     ($w:ident, $c:ident, $s:ident => $e:expr) => {{
         #[allow(unused_mut, unused_variables)]
         let (mut $c, mut $s) = $w.core_mut();
-        if Self::RIGID {
-            #[allow(dead_code)]
-            const RIGID: bool = true;
-            $e
-        } else {
-            #[allow(dead_code)]
-            const RIGID: bool = false;
-            $e
-        }
+        $crate::with_core!(@rigid $e)
     }};
     ($w:ident, $c:ident => $e:expr) => {
         $crate::with_core!($w, $c, _scratch => $e)
@@ -116,15 +111,7 @@ macro_rules! with_core {
     (grow $w:ident, $c:ident => $e:expr) => {{
         #[allow(unused_mut)]
         let mut $c = $w.core_grow();
-        if Self::RIGID {
-            #[allow(dead_code)]
-            const RIGID: bool = true;
-            $e
-        } else {
-            #[allow(dead_code)]
-            const RIGID: bool = false;
-            $e
-        }
+        $crate::with_core!(@rigid $e)
     }};
 }
 pub(crate) use with_core;
