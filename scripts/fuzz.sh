@@ -14,20 +14,42 @@ rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly -
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 shift || true
 if [ "$#" -gt 0 ]; then targets="$*"; else targets=$(cargo +nightly fuzz list); fi
-total=0
-for t in $targets; do
+# FUZZ_JOBS=N runs up to N targets at once (each is one single-threaded process;
+# default 1). The targets are built first, so the runs do not wait on cargo.
+jobs="${FUZZ_JOBS:-1}"
+for t in $targets; do cargo +nightly fuzz build "$t" >/dev/null 2>&1 || cargo +nightly fuzz build "$t"; done
+logs=$(mktemp -d)
+fuzz_one() { # target -> $logs/$t.log, $logs/$t.out
+  local t="$1" scratch
   scratch=$(mktemp -d)
-  echo "=== fuzz $t for ${secs}s"
   # -timeout: one input taking over 10 s is a finding (restore_bytes must be
   # linear in the buffer, world_ops bounded by MAX_STEPS).
   cargo +nightly fuzz run "$t" "$scratch" "corpus/$t" -- -max_total_time="$secs" -timeout=10 -print_final_stats=1 \
-    2>&1 | tee "$scratch.log" | grep -E '^(Done|stat::number_of_executed_units|==|thread)' || true
-  if grep -q 'panicked\|ERROR: libFuzzer' "$scratch.log"; then
-    echo "fuzz target $t crashed: see fuzz/artifacts/$t/"; exit 1
+    >"$logs/$t.log" 2>&1 || true
+  rm -rf "$scratch"
+}
+running=0
+for t in $targets; do
+  echo "=== fuzz $t for ${secs}s"
+  if ((jobs > 1)); then
+    while ((running >= jobs)); do wait -n || true; running=$((running - 1)); done
+    fuzz_one "$t" & running=$((running + 1))
+  else
+    fuzz_one "$t"
   fi
-  n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$scratch.log" | grep -o '[0-9]*$' || echo 0)
+done
+wait
+total=0
+crashed=0
+for t in $targets; do
+  grep -E '^(Done|stat::number_of_executed_units|==|thread)' "$logs/$t.log" || true
+  if grep -q 'panicked\|ERROR: libFuzzer' "$logs/$t.log"; then
+    echo "fuzz target $t crashed: see fuzz/artifacts/$t/"; tail -40 "$logs/$t.log"; crashed=1
+  fi
+  n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$logs/$t.log" | grep -o '[0-9]*$' || echo 0)
   echo "fuzz $t: $n executions"
   total=$((total + n))
-  rm -rf "$scratch" "$scratch.log"
 done
+rm -rf "$logs"
 echo "fuzz: $total executions in total"
+exit "$crashed"

@@ -26,6 +26,9 @@
 #                       frames only (N = 1, 10 or a multiple of 60, frames the reference prints),
 #                       compared as a prefix of x86_64 release (pre@N): the debug build runs all
 #                       scenes in ~220 s here, ~14x release; CI passes --dev-prefix 60
+#   --bare-debug-info   build the bare-metal firmware with full debug info (CARGO_PROFILE_RELEASE_DEBUG=2,
+#                       not in the loaded image, so the footprint is the same), which
+#                       scripts/size-report.sh reads; the other columns keep the caller's setting
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
 #   --budget-open       report cortex-m4f-cc over its 38 KiB flash budget as an OPEN item (printed
@@ -40,7 +43,8 @@
 #   --jobs N            build and run up to N columns at once (default 2, the machine's cores)
 #   -h, --help          this text
 #
-# aarch64 runs pyramid_large's first 10 frames only (pre@10, AARCH64_PYRAMID_LARGE below: qemu-user).
+# aarch64, wasm32 and the small profile run pyramid_large's first 10 frames only (pre@10,
+# PYRAMID_LARGE_CUT below); x86_64 release runs it full length.
 # The Cortex-M0 is two columns, two firmware images: cortex-m0 (every scene in f32 and Q16.16) and
 # cortex-m0-q32 (every scene in Q32.32): all three scalars in one thumbv6m image (soft float, 64-bit
 # products by library calls) are ~4.85 MB, more than the mps2-an385's 4 MiB of code memory.
@@ -66,11 +70,12 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ALL_TARGETS=(x86_64 aarch64 wasm32 cortex-m4f cortex-m0 riscv32)
-# The aarch64 column (qemu-user, ~10x native) runs every (scene, scalar) full length but the 465-box
-# pyramid_large benchmark, cut to its first 10 frames (pre@10): its full 120 frames in three scalars
-# were ~6 of the column's ~20 minutes at load 9; the same code runs the 55-box pyramid and the bin
-# full length there, and pyramid_large full length on x86_64 (release, small) and wasm32.
-AARCH64_PYRAMID_LARGE=10
+# The aarch64 (qemu-user, ~10x native), wasm32 (node) and x86_64 small columns run every (scene,
+# scalar) full length but the 465-box pyramid_large benchmark, cut to its first 10 frames (pre@10):
+# its full 120 frames in three scalars are more than half of every column's run time; the same code
+# (the rigid pipeline) runs the 55-box pyramid and the bin full length there, and pyramid_large
+# runs full length on x86_64 release (the reference, compared with its golden).
+PYRAMID_LARGE_CUT=10
 FLASH_BUDGET=38912   # bytes (38 KiB): cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
@@ -79,6 +84,7 @@ ci_prefix=0
 update_footprint=0
 self_test=0
 budget_open=0
+bare_debug_info=0
 dev_prefix=""
 timeout_s=1500
 jobs=2
@@ -94,6 +100,7 @@ while (($#)); do
                       esac; done ;; esac; shift 2 ;;
         --core-tests) core_tests=1; shift ;;
         --ci-prefix) ci_prefix=1; shift ;;
+        --bare-debug-info) bare_debug_info=1; shift ;;
         --update-footprint) update_footprint=1; shift ;;
         --self-test) self_test=1; shift ;;
         --budget-open) budget_open=1; shift ;;
@@ -170,7 +177,9 @@ build() { # column profile -> 0/1
     local c="$1" p="$2" crate triple log feats
     crate="$(crate_of "$c")"; triple="$(triple_of "$c")"; log="$OUT/$c.$p.build.log"; feats="$(features_of "$c")"
     # shellcheck disable=SC2046
-    if ! (cd "$ROOT/$crate" && CARGO_TARGET_DIR="$(tdir_of "$c")" cargo build $(profile_flag "$p") \
+    local dbg=()
+    if ((bare_debug_info)) && is_bare "$c"; then dbg=(CARGO_PROFILE_RELEASE_DEBUG=2); fi
+    if ! (cd "$ROOT/$crate" && env "${dbg[@]}" CARGO_TARGET_DIR="$(tdir_of "$c")" cargo build $(profile_flag "$p") \
             --target "$triple" $(no_default_of "$c") ${feats:+--features "$feats"}) >"$log" 2>&1; then
         tail -30 "$log" >&2; note "BUILD FAILED: $c ($p), log $log"; return 1
     fi
@@ -181,9 +190,18 @@ run() { # column profile -> writes $OUT/$c.$p.txt and .rc
     crate="$(crate_of "$c")"; bin="$(bin_of "$c" "$p")"
     case "$(base_of "$c")" in
         x86_64)  cmd=("$bin" "$c")
-                 if [[ $p == dev && -n $dev_prefix ]]; then cmd+=(--prefix "$dev_prefix"); fi ;;
-        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" "$c" --prefix-scene pyramid_large "$AARCH64_PYRAMID_LARGE") ;;
-        wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin") ;;
+                 if [[ $p == dev && -n $dev_prefix ]]; then cmd+=(--prefix "$dev_prefix"); fi
+                 if [[ $p == small ]]; then cmd+=(--prefix-scene pyramid_large "$PYRAMID_LARGE_CUT"); fi
+                 # the self-test's reference run: the chain (which it perturbs) full length, the
+                 # costly scenes cut (compared as prefixes, like any cut run)
+                 if ((self_test)) && [[ $c == x86_64 ]]; then
+                     local sc
+                     for sc in pyramid_large bin pyramid cloth_box dominoes pour cloth stack soft_block; do
+                         cmd+=(--prefix-scene "$sc" 10)
+                     done
+                 fi ;;
+        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
+        wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
         *)       # the runner of the crate's .cargo/config.toml, so there is one source of truth
                  local runner
                  runner="$(sed -n 's/^runner = "\(.*\)"$/\1/p' "$ROOT/$crate/.cargo/config.toml")"

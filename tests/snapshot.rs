@@ -14,7 +14,8 @@ use smolpbd::{
 
 /// Steps compared after a restore: the 600 in release; 60 in debug,
 /// where the large scenes (1024-particle cloth, 512-particle pour) in three
-/// scalars would take many minutes. CI runs both profiles.
+/// scalars would take many minutes. CI runs both (the release one:
+/// `cargo test --release -p smolpbd --test suite snapshot::`).
 const STEPS: usize = if cfg!(debug_assertions) { 60 } else { 600 };
 /// pyramid_large (465 boxes, the contact benchmark) runs fewer: 600 steps
 /// of it, plus the 900 the two restored copies re-run, are 1500 frames at
@@ -125,19 +126,32 @@ impl<R: Real> SceneVisitor<R> for RoundTrip {
     }
 }
 
-#[test]
-fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes_for_every_scalar() {
+/// Every scene in one scalar (a test per scalar, so that they run in parallel).
+fn every_scene_round_trips<R: Real>() {
     // Three worlds of a scene live on the stack at once (the scene's and two
     // restored copies); the largest scene worlds are hundreds of KiB, more
     // than a test thread's default 2 MiB allows in debug.
     let run = || {
         for &scene in Scene::ALL {
-            scenes::visit::<f32, _>(scene, RoundTrip(scene)).unwrap();
-            scenes::visit::<Q16, _>(scene, RoundTrip(scene)).unwrap();
-            scenes::visit::<Q32, _>(scene, RoundTrip(scene)).unwrap();
+            scenes::visit::<R, _>(scene, RoundTrip(scene)).unwrap();
         }
     };
     std::thread::Builder::new().stack_size(64 << 20).spawn(run).unwrap().join().unwrap();
+}
+
+#[test]
+fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes_f32() {
+    every_scene_round_trips::<f32>();
+}
+
+#[test]
+fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes_q16() {
+    every_scene_round_trips::<Q16>();
+}
+
+#[test]
+fn every_scene_round_trips_byte_exact_and_continues_with_identical_hashes_q32() {
+    every_scene_round_trips::<Q32>();
 }
 
 #[test]

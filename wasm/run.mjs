@@ -2,14 +2,27 @@
 // firmware/common (see firmware/README.md), so scripts/target-matrix.sh compares it like any
 // other target. Exit status 0 if every golden hash matched, 1 otherwise.
 //
-//   node wasm/run.mjs [path/to/smolpbd_wasm.wasm]
+//   node wasm/run.mjs [path/to/smolpbd_wasm.wasm] [--prefix-scene NAME N]...
 // default path: wasm/target/wasm32-unknown-unknown/release/smolpbd_wasm.wasm
+// --prefix-scene NAME N (repeatable) runs that scene for its first min(frames, N) frames in every
+// scalar and prints `result ... prefix` (no golden applies), as the host runner's option does.
 import { readFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
 
 const here = dirname(fileURLToPath(import.meta.url));
-const path = process.argv[2] ?? join(here, 'target/wasm32-unknown-unknown/release/smolpbd_wasm.wasm');
+const args = process.argv.slice(2);
+const caps = new Map(); // scene name -> frame cap
+for (let i = args.indexOf('--prefix-scene'); i >= 0; i = args.indexOf('--prefix-scene')) {
+  const n = Number(args[i + 2]);
+  if (args[i + 1] === undefined || !(Number.isInteger(n) && (n === 1 || n === 10 || (n > 0 && n % 60 === 0)))) {
+    console.error('run.mjs: --prefix-scene NAME N, N = 1, 10 or a multiple of 60');
+    process.exit(2);
+  }
+  caps.set(args[i + 1], n);
+  args.splice(i, 3);
+}
+const path = args[0] ?? join(here, 'target/wasm32-unknown-unknown/release/smolpbd_wasm.wasm');
 const { instance } = await WebAssembly.instantiate(await readFile(path), {});
 const x = instance.exports;
 
@@ -30,7 +43,9 @@ const traces = new Map();
 for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const name = new TextDecoder().decode(
     new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
-  const frames = x.smolpbd_scene_frames(id);
+  const full = x.smolpbd_scene_frames(id);
+  const frames = Math.min(full, caps.get(name) ?? full);
+  const cut = frames < full;
   for (const [kind, kn] of SCALARS) {
     if (!x.smolpbd_scalar_available(kind)) { say(`skip ${name} ${kn} scalar type not in smolpbd yet`); continue; }
     const status = x.smolpbd_run(id, kind, frames);
@@ -47,7 +62,9 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
     if (kind === 1) traces.set(id, trace);
     const h = hex(x.smolpbd_hash_hi(), x.smolpbd_hash_lo());
     let verdict = 'nogolden', g = '-';
-    if (x.smolpbd_golden_status(id, kind) === 1) {
+    if (cut) {
+      verdict = 'prefix';
+    } else if (x.smolpbd_golden_status(id, kind) === 1) {
       g = hex(x.smolpbd_golden_hi(id, kind), x.smolpbd_golden_lo(id, kind));
       verdict = g === h ? 'ok' : 'mismatch';
       if (verdict === 'mismatch') bad++;
@@ -62,12 +79,16 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
 for (let id = 0; id < x.smolpbd_scene_count(); id++) {
   const name = new TextDecoder().decode(
     new Uint8Array(x.memory.buffer, x.smolpbd_scene_name_ptr(id), x.smolpbd_scene_name_len(id)));
-  const frames = x.smolpbd_scene_frames(id);
+  const full = x.smolpbd_scene_frames(id);
+  const frames = Math.min(full, caps.get(name) ?? full);
   const want = traces.get(id);
   if (want === undefined) continue; // its f32 run failed: already reported above
   let status = x.smolpbd_scene_create(id, 1);
   const live = x.smolpbd_scene_live();
-  const steps = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 50, frames - 60].filter((n) => n > 0);
+  let left = frames;
+  const steps = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 50, frames - 60]
+    .map((n) => { const m = Math.max(0, Math.min(n, left)); left -= m; return m; })
+    .filter((n) => n > 0);
   let checked = 0, expected = 0;
   for (const n of steps) {
     if (status !== 0) break;
@@ -79,7 +100,7 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
       if (want.get(f) !== h) { say(`error ${name} f32 stepping API: frame ${f} hash ${h}, run gave ${want.get(f)}`); bad++; }
     }
   }
-  for (const f of [1, 10, 60, frames]) if (want.has(f) && f <= frames) expected++;
+  for (const f of new Set([1, 10, 60, frames])) if (want.has(f) && f <= frames) expected++;
   const count = x.smolpbd_particle_count();
   const xyzr = new Float32Array(x.memory.buffer, x.smolpbd_particles_ptr(), 4 * count);
   const nb = x.smolpbd_body_count();
