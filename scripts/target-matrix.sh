@@ -25,7 +25,7 @@
 #   --dev-prefix N      the x86_64 dev column runs each (scene, scalar) for its first min(frames, N)
 #                       frames only (N = 1, 10 or a multiple of 60, frames the reference prints),
 #                       compared as a prefix of x86_64 release (pre@N): the debug build runs all
-#                       scenes in ~220 s here, ~14x release; CI passes --dev-prefix 60
+#                       scenes in ~220 s here, ~14x release; CI passes --dev-prefix 10
 #   --bare-debug-info   build the bare-metal firmware with full debug info (CARGO_PROFILE_RELEASE_DEBUG=2,
 #                       not in the loaded image, so the footprint is the same), which
 #                       scripts/size-report.sh reads; the other columns keep the caller's setting
