@@ -310,6 +310,33 @@ impl Real for f32 {
             0.0
         }
     }
+    /// `sqrt(x² + y² + z²)` without overflow or underflow of the squares:
+    /// where the plain sum of squares is finite and at least 2⁻¹⁰⁰ (every
+    /// ordinary vector) it is the plain formula, bit for bit; otherwise the
+    /// components are scaled by an exact power of two (2⁻¹⁰⁰ for a sum that
+    /// overflowed, 2¹⁰⁰ for a tiny one), and the length scaled back, limited
+    /// to `f32::MAX`. Only `+ × √` and comparisons: the same bits everywhere.
+    #[inline]
+    fn length3(x: Self, y: Self, z: Self) -> Self {
+        const TWO_100: f32 = f32::from_bits((127 + 100) << 23);
+        const TWO_M100: f32 = f32::from_bits((127 - 100) << 23);
+        let s = x * x + y * y + z * z;
+        if (s.is_finite() && s >= TWO_M100) || s.is_nan() || (x == 0.0 && y == 0.0 && z == 0.0) {
+            return Real::sqrt(s);
+        }
+        #[inline(never)]
+        fn scaled(x: f32, y: f32, z: f32, down: bool) -> f32 {
+            let (k, back) = if down { (TWO_M100, TWO_100) } else { (TWO_100, TWO_M100) };
+            let (x, y, z) = (x * k, y * k, z * k);
+            let l = Real::sqrt(x * x + y * y + z * z) * back;
+            if l.is_finite() {
+                l
+            } else {
+                f32::MAX
+            }
+        }
+        scaled(x, y, z, s > 1.0)
+    }
     #[inline]
     fn recip(self) -> Self {
         if self == 0.0 {
@@ -353,6 +380,51 @@ impl Real for f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// f32 `length3` is the plain formula, bit for bit, wherever that does
+    /// not overflow or underflow (a pseudo-random sweep over 2^±40), and
+    /// within 2 ulp of the f64 length where it would (components near
+    /// 1e-23, 1e19 and f32::MAX, whose squares underflow or overflow).
+    #[test]
+    fn f32_length3_is_plain_in_range_and_scaled_outside() {
+        let mut seed = 0x1234_5678u32;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        for _ in 0..100_000 {
+            let e = (next() % 80) as i32 - 40;
+            let c = |u: u32| (u as f32 / u32::MAX as f32 - 0.5) * libm::exp2f(e as f32);
+            let (x, y, z) = (c(next()), c(next()), c(next()));
+            let plain = Real::sqrt(x * x + y * y + z * z);
+            assert_eq!(f32::length3(x, y, z).to_bits(), plain.to_bits(), "({x}, {y}, {z})");
+        }
+        let f64len = |x: f32, y: f32, z: f32| {
+            let (x, y, z) = (x as f64, y as f64, z as f64);
+            (x * x + y * y + z * z).sqrt()
+        };
+        for (x, y, z) in [
+            (3e-23f32, 4e-23, 0.0),
+            (1e-30, -1e-30, 1e-30),
+            (1e-45, 0.0, 0.0),
+            (3e19, 4e19, 0.0),
+            (-1e19, 1e19, 1e19),
+            (0.0, 0.0, -3.402_823_3e38),
+            (1.0e38, 1.0e38, 1.0e38),
+        ] {
+            let (l, want) = (f32::length3(x, y, z) as f64, f64len(x, y, z));
+            assert!(
+                l.is_finite() && (l - want).abs() <= 2.0 * want * f32::EPSILON as f64 + 1e-45,
+                "({x}, {y}, {z}): {l} vs {want}"
+            );
+        }
+        // Longer than f32::MAX: saturates, never ∞.
+        assert_eq!(f32::length3(f32::MAX, f32::MAX, f32::MAX), f32::MAX);
+        assert_eq!(f32::length3(0.0, 0.0, 0.0).to_bits(), 0.0f32.to_bits());
+        assert_eq!(f32::length3(f32::NAN, 0.0, 0.0), 0.0);
+    }
 
     #[test]
     fn sqrt_of_negative_is_zero_and_exact_squares_are_exact() {

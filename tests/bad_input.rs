@@ -563,3 +563,27 @@ fn satisfied_zero_length_constraint_is_not_counted_as_degenerate() {
     let passes = w.config().passes();
     assert_eq!(w.step().unwrap().degenerate_skipped, passes, "one skipped correction per pass");
 }
+
+/// A tetrahedron whose corners are near ±f32::MAX (inside bounds of
+/// f32::MAX): its edges overflow to ∞ and the cross product to ∞ − ∞ = NaN.
+/// `add_volume` must reject it as too large (it once stored a NaN rest
+/// volume, so the world's own snapshot was rejected by `restore`), leave the
+/// world unchanged, and the world must still round-trip through a snapshot.
+#[test]
+fn a_volume_with_corners_near_f32_max_is_rejected_as_too_large() {
+    let config = WorldConfig { bounds: f32::MAX, ..WorldConfig::default() };
+    let mut w = W::try_new(config).unwrap();
+    let m = 3.0e38f32;
+    let a = w.add_particle(p(v(-m, -m, -m))).unwrap();
+    let b = w.add_particle(p(v(m, -m, -m))).unwrap();
+    let c = w.add_particle(p(v(-m, m, -m))).unwrap();
+    let d = w.add_particle(p(v(-m, -m, m))).unwrap();
+    let before = w.state_hash();
+    assert_eq!(w.add_volume(a, b, c, d, Stiffness::RIGID).map(|_| ()), Err(Error::InvalidSize));
+    assert_eq!(w.state_hash(), before, "the world changed on error");
+    let mut buf = vec![0u8; W::SNAPSHOT_MAX_BYTES];
+    let n = w.snapshot(&mut buf).unwrap();
+    let mut copy = W::try_new(WorldConfig::default()).unwrap();
+    assert_eq!(copy.restore(&buf[..n]), Ok(()));
+    assert_eq!(copy.state_hash(), before);
+}

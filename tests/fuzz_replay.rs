@@ -131,6 +131,13 @@ regression!(world_ops, speed_clamp_overflowed_for_huge_max_speed);
 // skips a non-finite correction, and the fallback clamps to the bounds
 // ("no particle leaves the world" holds after every step).
 regression!(restore_bytes, restored_particle_outside_bounds);
+// A world the API accepted whose own snapshot `restore` rejected
+// (`NonFinite`): `add_volume` on corners near ±f32::MAX, whose edges
+// overflow to ∞ and cross product to ∞ − ∞ = NaN; both range checks were
+// false for NaN, so a NaN rest volume was stored (and snapshotted). Fixed:
+// a non-finite rest volume is `InvalidSize` (checked before the degenerate
+// test, which NaN passed).
+regression!(restore_bytes, own_snapshot_rejected_non_finite);
 
 #[test]
 fn empty_and_tiny_inputs_are_valid_programs() {
@@ -179,9 +186,8 @@ fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
 /// `fuzz/regressions/` with a named test) or the target changed.
 #[test]
 fn open_findings_still_fail_until_fixed() {
-    // restore_bytes: a world whose own snapshot is rejected as NonFinite;
-    // body_restore: a restored body at -3.4e38 m/s after a step (both found
-    // by 30-min campaigns; both fail on the previous main too).
+    // An input under fuzz/open/<target>/ is a finding not yet fixed: it
+    // must still fail; once fixed it moves to fuzz/regressions/ (none open).
     let targets = [
         ("body_ops", bodies::body_ops as fn(&[u8])),
         ("body_restore", bodies::body_restore),
@@ -215,6 +221,13 @@ regression!(body_restore, restored_body_steps_to_nan);
 // multiplier's guards reject a NaN denominator, and the
 // fallback clamps to the bounds, as for particles.
 regression!(body_restore, restored_fixed_body_far_anchor_left_outside_bounds);
+// A restored body moving at -3.4e38 m/s (under a max_speed of f32::MAX):
+// `length()` was the plain √(x² + y² + z²), whose square overflowed to ∞, so
+// the speed read as ∞ ("too fast"), and the engine's clamps, which use the
+// same length, scaled by max/∞. Fixed: the f32 `length3` scales components
+// whose squares overflow or underflow by an exact power of two (the plain
+// formula, bit for bit, everywhere else: no golden changed).
+regression!(body_restore, restored_body_too_fast_after_step);
 
 #[test]
 fn body_ops_seeded_random_programs_keep_invariants() {

@@ -120,11 +120,15 @@ impl<R: Real> Volume<R> {
         let (d, _, ip) = scaled_edges(&rest);
         let t = ip * rest_unit::<R>().0;
         let v = d[0].cross(d[1]).dot(d[2]) / R::from_int(6) * t * t * t;
+        // NaN-proof: edges beyond what the scalar represents (corners near
+        // ±f32::MAX: `x₁ − x₀` overflows, the cross product is ∞ − ∞) give a
+        // non-finite volume, which is too large, not degenerate (so `v` is
+        // finite, not NaN, in the degenerate check below).
+        if !v.is_finite() || v.abs() >= R::MAX {
+            return Err(Error::InvalidSize);
+        }
         if v.abs() <= min_denominator::<R>() {
             return Err(Error::DegenerateRestShape);
-        }
-        if v.abs() >= R::MAX {
-            return Err(Error::InvalidSize);
         }
         Ok(Self { idx, rest: v, solve: Solve::new(stiffness, passes)? })
     }
