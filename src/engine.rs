@@ -3,7 +3,6 @@
 //! once per scalar, not once per world shape (see [`crate::store`]).
 
 use crate::body::contact::BodyContacts;
-use crate::body::pair::PairScratch;
 use crate::body::Bodies;
 use crate::collision::{Broadphase, Collider, Contacts};
 use crate::config::WorldConfig;
@@ -68,12 +67,11 @@ pub(crate) struct Core<'a, R: Real, A: Access = Unique> {
 }
 
 /// The step's scratch (not state: rebuilt every substep).
-pub(crate) struct Scratch<'a, R: Real> {
+pub(crate) struct Scratch<'a> {
     /// Particle broadphase.
     pub(crate) broadphase: Broadphase<'a, Grow>,
     /// Body broadphase.
     pub(crate) body_grid: Broadphase<'a, Grow>,
-    pub(crate) body_pairs: PairScratch<'a, R, Grow>,
 }
 
 /// `with_core!(&self, c => expr)` / `with_core!(self, c => expr)` /
@@ -162,12 +160,11 @@ impl<R: Real, A: Access> Core<'_, R, A> {
     }
 }
 
-impl<R: Real> Scratch<'_, R> {
+impl Scratch<'_> {
     /// Empties the scratch arrays.
     pub(crate) fn clear(&mut self) {
         self.broadphase.clear_arrays();
         self.body_grid.clear_arrays();
-        self.body_pairs.clear_arrays();
     }
 }
 
@@ -227,7 +224,9 @@ impl<R: Real> Core<'_, R, Grow> {
         self.contacts.list.clear();
         self.bodies.clear_arrays();
         *self.bodies.live = 0;
-        self.bodies.carry_v.fill(crate::math::Vec3::ZERO);
+        self.bodies.lane_a.fill(R::ZERO);
+        self.bodies.lane_b.fill(R::ZERO);
+        self.bodies.lane_c.fill(R::ZERO);
         *self.bodies.inv_h = R::ZERO;
         self.joints.clear();
         self.body_contacts.list.clear();

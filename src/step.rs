@@ -60,7 +60,7 @@ impl<
 
 impl<R: Real> Core<'_, R> {
     /// The step of [`World::step`] (see there).
-    pub(crate) fn step<const RIGID: bool>(&mut self, scratch: &mut Scratch<'_, R>) -> Result<StepStats> {
+    pub(crate) fn step<const RIGID: bool>(&mut self, scratch: &mut Scratch<'_>) -> Result<StepStats> {
         self.config.validate()?;
         self.refresh_stiffness::<RIGID>();
         let mut stats = StepStats::default();
@@ -99,17 +99,13 @@ impl<R: Real> Core<'_, R> {
             );
             if RIGID {
                 body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, h, &mut stats);
-                body_pair::generate(
-                    &self.bodies,
-                    &self.particles,
-                    self.joints,
-                    self.config,
-                    self.body_contacts,
-                    &mut scratch.body_grid,
-                    &mut scratch.body_pairs,
-                    h,
-                    &mut stats,
-                );
+                let (particles, joints, config) = (&self.particles, &*self.joints, &*self.config);
+                let (contacts, grid) = (&mut *self.body_contacts, &mut scratch.body_grid);
+                self.bodies.with_lanes(|bodies, lanes| {
+                    body_pair::generate(bodies, particles, joints, config, contacts, grid, lanes, h, &mut stats);
+                });
+                // (Generation's scratch becomes the fixed-point velocity carry.)
+                self.bodies.begin_solve();
             }
             // 5. Gauss-Seidel passes.
             self.reset_multipliers::<RIGID>();

@@ -5,7 +5,6 @@
 //! unchanged.
 
 use crate::body::contact::BodyContactStore;
-use crate::body::pair::PairScratchStore;
 use crate::body::BodyStore;
 use crate::capacities::Capacities;
 use crate::collision::broadphase::BroadphaseStore;
@@ -88,8 +87,6 @@ pub struct World<
     pub(crate) broadphase: BroadphaseStore<PARTICLES>,
     /// Body broadphase scratch (not state).
     pub(crate) body_grid: BroadphaseStore<BODIES>,
-    /// Body broadphase scratch (not state).
-    pub(crate) body_pairs: PairScratchStore<R, BODIES>,
     /// Rigid-mode damping coefficient of groups `1..=16` (index `g − 1`).
     pub(crate) group_damping: [R; DAMPING_GROUPS],
     pub(crate) frame: u64,
@@ -129,7 +126,6 @@ impl<
             body_contacts: BodyContactStore::new(),
             broadphase: BroadphaseStore::new(),
             body_grid: BroadphaseStore::new(),
-            body_pairs: PairScratchStore::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
             last_stats: StepStats {
@@ -559,7 +555,7 @@ impl<
     }
     /// An exclusive view of the whole world, and the step's scratch.
     #[inline]
-    pub(crate) fn core_mut(&mut self) -> (Core<'_, R, Unique>, Scratch<'_, R>) {
+    pub(crate) fn core_mut(&mut self) -> (Core<'_, R, Unique>, Scratch<'_>) {
         let core = Core {
             config: &mut self.config,
             particles: self.particles.view_mut(),
@@ -574,11 +570,7 @@ impl<
             passes: &mut self.passes,
             last_stats: &mut self.last_stats,
         };
-        let scratch = Scratch {
-            broadphase: self.broadphase.grow(),
-            body_grid: self.body_grid.grow(),
-            body_pairs: self.body_pairs.grow(),
-        };
+        let scratch = Scratch { broadphase: self.broadphase.grow(), body_grid: self.body_grid.grow() };
         (core, scratch)
     }
 

@@ -64,13 +64,17 @@ fn rotate_by<R: Real>(q: Quat<R>, a: Vec3<R>) -> Quat<R> {
 }
 
 /// Fixed point: adds the part `dv` of a correction's velocity that its
-/// rounded displacement could not carry to body `i`'s `carry_v` (see
+/// rounded displacement could not carry to body `i`'s `carry_v` (the scratch
+/// lanes; see
 /// `Bodies::update_velocities`); nothing in f32 (the call folds away).
 #[inline]
 fn carry<R: Real>(b: &mut Bodies<'_, R>, i: usize, dv: Vec3<R>) {
     if super::sub_lattice::<R>() {
-        if let Some(v) = b.carry_v.get_mut(i) {
-            *v += dv;
+        // (`carry_v += dv`, component by component: the same bits.)
+        if let (Some(x), Some(y), Some(z)) = (b.lane_a.get_mut(i), b.lane_b.get_mut(i), b.lane_c.get_mut(i)) {
+            *x += dv.x;
+            *y += dv.y;
+            *z += dv.z;
         }
     }
 }

@@ -228,7 +228,11 @@ crate::store::soa! {
         force: Vec3<R>,
         torque: Vec3<R>,
         shape: Option<BodyShape<R>>,
-        material: Material<R>,
+        /// Which material coefficients are set: bit 0 μ_s, 1 μ_d, 2 e (the
+        /// snapshot's encoding; 13 bytes instead of the 24 of three `Option`s).
+        mat_mask: u8,
+        /// The material coefficients `(μ_s, μ_d, e)`, zero when absent.
+        mat: [R; 3],
         /// Kinematic target pose for the coming step (valid with `HAS_TARGET`).
         target_x: Vec3<R>,
         target_q: Quat<R>,
@@ -237,11 +241,22 @@ crate::store::soa! {
     }
     extra {
         live: u32 => u32 = 0,
-        /// Fixed point only, within one substep: the linear velocity of the
-        /// position corrections that the position lattice could not take (each
-        /// correction's `Δx/h` formed at velocity resolution, minus the `Δx/h` of
-        /// its rounded displacement). See [`Bodies::update_velocities`].
-        carry_v: [Vec3<R>; N] => [Vec3<R>] = [Vec3::ZERO; N],
+        /// Substep scratch (not state), three reals per slot, used by two
+        /// stages whose lifetimes do not overlap, so they share it:
+        /// - contact generation (`pair::generate`): each slot's reach
+        ///   (bounding radius plus motion bound), motion bound, and 1 / 0 for
+        ///   dynamic / not;
+        /// - then, fixed point only, from the first correction of the solve
+        ///   to the velocity update: `carry_v`, the linear velocity of the
+        ///   position corrections that the position lattice could not take
+        ///   (each correction's `Δx/h` formed at velocity resolution, minus the
+        ///   `Δx/h` of its rounded displacement), as its x, y, z components.
+        ///   See [`Bodies::update_velocities`] and [`Bodies::begin_solve`].
+        lane_a: [R; N] => [R] = [R::ZERO; N],
+        /// See `lane_a`.
+        lane_b: [R; N] => [R] = [R::ZERO; N],
+        /// See `lane_a`.
+        lane_c: [R; N] => [R] = [R::ZERO; N],
         /// `1/h` of the current substep (set by [`Bodies::integrate`]).
         inv_h: R => R = R::ZERO,
     }
@@ -303,8 +318,13 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
     /// The material of slot `i` (the default for a slot that does not exist).
     #[inline]
     pub(crate) fn material_of(&self, i: usize) -> Material<R> {
-        self.material.get(i).copied().unwrap_or_default()
+        let (Some(&mask), Some(&[s, d, e])) = (self.mat_mask.get(i), self.mat.get(i)) else {
+            return Material::default();
+        };
+        let get = |k: u8, v: R| (mask & (1 << k) != 0).then_some(v);
+        Material { static_friction: get(0, s), dynamic_friction: get(1, d), restitution: get(2, e) }
     }
+
     /// The inverse mass of slot `i` (zero for a slot that does not exist).
     #[inline]
     pub(crate) fn inv_mass_of(&self, i: usize) -> R {
@@ -362,12 +382,14 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
             s.put_quat(target_q);
             // Material: a presence mask (bit 0 μ_s, 1 μ_d, 2 e) and three
             // reals (zero when absent).
-            let m = self.material.get(i).copied().unwrap_or_default();
-            let vals = [m.static_friction, m.dynamic_friction, m.restitution];
-            let mask = vals.iter().enumerate().fold(0u8, |acc, (k, v)| acc | (u8::from(v.is_some()) << k));
+            // (Stored in this encoding, so written as it is.)
+            let (mask, vals) = match (self.mat_mask.get(i), self.mat.get(i)) {
+                (Some(&mask), Some(&vals)) => (mask, vals),
+                _ => (0, [R::ZERO; 3]),
+            };
             s.put_u8(mask);
             for v in vals {
-                s.put_real(v.unwrap_or(R::ZERO));
+                s.put_real(v);
             }
         }
     }
@@ -387,12 +409,33 @@ impl<R: Real> Bodies<'_, R, Unique> {
         self.force[i] = Vec3::ZERO;
         self.torque[i] = Vec3::ZERO;
         self.shape[i] = None;
-        self.material[i] = Material::default();
+        self.mat_mask[i] = 0;
+        self.mat[i] = [R::ZERO; 3];
         self.target_x[i] = Vec3::ZERO;
         self.target_q[i] = Quat::IDENTITY;
         self.flags[i] = 0;
         self.generation[i] = self.generation[i].wrapping_add(1);
         *self.live -= 1;
+    }
+    /// Calls `f` with the rest of the bodies shared and the three scratch
+    /// lanes (`lane_a`, `lane_b`, `lane_c`) exclusive: contact generation
+    /// reads the one and writes the other.
+    pub(crate) fn with_lanes<T>(&mut self, f: impl FnOnce(&Self, [&mut [R]; 3]) -> T) -> T {
+        let a = core::mem::take(&mut self.lane_a);
+        let b = core::mem::take(&mut self.lane_b);
+        let c = core::mem::take(&mut self.lane_c);
+        let out = f(self, [&mut *a, &mut *b, &mut *c]);
+        (self.lane_a, self.lane_b, self.lane_c) = (a, b, c);
+        out
+    }
+    /// Starts the solve of a substep: in fixed point the velocity carry
+    /// (the scratch lanes, which contact generation used before) is zero.
+    pub(crate) fn begin_solve(&mut self) {
+        if sub_lattice::<R>() {
+            self.lane_a.fill(R::ZERO);
+            self.lane_b.fill(R::ZERO);
+            self.lane_c.fill(R::ZERO);
+        }
     }
     /// Pending forces, torques and kinematic targets apply to one step only.
     pub(crate) fn clear_inputs(&mut self) {
@@ -442,7 +485,6 @@ impl<R: Real> Bodies<'_, R, Unique> {
         let half_h = h * R::HALF;
         if sub_lattice::<R>() {
             *self.inv_h = h.recip();
-            self.carry_v.fill(Vec3::ZERO);
         }
         for i in 0..self.len() {
             let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
@@ -570,8 +612,10 @@ impl<R: Real> Bodies<'_, R, Unique> {
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let pose = self.x.iter_mut().zip(self.x_prev.iter()).zip(self.q.iter_mut().zip(self.q_prev.iter()));
         let vel = self.v.iter_mut().zip(self.omega.iter_mut());
-        let slots = self.flags.iter().zip(pose).zip(vel).zip(self.carry_v.iter());
-        for (((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)), &carry_v) in slots {
+        let carry = self.lane_a.iter().zip(self.lane_b.iter()).zip(self.lane_c.iter());
+        let slots = self.flags.iter().zip(pose).zip(vel).zip(carry);
+        for (((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)), ((&cx, &cy), &cz)) in slots {
+            let carry_v = Vec3::new(cx, cy, cz);
             if flags & ALIVE == 0 {
                 continue;
             }
@@ -689,7 +733,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
             self.force.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
             self.torque.push(Vec3::ZERO).map_err(|_| Error::CapacityFull)?;
             self.shape.push(d.shape).map_err(|_| Error::CapacityFull)?;
-            self.material.push(d.material).map_err(|_| Error::CapacityFull)?;
+            self.mat_mask.push(material_mask(&d.material)).map_err(|_| Error::CapacityFull)?;
+            self.mat.push(material_values(&d.material)).map_err(|_| Error::CapacityFull)?;
             self.target_x.push(d.position).map_err(|_| Error::CapacityFull)?;
             self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
             self.generation.push(0).map_err(|_| Error::CapacityFull)?;
@@ -706,7 +751,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
             self.force[i] = Vec3::ZERO;
             self.torque[i] = Vec3::ZERO;
             self.shape[i] = d.shape;
-            self.material[i] = d.material;
+            self.mat_mask[i] = material_mask(&d.material);
+            self.mat[i] = material_values(&d.material);
             self.target_x[i] = d.position;
             self.target_q[i] = d.orientation;
             self.flags[i] = ALIVE;
@@ -742,7 +788,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
             b.force.clear();
             b.torque.clear();
             b.shape.clear();
-            b.material.clear();
+            b.mat_mask.clear();
+            b.mat.clear();
             b.target_x.clear();
             b.target_q.clear();
             b.generation.clear();
@@ -829,7 +876,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
                     | bs.force.push(force).is_err()
                     | bs.torque.push(torque).is_err()
                     | bs.shape.push(shape).is_err()
-                    | bs.material.push(material).is_err()
+                    | bs.mat_mask.push(mask).is_err()
+                    | bs.mat.push(material_values(&material)).is_err()
                     | bs.target_x.push(target_x).is_err()
                     | bs.target_q.push(target_q).is_err()
                     | bs.generation.push(generation).is_err()
@@ -842,6 +890,18 @@ impl<R: Real> Bodies<'_, R, Grow> {
         }
         Ok(n)
     }
+}
+
+/// The presence mask of a material's coefficients (bit 0 μ_s, 1 μ_d, 2 e).
+fn material_mask<R: Real>(m: &Material<R>) -> u8 {
+    u8::from(m.static_friction.is_some())
+        | u8::from(m.dynamic_friction.is_some()) << 1
+        | u8::from(m.restitution.is_some()) << 2
+}
+
+/// A material's coefficients, zero when absent.
+fn material_values<R: Real>(m: &Material<R>) -> [R; 3] {
+    [m.static_friction, m.dynamic_friction, m.restitution].map(|v| v.unwrap_or(R::ZERO))
 }
 
 /// The body-frame angular momentum after one torque-free substep of

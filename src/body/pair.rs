@@ -75,19 +75,6 @@ use crate::store::Grow;
 /// bounding radius (added to the motion bound).
 pub(crate) const SLOP_FRACTION: (i32, i32) = (1, 8);
 
-crate::store::soa! {
-    /// Scratch of the body broadphase (not state: rebuilt every substep).
-    struct PairScratch / PairScratchStore<R> {
-        /// Bounding radius plus motion bound of each slot (0: takes no part).
-        reach: R,
-        /// Motion bound of each slot over the substep.
-        motion: R,
-        /// 1 for a body that moves under contacts, 0 otherwise.
-        dynamic: R,
-    }
-    extra {}
-}
-
 /// Whether body slot `i` moves under contacts (finite mass or inertia).
 fn is_dynamic<R: Real>(bodies: &Bodies<'_, R>, i: usize) -> bool {
     bodies.is_alive(i)
@@ -134,7 +121,7 @@ pub(crate) fn generate<R: Real>(
     config: &WorldConfig<R>,
     contacts: &mut BodyContacts<R>,
     grid: &mut Broadphase<'_, Grow>,
-    scratch: &mut PairScratch<'_, R, Grow>,
+    lanes: [&mut [R]; 3],
     h: R,
     stats: &mut StepStats,
 ) {
@@ -146,9 +133,9 @@ pub(crate) fn generate<R: Real>(
     let threshold = R::TWO * g * h;
     let push_h = config.contact_push_speed * h;
     let inv_h = h.recip();
-    scratch.reach.clear();
-    scratch.motion.clear();
-    scratch.dynamic.clear();
+    // Per slot: reach (bounding radius plus motion bound), motion bound,
+    // and 1 / 0 for dynamic / not (the bodies' scratch lanes).
+    let [reach_of, motion_of, dynamic_of] = lanes;
     for i in 0..n {
         let shape = bodies.shape.get(i).copied().flatten();
         let (motion, reach) = match (shape, bodies.pose(i)) {
@@ -162,16 +149,20 @@ pub(crate) fn generate<R: Real>(
             }
             _ => (R::ZERO, R::ZERO),
         };
-        let _ = scratch.motion.push(motion);
-        let _ = scratch.reach.push(reach);
-        let _ = scratch.dynamic.push(if is_dynamic(bodies, i) { R::ONE } else { R::ZERO });
+        if let (Some(r), Some(m), Some(d)) = (reach_of.get_mut(i), motion_of.get_mut(i), dynamic_of.get_mut(i)) {
+            *m = motion;
+            *r = reach;
+            *d = if is_dynamic(bodies, i) { R::ONE } else { R::ZERO };
+        }
     }
+    // (`n` ≤ the lanes' length, the capacity.)
+    let (reach, motion, dynamic) = (&reach_of[..], &motion_of[..], &dynamic_of[..]);
+    let (reach, motion, dynamic) =
+        (reach.get(..n).unwrap_or(&[]), motion.get(..n).unwrap_or(&[]), dynamic.get(..n).unwrap_or(&[]));
     let mut dropped = 0u32;
     let before = contacts.list.len();
     {
-        let PairScratch { reach, motion, dynamic } = scratch;
-        let (reach, motion) = (&reach[..], &motion[..]);
-        grid.pairs(&bodies.x_prev[..], reach, &dynamic[..], &bodies.flags[..], |i, j| {
+        grid.pairs(&bodies.x_prev[..], reach, dynamic, &bodies.flags[..], |i, j| {
             if jointed(joints, i as u32, j as u32) {
                 return;
             }
@@ -210,7 +201,7 @@ pub(crate) fn generate<R: Real>(
         }
         let body_dynamic = is_dynamic(bodies, i);
         let rb = shape.bounding_radius();
-        let mb = scratch.motion.get(i).copied().unwrap_or(R::ZERO);
+        let mb = motion.get(i).copied().unwrap_or(R::ZERO);
         let mat = bodies.material_of(i).combine(&super::Material::default(), config);
         for (k, ((&x, &p), (&r, &flags))) in pr.clone().enumerate() {
             let wk = particles.w.get(k).copied().unwrap_or(R::ZERO);
