@@ -5,7 +5,6 @@
 //! unchanged.
 
 use crate::body::contact::BodyContactStore;
-use crate::body::pair::PairScratchStore;
 use crate::body::BodyStore;
 use crate::capacities::Capacities;
 use crate::collision::broadphase::BroadphaseStore;
@@ -62,9 +61,11 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
 ///   `Box::new_zeroed` is a valid world; see `tests/storage.rs`;
 /// - on the stack, `World::new(config)` (a `const fn` too).
 ///
-/// Its size for `f32` is `536 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 ×
-/// CONTACTS + 72 × COLLIDERS + 237 × BODIES + 136 × JOINTS + 84 ×
-/// BODY_CONTACTS` bytes, up to alignment padding (`tests/sizes.rs`).
+/// Its size for `f32` is `520 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 ×
+/// CONTACTS + 72 × COLLIDERS + 214 × BODIES + 136 × JOINTS + 84 ×
+/// BODY_CONTACTS` bytes, up to alignment padding (`tests/sizes.rs`; of a
+/// particle's 94 bytes 32 and of a body's 214 bytes 60 are the step's
+/// scratch, docs/BENCHMARKS.md).
 #[derive(Clone, Debug)]
 pub struct World<
     R: Real,
@@ -88,8 +89,6 @@ pub struct World<
     pub(crate) broadphase: BroadphaseStore<PARTICLES>,
     /// Body broadphase scratch (not state).
     pub(crate) body_grid: BroadphaseStore<BODIES>,
-    /// Body broadphase scratch (not state).
-    pub(crate) body_pairs: PairScratchStore<R, BODIES>,
     /// Rigid-mode damping coefficient of groups `1..=16` (index `g − 1`).
     pub(crate) group_damping: [R; DAMPING_GROUPS],
     pub(crate) frame: u64,
@@ -129,7 +128,6 @@ impl<
             body_contacts: BodyContactStore::new(),
             broadphase: BroadphaseStore::new(),
             body_grid: BroadphaseStore::new(),
-            body_pairs: PairScratchStore::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
             last_stats: StepStats {
@@ -559,7 +557,7 @@ impl<
     }
     /// An exclusive view of the whole world, and the step's scratch.
     #[inline]
-    pub(crate) fn core_mut(&mut self) -> (Core<'_, R, Unique>, Scratch<'_, R>) {
+    pub(crate) fn core_mut(&mut self) -> (Core<'_, R, Unique>, Scratch<'_>) {
         let core = Core {
             config: &mut self.config,
             particles: self.particles.view_mut(),
@@ -574,11 +572,7 @@ impl<
             passes: &mut self.passes,
             last_stats: &mut self.last_stats,
         };
-        let scratch = Scratch {
-            broadphase: self.broadphase.grow(),
-            body_grid: self.body_grid.grow(),
-            body_pairs: self.body_pairs.grow(),
-        };
+        let scratch = Scratch { broadphase: self.broadphase.grow(), body_grid: self.body_grid.grow() };
         (core, scratch)
     }
 
