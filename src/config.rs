@@ -33,7 +33,10 @@ pub struct WorldConfig<R> {
     pub restitution: R,
     /// Whether particles collide with each other (self-collision). Default `true`.
     pub particle_collisions: bool,
-    /// Speeds are clamped to this after every substep, m/s, `> 0`. Default
+    /// Speeds are clamped to this after every substep, m/s, at least
+    /// [`Real::TINY`] (`1e-30` in f32: below it the clamp would compute in
+    /// subnormal numbers, whose few bits cannot hold a speed to its limit;
+    /// one lsb in fixed point); smaller is [`Error::InvalidConfig`]. Default
     /// `1000`. (Bodies too; their angular speed to `1000 ×` this in rad/s.) Keeps a bad input from running away and, for fixed point, keeps
     /// `h·v` well inside the representable range.
     pub max_speed: R,
@@ -109,7 +112,7 @@ impl<R: Real> WorldConfig<R> {
             && self.dynamic_friction >= R::ZERO
             && self.restitution >= R::ZERO
             && self.restitution <= R::ONE
-            && self.max_speed > R::ZERO
+            && self.max_speed >= R::TINY
             && self.bounds > R::ZERO
             && self.contact_push_speed > R::ZERO;
         if ok {
@@ -187,11 +190,13 @@ mod tests {
             WorldConfig { damping: 1.5, ..c },
             WorldConfig { restitution: -0.1, ..c },
             WorldConfig { max_speed: 0.0, ..c },
+            WorldConfig { max_speed: 1e-40, ..c }, // subnormal: below Real::TINY
             WorldConfig { contact_push_speed: 0.0, ..c },
         ];
         for b in bad {
             assert_eq!(b.validate(), Err(Error::InvalidConfig), "{b:?}");
         }
+        assert_eq!(WorldConfig { max_speed: f32::TINY, ..c }.validate(), Ok(()));
         assert_eq!(WorldConfig { dt: f32::NAN, ..c }.validate(), Err(Error::NonFinite));
     }
 }

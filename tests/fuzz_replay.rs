@@ -228,6 +228,12 @@ regression!(body_restore, restored_fixed_body_far_anchor_left_outside_bounds);
 // whose squares overflow or underflow by an exact power of two (the plain
 // formula, bit for bit, everywhere else: no golden changed).
 regression!(body_restore, restored_body_too_fast_after_step);
+// A restored world whose max_speed was subnormal (~1e-40 m/s): the speed
+// clamp scaled v and ω in subnormal numbers, whose few significant bits left
+// them above the limit by more than the 1e-5 the oracle allows. Found by a
+// 30-min body_restore campaign (250 864 executions). Fixed: a max_speed
+// below Real::TINY (1e-30 in f32) is InvalidConfig (docs of the field).
+regression!(body_restore, restored_body_subnormal_speed_too_fast);
 
 #[test]
 fn body_ops_seeded_random_programs_keep_invariants() {
