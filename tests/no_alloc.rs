@@ -70,11 +70,12 @@ fn step_allocates_nothing() {
 }
 
 /// The canonical scenes build on the stack and step without allocating
-/// (scene frame counts, capped at 100).
+/// (their first 30 frames; the core links no allocator at all, and the
+/// longer runs of every scene are in the other tests).
 #[test]
 fn canonical_scenes_allocate_nothing() {
     for &scene in Scene::ALL {
-        let frames = scene.frames().min(100);
+        let frames = scene.frames().min(30);
         let mut last = 0u64;
         let n = count_allocs(|| {
             last = scenes::run::<f32>(scene, frames, &mut |_, h| {

@@ -521,10 +521,13 @@ fn rerun_of_the_same_scene_gives_identical_hash_sequence() {
     let distinct = a.windows(2).filter(|p| p[0] != p[1]).count();
     assert_eq!(distinct, 63, "the state must change every frame");
 
+    // Every scene's first 120 frames (or all): the full lengths run to their
+    // golden hashes in harness/tests/scenes.rs, which a run that differed
+    // from its own rerun could not match.
     for &scene in Scene::ALL {
-        let mut first = [0u64; 300];
-        let mut second = [0u64; 300];
-        let n = scene.frames().min(300);
+        let mut first = [0u64; 120];
+        let mut second = [0u64; 120];
+        let n = scene.frames().min(120);
         let ha = scenes::run::<f32>(scene, n, &mut |f, h| first[f as usize - 1] = h).unwrap();
         let hb = scenes::run::<f32>(scene, n, &mut |f, h| second[f as usize - 1] = h).unwrap();
         assert_eq!(ha, hb, "{}", scene.name());

@@ -70,22 +70,29 @@ fn scene_names_round_trip() {
 /// hashes in debug and release is part of the determinism contract.
 #[test]
 fn every_scene_matches_its_f32_golden_hash() {
-    every_scene_matches_its_golden::<f32>();
+    every_scene_matches_its_golden::<f32>(|_| true);
 }
 
 #[test]
 fn every_scene_matches_its_q16_golden_hash() {
-    every_scene_matches_its_golden::<smolpbd::Q16>();
+    every_scene_matches_its_golden::<smolpbd::Q16>(|_| true);
+}
+
+// Q32.32 in two tests, so that the test threads share the work: the 465-box
+// pyramid_large is about half of it.
+#[test]
+fn every_scene_but_pyramid_large_matches_its_q32_golden_hash() {
+    every_scene_matches_its_golden::<smolpbd::Q32>(|s| s != Scene::PyramidLarge);
 }
 
 #[test]
-fn every_scene_matches_its_q32_golden_hash() {
-    every_scene_matches_its_golden::<smolpbd::Q32>();
+fn pyramid_large_matches_its_q32_golden_hash() {
+    every_scene_matches_its_golden::<smolpbd::Q32>(|s| s == Scene::PyramidLarge);
 }
 
-fn every_scene_matches_its_golden<R: smolpbd::Real>() {
-    on_big_stack(|| {
-        for &scene in Scene::ALL {
+fn every_scene_matches_its_golden<R: smolpbd::Real>(pick: fn(Scene) -> bool) {
+    on_big_stack(move || {
+        for &scene in Scene::ALL.iter().filter(|&&s| pick(s)) {
             let h = scenes::run::<R>(scene, scene.frames(), &mut |_, _| {}).expect("scene runs");
             let golden = scenes::golden(scene, R::KIND);
             assert_eq!(
