@@ -93,7 +93,8 @@ macro_rules! fixed_real {
     (
         $(#[$doc:meta])*
         $name:ident, $fix:ty, $raw:ty, $uraw:ty, $wide:ty, $uwide:ty,
-        frac: $frac:expr, kind: $kind:expr, bytes: $bytes:expr
+        frac: $frac:expr, kind: $kind:expr, bytes: $bytes:expr,
+        wide_ops: #[$wide_inline:meta]
     ) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -161,7 +162,7 @@ macro_rules! fixed_real {
         }
         impl Mul for $name {
             type Output = Self;
-            #[inline]
+            #[$wide_inline]
             fn mul(self, o: Self) -> Self {
                 // The exact product of the raw values fits the wide type;
                 // adding half an lsb before the arithmetic shift rounds to
@@ -174,7 +175,7 @@ macro_rules! fixed_real {
         impl Div for $name {
             type Output = Self;
             /// Saturating; `x / 0` is `±MAX` by the sign of `x`, `0 / 0 = 0`.
-            #[inline]
+            #[$wide_inline]
             fn div(self, o: Self) -> Self {
                 if o.0 == <$fix>::ZERO {
                     if self.0 > <$fix>::ZERO {
@@ -272,7 +273,7 @@ macro_rules! fixed_real {
             }
             /// Integer square root of `raw << frac`, rounded to nearest;
             /// `≤ 0` gives 0.
-            #[inline]
+            #[$wide_inline]
             fn sqrt(self) -> Self {
                 let r = self.to_raw();
                 if r <= 0 {
@@ -320,7 +321,7 @@ macro_rules! fixed_real {
             /// three `< 2^(2·bits)`), so nothing saturates before the root;
             /// only a result above `MAX` does. `√(Σ raw²)` is already the raw
             /// result: `√(Σ (raw/2^f)²) · 2^f = √(Σ raw²)`.
-            #[inline]
+            #[$wide_inline]
             fn length3(x: Self, y: Self, z: Self) -> Self {
                 let sq = |v: Self| {
                     let a = v.to_raw().unsigned_abs() as $uwide;
@@ -338,7 +339,8 @@ fixed_real! {
     /// range ±32768, resolution 2⁻¹⁶ ≈ 1.5·10⁻⁵, every operation saturating
     /// (see the [module docs](self)).
     Q16, I16F16, i32, u32, i64, u64,
-    frac: 16, kind: ScalarKind::Q16_16, bytes: 4
+    frac: 16, kind: ScalarKind::Q16_16, bytes: 4,
+    wide_ops: #[inline]
 }
 
 fixed_real! {
@@ -346,5 +348,9 @@ fixed_real! {
     /// range ±2³¹, resolution 2⁻³² ≈ 2.3·10⁻¹⁰, every operation saturating
     /// (see the [module docs](self)).
     Q32, I32F32, i64, u64, i128, u128,
-    frac: 32, kind: ScalarKind::Q32_32, bytes: 8
+    frac: 32, kind: ScalarKind::Q32_32, bytes: 8,
+    // The 128-bit products and quotients are ~40 instructions each on the
+    // 32-bit targets; inlined at every use they made Q32.32 most of a
+    // firmware image's code, so they are out of line (the same bits).
+    wide_ops: #[inline(never)]
 }
