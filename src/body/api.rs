@@ -14,6 +14,16 @@ use crate::math::{Quat, Vec3};
 use crate::real::Real;
 use crate::world::World;
 
+/// World angular momentum about the centre of mass of a body with orientation
+/// `q`, angular velocity `omega` (world axes) and inverse principal moments
+/// `inv_inertia`: `L = R I_b Rᵀ ω` (zero for an axis with infinite inertia).
+pub(crate) fn angular_momentum<R: Real>(q: Quat<R>, omega: Vec3<R>, inv_inertia: Vec3<R>) -> Vec3<R> {
+    let wb = q.conjugate().mul_vec3(omega);
+    let ii = inv_inertia;
+    let inv = |x: R| if x == R::ZERO { R::ZERO } else { x.recip() };
+    q.mul_vec3(wb.mul_elem(Vec3::new(inv(ii.x), inv(ii.y), inv(ii.z))))
+}
+
 /// What kind of joint to add, with its kind-specific settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointKind<R> {
@@ -174,11 +184,7 @@ impl<
     /// (zero for an axis with infinite inertia).
     pub fn body_angular_momentum(&self, h: BodyHandle) -> Result<Vec3<R>> {
         let i = self.bidx(h)?;
-        let q = self.bodies.q[i];
-        let wb = q.conjugate().mul_vec3(self.bodies.omega[i]);
-        let ii = self.bodies.inv_inertia[i];
-        let inv = |x: R| if x == R::ZERO { R::ZERO } else { x.recip() };
-        Ok(q.mul_vec3(wb.mul_elem(Vec3::new(inv(ii.x), inv(ii.y), inv(ii.z)))))
+        Ok(angular_momentum(self.bodies.q[i], self.bodies.omega[i], self.bodies.inv_inertia[i]))
     }
     /// Teleports a body (velocities unchanged). The orientation must be a
     /// unit quaternion within 1e-3 (it is normalised).

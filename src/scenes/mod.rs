@@ -304,8 +304,9 @@ impl<
         World::constraint_count(self)
     }
     fn for_each_particle(&self, f: &mut dyn FnMut(Vec3<R>, R, R)) {
-        for (h, x, r) in self.particles() {
-            f(x, r, self.inv_mass(h).unwrap_or(R::ZERO));
+        if P > 0 {
+            let ps = &self.particles;
+            each_particle(&ps.x, &ps.radius, &ps.w, &ps.flags, f);
         }
     }
     fn for_each_constraint(&self, f: &mut dyn FnMut(&Constraint<R>)) {
@@ -322,8 +323,9 @@ impl<
         }
     }
     fn for_each_particle_state(&self, f: &mut dyn FnMut(Vec3<R>, Vec3<R>, R)) {
-        for (h, x, _) in self.particles() {
-            f(x, self.velocity(h).unwrap_or(Vec3::ZERO), self.inv_mass(h).unwrap_or(R::ZERO));
+        if P > 0 {
+            let ps = &self.particles;
+            each_particle(&ps.x, &ps.v, &ps.w, &ps.flags, f);
         }
     }
     fn config(&self) -> WorldConfig<R> {
@@ -336,18 +338,72 @@ impl<
         World::joint_count(self)
     }
     fn for_each_body(&self, f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>)) {
-        for (_, x, q, shape) in self.bodies() {
-            f(x, q, shape);
+        if B > 0 {
+            let b = &self.bodies;
+            each_body(&b.x, &b.q, &b.shape, &b.flags, f);
         }
     }
     fn for_each_body_state(&self, f: &mut dyn FnMut(&BodyState<R>)) {
-        for (h, position, _, _) in self.bodies() {
+        if B > 0 {
+            let b = &self.bodies;
+            each_body_state(&b.x, &b.v, &b.omega, &b.q, &b.inv_inertia, &b.inv_mass, &b.flags, f);
+        }
+    }
+}
+
+// The per-world methods of `SceneView` above only borrow the arrays (and
+// return at once for a world without particles or bodies); the loops are
+// these functions, compiled once per scalar instead of once per world type
+// (a world type's vtable holds every method, used or not).
+
+/// `f(x[i], a[i], w[i])` for every live particle `i`, in slot order.
+#[inline(never)]
+fn each_particle<R: Real, T: Copy>(x: &[Vec3<R>], a: &[T], w: &[R], flags: &[u8], f: &mut dyn FnMut(Vec3<R>, T, R)) {
+    for (((&x, &a), &w), &flags) in x.iter().zip(a).zip(w).zip(flags) {
+        if flags & crate::particle::ALIVE != 0 {
+            f(x, a, w);
+        }
+    }
+}
+
+/// `f(x[i], q[i], shape[i])` for every live body `i`, in slot order.
+#[inline(never)]
+fn each_body<R: Real>(
+    x: &[Vec3<R>],
+    q: &[crate::math::Quat<R>],
+    shape: &[Option<crate::body::BodyShape<R>>],
+    flags: &[u8],
+    f: &mut dyn FnMut(Vec3<R>, crate::math::Quat<R>, Option<crate::body::BodyShape<R>>),
+) {
+    for (((&x, &q), &shape), &flags) in x.iter().zip(q).zip(shape).zip(flags) {
+        if flags & crate::body::ALIVE != 0 {
+            f(x, q, shape);
+        }
+    }
+}
+
+/// The [`BodyState`] of every live body, in slot order.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn each_body_state<R: Real>(
+    x: &[Vec3<R>],
+    v: &[Vec3<R>],
+    omega: &[Vec3<R>],
+    q: &[crate::math::Quat<R>],
+    inv_inertia: &[Vec3<R>],
+    inv_mass: &[R],
+    flags: &[u8],
+    f: &mut dyn FnMut(&BodyState<R>),
+) {
+    let rows = x.iter().zip(v).zip(omega).zip(q).zip(inv_inertia).zip(inv_mass).zip(flags);
+    for ((((((&position, &velocity), &omega), &q), &inv_inertia), &inv_mass), &flags) in rows {
+        if flags & crate::body::ALIVE != 0 {
             f(&BodyState {
                 position,
-                velocity: self.body_velocity(h).unwrap_or(Vec3::ZERO),
-                angular_velocity: self.body_angular_velocity(h).unwrap_or(Vec3::ZERO),
-                angular_momentum: self.body_angular_momentum(h).unwrap_or(Vec3::ZERO),
-                inv_mass: self.body_inv_mass(h).unwrap_or(R::ZERO),
+                velocity,
+                angular_velocity: omega,
+                angular_momentum: crate::body::api::angular_momentum(q, omega, inv_inertia),
+                inv_mass,
             });
         }
     }
