@@ -238,10 +238,7 @@ pub fn scalar_available(scalar: ScalarKind) -> bool {
 }
 
 /// Runs `scene` on the `Real` type of `scalar` (only called when [`scalar_available`] and
-/// [`scalar_in_build`]). A scalar left out of the build links none of its code. Not inlined:
-/// `run_one` calls it twice with `ci-prefix` (frame 1 alone, then the run), and a copy of every
-/// scene's runner in each call would be paid twice in flash.
-#[inline(never)]
+/// [`scalar_in_build`]). A scalar left out of the build links none of its code.
 fn run_scalar(
     scene: Scene,
     scalar: ScalarKind,
