@@ -94,7 +94,7 @@ macro_rules! fixed_real {
         $(#[$doc:meta])*
         $name:ident, $fix:ty, $raw:ty, $uraw:ty, $wide:ty, $uwide:ty,
         frac: $frac:expr, kind: $kind:expr, bytes: $bytes:expr,
-        wide_ops: #[$wide_inline:meta]
+        wide_ops: $(#[$wide_inline:meta])+
     ) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -162,7 +162,7 @@ macro_rules! fixed_real {
         }
         impl Mul for $name {
             type Output = Self;
-            #[$wide_inline]
+            $(#[$wide_inline])+
             fn mul(self, o: Self) -> Self {
                 // The exact product of the raw values fits the wide type;
                 // adding half an lsb before the arithmetic shift rounds to
@@ -175,7 +175,7 @@ macro_rules! fixed_real {
         impl Div for $name {
             type Output = Self;
             /// Saturating; `x / 0` is `±MAX` by the sign of `x`, `0 / 0 = 0`.
-            #[$wide_inline]
+            $(#[$wide_inline])+
             fn div(self, o: Self) -> Self {
                 if o.0 == <$fix>::ZERO {
                     if self.0 > <$fix>::ZERO {
@@ -273,7 +273,7 @@ macro_rules! fixed_real {
             }
             /// Integer square root of `raw << frac`, rounded to nearest;
             /// `≤ 0` gives 0.
-            #[$wide_inline]
+            $(#[$wide_inline])+
             fn sqrt(self) -> Self {
                 let r = self.to_raw();
                 if r <= 0 {
@@ -321,7 +321,7 @@ macro_rules! fixed_real {
             /// three `< 2^(2·bits)`), so nothing saturates before the root;
             /// only a result above `MAX` does. `√(Σ raw²)` is already the raw
             /// result: `√(Σ (raw/2^f)²) · 2^f = √(Σ raw²)`.
-            #[$wide_inline]
+            $(#[$wide_inline])+
             fn length3(x: Self, y: Self, z: Self) -> Self {
                 let sq = |v: Self| {
                     let a = v.to_raw().unsigned_abs() as $uwide;
@@ -351,6 +351,10 @@ fixed_real! {
     frac: 32, kind: ScalarKind::Q32_32, bytes: 8,
     // The 128-bit products and quotients are ~40 instructions each on the
     // 32-bit targets; inlined at every use they made Q32.32 most of a
-    // firmware image's code, so they are out of line (the same bits).
-    wide_ops: #[inline(never)]
+    // firmware or wasm32 image's code, so there they are out of line. On
+    // 64-bit targets they are a few instructions and stay inline (out of
+    // line they cost the x86_64 chain 29 % more instructions per frame).
+    // The same bits either way.
+    wide_ops: #[cfg_attr(target_pointer_width = "64", inline)]
+              #[cfg_attr(not(target_pointer_width = "64"), inline(never))]
 }
