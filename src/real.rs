@@ -135,6 +135,15 @@ pub trait Real:
     fn length3(x: Self, y: Self, z: Self) -> Self {
         (x * x + y * y + z * z).sqrt()
     }
+    /// [`Real::length3`] for the solver's hot loops (the distance constraint):
+    /// in f32 the plain `sqrt(x² + y² + z²)`, which overflows to ∞ for
+    /// components beyond ~1.8·10¹⁹ (the step's non-finite guards handle
+    /// that) and loses precision below ~10⁻¹⁹; fixed point: `length3`.
+    #[inline]
+    #[must_use]
+    fn length3_fast(x: Self, y: Self, z: Self) -> Self {
+        Self::length3(x, y, z)
+    }
     /// `atan2(y, x)` in `(−π, π]`, `0` for `(0, 0)`. Used by joint limits.
     /// The default is a range-reduced odd polynomial (max error about
     /// 1e-5 rad) built from `+ − × ÷` only, so fixed-point scalars get it for
@@ -251,6 +260,30 @@ fn sqrt_micromath_normal(x: f32) -> f32 {
     0.5 * (y + x / y)
 }
 
+/// 2⁻¹⁰⁰ and 2¹⁰⁰, exact.
+const F32_TWO_M100: f32 = f32::from_bits((127 - 100) << 23);
+const F32_TWO_100: f32 = f32::from_bits((127 + 100) << 23);
+
+/// `length3` of f32 outside the ordinary range (`s = x² + y² + z²` overflowed,
+/// is below 2⁻¹⁰⁰ or is NaN), out of line: NaN gives 0 and `(0, 0, 0)` gives
+/// 0 (as `sqrt` does); otherwise the components are scaled by an exact power
+/// of two (2⁻¹⁰⁰ for a sum that overflowed, 2¹⁰⁰ for a tiny one), and the
+/// length scaled back, limited to `f32::MAX`.
+#[inline(never)]
+fn f32_length3_outside(x: f32, y: f32, z: f32, s: f32) -> f32 {
+    if s.is_nan() || (x == 0.0 && y == 0.0 && z == 0.0) {
+        return Real::sqrt(s);
+    }
+    let (k, back) = if s > 1.0 { (F32_TWO_M100, F32_TWO_100) } else { (F32_TWO_100, F32_TWO_M100) };
+    let (x, y, z) = (x * k, y * k, z * k);
+    let l = Real::sqrt(x * x + y * y + z * z) * back;
+    if l.is_finite() {
+        l
+    } else {
+        f32::MAX
+    }
+}
+
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
@@ -317,25 +350,17 @@ impl Real for f32 {
     /// overflowed, 2¹⁰⁰ for a tiny one), and the length scaled back, limited
     /// to `f32::MAX`. Only `+ × √` and comparisons: the same bits everywhere.
     #[inline]
+    fn length3_fast(x: Self, y: Self, z: Self) -> Self {
+        Real::sqrt(x * x + y * y + z * z)
+    }
+    #[inline]
     fn length3(x: Self, y: Self, z: Self) -> Self {
-        const TWO_100: f32 = f32::from_bits((127 + 100) << 23);
-        const TWO_M100: f32 = f32::from_bits((127 - 100) << 23);
         let s = x * x + y * y + z * z;
-        if (s.is_finite() && s >= TWO_M100) || s.is_nan() || (x == 0.0 && y == 0.0 && z == 0.0) {
+        // Inline: the ordinary range only (NaN fails both comparisons).
+        if s >= F32_TWO_M100 && s <= f32::MAX {
             return Real::sqrt(s);
         }
-        #[inline(never)]
-        fn scaled(x: f32, y: f32, z: f32, down: bool) -> f32 {
-            let (k, back) = if down { (TWO_M100, TWO_100) } else { (TWO_100, TWO_M100) };
-            let (x, y, z) = (x * k, y * k, z * k);
-            let l = Real::sqrt(x * x + y * y + z * z) * back;
-            if l.is_finite() {
-                l
-            } else {
-                f32::MAX
-            }
-        }
-        scaled(x, y, z, s > 1.0)
+        f32_length3_outside(x, y, z, s)
     }
     #[inline]
     fn recip(self) -> Self {

@@ -106,7 +106,8 @@ impl<R: Real> Bending<R> {
         }
         let ws = [w0, w1, w2, w3];
         let u = self.curvature(p);
-        let len = u.length();
+        // The cloth's hot loop: the plain length (f32; see `length3_fast`).
+        let len = u.length_fast();
         if len <= degenerate_length::<R>() {
             return Outcome::Done; // flat: nothing to correct
         }

@@ -100,7 +100,8 @@ impl<R: Real> Distance<R> {
             return Outcome::Done;
         }
         let d = p[a] - p[b];
-        let len = d.length();
+        // The cloth's and the chain's hot loop: the plain length (f32).
+        let len = d.length_fast();
         let c = len - self.rest;
         let active = match self.kind {
             DistanceKind::Equal => true,

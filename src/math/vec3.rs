@@ -63,11 +63,19 @@ impl<R: Real> Vec3<R> {
     pub fn length(self) -> R {
         R::length3(self.x, self.y, self.z)
     }
+    /// |v| through [`Real::length3_fast`] (the hot loops; see there).
+    #[inline]
+    #[must_use]
+    pub(crate) fn length_fast(self) -> R {
+        R::length3_fast(self.x, self.y, self.z)
+    }
     /// The unit vector along `self`, or zero if `self` is (nearly) zero.
     #[inline]
     #[must_use]
     pub fn normalize_or_zero(self) -> Self {
-        let l = self.length();
+        // The plain length is enough here: where it overflows (∞) or
+        // underflows (0) the result is the zero vector, never NaN.
+        let l = self.length_fast();
         if l > R::EPSILON {
             // Divide, not multiply by `1/l`: in Q16.16 `1/l` of a 5000 m
             // vector is 13 lsb (±4 %), while `x / l` is rounded once.

@@ -489,12 +489,17 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
         }
     }
     let mut frames = frames_of(scene, scalar).min(target.frame_cap(scene, scalar).unwrap_or(u32::MAX));
+    // A ci-prefix run cut to frame 1 is its measuring run: (result, frame-1 hash, stack).
+    let mut one = None;
     if cfg!(feature = "ci-prefix") {
         // The instruction budget (budget_frames): frame 1 alone first, counted. A target with no
-        // clock runs frame 1 only.
+        // clock runs frame 1 only. If the budget allows frame 1 only, this run is the run (the
+        // same bits as frame 1 of a second run, at half the cost of the costliest scenes).
         let mask = target.tick_mask();
+        target.before_run();
         let before = target.ticks();
-        let _ = run_scalar(scene, scalar, 1, &mut |_, _| {});
+        let mut h1 = None;
+        let r1 = run_scalar(scene, scalar, 1, &mut |_, h| h1 = Some(h));
         let cost = match (before, target.ticks()) {
             (Some(b), Some(a)) => Some(u64::from(a.wrapping_sub(b) & mask) * u64::from(target.insns_per_tick())),
             _ => None,
@@ -502,34 +507,45 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
         let n = cost.map_or(1, |c| budget_frames(frames, c));
         outln!(out, "budget ", sn, " ", kn, " ", cost.unwrap_or(0), " ", CI_BUDGET, " ", n);
         frames = frames.min(n);
+        if frames == 1 {
+            one = Some((r1, h1, target.after_run()));
+        }
     }
     let cut = frames < scene.frames();
-    target.before_run();
-    let mask = target.tick_mask();
-    let (mut last, mut sum, mut max) = (target.ticks(), 0u64, 0u32);
-    let result = {
-        let mut on_frame = |frame: u32, hash: u64| {
-            // The clock is read first, so the frame's ticks cover step + state_hash only.
-            if let (Some(before), Some(now)) = (last, target.ticks()) {
-                let d = now.wrapping_sub(before) & mask;
-                if frame > 1 {
-                    sum += u64::from(d);
-                    max = max.max(d);
+    let (result, stack) = if let Some((r1, h1, stack)) = one {
+        if let Some(h) = h1 {
+            outln!(out, "hash ", sn, " ", kn, " ", 1u32, " ", Hex(h, 16));
+        }
+        (r1, stack)
+    } else {
+        target.before_run();
+        let mask = target.tick_mask();
+        let (mut last, mut sum, mut max) = (target.ticks(), 0u64, 0u32);
+        let result = {
+            let mut on_frame = |frame: u32, hash: u64| {
+                // The clock is read first, so the frame's ticks cover step + state_hash only.
+                if let (Some(before), Some(now)) = (last, target.ticks()) {
+                    let d = now.wrapping_sub(before) & mask;
+                    if frame > 1 {
+                        sum += u64::from(d);
+                        max = max.max(d);
+                    }
                 }
-            }
-            if prints_hash(frame, frames) {
-                outln!(out, "hash ", sn, " ", kn, " ", frame, " ", Hex(hash, 16));
-            }
-            last = target.ticks();
+                if prints_hash(frame, frames) {
+                    outln!(out, "hash ", sn, " ", kn, " ", frame, " ", Hex(hash, 16));
+                }
+                last = target.ticks();
+            };
+            run_scalar(scene, scalar, frames, &mut on_frame)
         };
-        run_scalar(scene, scalar, frames, &mut on_frame)
+        let stack = target.after_run();
+        if last.is_some() && frames > 1 {
+            outln!(out, "perf ", sn, " ", kn, " ", frames, " ", sum, " ", max);
+        }
+        (result, stack)
     };
-    let stack = target.after_run();
     if let Some(s) = stack {
         outln!(out, "stack ", sn, " ", kn, " ", s.bytes);
-    }
-    if last.is_some() && frames > 1 {
-        outln!(out, "perf ", sn, " ", kn, " ", frames, " ", sum, " ", max);
     }
     let gold = golden(scene, scalar);
     match result {
