@@ -357,7 +357,7 @@ impl Real for f32 {
     fn length3(x: Self, y: Self, z: Self) -> Self {
         let s = x * x + y * y + z * z;
         // Inline: the ordinary range only (NaN fails both comparisons).
-        if s >= F32_TWO_M100 && s <= f32::MAX {
+        if (F32_TWO_M100..=f32::MAX).contains(&s) {
             return Real::sqrt(s);
         }
         f32_length3_outside(x, y, z, s)
