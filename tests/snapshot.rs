@@ -14,8 +14,8 @@ use smolpbd::{
 
 /// Steps compared after a restore: the 600 in release; 60 in debug,
 /// where the large scenes (1024-particle cloth, 512-particle pour) in three
-/// scalars would take many minutes. CI runs both (the release one:
-/// `cargo test --release -p smolpbd --test suite snapshot::`).
+/// scalars would take many minutes. CI runs the release length through the
+/// harness (`cargo run --release -- roundtrip`, the same check).
 const STEPS: usize = if cfg!(debug_assertions) { 60 } else { 600 };
 /// pyramid_large (465 boxes, the contact benchmark) runs fewer: 600 steps
 /// of it, plus the 900 the two restored copies re-run, are 1500 frames at

@@ -94,6 +94,13 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
+    /// Snapshot round trip of every scene and scalar at the release length:
+    /// `roundtrip [--steps N] [--scalar f32|q16|q32] [--scene NAME]`.
+    Roundtrip {
+        /// Arguments, as above (parsed by harness/src/replay.rs).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
     /// Step every scene for many frames checking energy, finiteness and
     /// bounds: `soak [--frames N] [--scalar f32|q16|q32] [--scene NAME] [--no-progress]`.
     Soak {
@@ -371,6 +378,7 @@ fn dispatch(cli: Cli) -> Result<bool, String> {
         // `--help` lists them.
         Command::Record { args } => replay_cmd("record", args),
         Command::Replay { args } => replay_cmd("replay", args),
+        Command::Roundtrip { args } => replay_cmd("roundtrip", args),
         Command::Soak { args } => {
             let mut argv = vec![String::from("smolpbd-harness"), String::from("soak")];
             argv.extend(args);

@@ -4,7 +4,16 @@
 //! ```text
 //! smolpbd-harness record SCENE [--frames N] [--scalar f32|q16|q32] --out FILE
 //! smolpbd-harness replay FILE [--perturb FRAME]
+//! smolpbd-harness roundtrip [--steps N] [--scalar f32|q16|q32] [--scene NAME]
 //! ```
+//!
+//! `roundtrip` is issue 6's snapshot check at its release length, for every
+//! scene and scalar (or the ones named): a world restored from the snapshot
+//! taken at step 0, and again from the one taken at step `N / 2`
+//! (mid-motion), re-serialises to the same bytes and reproduces every one of
+//! the original's next hashes, up to step `N` (default 600; `pyramid_large`,
+//! the 465-box benchmark, 60). `tests/snapshot.rs` runs the same check at the
+//! debug length.
 //!
 //! `record` builds the scene, and on every frame applies a scripted input
 //! stream (an impulse on one live particle every 20 frames, the kind of input
@@ -43,6 +52,7 @@ pub fn dispatch(args: &[String]) -> Option<i32> {
     let result = match cmd {
         "record" => record_cmd(rest),
         "replay" => replay_cmd(rest),
+        "roundtrip" => roundtrip_cmd(rest),
         _ => return None,
     };
     Some(match result {
@@ -89,6 +99,99 @@ fn replay_cmd(args: &[String]) -> Result<i32, String> {
     let report = replay(&bytes, perturb)?;
     print!("{}", report.text);
     Ok(if report.diverged_at.is_some() { 1 } else { 0 })
+}
+
+fn roundtrip_cmd(args: &[String]) -> Result<i32, String> {
+    let steps = match flag(args, "--steps") {
+        Some(n) => Some(n.parse::<usize>().map_err(|e| format!("--steps: {e}"))?),
+        None => None,
+    };
+    let scalars = match flag(args, "--scalar") {
+        None => vec![ScalarKind::F32, ScalarKind::Q16_16, ScalarKind::Q32_32],
+        Some("f32") => vec![ScalarKind::F32],
+        Some("q16") => vec![ScalarKind::Q16_16],
+        Some("q32") => vec![ScalarKind::Q32_32],
+        Some(s) => return Err(format!("unknown scalar {s:?}")),
+    };
+    let scenes: Vec<Scene> = match flag(args, "--scene") {
+        None => Scene::ALL.to_vec(),
+        Some(n) => vec![Scene::from_name(n).ok_or_else(|| format!("unknown scene {n:?}"))?],
+    };
+    let mut bad = 0;
+    for &scalar in &scalars {
+        for &scene in &scenes {
+            let n = steps.unwrap_or(if scene == Scene::PyramidLarge { 60 } else { 600 });
+            match roundtrip(scene, scalar, n) {
+                Ok(()) => println!("roundtrip {} {scalar:?} {n} steps ok", scene.name()),
+                Err(e) => {
+                    println!("roundtrip {} {scalar:?} {n} steps FAILED: {e}", scene.name());
+                    bad += 1;
+                }
+            }
+        }
+    }
+    Ok(if bad == 0 { 0 } else { 1 })
+}
+
+/// The snapshot round trip of `scene` over `steps` steps (module docs).
+pub fn roundtrip(scene: Scene, scalar: ScalarKind, steps: usize) -> Result<(), String> {
+    let rt = RoundTrip { steps };
+    let r = match scalar {
+        ScalarKind::F32 => scenes::visit::<f32, _>(scene, rt),
+        ScalarKind::Q16_16 => scenes::visit::<Q16, _>(scene, rt),
+        ScalarKind::Q32_32 => scenes::visit::<Q32, _>(scene, rt),
+    };
+    r.map_err(|e| format!("building {}: {e}", scene.name()))?
+}
+
+struct RoundTrip {
+    steps: usize,
+}
+
+impl<R: Real> SceneVisitor<R> for RoundTrip {
+    type Output = Result<(), String>;
+    fn visit<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    >(
+        self,
+        w: &mut World<R, P, C, K, S, B, J, BK>,
+    ) -> Self::Output {
+        let steps = self.steps;
+        let at_start = snapshot_vec(w);
+        // The copy lives on the heap: two of the largest worlds would not fit a small stack.
+        let mut copy = Box::new(World::<R, P, C, K, S, B, J, BK>::new(WorldConfig::default()));
+        let (mut hashes, mut mid) = (Vec::with_capacity(steps), Vec::new());
+        for step in 1..=steps {
+            if step == steps / 2 + 1 {
+                mid = snapshot_vec(w);
+            }
+            w.step().map_err(|e| format!("step {step}: {e}"))?;
+            hashes.push(w.state_hash());
+        }
+        let last = snapshot_vec(w);
+        for (from, bytes) in [(0, &at_start), (steps / 2, &mid)] {
+            copy.restore(bytes).map_err(|e| format!("restore @{from}: {e}"))?;
+            if snapshot_vec(&copy) != *bytes {
+                return Err(format!("restored @{from}: re-serialises to different bytes"));
+            }
+            for (i, &want) in hashes.iter().enumerate().skip(from) {
+                copy.step().map_err(|e| format!("copy @{from}, step {}: {e}", i + 1))?;
+                if copy.state_hash() != want {
+                    return Err(format!("copy restored @{from} diverged at step {}", i + 1));
+                }
+            }
+            if snapshot_vec(&copy) != last {
+                return Err(format!("copy restored @{from}: final snapshot differs"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Records `frames` frames of `scene` with the scripted inputs.

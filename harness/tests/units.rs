@@ -168,3 +168,21 @@ mod soak {
         }
     }
 }
+
+mod roundtrip {
+    use smolpbd::scenes::Scene;
+    use smolpbd::ScalarKind;
+    use smolpbd_harness::replay::roundtrip;
+
+    /// The release-length snapshot check (`roundtrip`) passes on the chain
+    /// and the stack in every scalar over a short run (CI runs it at 600
+    /// steps for every scene).
+    #[test]
+    fn the_chain_and_the_stack_round_trip_in_every_scalar() {
+        for scalar in [ScalarKind::F32, ScalarKind::Q16_16, ScalarKind::Q32_32] {
+            for scene in [Scene::Chain, Scene::Stack] {
+                assert_eq!(roundtrip(scene, scalar, 40), Ok(()), "{} {scalar:?}", scene.name());
+            }
+        }
+    }
+}
