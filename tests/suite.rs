@@ -14,6 +14,7 @@ mod collisions;
 mod constraints;
 mod contact_scenes;
 mod contacts;
+mod far_from_origin;
 mod fixed_constraints;
 mod fixed_micromath;
 mod fixed_physics;
