@@ -30,8 +30,9 @@ fn torque_free_spin_about_a_principal_axis_conserves_angular_momentum_and_energy
     // A symmetric box (I_x = I_z ≠ I_y) spun at 6 rad/s about each principal
     // axis, no gravity, 10 s at 60 Hz (4 substeps): world L within 0.5 % of
     // its start at every frame (issue 3), kinetic energy never above its
-    // start by more than 1e-3 relative (measured 1.0e-4 and 2.0e-4: the
-    // rounding of ω = 2 Δq_xyz / (h Δq_w) in f32).
+    // start by more than 1e-3 relative (measured 0 and 0: an f32 body's ω
+    // is carried from substep to substep, not re-derived from the rounded
+    // orientation, and the gyroscopic step keeps |L| exactly).
     let cases: [(&str, Vec3<f32>); 3] =
         [("x", Vec3::new(6.0, 0.0, 0.0)), ("y", Vec3::new(0.0, 6.0, 0.0)), ("z", Vec3::new(0.0, 0.0, 6.0))];
     for (name, om) in cases {
@@ -47,7 +48,7 @@ fn torque_free_precession_keeps_kinetic_energy_and_angular_momentum() {
     // The same box spun about a tilted axis (1, 6, 0.5) rad/s precesses at
     // 4.3 rad/s, so the gyroscopic term acts every substep. 10 s: kinetic
     // energy never above its start by more than 1e-3 relative (measured
-    // 3.4e-4; the notes' explicit gyroscopic update gained 13 %), world L
+    // 2.7e-5; the notes' explicit gyroscopic update gained 13 %), world L
     // within 2 % (measured 1.0 %: the first-order orientation update lags
     // the precession; the explicit update drifted 17 %).
     let (dl, de) = spin_drift(Vec3::new(1.0, 6.0, 0.5), 600);

@@ -63,19 +63,33 @@ fn rotate_by<R: Real>(q: Quat<R>, a: Vec3<R>) -> Quat<R> {
     (q + Quat::from_xyzw(half(dq.x), half(dq.y), half(dq.z), half(dq.w))).normalize()
 }
 
-/// Fixed point: adds the part `dv` of a correction's velocity that its
-/// rounded displacement could not carry to body `i`'s `carry_v` (the scratch
-/// lanes; see
-/// `Bodies::update_velocities`); nothing in f32 (the call folds away).
+/// Adds to body `i`'s carry (the scratch lanes, see
+/// `Bodies::update_velocities`) what a correction's displacement could not
+/// give its position: in fixed point the velocity `dv` below the position
+/// lattice, in f32 the displacement lost to the position's rounding.
 #[inline]
 fn carry<R: Real>(b: &mut Bodies<'_, R>, i: usize, dv: Vec3<R>) {
-    if super::sub_lattice::<R>() {
-        // (`carry_v += dv`, component by component: the same bits.)
-        if let (Some(x), Some(y), Some(z)) = (b.lane_a.get_mut(i), b.lane_b.get_mut(i), b.lane_c.get_mut(i)) {
-            *x += dv.x;
-            *y += dv.y;
-            *z += dv.z;
-        }
+    // (`carry += dv`, component by component: the same bits.)
+    if let (Some(x), Some(y), Some(z)) = (b.lane_a.get_mut(i), b.lane_b.get_mut(i), b.lane_c.get_mut(i)) {
+        *x += dv.x;
+        *y += dv.y;
+        *z += dv.z;
+    }
+}
+
+/// `x += dx` for body `i`; in f32 the part of `dx` that the rounding of
+/// the sum lost, `dx − ((x + dx) − x)`, goes to the body's carry (exact
+/// when `|dx| ≤ |x|`, Dekker's Fast2Sum). At 1000 m an f32 position's
+/// resolution is 6.1e-5 m, more than most corrections of a substep; the
+/// velocity keeps what the position could not take.
+#[inline]
+pub(crate) fn displace<R: Real>(b: &mut Bodies<'_, R>, i: usize, dx: Vec3<R>) {
+    let Some(x) = b.x.get_mut(i) else { return };
+    let before = *x;
+    *x += dx;
+    if !super::sub_lattice::<R>() {
+        let lost = dx - (*x - before);
+        carry(b, i, lost);
     }
 }
 
@@ -103,23 +117,27 @@ pub(crate) fn apply_scaled_impulse<R: Real>(
         let ai = b.inv_inertia_mul(i, r1.cross(u)) / den;
         let wi = u * (b.inv_mass_of(i) / den);
         let (a, dx) = (ai * num, wi * num);
-        if let (Some(x), Some(q)) = (b.x.get_mut(i), b.q.get_mut(i)) {
-            *x += dx;
+        if let Some(q) = b.q.get_mut(i) {
             *q = rotate_by(*q, a);
         }
-        let inv_h = *b.inv_h;
-        carry(b, i, wi * num_v - dx * inv_h);
+        displace(b, i, dx);
+        if super::sub_lattice::<R>() {
+            let inv_h = *b.inv_h;
+            carry(b, i, wi * num_v - dx * inv_h);
+        }
     }
     if let Some(j) = s2 {
         let aj = b.inv_inertia_mul(j, r2.cross(u)) / den;
         let wj = u * (b.inv_mass_of(j) / den);
         let (a, dx) = (aj * num, wj * num);
-        if let (Some(x), Some(q)) = (b.x.get_mut(j), b.q.get_mut(j)) {
-            *x -= dx;
+        if let Some(q) = b.q.get_mut(j) {
             *q = rotate_by(*q, -a);
         }
-        let inv_h = *b.inv_h;
-        carry(b, j, -(wj * num_v - dx * inv_h));
+        displace(b, j, -dx);
+        if super::sub_lattice::<R>() {
+            let inv_h = *b.inv_h;
+            carry(b, j, -(wj * num_v - dx * inv_h));
+        }
     }
 }
 

@@ -431,11 +431,9 @@ impl<R: Real> Bodies<'_, R, Unique> {
     /// Starts the solve of a substep: in fixed point the velocity carry
     /// (the scratch lanes, which contact generation used before) is zero.
     pub(crate) fn begin_solve(&mut self) {
-        if sub_lattice::<R>() {
-            self.lane_a.fill(R::ZERO);
-            self.lane_b.fill(R::ZERO);
-            self.lane_c.fill(R::ZERO);
-        }
+        self.lane_a.fill(R::ZERO);
+        self.lane_b.fill(R::ZERO);
+        self.lane_c.fill(R::ZERO);
     }
     /// Pending forces, torques and kinematic targets apply to one step only.
     pub(crate) fn clear_inputs(&mut self) {
@@ -483,9 +481,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
         let vmax = Vec3::splat(config.max_speed);
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let half_h = h * R::HALF;
-        if sub_lattice::<R>() {
-            *self.inv_h = h.recip();
-        }
+        *self.inv_h = h.recip();
         for i in 0..self.len() {
             let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
                 self.x.get_mut(i),
@@ -555,8 +551,22 @@ impl<R: Real> Bodies<'_, R, Unique> {
         }
     }
 
-    /// After the position solve: `v = (x − x_prev)/h`, and `ω` from
-    /// `Δq = q q_prev⁻¹` (f32; fixed point below).
+    /// After the position solve: the velocities of the substep's motion,
+    /// keeping what the rounded pose could not take.
+    ///
+    /// **f32**: `v = ṽ + ((x − x̃) + carry)/h` with `ṽ` and the prediction
+    /// `x̃` of [`Bodies::integrate`] recomputed bit for bit, `carry` the
+    /// displacement the corrections lost to the position's rounding
+    /// (`correction::displace`), and `ω = ω̃ + ω(q q̃⁻¹)` with the predicted
+    /// orientation `q̃`. Equal to `(x − x_prev)/h` and `ω(q q_prev⁻¹)` in
+    /// exact arithmetic; but at 1000 m an f32 position's resolution is
+    /// 6.1e-5 m, more than gravity's first substep moves a body at 16
+    /// substeps (`g h² = 1.1e-5 m`): with the difference quotient a body
+    /// there did not fall at all, one at 100 m fell 28 % slow, and a free
+    /// spin's `|L|` drifted 0.6 % in 10 s at 64 substeps (ω re-derived from
+    /// the rounded orientation). Now free fall and a hinge pendulum keep g
+    /// and the period within 1 % at 0, 100 and 1000 m and 4, 16 and 64
+    /// substeps (tests/far_from_origin.rs).
     ///
     /// **Fixed point keeps the velocity below the lattice.** One position
     /// step per substep is `lsb/h` of velocity (7 mm/s in Q16.16 at 8
@@ -574,8 +584,8 @@ impl<R: Real> Bodies<'_, R, Unique> {
     /// `carry_v` adds each correction's own `Δx/h`, formed at velocity
     /// resolution, minus what its rounded `Δx` contributed. In exact
     /// arithmetic both are `(x − x_prev)/h`, so Q32.32 still follows f32.
-    /// Kinematic bodies (a target) keep the difference. The angular velocity
-    /// keeps the quaternion difference in every scalar: `ω̃ + Σ Δθ/h` (the
+    /// Kinematic bodies (a target) keep the difference. In fixed point the
+    /// angular velocity keeps the quaternion difference: `ω̃ + Σ Δθ/h` (the
     /// requested rotations) fixed `cloth_bar` as well, but a resting box's
     /// ω then no longer returned to 0 with its orientation, and the Q16.16
     /// pyramid crept 6 cm in 10 s (tests/contacts.rs, 1 cm bound); the bar's
@@ -633,10 +643,27 @@ impl<R: Real> Bodies<'_, R, Unique> {
             }
             *x_i = x;
             let q = *q_i;
-            if sub_lattice::<R>() && flags & HAS_TARGET == 0 {
+            let two_inv_h = (h * R::HALF).recip();
+            let omega_of = |dq: Quat<R>| {
+                if dq.w.abs() >= R::HALF {
+                    dq.xyz() * (two_inv_h / dq.w)
+                } else if dq.w < R::ZERO {
+                    -(dq.xyz() * two_inv_h)
+                } else {
+                    dq.xyz() * two_inv_h
+                }
+            };
+            if flags & HAS_TARGET == 0 {
                 // The prediction of `integrate`, recomputed bit for bit.
                 let predicted = (x_prev + *v_i * h).clamp(lo, hi);
-                let v = *v_i + (x - predicted) * inv_h + carry_v;
+                let v = if sub_lattice::<R>() {
+                    *v_i + (x - predicted) * inv_h + carry_v
+                } else {
+                    // (`x − x̃` is exact: the two are close.) `carry_v`
+                    // holds the displacement the rounding lost.
+                    *v_i + ((x - predicted) + carry_v) * inv_h
+                };
+                let v = if v.is_finite() { v } else { Vec3::ZERO };
                 *v_i = match crate::step::clamp_speed(v, config.max_speed) {
                     Some(c) => {
                         stats.speed_clamped += 1;
@@ -644,6 +671,17 @@ impl<R: Real> Bodies<'_, R, Unique> {
                     }
                     None => v,
                 };
+                if !sub_lattice::<R>() {
+                    // f32: `ω̃` plus the rotation from the predicted
+                    // orientation (recomputed bit for bit) to the solved
+                    // one, so a rotation below the orientation's rounding
+                    // is not lost either.
+                    let o = *omega_i;
+                    let spin = Quat::from_xyzw(o.x, o.y, o.z, R::ZERO) * q_prev;
+                    let q_pred = (q_prev + spin.scale(h * R::HALF)).normalize();
+                    *omega_i = o + omega_of(q * q_pred.conjugate());
+                    continue;
+                }
             } else {
                 let dx = x - x_prev;
                 // (x − x_prev)/h; `h·max_speed` first so the quotient of a
@@ -656,15 +694,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
                     None => dx * inv_h,
                 };
             }
-            let dq = q * q_prev.conjugate();
-            let two_inv_h = (h * R::HALF).recip();
-            *omega_i = if dq.w.abs() >= R::HALF {
-                dq.xyz() * (two_inv_h / dq.w)
-            } else if dq.w < R::ZERO {
-                -(dq.xyz() * two_inv_h)
-            } else {
-                dq.xyz() * two_inv_h
-            };
+            *omega_i = omega_of(q * q_prev.conjugate());
         }
     }
 

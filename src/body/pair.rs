@@ -403,11 +403,11 @@ fn correct<R: Real>(
                 let w2 = s2.map_or(R::ZERO, |j| bodies.inv_mass_of(j));
                 let s = solve.multiplier(c, w1 + w2, R::ZERO)?;
                 let d = dir * s;
-                if let Some(x) = s1.and_then(|i| bodies.x.get_mut(i)) {
-                    *x -= d * w1;
+                if let Some(i) = s1 {
+                    correction::displace(bodies, i, -(d * w1));
                 }
-                if let Some(x) = s2.and_then(|j| bodies.x.get_mut(j)) {
-                    *x += d * w2;
+                if let Some(j) = s2 {
+                    correction::displace(bodies, j, d * w2);
                 }
                 return Some(-s);
             }

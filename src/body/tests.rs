@@ -32,6 +32,7 @@ fn spin(b: &mut Bs<'_>, steps: usize, substeps: usize) {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
         let mut stats = StepStats::default();
         b.unique().integrate(h, &zero_g, 1, &mut stats);
+        b.unique().begin_solve();
         b.unique().update_velocities(h, 1.0 / h, &zero_g, &mut stats);
     }
 }
@@ -67,6 +68,7 @@ fn quaternion_norm_stays_unit_over_1e5_steps() {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
         let mut stats = StepStats::default();
         b.unique().integrate(h, &zero_g, 1, &mut stats);
+        b.unique().begin_solve();
         b.unique().update_velocities(h, 1.0 / h, &zero_g, &mut stats);
         worst = worst.max((b.q[0].length() - 1.0).abs());
     }

@@ -21,6 +21,7 @@ fn run_g(bodies: &mut Bs<'_>, joints: &mut [Joint<f32>], frames: usize, substeps
     let mut stats = crate::stats::StepStats::default();
     for _ in 0..frames * substeps {
         bodies.unique().integrate(h, &config, 1, &mut stats);
+        bodies.unique().begin_solve();
         for j in joints.iter_mut() {
             j.reset_lambda();
             bad += j.project(&mut bodies.unique(), &mut [], &[], 1.0 / (h * h));
