@@ -32,9 +32,13 @@ impl<
     /// 3. prediction `p = x + h v` (kinematic particles move toward their
     ///    target); bodies integrate `v`, `x`, `ω` (with the gyroscopic term)
     ///    and `q` (PHYSICS.md §2);
-    /// 4. collision constraint generation for `x → p` (particles and bodies
-    ///    against the static colliders, particle pairs, body pairs and
-    ///    particle–body pairs: [`crate::body`]'s `pair` module);
+    /// 4. collision constraint generation for `x → p` (particles against
+    ///    the static colliders and particle pairs); bodies against the
+    ///    static colliders, body pairs and particle–body pairs
+    ///    ([`crate::body`]'s `pair` module) once per frame, at the first
+    ///    substep, with speculative margins for the frame's motion (Q16.16:
+    ///    every substep), and re-evaluated from the current poses at every
+    ///    substep;
     /// 5. `iterations` Gauss-Seidel passes: every constraint in slot order,
     ///    every joint in slot order, then every particle contact and every
     ///    body contact in generation order;
@@ -98,13 +102,20 @@ impl<R: Real> Core<'_, R> {
                 &mut stats,
             );
             if RIGID {
-                body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, h, &mut stats);
-                let (particles, joints, config) = (&self.particles, &*self.joints, &*self.config);
-                let (contacts, grid) = (&mut *self.body_contacts, &mut scratch.body_grid);
-                self.bodies.with_lanes(|bodies, lanes| {
-                    body_pair::generate(bodies, particles, joints, config, contacts, grid, lanes, h, &mut stats);
-                });
-                // (Generation's scratch becomes the fixed-point velocity carry.)
+                if sub == 0 || body_contact::every_substep::<R>() {
+                    // Body contacts once per frame (Q16.16: every substep),
+                    // with margins for the motion until the next detection;
+                    // every substep re-evaluates them.
+                    body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, &mut stats);
+                    let (particles, joints, config) = (&self.particles, &*self.joints, &*self.config);
+                    let (contacts, grid) = (&mut *self.body_contacts, &mut scratch.body_grid);
+                    self.bodies.with_lanes(|bodies, lanes| {
+                        body_pair::generate(bodies, particles, joints, config, contacts, grid, lanes, &mut stats);
+                    });
+                }
+                let ps = (&self.particles.x[..], &self.particles.p[..]);
+                body_contact::refresh(self.body_contacts, &self.bodies, ps, self.config, h);
+                // (Generation's scratch becomes the velocity carry.)
                 self.bodies.begin_solve();
             }
             // 5. Gauss-Seidel passes.

@@ -77,9 +77,9 @@ fn reference(frames: usize) -> (Vec<u64>, Vec<u8>) {
         thrown += usize::from(matches!(b, Some(Input::AddBody(_))));
         advance(&mut s.world, [&a, &b]);
         let found = s.world.last_stats().contacts_found;
-        // Four stacked boxes touch the plane and each other: at least one
-        // point per touching pair per substep (4 pairs × 8 substeps).
-        assert!(found >= 32, "frame {f}: only {found} contacts: not a contact scene");
+        // Four stacked boxes touch the plane and each other: a face of at
+        // least four points per touching pair (4 pairs), found once a frame.
+        assert!(found >= 16, "frame {f}: only {found} contacts: not a contact scene");
         contacts += u64::from(found);
         hashes.push(s.world.state_hash());
     }

@@ -1,13 +1,22 @@
 //! Contacts of rigid bodies with the static colliders [RIGID §3.5]
 //! (PHYSICS.md §6).
 //!
-//! Generation (once per substep, after integration): every body sample
+//! Generation (once per frame, after the first substep's integration;
+//! every substep in Q16.16, see [`every_substep`]): every body sample
 //! point (see [`super::shape::BodyShape::samples`]) against every collider,
 //! in (body slot, sample, collider slot) order; the collider's closest
-//! feature at the point's start-of-substep position gives the half-space
+//! feature at the point's start-of-frame position gives the half-space
 //! `n·p ≥ d` (`d` includes the sample radius). A contact is kept when the
-//! predicted point is within a small margin of it. The array holds `K`
+//! point, predicted over the first substep and extrapolated over the
+//! frame, comes within a small margin of it (a speculative contact: it
+//! acts only in the substeps where it is violated). The array holds `K`
 //! contacts; the rest (the last in that order) are dropped and counted.
+//! A contact that the frame's motion creates beyond that margin (a body
+//! knocked much faster mid-frame) is found at the next frame.
+//!
+//! Every substep then re-evaluates the contacts from the current poses
+//! ([`refresh`]): the contact point, the normal velocity before the solve,
+//! the floor of a deep overlap and the multipliers.
 //!
 //! Projection: `C = n·p − d ≥ 0` by a positional correction at the contact
 //! point with the generalised inverse mass `1/m + (r×n)ᵀI⁻¹(r×n)`; the
@@ -121,22 +130,61 @@ impl<R: Real, const K: usize> core::ops::DerefMut for BodyContactStore<R, K> {
     }
 }
 
-/// Fills `contacts` for the bodies' motion `x_prev → x` of this substep.
+/// Whether body contacts are detected at every substep instead of once per
+/// frame: Q16.16 only. A contact's points are held in body coordinates
+/// between detections, and at Q16.16's resolution (1.5e-5 m) their
+/// rounding, held for a whole frame instead of redrawn every substep, made
+/// the 55-box pyramid creep 2.0 cm in 10 s (1.3 cm re-detected every second
+/// substep, 0.9 cm every substep; tests/contacts.rs bounds it at 1 cm).
+/// f32 and Q32.32 hold it to 0.21 mm either way.
+#[inline]
+pub(crate) const fn every_substep<R: Real>() -> bool {
+    matches!(R::KIND, crate::real::ScalarKind::Q16_16)
+}
+
+/// The substeps a detection's contacts serve: the frame's, or 1.
+#[inline]
+pub(crate) fn steps_served<R: Real>(config: &WorldConfig<R>) -> u32 {
+    if every_substep::<R>() {
+        1
+    } else {
+        config.substeps
+    }
+}
+
+/// How far a body can move beyond the linear extrapolation of its first
+/// substep until the next detection: over a frame of `dt`, `|g| dt²` (twice
+/// the free-fall term `½ |g| dt²`), added to every speculative margin of
+/// the frame's contacts; nothing when contacts are detected every substep.
+#[inline]
+pub(crate) fn frame_slack<R: Real>(config: &WorldConfig<R>) -> R {
+    if every_substep::<R>() {
+        R::ZERO
+    } else {
+        config.gravity.length() * config.dt * config.dt
+    }
+}
+
+/// Fills `contacts` with the static contacts of the frame, once per step
+/// after the first substep's integration (motion `x_prev → x` of that
+/// substep): every sample point whose separation from a collider, now or
+/// extrapolated over the frame's `substeps` substeps (plus
+/// [`frame_slack`]), is within the margin. Each contact keeps its sample
+/// point (body frame) in `local_other`; [`refresh`] derives the substep's
+/// values from it.
 pub(crate) fn generate<R: Real>(
     bodies: &Bodies<'_, R>,
     colliders: &Slots<Collider<R>>,
     config: &WorldConfig<R>,
     contacts: &mut BodyContacts<R>,
-    h: R,
     stats: &mut StepStats,
 ) {
     contacts.list.clear();
     contacts.statics = 0;
-    let push_h = config.contact_push_speed * h;
     let g = config.gravity.length();
     let up = if g > degenerate_length::<R>() { -config.gravity * g.recip() } else { Vec3::Y };
-    let threshold = R::TWO * g * h;
-    let inv_h = h.recip();
+    let rest = R::from_int(steps_served(config) as i32 - 1);
+    let slack = frame_slack(config);
     let mut dropped = 0u32;
     for i in 0..bodies.len() {
         // `get` and `pose` throughout: body slots are in range by
@@ -159,33 +207,33 @@ pub(crate) fn generate<R: Real>(
                 let n = f.normal;
                 // Half-space through the surface point, pushed out by the radius.
                 let d = n.dot(start) - f.distance + radius;
-                if n.dot(now) - d >= margin {
+                // The gap now, less what the rest of the frame can close if
+                // the substep's approach goes on (and gravity's extra).
+                let ahead = n.dot(now) - d + n.dot(now - start).min(R::ZERO) * rest - slack;
+                if ahead >= margin {
                     continue;
                 }
-                let vn = n.dot(now - start) * inv_h;
                 let col_mat = super::Material {
                     static_friction: col.static_friction,
                     dynamic_friction: col.dynamic_friction,
                     restitution: col.restitution,
                 };
                 let mat = body_mat.combine(&col_mat, config);
-                // Separation of the sample at the start of the substep.
-                let s0 = f.distance - radius;
                 let c = BodyContact {
                     body: i as u32,
-                    local: local - q.conjugate().mul_vec3(n) * radius,
+                    local,
                     normal: n,
                     d: d - radius,
-                    vn_bar: vn,
+                    vn_bar: R::ZERO,
                     lambda_n: R::ZERO,
-                    dn_com: n.dot(x - x_prev),
+                    dn_com: R::ZERO,
                     jn: R::ZERO,
                     static_friction: mat.0,
                     dynamic_friction: mat.1,
-                    restitution: if vn.abs() <= threshold { R::ZERO } else { mat.2 },
+                    restitution: mat.2,
                     other: Other::Static,
-                    local_other: Vec3::ZERO,
-                    floor: (s0 + push_h).min(R::ZERO),
+                    local_other: local,
+                    floor: R::ZERO,
                 };
                 if contacts.list.push(c).is_err() {
                     dropped += 1;
@@ -196,6 +244,49 @@ pub(crate) fn generate<R: Real>(
     contacts.statics = contacts.list.len();
     stats.contacts_found += contacts.list.len() as u32;
     stats.contacts_dropped += dropped;
+}
+
+/// Prepares the frame's body contacts for this substep's motion
+/// `x_prev → x` (after its integration): each contact's normal velocity
+/// before the solve (`v̄_n`, zero when `|v̄_n| ≤ 2|g|h` so it does not
+/// bounce), its floor from the separation at the start of the substep, and
+/// zero multipliers; a static contact also its point (the sample moved by
+/// its radius toward the collider, in body coordinates) and the normal
+/// displacement of its body's centre of mass. Particle positions: `x` at
+/// the start of the substep, `p` predicted.
+pub(crate) fn refresh<R: Real>(
+    contacts: &mut BodyContacts<R>,
+    bodies: &Bodies<'_, R>,
+    (x_particle, p): (&[Vec3<R>], &[Vec3<R>]),
+    config: &WorldConfig<R>,
+    h: R,
+) {
+    let push_h = config.contact_push_speed * h;
+    let threshold = R::TWO * config.gravity.length() * h;
+    let inv_h = h.recip();
+    let at = contacts.statics.min(contacts.list.len());
+    let (statics, pairs) = contacts.list.split_at_mut(at);
+    for c in statics.iter_mut() {
+        let i = c.body as usize;
+        let (Some((x, q, x_prev, q_prev)), Some(&Some(shape))) = (bodies.pose(i), bodies.shape.get(i)) else {
+            continue;
+        };
+        let radius = shape.sample_radius();
+        let n = c.normal;
+        let sample = c.local_other;
+        let start = x_prev + q_prev.mul_vec3(sample);
+        let now = x + q.mul_vec3(sample);
+        let vn = n.dot(now - start) * inv_h;
+        c.local = sample - q.conjugate().mul_vec3(n) * radius;
+        c.vn_bar = if vn.abs() <= threshold { R::ZERO } else { vn };
+        c.dn_com = n.dot(x - x_prev);
+        // Separation of the sample at the start of the substep.
+        let s0 = n.dot(start) - c.d - radius;
+        c.floor = (s0 + push_h).min(R::ZERO);
+        c.lambda_n = R::ZERO;
+        c.jn = R::ZERO;
+    }
+    super::pair::refresh(pairs, bodies, x_particle, p, push_h, threshold, inv_h);
 }
 
 /// One Gauss-Seidel pass over the body contacts (rigid: `k = 1`): first the

@@ -1,17 +1,22 @@
 //! Contacts between two bodies and between a particle and a body
 //! (PHYSICS.md §6; issue 4).
 //!
-//! **Generation** (once per substep, after integration, after the contacts
-//! with static colliders): body pairs come from the hashed-grid broadphase
-//! of the particles ([`crate::collision::Broadphase`]) over the bodies'
-//! bounding spheres, grown by how far each body moved in the substep, in
-//! canonical `(i, j)` order, `i < j`; each pair's manifold
-//! ([`super::narrow::collide`]) is computed at the *start-of-substep* poses
+//! **Generation** (once per frame, after the first substep's integration
+//! and the contacts with static colliders; every substep in Q16.16, see
+//! [`super::contact::every_substep`]): body pairs come from the
+//! hashed-grid broadphase of the particles ([`crate::collision::Broadphase`])
+//! over the bodies' bounding spheres, grown by the motion bound of each
+//! body over the frame (its first substep's motion times the substeps, plus
+//! `|g| dt²`), in canonical `(i, j)` order, `i < j`; each pair's manifold
+//! ([`super::narrow::collide`]) is computed at the *start-of-frame* poses
 //! with a speculative margin equal to the pair's motion bound plus
 //! [`SLOP_FRACTION`] of the smaller bounding radius, so a contact that the
-//! substep's motion creates is already in the list (a sphere at 20 m/s
-//! against a 0.1 m plate at 60 Hz and 8 substeps moves 4.2 cm per substep,
-//! less than what the start-of-substep normal can still see). Bodies joined
+//! frame's motion creates is already in the list (a sphere at 20 m/s
+//! against a 0.1 m plate at 60 Hz moves 33 cm per frame, less than what
+//! the start-of-frame normal can still see). Every substep re-evaluates
+//! each contact from the current poses ([`refresh`]): its points, held in
+//! the bodies' frames, give the separation `n·(p₁ − p₂)` with the frame's
+//! normal. Bodies joined
 //! by a joint do not collide with each other (Box2D's default
 //! `collideConnected = false`), nor a particle with a body it is attached to.
 //! Then particle–body pairs, body slot order then particle slot order, with
@@ -122,17 +127,16 @@ pub(crate) fn generate<R: Real>(
     contacts: &mut BodyContacts<R>,
     grid: &mut Broadphase<'_, Grow>,
     lanes: [&mut [R]; 3],
-    h: R,
     stats: &mut StepStats,
 ) {
     let n = bodies.len();
     if n == 0 {
         return;
     }
-    let g = config.gravity.length();
-    let threshold = R::TWO * g * h;
-    let push_h = config.contact_push_speed * h;
-    let inv_h = h.recip();
+    // The frame's motion bound of a body: its first substep's, times the
+    // substeps, plus `frame_slack` (gravity's extra over the frame).
+    let steps = R::from_int(super::contact::steps_served(config) as i32);
+    let slack = super::contact::frame_slack(config);
     // Per slot: reach (bounding radius plus motion bound), motion bound,
     // and 1 / 0 for dynamic / not (the bodies' scratch lanes).
     let [reach_of, motion_of, dynamic_of] = lanes;
@@ -144,7 +148,7 @@ pub(crate) fn generate<R: Real>(
                 // bound 2|Δq_xyz| (chord of a rotation by θ ≤ θ·r).
                 let dq = q * q_prev.conjugate();
                 let rb = s.bounding_radius();
-                let m = (x - x_prev).length() + rb * R::TWO * dq.xyz().length();
+                let m = ((x - x_prev).length() + rb * R::TWO * dq.xyz().length()) * steps + slack;
                 (m, rb + m)
             }
             _ => (R::ZERO, R::ZERO),
@@ -175,20 +179,7 @@ pub(crate) fn generate<R: Real>(
             let slop = sa.bounding_radius().min(sb.bounding_radius()) * R::from_ratio(SLOP_FRACTION.0, SLOP_FRACTION.1);
             let Some(m) = narrow::collide(&sa, xa, qa, &sb, xb, qb, ma + mb + slop) else { return };
             let mat = bodies.material_of(i).combine(&bodies.material_of(j), config);
-            push_manifold(
-                bodies,
-                contacts,
-                &m,
-                i,
-                Other::Body(j as u32),
-                (xa, qa),
-                (xb, qb),
-                mat,
-                push_h,
-                threshold,
-                inv_h,
-                &mut dropped,
-            );
+            push_manifold(contacts, &m, i, Other::Body(j as u32), (xa, qa), (xb, qb), mat, &mut dropped);
         });
     }
     // Particle–body pairs.
@@ -208,7 +199,7 @@ pub(crate) fn generate<R: Real>(
             if flags & ALIVE == 0 || (wk == R::ZERO && !body_dynamic) {
                 continue;
             }
-            let mk = (p - x).length();
+            let mk = (p - x).length() * steps + slack;
             // The particle's radius as slop, and its predicted motion twice
             // (constraints may move it as far again during the solve).
             let margin = mb + mk + mk + r;
@@ -242,12 +233,8 @@ pub(crate) fn generate<R: Real>(
                     restitution: mat.2,
                     other: Other::Particle(k as u32),
                     local_other: pt.on_a - x,
-                    floor: if pt.separation < R::ZERO { floor_of(pt.separation, push_h) } else { R::ZERO },
+                    floor: R::ZERO,
                 };
-                let (p1, p2) = contact_points(bodies, &particles.p[..], &c);
-                let vn = m.normal.dot((p1 - pt.on_b) - (p2 - pt.on_a)) * inv_h;
-                let c =
-                    BodyContact { vn_bar: vn, restitution: if vn.abs() <= threshold { R::ZERO } else { mat.2 }, ..c };
                 if contacts.list.push(c).is_err() {
                     dropped += 1;
                 }
@@ -262,7 +249,6 @@ pub(crate) fn generate<R: Real>(
 /// (shape B), with the normal turned to point toward body `i`.
 #[allow(clippy::too_many_arguments)]
 fn push_manifold<R: Real>(
-    bodies: &Bodies<'_, R>,
     contacts: &mut BodyContacts<R>,
     m: &Manifold<R>,
     i: usize,
@@ -270,9 +256,6 @@ fn push_manifold<R: Real>(
     (xa, qa): (Vec3<R>, Quat<R>),
     (xb, qb): (Vec3<R>, Quat<R>),
     mat: (R, R, R),
-    push_h: R,
-    threshold: R,
-    inv_h: R,
     dropped: &mut u32,
 ) {
     let n = -m.normal;
@@ -291,26 +274,40 @@ fn push_manifold<R: Real>(
             restitution: mat.2,
             other,
             local_other: qb.conjugate().mul_vec3(pt.on_b - xb),
-            floor: if pt.separation < R::ZERO { floor_of(pt.separation, push_h) } else { R::ZERO },
+            floor: R::ZERO,
         };
-        // Normal velocity of the points over the substep before the solve.
-        let (p1, p2) = contact_points(bodies, &[], &c);
-        let vn = n.dot((p1 - pt.on_a) - (p2 - pt.on_b)) * inv_h;
-        let c = BodyContact { vn_bar: vn, restitution: if vn.abs() <= threshold { R::ZERO } else { mat.2 }, ..c };
         if contacts.list.push(c).is_err() {
             *dropped += 1;
         }
     }
 }
 
-/// The current world positions of a contact's two points (`p`: the
-/// particles' predicted positions).
-fn contact_points<R: Real>(bodies: &Bodies<'_, R>, p: &[Vec3<R>], c: &BodyContact<R>) -> (Vec3<R>, Vec3<R>) {
-    points(bodies.x, bodies.q, p, c)
+/// [`super::contact::refresh`] for the pair contacts: the normal velocity
+/// of the two points over the substep before the solve (zero below
+/// `threshold`), the floor from their separation `n·(p₁ − p₂)` at the start
+/// of the substep, and a zero multiplier.
+pub(crate) fn refresh<R: Real>(
+    list: &mut [BodyContact<R>],
+    bodies: &Bodies<'_, R>,
+    x_particle: &[Vec3<R>],
+    p: &[Vec3<R>],
+    push_h: R,
+    threshold: R,
+    inv_h: R,
+) {
+    for c in list.iter_mut() {
+        let (p1, p2) = points(bodies.x, bodies.q, p, c);
+        let (s1, s2) = points(bodies.x_prev, bodies.q_prev, x_particle, c);
+        let n = c.normal;
+        let vn = n.dot((p1 - s1) - (p2 - s2)) * inv_h;
+        c.vn_bar = if vn.abs() <= threshold { R::ZERO } else { vn };
+        c.floor = floor_of(n.dot(s1 - s2), push_h);
+        c.lambda_n = R::ZERO;
+    }
 }
 
 /// A contact's current points and their offsets, `(p₁, p₂, r₁, r₂)`: the
-/// values of [`contact_points`] and [`offsets`] from one rotation per
+/// values of [`points`] and [`offsets`] from one rotation per
 /// point (`p = x + r` with the same `r = q·local`, so the same bits as
 /// calling both).
 #[inline]
@@ -649,13 +646,8 @@ fn stick_twist<R: Real>(
 
 /// Restitution, then dynamic friction, of the pair contacts, after the
 /// velocity update (particles' velocities included).
-///
-/// The poses no longer change in this substep, so the first sweep stores
-/// each pushing contact's world offsets `r₁`, `r₂` in place of `local` and
-/// `local_other` and the friction sweep reads them back (the list is
-/// rebuilt at the next substep's generation, and nothing else reads it).
 pub(crate) fn velocity_pass<R: Real>(
-    list: &mut [BodyContact<R>],
+    list: &[BodyContact<R>],
     bodies: &mut Bodies<'_, R>,
     v: &mut [Vec3<R>],
     w: &[R],
@@ -694,13 +686,11 @@ pub(crate) fn velocity_pass<R: Real>(
                 Other::Static => {}
             }
         };
-    for c in list.iter_mut() {
+    for c in list.iter() {
         if c.lambda_n <= R::ZERO {
             continue;
         }
         let (r1, r2) = offsets(bodies, c);
-        (c.local, c.local_other) = (r1, r2);
-        let c = &*c;
         let n = c.normal;
         let vn = n.dot(rel(bodies, v, c, r1, r2));
         let target = (-c.restitution * c.vn_bar).max(R::ZERO);
@@ -716,8 +706,7 @@ pub(crate) fn velocity_pass<R: Real>(
         if c.lambda_n <= R::ZERO || c.dynamic_friction <= R::ZERO {
             continue;
         }
-        // The world offsets stored by the first sweep.
-        let (r1, r2) = (c.local, c.local_other);
+        let (r1, r2) = offsets(bodies, c);
         let n = c.normal;
         let vr = rel(bodies, v, c, r1, r2);
         let vt = vr - n * n.dot(vr);

@@ -77,6 +77,14 @@ impl<R: Real> BodyShape<R> {
             }
         }
     }
+    /// The radius of [`BodyShape::samples`] alone.
+    #[inline]
+    pub(crate) fn sample_radius(&self) -> R {
+        match *self {
+            BodyShape::Sphere { radius } | BodyShape::Capsule { radius, .. } => radius,
+            BodyShape::Cuboid { .. } => R::ZERO,
+        }
+    }
     /// A radius that bounds the shape (for the contact margin).
     pub(crate) fn bounding_radius(&self) -> R {
         match *self {
