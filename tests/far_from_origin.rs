@@ -106,7 +106,10 @@ fn hinge_pendulum_far_from_the_origin_keeps_its_period_within_one_percent() {
     let (a, b, l) = (0.1f64, 1.0f64, 0.5f64);
     let theta0 = 0.2f64;
     let ip = (a * a + b * b) / 12.0 + l * l;
-    let expected = 2.0 * std::f64::consts::PI * (ip / (G * l)).sqrt() * (1.0 + theta0.powi(2) / 16.0 + 11.0 * theta0.powi(4) / 3072.0);
+    let expected = 2.0
+        * std::f64::consts::PI
+        * (ip / (G * l)).sqrt()
+        * (1.0 + theta0.powi(2) / 16.0 + 11.0 * theta0.powi(4) / 3072.0);
     let mut failures = Vec::new();
     for d in DISTANCES {
         for n in SUBSTEPS {
