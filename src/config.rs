@@ -50,6 +50,19 @@ pub struct WorldConfig<R> {
     /// over several substeps instead of in one substep at `depth / h`, which
     /// would fling it away. New contacts are not limited.
     pub contact_push_speed: R,
+    /// Frames a rigid body's island must stay under both sleep speeds
+    /// before it falls asleep (see [`crate::World::is_body_sleeping`]); `0`
+    /// turns sleeping off. Default `0` (off: every body is stepped, as
+    /// before sleeping existed); `30` (half a second at 60 Hz) is a common
+    /// choice. Particles never sleep.
+    pub sleep_frames: u32,
+    /// A body is calm while `|v|` is at most this, m/s, `≥ 0`. Default `0.05`.
+    pub sleep_linear_speed: R,
+    /// ... and `|ω|` at most this, rad/s, `≥ 0`. Default `0.05`. In
+    /// Q16.16 a resting body's `ω` hovers within a few orientation steps
+    /// (one step of `q` is `2 lsb / h`: 0.029 rad/s at 16 substeps of
+    /// 1/60 s), so Q16.16 worlds want about `0.1`.
+    pub sleep_angular_speed: R,
 }
 
 impl<R: Real> Default for WorldConfig<R> {
@@ -67,6 +80,9 @@ impl<R: Real> Default for WorldConfig<R> {
             max_speed: R::from_int(1000),
             bounds: R::from_int(10_000),
             contact_push_speed: R::from_int(3),
+            sleep_frames: 0,
+            sleep_linear_speed: R::from_ratio(1, 20),
+            sleep_angular_speed: R::from_ratio(1, 20),
         }
     }
 }
@@ -88,6 +104,9 @@ impl<R: Real> WorldConfig<R> {
         max_speed: R::ZERO,
         bounds: R::ZERO,
         contact_push_speed: R::ZERO,
+        sleep_frames: 0,
+        sleep_linear_speed: R::ZERO,
+        sleep_angular_speed: R::ZERO,
     };
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {
@@ -99,7 +118,9 @@ impl<R: Real> WorldConfig<R> {
             && self.restitution.is_finite()
             && self.max_speed.is_finite()
             && self.bounds.is_finite()
-            && self.contact_push_speed.is_finite();
+            && self.contact_push_speed.is_finite()
+            && self.sleep_linear_speed.is_finite()
+            && self.sleep_angular_speed.is_finite();
         if !finite {
             return Err(Error::NonFinite);
         }
@@ -114,7 +135,9 @@ impl<R: Real> WorldConfig<R> {
             && self.restitution <= R::ONE
             && self.max_speed >= R::TINY
             && self.bounds > R::ZERO
-            && self.contact_push_speed > R::ZERO;
+            && self.contact_push_speed > R::ZERO
+            && self.sleep_linear_speed >= R::ZERO
+            && self.sleep_angular_speed >= R::ZERO;
         if ok {
             Ok(())
         } else {
@@ -134,9 +157,12 @@ impl<R: Real> WorldConfig<R> {
         s.put_real(self.max_speed);
         s.put_real(self.bounds);
         s.put_real(self.contact_push_speed);
+        s.put_u32(self.sleep_frames);
+        s.put_real(self.sleep_linear_speed);
+        s.put_real(self.sleep_angular_speed);
     }
     /// Bytes [`WorldConfig::write_state`] writes (keep in sync with it).
-    pub(crate) const STATE_BYTES: usize = 11 * R::BYTES + 9;
+    pub(crate) const STATE_BYTES: usize = 13 * R::BYTES + 13;
     /// Reads what [`WorldConfig::write_state`] wrote; the config must pass
     /// [`WorldConfig::validate`].
     pub(crate) fn read_state(r: &mut crate::state::StateReader<'_>) -> core::result::Result<Self, RestoreError> {
@@ -153,6 +179,9 @@ impl<R: Real> WorldConfig<R> {
             max_speed: r.get_real()?,
             bounds: r.get_real()?,
             contact_push_speed: r.get_real()?,
+            sleep_frames: r.get_u32()?,
+            sleep_linear_speed: r.get_real()?,
+            sleep_angular_speed: r.get_real()?,
         };
         c.validate().map_err(RestoreError::Invalid)?;
         Ok(c)

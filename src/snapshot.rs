@@ -49,9 +49,11 @@ use core::fmt;
 /// Version 1 (never released) fingerprinted four capacities; version 2 added
 /// `BODIES`, `JOINTS`, `BODY_CONTACTS` and the bodies and joints in the body;
 /// version 3 added each body's material (a mask byte and three coefficients)
-/// and the config's `contact_push_speed`: a version-2 snapshot is rejected
-/// as [`RestoreError::UnsupportedVersion`] instead of being misread.
-pub const FORMAT_VERSION: u32 = 3;
+/// and the config's `contact_push_speed`; version 4 added each body's sleep
+/// timer and island and the config's three sleep settings: an older
+/// snapshot is rejected as [`RestoreError::UnsupportedVersion`] instead of
+/// being misread.
+pub const FORMAT_VERSION: u32 = 4;
 /// The four magic bytes a snapshot starts with.
 pub const MAGIC: [u8; 4] = *b"SPBD";
 /// Bytes before the body.

@@ -105,13 +105,16 @@ impl<R: Real> Core<'_, R> {
                 if sub == 0 || body_contact::every_substep::<R>() {
                     // Body contacts once per frame (Q16.16: every substep),
                     // with margins for the motion until the next detection;
-                    // every substep re-evaluates them.
-                    body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, &mut stats);
-                    let (particles, joints, config) = (&self.particles, &*self.joints, &*self.config);
-                    let (contacts, grid) = (&mut *self.body_contacts, &mut scratch.body_grid);
-                    self.bodies.with_lanes(|bodies, lanes| {
-                        body_pair::generate(bodies, particles, joints, config, contacts, grid, lanes, &mut stats);
-                    });
+                    // every substep re-evaluates them. What they wake
+                    // (`body::sleep`) is detected again with its island.
+                    let (found, dropped) = (stats.contacts_found, stats.contacts_dropped);
+                    loop {
+                        (stats.contacts_found, stats.contacts_dropped) = (found, dropped);
+                        self.detect_body_contacts(scratch, &mut stats);
+                        if !self.bodies.wake_touched(self.body_contacts, self.joints) {
+                            break;
+                        }
+                    }
                 }
                 let ps = (&self.particles.x[..], &self.particles.p[..]);
                 body_contact::refresh(self.body_contacts, &self.bodies, ps, self.config, h);
@@ -145,7 +148,9 @@ impl<R: Real> Core<'_, R> {
             }
             if RIGID {
                 for j in self.joints.iter_mut() {
-                    j.velocity(&mut self.bodies, h);
+                    if joint_awake(&self.bodies, j) {
+                        j.velocity(&mut self.bodies, h);
+                    }
                 }
             }
             // Restitution and contact exchanges can raise a speed above the
@@ -155,6 +160,9 @@ impl<R: Real> Core<'_, R> {
             if RIGID {
                 self.bodies.clamp_speeds(self.config.max_speed, &mut stats);
             }
+        }
+        if RIGID {
+            self.bodies.sleep_pass(self.body_contacts, self.joints, self.config);
         }
         self.clear_inputs();
         if RIGID {
@@ -232,8 +240,20 @@ impl<R: Real> Core<'_, R> {
         let p = &mut self.particles.p[..];
         let w = &self.particles.w[..];
         for j in self.joints.iter_mut() {
-            stats.degenerate_skipped += j.project(&mut self.bodies, p, w, ctx.inv_h2);
+            if joint_awake(&self.bodies, j) {
+                stats.degenerate_skipped += j.project(&mut self.bodies, p, w, ctx.inv_h2);
+            }
         }
+    }
+
+    /// Body contacts of the frame: static, then pairs.
+    fn detect_body_contacts(&mut self, scratch: &mut Scratch<'_>, stats: &mut StepStats) {
+        body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, stats);
+        let (particles, joints, config) = (&self.particles, &*self.joints, &*self.config);
+        let (contacts, grid) = (&mut *self.body_contacts, &mut scratch.body_grid);
+        self.bodies.with_lanes(|bodies, lanes| {
+            body_pair::generate(bodies, particles, joints, config, contacts, grid, lanes, stats);
+        });
     }
 
     /// One Gauss-Seidel pass over all constraints in slot order.
@@ -368,4 +388,14 @@ pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> 
     } else {
         None
     }
+}
+
+/// Whether a joint has a side to solve: a particle, or an awake body with
+/// finite mass or inertia (a joint between sleeping bodies, or a sleeping
+/// body and the world or a static body, is skipped).
+#[inline]
+fn joint_awake<R: Real>(bodies: &crate::body::Bodies<'_, R>, j: &crate::joint::Joint<R>) -> bool {
+    let rests = |i: u32| bodies.is_sleeping(i as usize) || !bodies.has_mass(i as usize);
+    let (a, b) = j.bodies();
+    j.particle().is_some() || !(rests(a) && rests(b))
 }

@@ -196,9 +196,13 @@ impl<
         &self.config
     }
     /// Replaces the configuration (validated first). The per-pass stiffness
-    /// of every constraint is recomputed for the new pass count.
+    /// of every constraint is recomputed for the new pass count. A changed
+    /// configuration wakes every sleeping body.
     pub fn set_config(&mut self, config: WorldConfig<R>) -> Result<()> {
         config.validate()?;
+        if config != self.config {
+            self.bodies.view_mut().wake_all();
+        }
         self.config = config;
         self.refresh_stiffness();
         Ok(())
@@ -484,11 +488,15 @@ impl<
     pub fn add_collider(&mut self, collider: Collider<R>) -> Result<ColliderHandle> {
         let c = collider.validated()?;
         let (index, generation) = self.colliders.insert(c)?;
+        // (Sleeping bodies have no contacts: a new collider wakes them.)
+        self.bodies.view_mut().wake_all();
         Ok(ColliderHandle { index, generation })
     }
-    /// Removes a static collider.
+    /// Removes a static collider (and wakes every sleeping body).
     pub fn remove_collider(&mut self, h: ColliderHandle) -> Result<()> {
-        self.colliders.remove(h.index, h.generation).map(|_| ())
+        self.colliders.remove(h.index, h.generation).map(|_| ())?;
+        self.bodies.view_mut().wake_all();
+        Ok(())
     }
     /// A collider, read-only.
     pub fn collider(&self, h: ColliderHandle) -> Result<&Collider<R>> {

@@ -69,12 +69,12 @@ fn world_storage_per_slot_has_the_documented_size() {
     // Particle (f32): state x, v, force, target (4 × Vec3), w, radius,
     // generation, flags, group = 62; scratch p (the prediction, 12) and the
     // broadphase's cell key (u64) and 3 u32 lists (20).
-    // Body (f32): state 154 (docs/BENCHMARKS.md lists it); scratch x_prev,
+    // Body (f32): state 162 (docs/BENCHMARKS.md lists it); scratch x_prev,
     // q_prev (28), the body broadphase (20) and three scratch lanes (12).
     let table = [
-        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 214, 136, 84]),
-        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 214, 136, 84]),
-        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 402, 264, 160]),
+        ("f32", per_slot::<f32>(), [94, 48, 40, 72, 222, 136, 84]),
+        ("Q16", per_slot::<Q16>(), [94, 48, 40, 72, 222, 136, 84]),
+        ("Q32", per_slot::<Q32>(), [162, 80, 72, 144, 410, 264, 160]),
     ];
     for (scalar, actual, documented) in table {
         assert_eq!(actual, documented, "World<{scalar}> bytes per slot changed: update docs/BENCHMARKS.md");
@@ -84,15 +84,15 @@ fn world_storage_per_slot_has_the_documented_size() {
 #[test]
 fn scene_worlds_have_the_documented_sizes() {
     // The whole world is a fixed header (config, counters, damping groups,
-    // stats, empty body storage: 520 bytes for f32) plus the per-slot sizes
-    // above: for the chain, 520 + 32·94 + 31·48 + 1·40 + 1·72 = 5128 bytes.
+    // stats, empty body storage: 552 bytes for f32) plus the per-slot sizes
+    // above: for the chain, 552 + 32·94 + 31·48 + 1·40 + 1·72 = 5160 bytes.
     let [p, c, k, s, ..] = per_slot::<f32>();
-    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 520, "empty f32 world header");
-    assert_eq!(size_of::<ChainWorld<f32>>(), 520 + 32 * p + 31 * c + k + s, "the chain is header + slots");
+    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 552, "empty f32 world header");
+    assert_eq!(size_of::<ChainWorld<f32>>(), 552 + 32 * p + 31 * c + k + s, "the chain is header + slots");
     // (world, actual, documented), bytes.
     let table = [
-        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5128),
-        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8520),
+        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5160),
+        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8552),
     ];
     for (name, actual, documented) in table {
         assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");

@@ -20,14 +20,14 @@ use smolpbd::{
 /// The documented bytes of each record, `(f32 and Q16.16, Q32.32)`: the
 /// README's snapshot record table. Every size below is computed from these.
 mod record {
-    /// Header 52, CRC 4, frame u64, configuration (11 reals + 9 bytes), the
+    /// Header 52, CRC 4, frame u64, configuration (13 reals + 13 bytes), the
     /// five section counts (u32), 16 damping-group reals: an empty world.
-    pub const FIXED: (usize, usize) = (201, 309);
+    pub const FIXED: (usize, usize) = (213, 329);
     /// Generation u32, flags u8, group u8, 14 reals.
     pub const PARTICLE: (usize, usize) = (62, 118);
     /// Generation u32, flags u8, 33 reals, shape tag u8 + 3 reals, material
-    /// mask u8 + 3 reals.
-    pub const BODY: (usize, usize) = (151, 295);
+    /// mask u8 + 3 reals, sleep timer u32, island u32.
+    pub const BODY: (usize, usize) = (159, 303);
     /// Constraint slots (generation u32, kind tag u8, the kind's fields, the
     /// stiffness tag u8 + real).
     pub const DISTANCE: (usize, usize) = (23, 31);
@@ -229,17 +229,19 @@ fn crafted_body_joint_and_config_records_with_a_valid_checksum_are_rejected() {
     let bytes = snap(&small_world());
     // Offsets from the documented layout (f32): the configuration starts
     // after the header and the frame counter; its last real is
-    // contact_push_speed (3 + 1 reals, 2 u32, 4 reals, 1 byte, 2 reals before it).
+    // contact_push_speed (3 + 1 reals, 2 u32, 4 reals, 1 byte, 2 reals
+    // before it), then sleep_frames (u32) and the two sleep speeds.
     let config = HEADER_BYTES + 8;
     let push = config + 12 + 4 + 8 + 16 + 1 + 8;
     // Sections: particles (count 0), constraints (count 0), colliders (one
     // plane slot, 24 B), 16 damping reals, then the body count.
-    let body_count = config + 53 + 4 + 4 + 4 + 24 + 16 * 4;
+    let body_count = config + 65 + 4 + 4 + 4 + 24 + 16 * 4;
     assert_eq!(get_u32(&bytes, body_count), 4, "body count where the layout puts it");
-    let body = move |i: usize| body_count + 4 + i * 151;
+    let body = move |i: usize| body_count + 4 + i * 159;
     // Inside a body record: flags 4, x 5, q 17, v 33, ω 45, 1/m 57,
     // inverse inertia 61, force 73, torque 85, shape tag 97, shape reals
-    // 98, target x 110, target q 122, material mask 138, material 139.
+    // 98, target x 110, target q 122, material mask 138, material 139,
+    // sleep timer 151, island 155.
     assert_eq!(bytes[body(0) + 97], 2, "body 0 is a cuboid");
     assert_eq!(get_f32(&bytes, body(0) + 98), 0.2, "half extent");
     assert_eq!(bytes[body(0) + 138], 7, "body 0 sets all three materials");
@@ -257,8 +259,28 @@ fn crafted_body_joint_and_config_records_with_a_valid_checksum_are_rejected() {
             Box::new(move |b| put_f32(b, push, 0.0)),
             RestoreError::Invalid(Error::InvalidConfig),
         ),
+        (
+            "negative sleep speed",
+            Box::new(move |b| put_f32(b, push + 8, -0.1)),
+            RestoreError::Invalid(Error::InvalidConfig),
+        ),
         ("body count beyond capacity", Box::new(move |b| put_u32(b, body_count, 5)), RestoreError::CapacityExceeded),
         ("unknown body flag", Box::new(move |b| b[body(1) + 4] |= 0x80), RestoreError::InvalidTag),
+        ("the sleep pass's transient flag", Box::new(move |b| b[body(1) + 4] |= 16), RestoreError::InvalidTag),
+        ("an awake body with an island", Box::new(move |b| put_u32(b, body(1) + 155, 1)), RestoreError::InvalidTag),
+        (
+            "a sleeping body's island beyond the slots",
+            Box::new(move |b| {
+                b[body(1) + 4] |= 4;
+                put_u32(b, body(1) + 155, 4);
+            }),
+            RestoreError::InvalidTag,
+        ),
+        (
+            "a dead slot with a sleep timer",
+            Box::new(move |b| put_u32(b, body(3) + 151, 1)),
+            RestoreError::DeadSlotNotEmpty,
+        ),
         ("NaN body position", Box::new(move |b| put_f32(b, body(1) + 5, f32::NAN)), RestoreError::NonFinite),
         (
             "orientation not unit",

@@ -29,6 +29,7 @@ mod rigid_no_alloc;
 mod rollback;
 mod rollback_contacts;
 mod sizes;
+mod sleep;
 mod snapshot;
 mod snapshot_format;
 mod storage;

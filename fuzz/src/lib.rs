@@ -248,7 +248,7 @@ fn kind(b: &mut Bytes) -> DistanceKind {
 /// A config: the current one with one to three fields replaced.
 fn mutate_config<R: FuzzReal>(mut c: WorldConfig<R>, b: &mut Bytes) -> WorldConfig<R> {
     for _ in 0..1 + b.u8() % 3 {
-        match b.u8() % 11 {
+        match b.u8() % 14 {
             0 => c.gravity = b.vec3(),
             1 => c.dt = R::from_fuzz(b.real()),
             2 => c.substeps = (b.u8() % 70) as u32,
@@ -259,7 +259,10 @@ fn mutate_config<R: FuzzReal>(mut c: WorldConfig<R>, b: &mut Bytes) -> WorldConf
             7 => c.restitution = R::from_fuzz(b.unit()),
             8 => c.particle_collisions = b.u8() & 1 == 1,
             9 => c.max_speed = R::from_fuzz(b.real()),
-            _ => c.bounds = R::from_fuzz(b.real()),
+            10 => c.bounds = R::from_fuzz(b.real()),
+            11 => c.sleep_frames = u32::from(b.u8() % 8),
+            12 => c.sleep_linear_speed = R::from_fuzz(b.real()),
+            _ => c.sleep_angular_speed = R::from_fuzz(b.real()),
         }
     }
     c
@@ -677,7 +680,7 @@ fn apply_body_op<
             let (h, j, at) = (pool.body(b), b.vec3(), b.vec3());
             unchanged_on_err(w, hash, |w| w.apply_body_impulse(h, j, at));
         }
-        34 => match b.u8() % 3 {
+        34 => match b.u8() % 5 {
             0 => {
                 let (h, x, q) = (pool.body(b), b.vec3(), quat(b));
                 unchanged_on_err(w, hash, |w| w.set_body_kinematic_target(h, x, q));
@@ -685,6 +688,19 @@ fn apply_body_op<
             1 => {
                 let (h, m) = (pool.joint(b), motor(b));
                 unchanged_on_err(w, hash, |w| w.set_hinge_motor(h, m));
+            }
+            3 => {
+                let h = pool.body(b);
+                if unchanged_on_err(w, hash, |w| w.wake_body(h)).is_some() {
+                    assert_eq!(w.is_body_sleeping(h), Ok(false), "a woken body sleeps");
+                }
+            }
+            4 => {
+                let (h, can) = (pool.body(b), b.u8() & 1 == 1);
+                if unchanged_on_err(w, hash, |w| w.set_body_can_sleep(h, can)).is_some() {
+                    assert_eq!(w.body_can_sleep(h), Ok(can));
+                    assert!(can || w.is_body_sleeping(h) == Ok(false), "a body that may not sleep sleeps");
+                }
             }
             _ => {
                 let (h, m) = (pool.joint(b), slider_motor(b));
@@ -726,6 +742,9 @@ pub fn step_checked<
         let a = x.abs();
         assert!(a.x <= bounds && a.y <= bounds && a.z <= bounds, "body {h:?} outside the bounds: {x:?}");
         let (v, om) = (w.body_velocity(h).expect("live"), w.body_angular_velocity(h).expect("live"));
+        if w.is_body_sleeping(h).expect("live") {
+            assert!(v == Vec3::ZERO && om == Vec3::ZERO, "sleeping body {h:?} moves: {v:?} {om:?}");
+        }
         let om_max = (w.config().max_speed * R::from_int(1000)).to_f64() * (1.0 + 1e-5);
         assert!(v.length().to_f64() <= vmax && om.length().to_f64() <= om_max, "body {h:?} too fast: {v:?} {om:?}");
     }

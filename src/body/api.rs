@@ -3,7 +3,7 @@
 //! Like the particle API, every call validates all of its input first: on
 //! `Err` the world is unchanged.
 
-use super::{BodyDesc, BodyShape, ALIVE, HAS_TARGET};
+use super::{BodyDesc, BodyShape, ALIVE, HAS_TARGET, NO_SLEEP};
 use crate::constraint::{DistanceKind, Stiffness};
 use crate::error::{Error, Result};
 use crate::handle::{BodyHandle, JointHandle, ParticleHandle};
@@ -119,6 +119,54 @@ impl<
     fn bidx(&self, h: BodyHandle) -> Result<usize> {
         self.bodies.view().check(h.index, h.generation)
     }
+    /// Wakes body slot `i` with its island (`WORLD`: nothing).
+    fn wake_slot(&mut self, i: u32) {
+        if i != WORLD {
+            self.bodies.view_mut().wake(i as usize);
+        }
+    }
+    /// Wakes both bodies of joint slot `slot`.
+    fn wake_joint(&mut self, index: u32, generation: u32) {
+        if let Ok(j) = self.joints.get(index, generation) {
+            let (a, b) = j.bodies();
+            self.wake_slot(a);
+            self.wake_slot(b);
+        }
+    }
+
+    /// Whether a body sleeps (see [`crate::WorldConfig::sleep_frames`]): a
+    /// sleeping body is not integrated, solved or collided, so it costs
+    /// (almost) nothing per step, until it is woken with its island (the
+    /// bodies it rests on or is jointed to, transitively) by a contact with
+    /// an awake body or a particle, a joint to one, or any call that changes
+    /// it, its joints, the colliders or the config.
+    pub fn is_body_sleeping(&self, h: BodyHandle) -> Result<bool> {
+        let i = self.bidx(h)?;
+        Ok(self.bodies.view().is_sleeping(i))
+    }
+    /// Wakes a body and its island (and restarts its sleep count).
+    pub fn wake_body(&mut self, h: BodyHandle) -> Result<()> {
+        let i = self.bidx(h)?;
+        self.wake_slot(i as u32);
+        Ok(())
+    }
+    /// Whether a body may sleep (default `true`). `false` wakes it and its
+    /// island and keeps them awake while it touches or is jointed to them.
+    pub fn set_body_can_sleep(&mut self, h: BodyHandle, can_sleep: bool) -> Result<()> {
+        let i = self.bidx(h)?;
+        if can_sleep {
+            self.bodies.flags[i] &= !NO_SLEEP;
+        } else {
+            self.bodies.flags[i] |= NO_SLEEP;
+            self.wake_slot(i as u32);
+        }
+        Ok(())
+    }
+    /// Whether a body may sleep ([`World::set_body_can_sleep`]).
+    pub fn body_can_sleep(&self, h: BodyHandle) -> Result<bool> {
+        let i = self.bidx(h)?;
+        Ok(self.bodies.flags[i] & NO_SLEEP == 0)
+    }
 
     /// Adds a rigid body (validated: finite values, non-negative inverse
     /// mass and inertia, a unit orientation within 1e-3, a valid shape).
@@ -131,14 +179,21 @@ impl<
     /// went with it.
     pub fn remove_body(&mut self, h: BodyHandle) -> Result<u32> {
         let i = self.bidx(h)? as u32;
+        // What rests on it or hangs from it wakes.
+        self.wake_slot(i);
         let mut removed = 0;
         for slot in 0..self.joints.slots().len() {
             let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| {
                 let (a, b) = j.bodies();
                 a == i || b == i
             });
-            if uses && self.joints.remove_at(slot).is_some() {
-                removed += 1;
+            if uses {
+                if let Some(j) = self.joints.remove_at(slot) {
+                    let (a, b) = j.bodies();
+                    self.wake_slot(a);
+                    self.wake_slot(b);
+                    removed += 1;
+                }
             }
         }
         self.bodies.view_mut().kill(i as usize);
@@ -195,6 +250,7 @@ impl<
         self.bodies.q[i] = d.orientation;
         self.bodies.x_prev[i] = d.position;
         self.bodies.q_prev[i] = d.orientation;
+        self.wake_slot(i as u32);
         Ok(())
     }
     /// Sets the linear (m/s) and angular (rad/s, world axes) velocity.
@@ -205,6 +261,7 @@ impl<
         }
         self.bodies.v[i] = v;
         self.bodies.omega[i] = omega;
+        self.wake_slot(i as u32);
         Ok(())
     }
     /// Adds a force (N) at the centre of mass for the next step.
@@ -233,6 +290,7 @@ impl<
         }
         self.bodies.force[i] = nf;
         self.bodies.torque[i] = nt;
+        self.wake_slot(i as u32);
         Ok(())
     }
     /// Applies an impulse (N·s) at a world point now:
@@ -250,6 +308,7 @@ impl<
         }
         self.bodies.v[i] = v;
         self.bodies.omega[i] = w;
+        self.wake_slot(i as u32);
         Ok(())
     }
     /// Moves a kinematic body (inverse mass and inertia zero) to the pose
@@ -315,6 +374,8 @@ impl<
             base.damping = desc.damping;
         }
         let (index, generation) = self.joints.insert(joint)?;
+        self.wake_slot(b1);
+        self.wake_slot(b2);
         Ok(JointHandle { index, generation })
     }
     /// Pins a particle to the body point `anchor` (body coordinates).
@@ -329,10 +390,12 @@ impl<
         let b = self.bidx(body)? as u32;
         let j = ParticleAttach::new(p, b, anchor, stiffness, self.config.passes())?;
         let (index, generation) = self.joints.insert(Joint::Particle(j))?;
+        self.wake_joint(index, generation);
         Ok(JointHandle { index, generation })
     }
     /// Removes a joint.
     pub fn remove_joint(&mut self, h: JointHandle) -> Result<()> {
+        self.wake_joint(h.index, h.generation);
         self.joints.remove(h.index, h.generation).map(|_| ())
     }
     /// A joint, read-only.
@@ -356,6 +419,7 @@ impl<
                 let mut copy = *j;
                 copy.set_motor(motor, passes)?;
                 *j = copy;
+                self.wake_joint(h.index, h.generation);
                 Ok(())
             }
             _ => Err(Error::WrongKind),
@@ -369,6 +433,7 @@ impl<
                 let mut copy = *j;
                 copy.set_motor(motor, passes)?;
                 *j = copy;
+                self.wake_joint(h.index, h.generation);
                 Ok(())
             }
             _ => Err(Error::WrongKind),

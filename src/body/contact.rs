@@ -191,7 +191,7 @@ pub(crate) fn generate<R: Real>(
         // construction, and this keeps the optimiser from having to prove it
         // (no bounds-check panic path, panic-never/README.md).
         let Some(&Some(shape)) = bodies.shape.get(i) else { continue };
-        if !bodies.is_alive(i) || (bodies.inv_mass_of(i) == R::ZERO && bodies.inv_inertia.get(i) == Some(&Vec3::ZERO)) {
+        if !bodies.is_awake_dynamic(i) {
             continue;
         }
         let Some((x, q, x_prev, q_prev)) = bodies.pose(i) else { continue };

@@ -12,6 +12,7 @@ pub mod mass;
 pub(crate) mod narrow;
 pub(crate) mod pair;
 pub mod shape;
+pub(crate) mod sleep;
 
 pub use mass::{principal_axes, MassProperties};
 pub use shape::BodyShape;
@@ -28,6 +29,14 @@ use crate::store::{Access, Grow, Unique};
 pub(crate) const ALIVE: u8 = 1;
 /// Flag: a kinematic target pose was set for the coming step.
 pub(crate) const HAS_TARGET: u8 = 2;
+/// Flag: the body sleeps with its island ([`Bodies::island`]): it is not
+/// integrated, solved or collided until something wakes it.
+pub(crate) const SLEEPING: u8 = 4;
+/// Flag: the body never sleeps (`World::set_body_can_sleep(h, false)`).
+pub(crate) const NO_SLEEP: u8 = 8;
+/// Flag, only inside the sleep pass (never in the state): the island
+/// rooted here has a member that is not ready to sleep.
+const NOT_READY: u8 = 16;
 
 /// Contact coefficients of a body. A coefficient left `None` takes no part:
 /// see [`Material::combine`].
@@ -238,6 +247,11 @@ crate::store::soa! {
         target_q: Quat<R>,
         generation: u32,
         flags: u8,
+        /// Frames in a row this body has been under the sleep thresholds.
+        sleep_timer: u32,
+        /// A sleeping body's island: the lowest slot of the island it fell
+        /// asleep with (0 while awake). Waking one member wakes them all.
+        island: u32,
     }
     extra {
         live: u32 => u32 = 0,
@@ -391,6 +405,12 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
             for v in vals {
                 s.put_real(v);
             }
+            let (timer, island) = match (self.sleep_timer.get(i), self.island.get(i)) {
+                (Some(&t), Some(&k)) => (t, k),
+                _ => (0, 0),
+            };
+            s.put_u32(timer);
+            s.put_u32(island);
         }
     }
 }
@@ -414,6 +434,8 @@ impl<R: Real> Bodies<'_, R, Unique> {
         self.target_x[i] = Vec3::ZERO;
         self.target_q[i] = Quat::IDENTITY;
         self.flags[i] = 0;
+        self.sleep_timer[i] = 0;
+        self.island[i] = 0;
         self.generation[i] = self.generation[i].wrapping_add(1);
         *self.live -= 1;
     }
@@ -494,7 +516,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
             };
             *x_prev_i = *x_i;
             *q_prev_i = *q_i;
-            if flags & ALIVE == 0 {
+            if flags & (ALIVE | SLEEPING) != ALIVE {
                 continue;
             }
             if flags & HAS_TARGET != 0 {
@@ -626,7 +648,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
         let slots = self.flags.iter().zip(pose).zip(vel).zip(carry);
         for (((&flags, ((x_i, &x_prev), (q_i, &q_prev))), (v_i, omega_i)), ((&cx, &cy), &cz)) in slots {
             let carry_v = Vec3::new(cx, cy, cz);
-            if flags & ALIVE == 0 {
+            if flags & (ALIVE | SLEEPING) != ALIVE {
                 continue;
             }
             let mut x = x_i.clamp(lo, hi);
@@ -706,7 +728,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
     /// 1000:1 chain spin faster than 1000 rad/s for a few substeps.)
     pub(crate) fn clamp_speeds(&mut self, max_speed: R, stats: &mut StepStats) {
         for (&flags, (v, omega)) in self.flags.iter().zip(self.v.iter_mut().zip(self.omega.iter_mut())) {
-            if flags & ALIVE == 0 {
+            if flags & (ALIVE | SLEEPING) != ALIVE {
                 continue;
             }
             for (u, limit) in [(v, max_speed), (omega, max_speed * R::from_int(1000))] {
@@ -724,7 +746,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
 
 impl<R: Real> Bodies<'_, R, Unique> {
     /// Bytes [`Bodies::write_state`] writes per slot (keep in sync with it).
-    pub(crate) const SLOT_BYTES: usize = 4 + 1 + 1 + 33 * R::BYTES + 1 + 3 * R::BYTES;
+    pub(crate) const SLOT_BYTES: usize = 4 + 1 + 1 + 33 * R::BYTES + 1 + 3 * R::BYTES + 8;
     const FLAGS_OFFSET: usize = 4;
     /// Bytes of the whole section at capacity `cap`.
     pub(crate) const fn max_state_bytes(cap: usize) -> usize {
@@ -769,6 +791,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
             self.target_q.push(d.orientation).map_err(|_| Error::CapacityFull)?;
             self.generation.push(0).map_err(|_| Error::CapacityFull)?;
             self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
+            self.sleep_timer.push(0).map_err(|_| Error::CapacityFull)?;
+            self.island.push(0).map_err(|_| Error::CapacityFull)?;
         } else {
             self.x[i] = d.position;
             self.q[i] = d.orientation;
@@ -786,6 +810,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
             self.target_x[i] = d.position;
             self.target_q[i] = d.orientation;
             self.flags[i] = ALIVE;
+            self.sleep_timer[i] = 0;
+            self.island[i] = 0;
         }
         *self.live += 1;
         Ok((i as u32, self.generation[i]))
@@ -824,6 +850,8 @@ impl<R: Real> Bodies<'_, R, Grow> {
             b.target_q.clear();
             b.generation.clear();
             b.flags.clear();
+            b.sleep_timer.clear();
+            b.island.clear();
             *b.live = 0;
         }
         // 1e-5, or 16 LSB for fixed point (whose normalisation is coarser).
@@ -846,8 +874,9 @@ impl<R: Real> Bodies<'_, R, Grow> {
             let target_q = r.get_quat::<R>()?;
             let mask = r.get_u8()?;
             let mut vals = [None; 3];
-            for (k, v) in vals.iter_mut().enumerate() {
-                let x = r.get_real::<R>()?;
+            let raw = [r.get_real::<R>()?, r.get_real::<R>()?, r.get_real::<R>()?];
+            let (timer, island) = (r.get_u32()?, r.get_u32()?);
+            for (k, (v, &x)) in vals.iter_mut().zip(raw.iter()).enumerate() {
                 if mask & (1 << k) != 0 {
                     *v = Some(x);
                 } else if x != R::ZERO {
@@ -859,7 +888,17 @@ impl<R: Real> Bodies<'_, R, Grow> {
             }
             let material = Material { static_friction: vals[0], dynamic_friction: vals[1], restitution: vals[2] };
             material.validate().map_err(RestoreError::Invalid)?;
-            if flags & !(ALIVE | HAS_TARGET) != 0 {
+            if flags & !(ALIVE | HAS_TARGET | SLEEPING | NO_SLEEP) != 0 {
+                return Err(RestoreError::InvalidTag);
+            }
+            // A sleeping body is a live dynamic body without a target, in an
+            // island named by a slot of this section; an awake one has island 0.
+            let sleeping = flags & SLEEPING != 0;
+            let dynamic = inv_mass != R::ZERO || inv_inertia != Vec3::ZERO;
+            if sleeping && (flags & (ALIVE | HAS_TARGET) != ALIVE || !dynamic || island >= n) {
+                return Err(RestoreError::InvalidTag);
+            }
+            if !sleeping && island != 0 {
                 return Err(RestoreError::InvalidTag);
             }
             let z = R::ZERO;
@@ -884,6 +923,7 @@ impl<R: Real> Bodies<'_, R, Grow> {
                 let zero = Vec3::ZERO;
                 let id = Quat::IDENTITY;
                 let empty = flags == 0
+                    && timer == 0
                     && shape.is_none()
                     && mask == 0
                     && inv_mass == z
@@ -911,7 +951,9 @@ impl<R: Real> Bodies<'_, R, Grow> {
                     | bs.target_x.push(target_x).is_err()
                     | bs.target_q.push(target_q).is_err()
                     | bs.generation.push(generation).is_err()
-                    | bs.flags.push(flags).is_err();
+                    | bs.flags.push(flags).is_err()
+                    | bs.sleep_timer.push(timer).is_err()
+                    | bs.island.push(island).is_err();
                 if full {
                     return Err(RestoreError::CapacityExceeded);
                 }

@@ -81,9 +81,9 @@ use crate::store::Grow;
 pub(crate) const SLOP_FRACTION: (i32, i32) = (1, 8);
 
 /// Whether body slot `i` moves under contacts (finite mass or inertia).
+/// A sleeping body does not (it is static until woken: `super::sleep`).
 fn is_dynamic<R: Real>(bodies: &Bodies<'_, R>, i: usize) -> bool {
-    bodies.is_alive(i)
-        && (bodies.inv_mass_of(i) != R::ZERO || bodies.inv_inertia.get(i).is_some_and(|v| *v != Vec3::ZERO))
+    bodies.is_awake_dynamic(i)
 }
 
 /// The side a correction acts on: the slot if it is dynamic, else the
