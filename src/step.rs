@@ -77,6 +77,9 @@ impl<R: Real> Core<'_, R> {
         for g in group_damp.iter_mut() {
             *g = per_pass_stiffness(*g, n);
         }
+        if RIGID {
+            self.bodies.refresh_active();
+        }
         for sub in 0..n {
             // 1. External forces and gravity.
             self.apply_forces(h);
@@ -114,6 +117,7 @@ impl<R: Real> Core<'_, R> {
                         if !self.bodies.wake_touched(self.body_contacts, self.joints) {
                             break;
                         }
+                        self.bodies.refresh_active();
                     }
                 }
                 let ps = (&self.particles.x[..], &self.particles.p[..]);
@@ -248,6 +252,12 @@ impl<R: Real> Core<'_, R> {
 
     /// Body contacts of the frame: static, then pairs.
     fn detect_body_contacts(&mut self, scratch: &mut Scratch<'_>, stats: &mut StepStats) {
+        if !self.bodies.active() && *self.particles.live == 0 {
+            // Nothing moves that could touch a body.
+            self.body_contacts.list.clear();
+            self.body_contacts.statics = 0;
+            return;
+        }
         body_contact::generate(&self.bodies, self.colliders, self.config, self.body_contacts, stats);
         let (particles, joints, config) = (&self.particles, &*self.joints, &*self.config);
         let (contacts, grid) = (&mut *self.body_contacts, &mut scratch.body_grid);

@@ -84,14 +84,14 @@ fn world_storage_per_slot_has_the_documented_size() {
 #[test]
 fn scene_worlds_have_the_documented_sizes() {
     // The whole world is a fixed header (config, counters, damping groups,
-    // stats, empty body storage: 552 bytes for f32) plus the per-slot sizes
-    // above: for the chain, 552 + 32·94 + 31·48 + 1·40 + 1·72 = 5160 bytes.
+    // stats, empty body storage: 560 bytes for f32) plus the per-slot sizes
+    // above: for the chain, 560 + 32·94 + 31·48 + 1·40 + 1·72 = 5168 bytes.
     let [p, c, k, s, ..] = per_slot::<f32>();
-    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 552, "empty f32 world header");
-    assert_eq!(size_of::<ChainWorld<f32>>(), 552 + 32 * p + 31 * c + k + s, "the chain is header + slots");
+    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 560, "empty f32 world header");
+    assert_eq!(size_of::<ChainWorld<f32>>(), 560 + 32 * p + 31 * c + k + s, "the chain is header + slots");
     // (world, actual, documented), bytes.
     let table = [
-        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5160),
+        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5168),
         ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8552),
     ];
     for (name, actual, documented) in table {

@@ -273,6 +273,11 @@ crate::store::soa! {
         lane_c: [R; N] => [R] = [R::ZERO; N],
         /// `1/h` of the current substep (set by [`Bodies::integrate`]).
         inv_h: R => R = R::ZERO,
+        /// Whether any body moves this step: an awake body with mass, or a
+        /// kinematic one with a velocity or target ([`Bodies::refresh_active`]).
+        /// When none does (all asleep or static), the per-substep body stages
+        /// are skipped.
+        active: bool => bool = false,
     }
 }
 
@@ -504,6 +509,24 @@ impl<R: Real> Bodies<'_, R, Unique> {
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let half_h = h * R::HALF;
         *self.inv_h = h.recip();
+        if !*self.active {
+            // Nothing moves: the bounds clamp (a static body may have been
+            // put outside) and the start-of-substep pose (scratch, read by a
+            // body that wakes during this step's detection).
+            let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
+            for ((xp, x), &flags) in self.x_prev.iter_mut().zip(self.x.iter_mut()).zip(self.flags.iter()) {
+                let c = x.clamp(lo, hi);
+                if c != *x && flags & ALIVE != 0 && flags & SLEEPING == 0 {
+                    stats.bounds_clamped += 1;
+                    *x = c;
+                }
+                *xp = *x;
+            }
+            for (qp, &q) in self.q_prev.iter_mut().zip(self.q.iter()) {
+                *qp = q;
+            }
+            return;
+        }
         for i in 0..self.len() {
             let (Some(x_i), Some(q_i), Some(x_prev_i), Some(q_prev_i), Some(&flags)) = (
                 self.x.get_mut(i),
@@ -641,6 +664,9 @@ impl<R: Real> Bodies<'_, R, Unique> {
         config: &crate::config::WorldConfig<R>,
         stats: &mut StepStats,
     ) {
+        if !*self.active {
+            return;
+        }
         let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
         let pose = self.x.iter_mut().zip(self.x_prev.iter()).zip(self.q.iter_mut().zip(self.q_prev.iter()));
         let vel = self.v.iter_mut().zip(self.omega.iter_mut());
@@ -727,6 +753,9 @@ impl<R: Real> Bodies<'_, R, Unique> {
     /// (A limit of `max_speed` rad/s was too low: the light links of a
     /// 1000:1 chain spin faster than 1000 rad/s for a few substeps.)
     pub(crate) fn clamp_speeds(&mut self, max_speed: R, stats: &mut StepStats) {
+        if !*self.active {
+            return;
+        }
         for (&flags, (v, omega)) in self.flags.iter().zip(self.v.iter_mut().zip(self.omega.iter_mut())) {
             if flags & (ALIVE | SLEEPING) != ALIVE {
                 continue;

@@ -75,6 +75,16 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
 }
 
 impl<R: Real> Bodies<'_, R, Unique> {
+    /// Sets `active`: whether any body moves this step (see there).
+    pub(crate) fn refresh_active(&mut self) {
+        let any = (0..self.len()).any(|i| self.wakes_others(i));
+        *self.active = any;
+    }
+    /// Whether any body moves this step.
+    #[inline]
+    pub(crate) fn active(&self) -> bool {
+        *self.active
+    }
     /// Wakes slot `i` and, if it sleeps, every body of its island. Returns
     /// whether anything woke.
     pub(crate) fn wake(&mut self, i: usize) -> bool {
