@@ -78,7 +78,7 @@ impl<R: Real> Core<'_, R> {
             *g = per_pass_stiffness(*g, n);
         }
         if RIGID {
-            self.bodies.refresh_active();
+            self.bodies.refresh_active(self.config.bounds);
         }
         for sub in 0..n {
             // 1. External forces and gravity.
@@ -117,7 +117,7 @@ impl<R: Real> Core<'_, R> {
                         if !self.bodies.wake_touched(self.body_contacts, self.joints) {
                             break;
                         }
-                        self.bodies.refresh_active();
+                        self.bodies.refresh_active(self.config.bounds);
                     }
                 }
                 let ps = (&self.particles.x[..], &self.particles.p[..]);
@@ -169,7 +169,8 @@ impl<R: Real> Core<'_, R> {
             self.bodies.sleep_pass(self.body_contacts, self.joints, self.config);
         }
         self.clear_inputs();
-        if RIGID {
+        if RIGID && self.bodies.active() {
+            // (Inactive: no force, torque or target to clear.)
             self.bodies.clear_inputs();
         }
         *self.frame = self.frame.wrapping_add(1);

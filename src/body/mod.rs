@@ -510,21 +510,9 @@ impl<R: Real> Bodies<'_, R, Unique> {
         let half_h = h * R::HALF;
         *self.inv_h = h.recip();
         if !*self.active {
-            // Nothing moves: the bounds clamp (a static body may have been
-            // put outside) and the start-of-substep pose (scratch, read by a
-            // body that wakes during this step's detection).
-            let (lo, hi) = (Vec3::splat(-config.bounds), Vec3::splat(config.bounds));
-            for ((xp, x), &flags) in self.x_prev.iter_mut().zip(self.x.iter_mut()).zip(self.flags.iter()) {
-                let c = x.clamp(lo, hi);
-                if c != *x && flags & ALIVE != 0 && flags & SLEEPING == 0 {
-                    stats.bounds_clamped += 1;
-                    *x = c;
-                }
-                *xp = *x;
-            }
-            for (qp, &q) in self.q_prev.iter_mut().zip(self.q.iter()) {
-                *qp = q;
-            }
+            // Nothing moves (and nothing is outside the bounds or has a
+            // force: `refresh_active`); a body that wakes during this
+            // step's detection gets its start-of-substep pose from `wake`.
             return;
         }
         for i in 0..self.len() {

@@ -75,9 +75,21 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
 }
 
 impl<R: Real> Bodies<'_, R, Unique> {
-    /// Sets `active`: whether any body moves this step (see there).
-    pub(crate) fn refresh_active(&mut self) {
-        let any = (0..self.len()).any(|i| self.wakes_others(i));
+    /// Sets `active`: whether any body moves this step, or has anything
+    /// for the step to do (a force or torque to clear, a position outside
+    /// the bounds to clamp).
+    pub(crate) fn refresh_active(&mut self, bounds: R) {
+        let outside = |x: &Vec3<R>| {
+            let a = x.abs();
+            a.x > bounds || a.y > bounds || a.z > bounds
+        };
+        let busy = |i: usize| {
+            self.wakes_others(i)
+                || self.force.get(i).is_some_and(|f| *f != Vec3::ZERO)
+                || self.torque.get(i).is_some_and(|t| *t != Vec3::ZERO)
+                || (self.is_alive(i) && !self.is_sleeping(i) && self.x.get(i).is_some_and(outside))
+        };
+        let any = (0..self.len()).any(busy);
         *self.active = any;
     }
     /// Whether any body moves this step.
@@ -106,8 +118,14 @@ impl<R: Real> Bodies<'_, R, Unique> {
     }
     fn wake_where(&mut self, pick: impl Fn(u8, u32) -> bool) {
         let slots = self.flags.iter_mut().zip(self.island.iter_mut()).zip(self.sleep_timer.iter_mut());
-        for ((flags, island), timer) in slots {
+        let pose = self.x.iter().zip(self.q.iter()).zip(self.x_prev.iter_mut().zip(self.q_prev.iter_mut()));
+        for (((flags, island), timer), ((&x, &q), (x_prev, q_prev))) in slots.zip(pose) {
             if pick(*flags, *island) {
+                if *flags & SLEEPING != 0 {
+                    // Woken during a step's detection, it starts the
+                    // substep where it sleeps.
+                    (*x_prev, *q_prev) = (x, q);
+                }
                 *flags &= !SLEEPING;
                 *island = 0;
                 *timer = 0;
@@ -187,7 +205,7 @@ impl<R: Real> Bodies<'_, R, Unique> {
 
     /// The sleep pass at the end of a step (see the module docs).
     pub(crate) fn sleep_pass(&mut self, contacts: &BodyContacts<R>, joints: &Slots<Joint<R>>, config: &WorldConfig<R>) {
-        if config.sleep_frames == 0 {
+        if config.sleep_frames == 0 || !*self.active {
             return;
         }
         let lin2 = config.sleep_linear_speed * config.sleep_linear_speed;

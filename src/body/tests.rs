@@ -31,6 +31,7 @@ fn spin(b: &mut Bs<'_>, steps: usize, substeps: usize) {
     for _ in 0..steps * substeps {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
         let mut stats = StepStats::default();
+        b.unique().refresh_active(zero_g.bounds);
         b.unique().integrate(h, &zero_g, 1, &mut stats);
         b.unique().begin_solve();
         b.unique().update_velocities(h, 1.0 / h, &zero_g, &mut stats);
@@ -67,6 +68,7 @@ fn quaternion_norm_stays_unit_over_1e5_steps() {
     for _ in 0..100_000 {
         let zero_g = crate::config::WorldConfig { gravity: Vec3::ZERO, ..crate::config::WorldConfig::default() };
         let mut stats = StepStats::default();
+        b.unique().refresh_active(zero_g.bounds);
         b.unique().integrate(h, &zero_g, 1, &mut stats);
         b.unique().begin_solve();
         b.unique().update_velocities(h, 1.0 / h, &zero_g, &mut stats);

@@ -20,6 +20,7 @@ fn run_g(bodies: &mut Bs<'_>, joints: &mut [Joint<f32>], frames: usize, substeps
     let config = crate::config::WorldConfig { gravity: g, ..crate::config::WorldConfig::default() };
     let mut stats = crate::stats::StepStats::default();
     for _ in 0..frames * substeps {
+        bodies.unique().refresh_active(config.bounds);
         bodies.unique().integrate(h, &config, 1, &mut stats);
         bodies.unique().begin_solve();
         for j in joints.iter_mut() {
