@@ -326,7 +326,7 @@ impl<R: Real> Core<'_, R, Grow> {
             }
         }
         let body_section = r.pos();
-        let nb = Bodies::read_state(r, caps.bodies, out.as_deref_mut().map(|w| &mut w.bodies))?;
+        let nb = Bodies::read_state(r, caps.bodies, config.bounds, out.as_deref_mut().map(|w| &mut w.bodies))?;
         let slots = r.get_u32()?;
         if slots as usize > caps.joints {
             return Err(RestoreError::CapacityExceeded);

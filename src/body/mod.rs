@@ -843,6 +843,7 @@ impl<R: Real> Bodies<'_, R, Grow> {
     pub(crate) fn read_state(
         r: &mut StateReader<'_>,
         cap: usize,
+        bounds: R,
         mut out: Option<&mut Self>,
     ) -> core::result::Result<u32, RestoreError> {
         let n = r.get_u32()?;
@@ -908,11 +909,15 @@ impl<R: Real> Bodies<'_, R, Grow> {
             if flags & !(ALIVE | HAS_TARGET | SLEEPING | NO_SLEEP) != 0 {
                 return Err(RestoreError::InvalidTag);
             }
-            // A sleeping body is a live dynamic body without a target, in an
-            // island named by a slot of this section; an awake one has island 0.
+            // A sleeping body is a live dynamic body without a target, at
+            // rest (no velocity, force or torque) inside the bounds, in an
+            // island named by a slot of this section; an awake one has
+            // island 0.
             let sleeping = flags & SLEEPING != 0;
             let dynamic = inv_mass != R::ZERO || inv_inertia != Vec3::ZERO;
-            if sleeping && (flags & (ALIVE | HAS_TARGET) != ALIVE || !dynamic || island >= n) {
+            let inside = x.abs().clamp(Vec3::ZERO, Vec3::splat(bounds)) == x.abs();
+            let at_rest = [v, omega, force, torque] == [Vec3::ZERO; 4] && inside;
+            if sleeping && (flags & (ALIVE | HAS_TARGET) != ALIVE || !dynamic || island >= n || !at_rest) {
                 return Err(RestoreError::InvalidTag);
             }
             if !sleeping && island != 0 {

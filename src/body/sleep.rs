@@ -83,13 +83,16 @@ impl<R: Real> Bodies<'_, R, Unique> {
             let a = x.abs();
             a.x > bounds || a.y > bounds || a.z > bounds
         };
+        // (A sleeping body has no force, torque or target and is inside the
+        // bounds: the API wakes a body it gives one, and a snapshot with
+        // one is rejected. So only the awake slots are looked at.)
         let busy = |i: usize| {
             self.wakes_others(i)
                 || self.force.get(i).is_some_and(|f| *f != Vec3::ZERO)
                 || self.torque.get(i).is_some_and(|t| *t != Vec3::ZERO)
-                || (self.is_alive(i) && !self.is_sleeping(i) && self.x.get(i).is_some_and(outside))
+                || self.x.get(i).is_some_and(outside)
         };
-        let any = (0..self.len()).any(busy);
+        let any = self.flags.iter().enumerate().any(|(i, &f)| f & (ALIVE | SLEEPING) == ALIVE && busy(i));
         *self.active = any;
     }
     /// Whether any body moves this step.
