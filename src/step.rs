@@ -80,7 +80,11 @@ impl<R: Real> Core<'_, R> {
         if RIGID {
             self.bodies.refresh_active(self.config.bounds);
         }
-        for sub in 0..n {
+        // A rigid world where nothing moves (every body asleep or static, no
+        // live particle) has nothing to step: every stage would leave the
+        // state as it is (`body::sleep`).
+        let idle = RIGID && !self.bodies.active() && *self.particles.live == 0;
+        for sub in 0..if idle { 0 } else { n } {
             // 1. External forces and gravity.
             self.apply_forces(h);
             // 2. Damping.
@@ -120,10 +124,12 @@ impl<R: Real> Core<'_, R> {
                         self.bodies.refresh_active(self.config.bounds);
                     }
                 }
-                let ps = (&self.particles.x[..], &self.particles.p[..]);
-                body_contact::refresh(self.body_contacts, &self.bodies, ps, self.config, h);
-                // (Generation's scratch becomes the velocity carry.)
-                self.bodies.begin_solve();
+                if self.bodies.active() {
+                    let ps = (&self.particles.x[..], &self.particles.p[..]);
+                    body_contact::refresh(self.body_contacts, &self.bodies, ps, self.config, h);
+                    // (Generation's scratch becomes the velocity carry.)
+                    self.bodies.begin_solve();
+                }
             }
             // 5. Gauss-Seidel passes.
             self.reset_multipliers::<RIGID>();

@@ -164,7 +164,7 @@ fn mm(x: f32) -> String {
 /// callgrind child); the figures are measured outside the timed calls.
 fn run(scene: &Scene, engine: Engine, sleep: bool, frames: u32, collect_last: Option<u32>) -> Run {
     let mut sim = match engine {
-        Engine::Smol => smol::new(scene),
+        Engine::Smol => smol::new(scene, sleep),
         Engine::Rapier => rap::new(scene, sleep),
     };
     let warm = if sleep { frames } else { 0 };
@@ -351,7 +351,7 @@ fn main_inner(o: Options) {
                     format!("1–{} of {}", r.frames_total, r.frames_total)
                 }
             });
-            let sleeping = if sleep { "on (smolpbd: no sleeping)" } else { "off" };
+            let sleeping = if sleep { "on" } else { "off" };
             let ir_cols = if valgrind {
                 format!(" | {} | {} | {}", fmt_ir(irs[0]), fmt_ir(irs[1]), ratio(irs[0], irs[1]))
             } else {

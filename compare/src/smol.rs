@@ -25,13 +25,17 @@ fn v(a: [f32; 3]) -> Vec3<f32> {
 /// (`rigid_stack`, `rigid_pyramid`, `rigid_capsule_chain`), 8 × 1 for the
 /// poured bin (`rigid_bin`); default friction (static 0.5, dynamic 0.4),
 /// restitution 0, gravity −9.81, dt 1/60.
-fn config(scene: &Scene) -> WorldConfig<f32> {
+///
+/// Sleeping on: `sleep_frames = 120`, rapier's default `time_until_sleep`
+/// of 2 s, with the default sleep speeds (0.05 m/s, 0.05 rad/s).
+fn config(scene: &Scene, sleep: bool) -> WorldConfig<f32> {
     let substeps = if scene.name == "spheres512" { 8 } else { 16 };
-    WorldConfig { substeps, iterations: 1, particle_collisions: false, ..WorldConfig::default() }
+    let sleep_frames = if sleep { 120 } else { 0 };
+    WorldConfig { substeps, iterations: 1, particle_collisions: false, sleep_frames, ..WorldConfig::default() }
 }
 
-fn build<const S: usize, const B: usize, const J: usize, const BK: usize>(scene: &Scene) -> Box<dyn Sim> {
-    let cfg = config(scene);
+fn build<const S: usize, const B: usize, const J: usize, const BK: usize>(scene: &Scene, sleep: bool) -> Box<dyn Sim> {
+    let cfg = config(scene, sleep);
     // On the heap, as benches/rigid.rs does (the large worlds are ~1 MiB).
     let mut w: Box<W<S, B, J, BK>> = Box::new(World::new(cfg));
     if scene.ground {
@@ -73,23 +77,23 @@ fn build<const S: usize, const B: usize, const J: usize, const BK: usize>(scene:
 }
 
 /// The scene's world, with the capacities it needs.
-pub fn new(scene: &Scene) -> Box<dyn Sim> {
+pub fn new(scene: &Scene, sleep: bool) -> Box<dyn Sim> {
     match scene.name {
         // Body contacts per substep, counted as in rigid_pyramid.rs: 4 per
         // base box with the ground, 4 per resting pair (2 per box above the
         // base) and 4 per side pair: 2360 for base 20, 5340 for base 30.
-        "pyramid20" => build::<1, 210, 0, 4096>(scene),
-        "pyramid30" => build::<1, 465, 0, 8192>(scene),
+        "pyramid20" => build::<1, 210, 0, 4096>(scene, sleep),
+        "pyramid30" => build::<1, 465, 0, 8192>(scene, sleep),
         // 20 per body, as rigid_bin.rs (any dropped are reported).
-        "spheres512" => build::<5, 512, 0, 10240>(scene),
-        "stack10" => build::<1, 10, 0, 64>(scene),
-        "chain20" => build::<1, 21, 20, 80>(scene),
+        "spheres512" => build::<5, 512, 0, 10240>(scene, sleep),
+        "stack10" => build::<1, 10, 0, 64>(scene, sleep),
+        "chain20" => build::<1, 21, 20, 80>(scene, sleep),
         _ => unreachable!(),
     }
 }
 
 pub fn settings(scene: &Scene) -> String {
-    let c = config(scene);
+    let c = config(scene, false);
     format!("{} substeps × {} iteration, μs 0.5 / μd 0.4", c.substeps, c.iterations)
 }
 
@@ -117,10 +121,12 @@ impl<const S: usize, const B: usize, const J: usize, const BK: usize> Sim for Sm
             .fold(0.0, f32::max)
     }
     fn notes(&self) -> String {
+        let asleep = self.bodies.iter().filter(|&&h| self.w.is_body_sleeping(h).unwrap()).count();
+        let dynamic = self.bodies.iter().filter(|&&h| self.w.body_inv_mass(h).unwrap() > 0.0).count();
+        let mut n = format!("smolpbd: {asleep}/{dynamic} bodies asleep at the end");
         if self.dropped > 0 {
-            format!("smolpbd dropped {} body contacts (capacity full)", self.dropped)
-        } else {
-            String::new()
+            n += &format!("; smolpbd dropped {} body contacts (capacity full)", self.dropped);
         }
+        n
     }
 }
