@@ -10,8 +10,9 @@
 //!   the dominoes at 120 (mid-cascade), the cloth on the box at 140 (during
 //!   the push) — and every sample steps a clone of that world once
 //!   (`iter_batched`, the clone untimed). Throughput is in
-//!   contact-iterations of that frame (`StepStats::contacts_found`, summed
-//!   over substeps, × iterations): ns per contact-iteration is
+//!   contact-iterations of that frame (`StepStats::contacts_found`, the
+//!   body contacts found once per frame, × substeps × iterations: each is
+//!   evaluated in every pass of every substep): ns per contact-iteration is
 //!   `1e9 / (elem/s)` and includes every stage of the step (integration,
 //!   broadphase, narrow phase, solve, velocity pass); time per frame is
 //!   criterion's time.
@@ -74,9 +75,9 @@ fn bench_frame<
     input(&mut probe, frame + 1);
     let s = probe.step().unwrap();
     assert_eq!(s.contacts_dropped, 0, "{name}: the contact capacity must not cap the work");
-    let ci = u64::from(s.contacts_found) * u64::from(w.config().iterations);
+    let ci = u64::from(s.contacts_found) * u64::from(w.config().substeps * w.config().iterations);
     println!(
-        "{name}: {} bodies, {} contacts per frame (summed over substeps), {ci} contact-iterations",
+        "{name}: {} bodies, {} contacts per frame (found once), {ci} contact-iterations",
         w.body_count(),
         s.contacts_found
     );
@@ -184,7 +185,8 @@ fn profiled_frames<
 ) -> u32 {
     let mut contacts = 0;
     for _ in 0..frames {
-        contacts += black_box(w.step().unwrap()).contacts_found;
+        let passes = w.config().substeps * w.config().iterations;
+        contacts += black_box(w.step().unwrap()).contacts_found * passes;
     }
     contacts
 }
