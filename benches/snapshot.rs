@@ -12,7 +12,7 @@
 //! (`src/snapshot.rs`, `src/state.rs`): the fixed part (header, CRC, frame,
 //! configuration, section counts, damping groups: the snapshot of an empty
 //! world), the particle and body records (fixed-size, 6 + 14 reals and
-//! 7 + 36 reals per slot; `tests/snapshot_sizes.rs` asserts both) and the
+//! 15 + 36 reals per slot; `tests/snapshot_sizes.rs` asserts both) and the
 //! rest (constraints, colliders, joints); and the whole snapshot divided by
 //! the particles or bodies (what a slot costs with its share of everything
 //! else). Restore includes the full validation pass (it validates, then
@@ -33,9 +33,9 @@ const fn particle_record(real: usize) -> usize {
 
 /// Bytes of one body record: generation u32, flags u8, 33 reals of pose,
 /// velocities, mass, forces and target, the shape tag u8 with 3 reals, the
-/// material mask u8 with 3 reals.
+/// material mask u8 with 3 reals, the sleep timer u32 and island u32.
 const fn body_record(real: usize) -> usize {
-    7 + 36 * real
+    15 + 36 * real
 }
 
 fn bench_world<
