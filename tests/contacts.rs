@@ -16,25 +16,7 @@ use smolpbd::{BodyDesc, Collider, Material, ParticleDesc, Quat, Real, ScalarKind
 /// Bodies only: 1 particle slot, 8 colliders, 64 bodies, 8 joints, 512 body contacts.
 type BodyWorld<R> = World<R, 1, 1, 1, 8, 64, 8, 512>;
 
-/// `#[test]`s `f32`, `q16` and `q32` in a module named after the generic check.
-macro_rules! per_scalar {
-    ($($check:ident),* $(,)?) => {$(
-        mod $check {
-            #[test]
-            fn f32() {
-                super::$check::<f32>();
-            }
-            #[test]
-            fn q16() {
-                super::$check::<smolpbd::Q16>();
-            }
-            #[test]
-            fn q32() {
-                super::$check::<smolpbd::Q32>();
-            }
-        }
-    )*};
-}
+use crate::common::per_scalar;
 
 /// The tolerance for `R` from a `[f32, Q16.16, Q32.32]` row.
 fn tol<R: Real>(row: [f64; 3]) -> f64 {

@@ -10,24 +10,7 @@ use smolpbd::{
 /// 2 particle slots, 4 colliders, 32 bodies, 8 joints, 512 body contacts.
 type W<R> = World<R, 2, 1, 1, 4, 32, 8, 512>;
 
-macro_rules! per_scalar {
-    ($($check:ident),* $(,)?) => {$(
-        mod $check {
-            #[test]
-            fn f32() {
-                super::$check::<f32>();
-            }
-            #[test]
-            fn q16() {
-                super::$check::<smolpbd::Q16>();
-            }
-            #[test]
-            fn q32() {
-                super::$check::<smolpbd::Q32>();
-            }
-        }
-    )*};
-}
+use crate::common::per_scalar;
 
 per_scalar!(
     a_resting_stack_falls_asleep_and_then_does_not_change,
