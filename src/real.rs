@@ -71,6 +71,13 @@ pub trait Real:
     const KIND: ScalarKind;
     /// Size of the bit pattern in bytes (4 or 8), for hashing and snapshots.
     const BYTES: usize;
+    /// A compile-time check that this scalar is bit-exact on the target being
+    /// built: [`World::new`](crate::World::new) (which every world goes
+    /// through) evaluates it, so a world of a scalar that is not exact there
+    /// does not compile. `()` for every scalar on every target except `f32` on
+    /// 32-bit x86 without SSE2 (x87), where it is a compile error naming the
+    /// fixed-point scalars (see "Targets" in the crate docs and the README).
+    const TARGET_CHECK: () = ();
 
     /// The integer `i`, saturated to the representable range.
     fn from_int(i: i32) -> Self;
@@ -284,6 +291,11 @@ fn f32_length3_outside(x: f32, y: f32, z: f32, s: f32) -> f32 {
     }
 }
 
+/// 32-bit x86 without SSE2: `f32` arithmetic goes through the x87 FPU (extended
+/// precision, double rounding), which gives other bits than IEEE single
+/// precision everywhere else.
+const X87: bool = cfg!(all(target_arch = "x86", not(target_feature = "sse2")));
+
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
@@ -294,6 +306,13 @@ impl Real for f32 {
     const TINY: Self = 1e-30;
     const KIND: ScalarKind = ScalarKind::F32;
     const BYTES: usize = 4;
+    const TARGET_CHECK: () = assert!(
+        !X87,
+        "smolpbd: f32 is not bit-exact on x86 without SSE2: the x87 FPU computes in extended precision \
+         and rounds twice, so f32 results differ from every other target. Use the fixed-point scalars \
+         (smolpbd::Q16 or smolpbd::Q32, integer arithmetic, exact on x87), or build for a target with \
+         SSE2 (i686-unknown-linux-gnu, or -C target-feature=+sse2)."
+    );
 
     #[inline]
     fn from_int(i: i32) -> Self {

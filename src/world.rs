@@ -115,6 +115,9 @@ impl<
     /// up front.
     #[must_use]
     pub const fn new(config: WorldConfig<R>) -> Self {
+        // A compile error for a scalar that is not bit-exact on this target (f32 on x87).
+        #[allow(clippy::let_unit_value)]
+        let () = R::TARGET_CHECK;
         Self {
             // Must equal `config.passes()` (not callable in a const fn).
             passes: clamp_const(config.substeps, MAX_SUBSTEPS) * clamp_const(config.iterations, MAX_ITERATIONS),

@@ -24,6 +24,7 @@ mod fixed_trajectory;
 mod fuzz_replay;
 mod no_alloc;
 mod physics;
+mod random_ops;
 mod rigid;
 mod rigid_no_alloc;
 mod rollback;

@@ -16,6 +16,7 @@
 pub mod chain;
 pub mod cloth;
 pub mod cradle;
+pub mod ops;
 pub mod pour;
 pub mod rigid_bin;
 pub mod rigid_capsule_chain;
