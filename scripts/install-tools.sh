@@ -4,9 +4,16 @@
 #
 #   rustup targets  thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
 #                   riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu
+#                   i686-unknown-linux-gnu i586-unknown-linux-gnu s390x-unknown-linux-gnu
+#                   riscv64gc-unknown-linux-gnu powerpc64le-unknown-linux-gnu
 #   rustup          llvm-tools (llvm-size for the footprint check)
-#   apt             qemu-user (qemu-aarch64), gcc-aarch64-linux-gnu (linker + sysroot); nodejs
-#                   and python3 only if the machine has no node / python3
+#   apt             gcc cross linkers with their C libraries (sysroots) for aarch64, i686 (also
+#                   links i586), s390x, riscv64 and powerpc64le; llvm; nodejs and python3 only if
+#                   the machine has no node / python3
+#   .tools/qemu-user  qemu-user 10.0.2 (static binaries: qemu-aarch64, -s390x, -riscv64,
+#                   -ppc64le), the one version the matrix trusts, unpacked from bookworm-backports'
+#                   .deb (checked by its SHA-256). Debian 12's own qemu-user 7.2 miscomputes an
+#                   s390x float multiply (MDEBR, fixed upstream in 2023), so it is not used.
 #   .tools/qemu     qemu-system-arm and qemu-system-riscv32, unpacked from Debian's .debs
 #
 # Why .tools/qemu: Debian 12's qemu-system-{arm,misc} (7.2) cannot be installed next to the
@@ -19,9 +26,17 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TOOLS="$ROOT/.tools"
 TARGETS=(thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
-         riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu)
+         riscv32imac-unknown-none-elf wasm32-unknown-unknown aarch64-unknown-linux-gnu
+         i686-unknown-linux-gnu i586-unknown-linux-gnu s390x-unknown-linux-gnu
+         riscv64gc-unknown-linux-gnu powerpc64le-unknown-linux-gnu)
 # llvm: llvm-dwarfdump for scripts/size-report.sh (rustup's llvm-tools does not ship it).
-APT_PKGS=(qemu-user gcc-aarch64-linux-gnu libc6-dev-arm64-cross llvm)
+APT_PKGS=(gcc-aarch64-linux-gnu libc6-dev-arm64-cross gcc-i686-linux-gnu libc6-dev-i386-cross
+          gcc-s390x-linux-gnu libc6-dev-s390x-cross gcc-riscv64-linux-gnu libc6-dev-riscv64-cross
+          gcc-powerpc64le-linux-gnu libc6-dev-ppc64el-cross llvm)
+# The pinned qemu-user (see above): version and the SHA-256 of its .deb.
+QEMU_USER_VERSION='1:10.0.2+ds-2+deb13u1~bpo12+1'
+QEMU_USER_SHA256=10a2dec99f2b2d0b1097ff0375aea35b89322d6631fc96700511b02e05bf6fef
+QEMU_USER_BINS=(qemu-aarch64 qemu-s390x qemu-riscv64 qemu-ppc64le)
 QEMU_SYSTEM_PKGS=(qemu-system-arm qemu-system-misc)
 
 step() { echo "install-tools: $*"; }
@@ -81,13 +96,42 @@ if ! qemu_ok; then
     qemu_ok || { "$ROOT/scripts/qemu-system-arm" --version; "$ROOT/scripts/qemu-system-riscv32" --version; exit 1; }
 else step "qemu-system-arm/riscv32 present in .tools/qemu"; fi
 
+# --- qemu-user 10.0.2 unpacked into .tools/qemu-user ----------------------------------------------
+QU="$TOOLS/qemu-user"
+qemu_user_ok() {
+    local b
+    for b in "${QEMU_USER_BINS[@]}"; do
+        "$QU/usr/bin/$b" --version 2>/dev/null | grep -q 'version 10\.0\.2' || return 1
+    done
+}
+if ! qemu_user_ok; then
+    # bookworm-backports for this one download only: a list of its own (debian.sources is not
+    # touched), removed again, and apt's lists refreshed without it.
+    list=/etc/apt/sources.list.d/smolpbd-backports.list
+    echo "deb http://deb.debian.org/debian bookworm-backports main" >"$list"
+    step "apt-get download qemu-user $QEMU_USER_VERSION (bookworm-backports)"
+    quiet apt-get update
+    mkdir -p "$TOOLS/debs-qemu-user"
+    rm -f "$TOOLS"/debs-qemu-user/*.deb
+    dl_rc=0
+    (cd "$TOOLS/debs-qemu-user" && quiet apt-get download "qemu-user=$QEMU_USER_VERSION") || dl_rc=$?
+    rm -f "$list"
+    quiet apt-get update
+    ((dl_rc == 0)) || exit "$dl_rc"
+    deb=$(ls "$TOOLS"/debs-qemu-user/qemu-user_*.deb)
+    echo "$QEMU_USER_SHA256  $deb" | sha256sum -c --quiet - ||
+        { echo "install-tools: $deb: SHA-256 differs from the pinned one" >&2; exit 1; }
+    rm -rf "$QU"; mkdir -p "$QU"
+    quiet dpkg -x "$deb" "$QU"
+    qemu_user_ok || { "$QU/usr/bin/qemu-s390x" --version; exit 1; }
+else step "qemu-user 10.0.2 present in .tools/qemu-user"; fi
+
 # --- check that everything starts -----------------------------------------------------------------
 check() { local what="$1"; shift; "$@" >/dev/null 2>&1 || { echo "install-tools: $what does not start: $*" >&2; "$@"; exit 1; }; }
-check qemu-aarch64 qemu-aarch64 --version
-check aarch64-linux-gnu-gcc aarch64-linux-gnu-gcc --version
+for g in aarch64 i686 s390x riscv64 powerpc64le; do check "$g-linux-gnu-gcc" "$g-linux-gnu-gcc" --version; done
 "$ROOT/scripts/qemu-system-arm" -machine help | grep -q '^mps2-an386 ' || { echo "install-tools: qemu-system-arm lacks mps2-an386" >&2; exit 1; }
 "$ROOT/scripts/qemu-system-arm" -machine help | grep -q '^mps2-an385 ' || { echo "install-tools: qemu-system-arm lacks mps2-an385" >&2; exit 1; }
 "$ROOT/scripts/qemu-system-riscv32" -machine help | grep -q '^virt ' || { echo "install-tools: qemu-system-riscv32 lacks virt" >&2; exit 1; }
 check node node --version
 check python3 python3 --version
-step "ok: $("$ROOT/scripts/qemu-system-arm" --version | head -1); $(qemu-aarch64 --version | head -1)"
+step "ok: $("$ROOT/scripts/qemu-system-arm" --version | head -1); $("$QU/usr/bin/qemu-aarch64" --version | head -1)"

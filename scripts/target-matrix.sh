@@ -6,7 +6,8 @@
 # and that every lock file pins the same libm as the root Cargo.lock.
 #
 # usage: scripts/target-matrix.sh [options]
-#   --targets LIST      comma-separated subset of: x86_64,aarch64,wasm32,cortex-m4f,cortex-m0,riscv32
+#   --targets LIST      comma-separated subset of: x86_64,aarch64,wasm32,cortex-m4f,cortex-m0,riscv32,
+#                       i686,i586,s390x,riscv64,ppc64le
 #                       (default: all; x86_64 is always run, it is the reference)
 #   --profile P         release (default), dev, small, a comma-separated list of them, both
 #                       (release,dev) or all (release,dev,small). Every target runs release (the firmware's release profile is
@@ -43,6 +44,18 @@
 #   --jobs N            build and run up to N columns at once (default 2, the machine's cores)
 #   -h, --help          this text
 #
+# Hosted Linux columns besides x86_64 and aarch64 (firmware/host cross-built; qemu-user 10.0.2
+# from .tools/qemu-user, the version install-tools.sh pins, for every emulated column):
+# - i686 (32-bit usize, SSE2) and i586 (32-bit, no SSE2: f32 through the x87 FPU) run natively,
+#   statically linked (the x86_64 kernel runs 32-bit programs). i686 runs like x86_64 small.
+#   i586 runs Q16.16 and Q32.32 only, full length but pyramid_large (pre@10), against x86_64 and
+#   the goldens; its build with f32 must fail to compile with smolpbd's x87 message (the x87
+#   rule: Real::TARGET_CHECK), which the column checks.
+# - s390x (big-endian), riscv64 (riscv64gc) and ppc64le run under qemu-user, ~20x slower than
+#   native: every (scene, scalar) for its first 60 frames, the contact-heavy scenes (cloth,
+#   pyramid, bin, cloth_box) for 10 and pyramid_large for 1 (EMU_PREFIX below).
+# - xsnap: a snapshot written on s390x must restore on x86_64 (and one written on x86_64 on
+#   s390x) to the same bytes and the same hashes for the next 60 frames (firmware/host xsnap).
 # aarch64, wasm32 and the small profile run pyramid_large's first 10 frames only (pre@10,
 # PYRAMID_LARGE_CUT below); x86_64 release runs it full length.
 # The Cortex-M0 is two columns, two firmware images: cortex-m0 (every scene in f32 and Q16.16) and
@@ -69,7 +82,11 @@
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-ALL_TARGETS=(x86_64 aarch64 wasm32 cortex-m4f cortex-m0 riscv32)
+ALL_TARGETS=(x86_64 aarch64 s390x wasm32 cortex-m4f cortex-m0 riscv32 riscv64 ppc64le i586 i686)
+QU="$ROOT/.tools/qemu-user/usr/bin"
+# The emulated s390x, riscv64 and ppc64le columns: frame caps (host runner arguments).
+EMU_PREFIX=(--prefix 60 --prefix-scene pyramid_large 1 --prefix-scene pyramid 10 --prefix-scene bin 10
+            --prefix-scene cloth 10 --prefix-scene cloth_box 10)
 # The aarch64 (qemu-user, ~10x native), wasm32 (node) and x86_64 small columns run every (scene,
 # scalar) full length but the 465-box pyramid_large benchmark, cut to its first 10 frames (pre@10):
 # its full 120 frames in three scalars are more than half of every column's run time; the same code
@@ -128,7 +145,15 @@ rm -f "$OUT"/*.txt "$OUT"/*.rc "$OUT"/*.size "$OUT"/*.stderr "$OUT"/*.log "$OUT"
 # Variant builds (other features, same binary name) get a directory of their own.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}/matrix"
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
-export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu"
+export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="$QU/qemu-aarch64 -L /usr/aarch64-linux-gnu"
+export CARGO_TARGET_S390X_UNKNOWN_LINUX_GNU_LINKER=s390x-linux-gnu-gcc
+export CARGO_TARGET_RISCV64GC_UNKNOWN_LINUX_GNU_LINKER=riscv64-linux-gnu-gcc
+export CARGO_TARGET_POWERPC64LE_UNKNOWN_LINUX_GNU_LINKER=powerpc64le-linux-gnu-gcc
+# 32-bit x86: linked statically, so they run natively without a 32-bit C library installed.
+export CARGO_TARGET_I686_UNKNOWN_LINUX_GNU_LINKER=i686-linux-gnu-gcc
+export CARGO_TARGET_I686_UNKNOWN_LINUX_GNU_RUSTFLAGS="-C target-feature=+crt-static"
+export CARGO_TARGET_I586_UNKNOWN_LINUX_GNU_LINKER=i686-linux-gnu-gcc
+export CARGO_TARGET_I586_UNKNOWN_LINUX_GNU_RUSTFLAGS="-C target-feature=+crt-static"
 LLVM_BIN="$(rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin"
 LLVM_SIZE="$LLVM_BIN/llvm-size"
 failures=()
@@ -146,13 +171,15 @@ features_of() {
     case "$1" in cortex-m4f-cc) f=chain-cloth ;;
         cortex-m0) f=smolpbd-targets/all-scenes,smolpbd-targets/scalar-f32,smolpbd-targets/scalar-q16 ;;
         cortex-m0-q32) f=smolpbd-targets/all-scenes,smolpbd-targets/scalar-q32 ;;
-        x86_64-perturbed) f=perturb-gravity,smolpbd-targets/scene-chain,smolpbd-targets/scalar-f32 ;; esac
+        x86_64-perturbed) f=perturb-gravity,smolpbd-targets/scene-chain,smolpbd-targets/scalar-f32 ;;
+        i586) f=smolpbd-targets/all-scenes,smolpbd-targets/scalar-q16,smolpbd-targets/scalar-q32 ;; esac
     if ((ci_prefix)) && is_bare "$1"; then f="${f:+$f,}ci-prefix"; fi
     echo "$f"
 }
 # cortex-m4f-cc picks its scenes and scalar (features are additive, so the defaults go off)
 # (and the self-test's perturbed build runs only the chain in f32, the run it perturbs)
-no_default_of() { case "$1" in cortex-m4f-cc|cortex-m0|cortex-m0-q32|x86_64-perturbed) echo --no-default-features ;; esac; }
+no_default_of() { case "$1" in cortex-m4f-cc|cortex-m0|cortex-m0-q32|x86_64-perturbed|i586) echo --no-default-features ;; esac; }
+is_linux() { case "$(base_of "$1")" in x86_64|aarch64|i686|i586|s390x|riscv64|ppc64le) return 0 ;; *) return 1 ;; esac; }
 # Each column builds in a directory of its own, so that two builds can run at once (--jobs) without
 # waiting on each other's cargo lock; the dependencies they would share are a few small crates.
 tdir_of() {
@@ -162,15 +189,22 @@ tdir_of() {
     echo "$d"
 }
 # crate dir, triple, binary name for each target
-crate_of() { case "$(base_of "$1")" in x86_64|aarch64) echo firmware/host ;; wasm32) echo wasm ;; *) echo "firmware/$(base_of "$1")" ;; esac; }
+crate_of() { if is_linux "$1"; then echo firmware/host; else case "$(base_of "$1")" in wasm32) echo wasm ;; *) echo "firmware/$(base_of "$1")" ;; esac; fi; }
 triple_of() {
     case "$(base_of "$1")" in
         x86_64) echo x86_64-unknown-linux-gnu ;; aarch64) echo aarch64-unknown-linux-gnu ;;
+        i686) echo i686-unknown-linux-gnu ;; i586) echo i586-unknown-linux-gnu ;;
+        s390x) echo s390x-unknown-linux-gnu ;; riscv64) echo riscv64gc-unknown-linux-gnu ;;
+        ppc64le) echo powerpc64le-unknown-linux-gnu ;;
         wasm32) echo wasm32-unknown-unknown ;; cortex-m4f) echo thumbv7em-none-eabihf ;;
         cortex-m0) echo thumbv6m-none-eabi ;; riscv32) echo riscv32imac-unknown-none-elf ;;
     esac
 }
-bin_name_of() { case "$(base_of "$1")" in x86_64|aarch64) echo smolpbd-fw-host ;; wasm32) echo smolpbd_wasm.wasm ;; *) echo "smolpbd-fw-$(base_of "$1")" ;; esac; }
+bin_name_of() { if is_linux "$1"; then echo smolpbd-fw-host; else case "$(base_of "$1")" in wasm32) echo smolpbd_wasm.wasm ;; *) echo "smolpbd-fw-$(base_of "$1")" ;; esac; fi; }
+# qemu-user binary and sysroot of an emulated column
+qemu_of() { case "$(base_of "$1")" in aarch64) echo "$QU/qemu-aarch64 -L /usr/aarch64-linux-gnu" ;;
+    s390x) echo "$QU/qemu-s390x -L /usr/s390x-linux-gnu" ;; riscv64) echo "$QU/qemu-riscv64 -L /usr/riscv64-linux-gnu" ;;
+    ppc64le) echo "$QU/qemu-ppc64le -L /usr/powerpc64le-linux-gnu" ;; esac; }
 bin_of() { echo "$(tdir_of "$1")/$(triple_of "$1")/$(profile_dir "$2")/$(bin_name_of "$1")"; }
 
 build() { # column profile -> 0/1
@@ -182,6 +216,22 @@ build() { # column profile -> 0/1
     if ! (cd "$ROOT/$crate" && env "${dbg[@]}" CARGO_TARGET_DIR="$(tdir_of "$c")" cargo build $(profile_flag "$p") \
             --target "$triple" $(no_default_of "$c") ${feats:+--features "$feats"}) >"$log" 2>&1; then
         tail -30 "$log" >&2; note "BUILD FAILED: $c ($p), log $log"; return 1
+    fi
+    if [[ $c == i586 ]]; then x87_check "$p" || return 1; fi
+}
+
+# The x87 rule: the i586 runner built with f32 must not compile, and say why.
+X87_MESSAGE='f32 is not bit-exact on x86 without SSE2'
+x87_check() { # profile -> 0 when the f32 build fails with the message
+    local log="$OUT/i586-f32.$1.build.log"
+    if (cd "$ROOT/firmware/host" && CARGO_TARGET_DIR="$(tdir_of i586)" cargo build $(profile_flag "$1") \
+            --target i586-unknown-linux-gnu --no-default-features \
+            --features smolpbd-targets/scene-chain,smolpbd-targets/scalar-f32) >"$log" 2>&1; then
+        note "X87 RULE NOT ENFORCED: an f32 world compiled for i586 ($1)"; return 1
+    elif grep -q "$X87_MESSAGE" "$log"; then
+        note "x87 rule: the f32 build for i586 fails to compile with: $X87_MESSAGE"
+    else
+        tail -20 "$log" >&2; note "X87 RULE: the f32 build for i586 failed without the message, log $log"; return 1
     fi
 }
 
@@ -200,7 +250,10 @@ run() { # column profile -> writes $OUT/$c.$p.txt and .rc
                          cmd+=(--prefix-scene "$sc" 10)
                      done
                  fi ;;
-        aarch64) cmd=(qemu-aarch64 -L /usr/aarch64-linux-gnu "$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
+        aarch64) read -r -a cmd <<<"$(qemu_of "$c")"
+                 cmd+=("$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
+        s390x|riscv64|ppc64le) read -r -a cmd <<<"$(qemu_of "$c")"; cmd+=("$bin" "$c" "${EMU_PREFIX[@]}") ;;
+        i686|i586) cmd=("$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
         wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
         *)       # the runner of the crate's .cargo/config.toml, so there is one source of truth
                  local runner
@@ -253,7 +306,8 @@ BARE = ('cortex-m4f', 'cortex-m4f-cc', 'cortex-m0', 'cortex-m0-q32', 'riscv32')
 # Columns that run a subset of the (scene, scalar) pairs by design: the rest print '-'.
 SUBSET = {'cortex-m4f-cc': lambda k: k[0] in ('chain', 'cloth') and k[1] == 'f32',
           'x86_64-perturbed': lambda k: k == ('chain', 'f32'),
-          'cortex-m0': lambda k: k[1] != 'q32_32', 'cortex-m0-q32': lambda k: k[1] == 'q32_32'}
+          'cortex-m0': lambda k: k[1] != 'q32_32', 'cortex-m0-q32': lambda k: k[1] == 'q32_32',
+          'i586': lambda k: k[1] != 'f32'}
 # perf lines: clock ticks -> instructions. Cortex-M: CMSDK timer 0 on the mps2 boards' 25 MHz clock
 # under `-icount shift=0` (1 instruction = 1 ns of virtual time, 1 tick = 40 ns). RISC-V: minstret.
 INSN_PER_TICK = {'cortex-m4f': 40, 'cortex-m4f-cc': 40, 'cortex-m0': 40, 'cortex-m0-q32': 40, 'riscv32': 1}
@@ -551,6 +605,36 @@ done
 
 collect_jobs
 
+# --- cross-endian snapshots: written on s390x, restored on x86_64, and the reverse ---------------
+XSNAP_SCENES=(cloth_box capsule_chain)
+XSNAP_FRAMES=30
+if [[ " ${targets[*]} " == *" s390x "* && " ${profiles[*]} " == *" release "* ]]; then
+    xa="$(bin_of x86_64 release)"; xb="$(bin_of s390x release)"
+    read -r -a xq <<<"$(qemu_of s390x)"
+    if [[ -x $xa && -f $xb ]]; then
+        xs_ok=0; xs_bad=0
+        for sc in "${XSNAP_SCENES[@]}"; do
+            for k in f32 q16_16 q32_32; do
+                fa="$OUT/xsnap-$sc-$k.x86_64.bin"; fb="$OUT/xsnap-$sc-$k.s390x.bin"
+                ha="$("$xa" xsnap write "$sc" "$k" "$XSNAP_FRAMES" "$fa" 2>&1)" || true
+                hb="$("${xq[@]}" "$xb" xsnap write "$sc" "$k" "$XSNAP_FRAMES" "$fb" 2>&1)" || true
+                ra="$("$xa" xsnap read "$sc" "$k" "$fb" 2>&1)" || true      # s390x's bytes on x86_64
+                rb="$("${xq[@]}" "$xb" xsnap read "$sc" "$k" "$fa" 2>&1)" || true  # and the reverse
+                if [[ $ha == "xsnap "???????????????? && $ha == "$hb" && $ha == "$ra" && $ha == "$rb" ]] &&
+                        cmp -s "$fa" "$fb"; then
+                    xs_ok=$((xs_ok + 1))
+                else
+                    note "XSNAP DIFFERS: $sc $k: x86_64 write '$ha', s390x write '$hb', x86_64 read of s390x's '$ra', s390x read of x86_64's '$rb', bytes $(cmp -s "$fa" "$fb" && echo equal || echo differ)"
+                    xs_bad=$((xs_bad + 1)); failures+=("xsnap $sc $k")
+                fi
+            done
+        done
+        note "xsnap: snapshots written on s390x and x86_64 are byte-identical and restore on the other to the same bytes and the same state hash 60 frames later: $xs_ok ok, $xs_bad differ (${XSNAP_SCENES[*]} x f32, q16_16, q32_32)"
+    else
+        note "XSNAP: missing runner ($xa or $xb)"; failures+=("xsnap runners")
+    fi
+fi
+
 # --- libm pin (checked after the builds, which may have updated the lock files) ---------------
 libm_of() { awk '/^name = "libm"$/{getline; print $3; exit}' "$1" | tr -d '"'; }
 root_libm="$(libm_of "$ROOT/Cargo.lock")"
@@ -567,7 +651,7 @@ done
 if [[ " ${profiles[*]} " == *" release "* ]]; then
     mapfile -t cols < <(columns_of release)
     for c in "${cols[@]}"; do
-        case "$c" in x86_64|aarch64) continue ;; esac
+        if is_linux "$c"; then continue; fi
         bin="$(bin_of "$c" release)"
         [[ -f $bin ]] || continue
         if [[ $c == wasm32 ]]; then
@@ -594,6 +678,10 @@ fma_pattern() {
     case "$(base_of "$1")" in
         cortex-m4f) printf '%s' '\bv(fma|fms|fnma|fnms)\.f' ;;
         aarch64) printf '%s' '\b(fmadd|fmsub|fnmadd|fnmsub|fmla|fmls)\b' ;;
+        riscv64) printf '%s' '\bf(n?m(add|sub))\.[sd]\b' ;;
+        s390x) printf '%s' '\b(ma[ed]br?|ms[ed]br?|[vw]fn?m[as][sd]?b?)\b' ;;
+        ppc64le) printf '%s' '\b(f(n?m(add|sub))s?|xs(n?m(add|sub))[am][sd]p|xv(n?m(add|sub))[am][sd]p)\b' ;;
+        i686) printf '%s' '\bv?f(n?m(add|sub))[0-9]{3}' ;;
         x86_64) printf '%s' '\bv?f(n?m(add|sub))[0-9]{3}' ;;
     esac
 }

@@ -35,6 +35,18 @@
 //! the state (non-finite input is rejected; degenerate corrections are
 //! skipped and counted in [`StepStats`]).
 //!
+//! ## Targets
+//! The contract is checked on x86_64, i686 (32-bit), aarch64, riscv64gc,
+//! powerpc64le, s390x (big-endian; a snapshot written there restores on a
+//! little-endian target to the same bytes and the same future), wasm32,
+//! Cortex-M4F, Cortex-M0 and RISC-V 32 (see the README's "Same bits
+//! everywhere"). **x87**: on 32-bit x86 without SSE2 (`i586`, or
+//! `-C target-feature=-sse2`) `f32` arithmetic goes through the x87 FPU with
+//! extended precision and double rounding, which gives other bits than
+//! every other target; a world with `f32` there is a compile error
+//! ([`Real::TARGET_CHECK`]) that names the alternative: [`Q16`] and [`Q32`]
+//! are integer arithmetic and bit-exact on x87 too.
+//!
 //! ## References
 //! [PBD07] Müller et al., *Position Based Dynamics*, 2007.
 //! [SMALL] Macklin et al., *Small Steps in Physics Simulation*, 2019.

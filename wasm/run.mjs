@@ -26,7 +26,7 @@ const path = args[0] ?? join(here, 'target/wasm32-unknown-unknown/release/smolpb
 const { instance } = await WebAssembly.instantiate(await readFile(path), {});
 const x = instance.exports;
 
-const ABI_VERSION = 3;
+const ABI_VERSION = 4;
 const SCALARS = [[1, 'f32'], [2, 'q16_16'], [3, 'q32_32']]; // ScalarKind discriminants
 const hex = (hi, lo) => ((BigInt(hi >>> 0) << 32n) | BigInt(lo >>> 0)).toString(16).padStart(16, '0');
 const out = [];
@@ -71,6 +71,21 @@ for (let id = 0; id < x.smolpbd_scene_count(); id++) {
     }
     say(`result ${name} ${kn} ${verdict} ${frames} ${h} ${g}`);
   }
+}
+// The seeded random-operation program (smolpbd::scenes::ops), printed as a scene named `ops`
+// with no golden: the matrix compares it with x86_64.
+for (const [kind, kn] of SCALARS) {
+  const frames = x.smolpbd_ops_frames();
+  const status = x.smolpbd_ops_run(kind, frames);
+  if (status !== 0) {
+    say(`error ops ${kn} status ${status} core error ${x.smolpbd_last_error()}`);
+    bad++;
+    continue;
+  }
+  for (let i = 0; i < x.smolpbd_trace_len(); i++) {
+    say(`hash ops ${kn} ${x.smolpbd_trace_frame(i)} ${hex(x.smolpbd_trace_hi(i), x.smolpbd_trace_lo(i))}`);
+  }
+  say(`result ops ${kn} nogolden ${frames} ${hex(x.smolpbd_hash_hi(), x.smolpbd_hash_lo())} -`);
 }
 // The stepping API keeps the world between calls (ABI 3) and must reach the same states as a
 // whole run: every scene in f32, stepped 1 frame, then 9 calls of 1 frame (frame 10), then 50

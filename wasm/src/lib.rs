@@ -15,6 +15,8 @@
 //! | `smolpbd_golden_status(scene, scalar) -> i32` | 1 golden recorded, 0 none, <0 bad argument |
 //! | `smolpbd_golden_lo/hi(scene, scalar) -> u32` | its low / high 32 bits (0 if none) |
 //! | `smolpbd_run(scene, scalar, frames) -> i32` | runs `frames` frames from the start; status |
+//! | `smolpbd_ops_run(scalar, frames) -> i32` | runs the seeded random-operation program (`smolpbd::scenes::ops`); status (`-5`: a snapshot did not restore to the same hash) |
+//! | `smolpbd_ops_frames() -> u32` | its canonical frame count |
 //! | `smolpbd_hash_lo/hi() -> u32` | final state hash of the last successful run |
 //! | `smolpbd_trace_len() -> u32` | recorded hashes of the last run (frames 1, 10, 60, 120, ... and last) |
 //! | `smolpbd_trace_frame(i) -> u32` | frame number of entry `i` (1-based frames) |
@@ -59,8 +61,9 @@ use smolpbd::{BodyShape, Q16, Q32};
 use smolpbd::{Real, ScalarKind};
 
 /// Version of this export list; 2 added the stepping exports, 3 keeps the stepped world between
-/// calls and adds the body exports and `smolpbd_scene_live`.
-pub const ABI_VERSION: u32 = 3;
+/// calls and adds the body exports and `smolpbd_scene_live`, 4 adds the random-operation program
+/// (`smolpbd_ops_run`, `smolpbd_ops_frames`).
+pub const ABI_VERSION: u32 = 4;
 /// Most particles `smolpbd_particles_ptr` holds (the cloth has 1024, the pour 512).
 pub const MAX_DRAW: usize = 2048;
 /// Most bodies `smolpbd_bodies_ptr` holds (issue 4's pyramids have up to 465 boxes).
@@ -75,6 +78,8 @@ pub const ERR_SCALAR: i32 = -2;
 pub const ERR_UNAVAILABLE: i32 = -3;
 /// Status: the core returned an error; see `smolpbd_last_error`.
 pub const ERR_CORE: i32 = -4;
+/// Status: a snapshot of the random-operation program did not restore to the same state hash.
+pub const ERR_OPS_SNAPSHOT: i32 = -5;
 
 /// A hash is recorded every this many frames (and after frames 1 and 10, and the last frame).
 pub const TRACE_EVERY: u32 = 60;
@@ -524,6 +529,49 @@ pub extern "C" fn smolpbd_run(id: u32, kind: u32, frames: u32) -> i32 {
             ERR_CORE
         }
     }
+}
+
+/// Runs the seeded random-operation program (`smolpbd::scenes::ops`, seed `ops::SEED`) for
+/// `frames` frames with scalar `kind`, recording the trace and hash like [`smolpbd_run`]. Status
+/// `ERR_CORE` with `smolpbd_last_error` for a core error, `ERR_OPS_SNAPSHOT` when a snapshot did
+/// not restore to the same state hash.
+#[no_mangle]
+pub extern "C" fn smolpbd_ops_run(kind: u32, frames: u32) -> i32 {
+    use smolpbd::scenes::ops::{self, OpsFailure};
+    let Some(k) = scalar(kind) else { return ERR_SCALAR };
+    let st = state();
+    let mut trace = [(0u32, 0u64); TRACE_CAP];
+    let mut len = 0usize;
+    let mut record = |frame: u32, hash: u64| {
+        if (frame == 1 || frame == 10 || frame.is_multiple_of(TRACE_EVERY) || frame == frames) && len < TRACE_CAP {
+            trace[len] = (frame, hash);
+            len += 1;
+        }
+    };
+    let result = match k {
+        ScalarKind::F32 => ops::run::<f32>(ops::SEED, frames, &mut record),
+        ScalarKind::Q16_16 => ops::run::<smolpbd::Q16>(ops::SEED, frames, &mut record),
+        ScalarKind::Q32_32 => ops::run::<smolpbd::Q32>(ops::SEED, frames, &mut record),
+    };
+    match result {
+        Ok(sum) => {
+            st.hash = sum.hash;
+            st.trace = trace;
+            st.trace_len = len;
+            OK
+        }
+        Err(OpsFailure::Core(e)) => {
+            st.last_error = error_index(e);
+            ERR_CORE
+        }
+        Err(OpsFailure::SnapshotRoundTrip { .. }) => ERR_OPS_SNAPSHOT,
+    }
+}
+
+/// The frame count of the random-operation program.
+#[no_mangle]
+pub extern "C" fn smolpbd_ops_frames() -> u32 {
+    smolpbd::scenes::ops::FRAMES
 }
 
 /// Index of `e` in `smolpbd::Error`'s declaration order; `u32::MAX` for a variant added after

@@ -466,8 +466,73 @@ pub fn run_all(target: &mut dyn Target, out: &mut dyn Out) -> u32 {
             }
         }
     }
+    if cfg!(feature = "all-scenes") {
+        for &scalar in ALL_SCALARS.iter().filter(|&&k| scalar_in_build(k)) {
+            bad += run_ops(target, out, scalar);
+        }
+    }
     outln!(out, "done ", bad);
     bad
+}
+
+/// Frames of the random-operation program on a target with a clock (bare metal, emulated by
+/// qemu-system): its first 60 (hosted targets run all of `smolpbd::scenes::ops::FRAMES`).
+pub const OPS_BARE_FRAMES: u32 = 60;
+
+/// The seeded random-operation program (`smolpbd::scenes::ops`, seed `ops::SEED`) in `scalar`,
+/// printed like a scene named `ops`: a `hash` line every 60 frames and a `result` line (verdict
+/// `nogolden`, or `prefix` when cut to [`OPS_BARE_FRAMES`]; it has no golden, the matrix compares
+/// it with x86_64), then `info ops <scalar> accepted A rejected R snapshots S`. Returns 1 if it
+/// failed (an error or a snapshot that did not restore to the same hash).
+pub fn run_ops(target: &mut dyn Target, out: &mut dyn Out, scalar: ScalarKind) -> u32 {
+    use smolpbd::scenes::ops::{self, OpsFailure};
+    let kn = scalar_name(scalar);
+    let frames = if target.ticks().is_some() { OPS_BARE_FRAMES.min(ops::FRAMES) } else { ops::FRAMES };
+    let mut on_frame = |frame: u32, hash: u64| {
+        if prints_hash(frame, frames) {
+            outln!(out, "hash ops ", kn, " ", frame, " ", Hex(hash, 16));
+        }
+    };
+    let r = match scalar {
+        #[cfg(feature = "scalar-f32")]
+        ScalarKind::F32 => Some(ops::run::<f32>(ops::SEED, frames, &mut on_frame)),
+        #[cfg(feature = "scalar-q16")]
+        ScalarKind::Q16_16 => Some(ops::run::<smolpbd::Q16>(ops::SEED, frames, &mut on_frame)),
+        #[cfg(feature = "scalar-q32")]
+        ScalarKind::Q32_32 => Some(ops::run::<smolpbd::Q32>(ops::SEED, frames, &mut on_frame)),
+        #[allow(unreachable_patterns)]
+        _ => None,
+    };
+    match r {
+        None => {
+            outln!(out, "skip ops ", kn, " not in this build (features)");
+            0
+        }
+        Some(Ok(sum)) => {
+            let verdict = if frames < ops::FRAMES { "prefix " } else { "nogolden " };
+            outln!(out, "result ops ", kn, " ", verdict, frames, " ", Hex(sum.hash, 16), " -");
+            outln!(
+                out,
+                "info ops_",
+                kn,
+                " accepted ",
+                sum.accepted,
+                " rejected ",
+                sum.rejected,
+                " snapshots ",
+                sum.snapshots
+            );
+            0
+        }
+        Some(Err(OpsFailure::Core(e))) => {
+            outln!(out, "error ops ", kn, " ", error_name(e));
+            1
+        }
+        Some(Err(OpsFailure::SnapshotRoundTrip { frame })) => {
+            outln!(out, "error ops ", kn, " snapshot_roundtrip_at_frame_", frame);
+            1
+        }
+    }
 }
 
 /// Runs one (scene, scalar) pair; returns 1 if it is a mismatch or an error.
@@ -762,8 +827,17 @@ pub fn print_sizes(out: &mut dyn Out) {
 }
 
 /// The whole world of each scene, f32: `size world_<scene> f32 <bytes> particles P constraints C
-/// contacts K colliders S` (builds each scene once, on the stack: hosted targets only).
+/// contacts K colliders S` (builds each scene once, on the stack: hosted targets only). Prints
+/// nothing in a build without `scalar-f32` (the i586 column: f32 does not compile on x87).
 pub fn print_world_sizes(out: &mut dyn Out) {
+    #[cfg(feature = "scalar-f32")]
+    world_sizes_f32(out);
+    #[cfg(not(feature = "scalar-f32"))]
+    let _ = out;
+}
+
+#[cfg(feature = "scalar-f32")]
+fn world_sizes_f32(out: &mut dyn Out) {
     use core::mem::size_of;
     use smolpbd::scenes::{self, SceneVisitor};
     use smolpbd::World;
