@@ -10,14 +10,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/../fuzz"
 secs="${1:-60}"
-rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
-command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+bash ../scripts/fuzz-tools.sh
 shift || true
 if [ "$#" -gt 0 ]; then targets="$*"; else targets=$(cargo +nightly fuzz list); fi
 # FUZZ_JOBS=N runs up to N targets at once (each is one single-threaded process;
 # default 1). The targets are built first, so the runs do not wait on cargo.
 jobs="${FUZZ_JOBS:-1}"
-for t in $targets; do cargo +nightly fuzz build "$t" >/dev/null 2>&1 || cargo +nightly fuzz build "$t"; done
+# FUZZ_PREBUILT=1: the caller has built them (`cargo +nightly fuzz build`, every target at once).
+if [ "${FUZZ_PREBUILT:-0}" != 1 ]; then
+  for t in $targets; do cargo +nightly fuzz build "$t" >/dev/null 2>&1 || cargo +nightly fuzz build "$t"; done
+fi
 logs=$(mktemp -d)
 fuzz_one() { # target -> $logs/$t.log, $logs/$t.out
   local t="$1" scratch

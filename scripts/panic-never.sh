@@ -37,11 +37,17 @@ if [ "${1:-}" = "--locate" ]; then
   exit 0
 fi
 [ $# -eq 0 ] || { echo "usage: $0 [--locate [3|s|z]]" >&2; exit 2; }
+# The three levels build at once (each in its own target dir; each ends in a single-threaded LTO
+# link, so on two cores they overlap well).
+for level in $levels; do
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=$level cargo build --release --target-dir "target/opt-$level" \
+    2>"target/panic-never-opt-$level.log" &
+  echo $! >"target/panic-never-opt-$level.pid"
+done
 failed=0
 for level in $levels; do
-  dir=target/opt-$level
   log=target/panic-never-opt-$level.log
-  if CARGO_PROFILE_RELEASE_OPT_LEVEL=$level cargo build --release --target-dir "$dir" 2>"$log"; then
+  if wait "$(cat "target/panic-never-opt-$level.pid")"; then
     echo "panic-never: opt-level $level OK, no panic path in the linked step/restore/snapshot"
   else
     grep -m3 'undefined symbol\|referenced by' "$log" || tail -20 "$log"

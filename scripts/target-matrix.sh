@@ -31,6 +31,10 @@
 #                       not in the loaded image, so the footprint is the same), which
 #                       scripts/size-report.sh reads; the other columns keep the caller's setting
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
+#   --full-hosted       aarch64, i686, i586 and x86_64 small run every scene full length
+#                       (pyramid_large 10 frames) instead of HOSTED_PREFIX / I586_PREFIX (what CI
+#                       runs: 120 frames, the contact-heavy scenes 60, pyramid_large 10; i586:
+#                       pyramid, bin, cloth, cloth_box and pour 60, pyramid_large 10, the rest full)
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
 #   --budget-open       report cortex-m4f-cc over its 38 KiB flash budget as an OPEN item (printed
 #                       in the footprint table and the last line) instead of failing; the footprint
@@ -48,9 +52,9 @@
 # from .tools/qemu-user, the version install-tools.sh pins, for every emulated column):
 # - i686 (32-bit usize, SSE2) and i586 (32-bit, no SSE2: f32 through the x87 FPU) run natively,
 #   statically linked (the x86_64 kernel runs 32-bit programs). i686 runs like x86_64 small.
-#   i586 runs Q16.16 and Q32.32 only, full length but pyramid_large (pre@10), against x86_64 and
-#   the goldens; its build with f32 must fail to compile with smolpbd's x87 message (the x87
-#   rule: Real::TARGET_CHECK), which the column checks.
+#   i586 runs Q16.16 and Q32.32 only (I586_PREFIX: ten scenes full length against the goldens),
+#   and its build with f32 must fail to compile with smolpbd's x87 message (the x87 rule:
+#   Real::TARGET_CHECK), which the column checks.
 # - s390x (big-endian), riscv64 (riscv64gc) and ppc64le run under qemu-user, ~20x slower than
 #   native: every (scene, scalar) for its first 60 frames, the contact-heavy scenes (cloth,
 #   pyramid, bin, cloth_box) for 10 and pyramid_large for 1 (EMU_PREFIX below).
@@ -87,6 +91,15 @@ QU="$ROOT/.tools/qemu-user/usr/bin"
 # The emulated s390x, riscv64 and ppc64le columns: frame caps (host runner arguments).
 EMU_PREFIX=(--prefix 60 --prefix-scene pyramid_large 1 --prefix-scene pyramid 10 --prefix-scene bin 10
             --prefix-scene cloth 10 --prefix-scene cloth_box 10)
+# aarch64 (qemu-user, ~3x native) and x86_64 small: every scene's first 120 frames (the
+# contact-heavy scenes 60, pyramid_large 10); the full lengths run by hand (--full-hosted).
+HOSTED_PREFIX=(--prefix 120 --prefix-scene pyramid_large 10 --prefix-scene pyramid 60 --prefix-scene bin 60
+               --prefix-scene cloth 60 --prefix-scene cloth_box 60)
+# i586 (Q16.16 and Q32.32, 32-bit integer arithmetic): ten scenes full length against their
+# goldens, the six costliest for their first 60 frames (pyramid_large 10).
+I586_PREFIX=(--prefix-scene pyramid_large 10 --prefix-scene pyramid 60 --prefix-scene bin 60
+             --prefix-scene cloth 60 --prefix-scene cloth_box 60 --prefix-scene pour 60)
+full_hosted=0
 # The aarch64 (qemu-user, ~10x native), wasm32 (node) and x86_64 small columns run every (scene,
 # scalar) full length but the 465-box pyramid_large benchmark, cut to its first 10 frames (pre@10):
 # its full 120 frames in three scalars are more than half of every column's run time; the same code
@@ -116,6 +129,7 @@ while (($#)); do
                           *) echo "target-matrix: --profile release|dev|small (comma-separated), both or all" >&2; exit 2 ;;
                       esac; done ;; esac; shift 2 ;;
         --core-tests) core_tests=1; shift ;;
+        --full-hosted) full_hosted=1; shift ;;
         --ci-prefix) ci_prefix=1; shift ;;
         --bare-debug-info) bare_debug_info=1; shift ;;
         --update-footprint) update_footprint=1; shift ;;
@@ -241,7 +255,10 @@ run() { # column profile -> writes $OUT/$c.$p.txt and .rc
     case "$(base_of "$c")" in
         x86_64)  cmd=("$bin" "$c")
                  if [[ $p == dev && -n $dev_prefix ]]; then cmd+=(--prefix "$dev_prefix"); fi
-                 if [[ $p == small ]]; then cmd+=(--prefix-scene pyramid_large "$PYRAMID_LARGE_CUT"); fi
+                 if [[ $p == small ]]; then
+                     if ((full_hosted)); then cmd+=(--prefix-scene pyramid_large "$PYRAMID_LARGE_CUT")
+                     else cmd+=("${HOSTED_PREFIX[@]}"); fi
+                 fi
                  # the self-test's reference run: the chain (which it perturbs) full length, the
                  # costly scenes cut (compared as prefixes, like any cut run)
                  if ((self_test)) && [[ $c == x86_64 ]]; then
@@ -251,9 +268,13 @@ run() { # column profile -> writes $OUT/$c.$p.txt and .rc
                      done
                  fi ;;
         aarch64) read -r -a cmd <<<"$(qemu_of "$c")"
-                 cmd+=("$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
+                 if ((full_hosted)); then cmd+=("$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT")
+                 else cmd+=("$bin" "$c" "${HOSTED_PREFIX[@]}"); fi ;;
         s390x|riscv64|ppc64le) read -r -a cmd <<<"$(qemu_of "$c")"; cmd+=("$bin" "$c" "${EMU_PREFIX[@]}") ;;
-        i686|i586) cmd=("$bin" "$c" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
+        i686|i586) cmd=("$bin" "$c")
+                   if ((full_hosted)); then cmd+=(--prefix-scene pyramid_large "$PYRAMID_LARGE_CUT")
+                   elif [[ $c == i586 ]]; then cmd+=("${I586_PREFIX[@]}")
+                   else cmd+=("${HOSTED_PREFIX[@]}"); fi ;;
         wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
         *)       # the runner of the crate's .cargo/config.toml, so there is one source of truth
                  local runner

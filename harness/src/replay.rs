@@ -9,11 +9,13 @@
 //!
 //! `roundtrip` is issue 6's snapshot check at its release length, for every
 //! scene and scalar (or the ones named): a world restored from the snapshot
-//! taken at step 0, and again from the one taken at step `N / 2`
-//! (mid-motion), re-serialises to the same bytes and reproduces every one of
-//! the original's next hashes, up to step `N` (default 600; `pyramid_large`,
-//! the 465-box benchmark, 60). `tests/snapshot.rs` runs the same check at the
-//! debug length.
+//! taken at step 0 re-serialises to the same bytes, reproduces every one of
+//! the original's hashes up to step `N / 2` and then serialises to exactly
+//! the original's snapshot of step `N / 2`; restored from that snapshot
+//! (mid-motion) it re-serialises to the same bytes and reproduces every one
+//! of the original's next hashes up to step `N`, ending in the original's
+//! final snapshot (`N` default 600; `pyramid_large`, the 465-box benchmark,
+//! 60). `tests/snapshot.rs` runs the same check at the debug length.
 //!
 //! `record` builds the scene, and on every frame applies a scripted input
 //! stream (an impulse on one live particle every 20 frames, the kind of input
@@ -175,19 +177,22 @@ impl<R: Real> SceneVisitor<R> for RoundTrip {
             hashes.push(w.state_hash());
         }
         let last = snapshot_vec(w);
-        for (from, bytes) in [(0, &at_start), (steps / 2, &mid)] {
+        // Restored at step 0, the copy runs to the middle, where its snapshot must be the
+        // original's byte for byte; restored from that snapshot it runs to the end. (Stepping the
+        // first copy on to the end as well would repeat the second half: same bytes, same steps.)
+        for (from, to, bytes, want_end) in [(0, steps / 2, &at_start, &mid), (steps / 2, steps, &mid, &last)] {
             copy.restore(bytes).map_err(|e| format!("restore @{from}: {e}"))?;
             if snapshot_vec(&copy) != *bytes {
                 return Err(format!("restored @{from}: re-serialises to different bytes"));
             }
-            for (i, &want) in hashes.iter().enumerate().skip(from) {
+            for (i, &want) in hashes.iter().enumerate().take(to).skip(from) {
                 copy.step().map_err(|e| format!("copy @{from}, step {}: {e}", i + 1))?;
                 if copy.state_hash() != want {
                     return Err(format!("copy restored @{from} diverged at step {}", i + 1));
                 }
             }
-            if snapshot_vec(&copy) != last {
-                return Err(format!("copy restored @{from}: final snapshot differs"));
+            if snapshot_vec(&copy) != *want_end {
+                return Err(format!("copy restored @{from}: snapshot at step {to} differs"));
             }
         }
         Ok(())
