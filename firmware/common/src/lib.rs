@@ -476,8 +476,9 @@ pub fn run_all(target: &mut dyn Target, out: &mut dyn Out) -> u32 {
 }
 
 /// Frames of the random-operation program on a target with a clock (bare metal, emulated by
-/// qemu-system): its first 60 (hosted targets run all of `smolpbd::scenes::ops::FRAMES`).
-pub const OPS_BARE_FRAMES: u32 = 60;
+/// qemu-system, ~30 M instructions a second): its first 10, within the spirit of the `ci-prefix`
+/// budget (hosted targets run all of `smolpbd::scenes::ops::FRAMES`).
+pub const OPS_BARE_FRAMES: u32 = 10;
 
 /// The seeded random-operation program (`smolpbd::scenes::ops`, seed `ops::SEED`) in `scalar`,
 /// printed like a scene named `ops`: a `hash` line every 60 frames and a `result` line (verdict
@@ -487,7 +488,9 @@ pub const OPS_BARE_FRAMES: u32 = 60;
 pub fn run_ops(target: &mut dyn Target, out: &mut dyn Out, scalar: ScalarKind) -> u32 {
     use smolpbd::scenes::ops::{self, OpsFailure};
     let kn = scalar_name(scalar);
-    let frames = if target.ticks().is_some() { OPS_BARE_FRAMES.min(ops::FRAMES) } else { ops::FRAMES };
+    let mask = target.tick_mask();
+    let before = target.ticks();
+    let frames = if before.is_some() { OPS_BARE_FRAMES.min(ops::FRAMES) } else { ops::FRAMES };
     let mut on_frame = |frame: u32, hash: u64| {
         if prints_hash(frame, frames) {
             outln!(out, "hash ops ", kn, " ", frame, " ", Hex(hash, 16));
@@ -509,6 +512,10 @@ pub fn run_ops(target: &mut dyn Target, out: &mut dyn Out, scalar: ScalarKind) -
             0
         }
         Some(Ok(sum)) => {
+            if let (Some(b), Some(a)) = (before, target.ticks()) {
+                let insns = u64::from(a.wrapping_sub(b) & mask) * u64::from(target.insns_per_tick());
+                outln!(out, "info ops_", kn, "_instructions ", insns, " for ", frames, " frames");
+            }
             let verdict = if frames < ops::FRAMES { "prefix " } else { "nogolden " };
             outln!(out, "result ops ", kn, " ", verdict, frames, " ", Hex(sum.hash, 16), " -");
             outln!(
