@@ -62,6 +62,7 @@ pub mod joint;
 pub mod math;
 pub mod particle;
 pub mod real;
+pub mod savestate;
 pub mod scenes;
 mod slice;
 pub mod snapshot;

@@ -101,6 +101,14 @@ pub trait Real:
     /// The value with this bit pattern (the low [`Real::BYTES`] bytes), or
     /// `None` if it is not a finite value of this scalar.
     fn from_bits(bits: u64) -> Option<Self>;
+    /// The exact bit pattern, zero-extended to 64 bits, with the sign of a
+    /// zero kept (what a rollback save state stores, so that a load gives
+    /// back the very bits that were saved). The default is
+    /// [`Real::to_bits`], right for every scalar without a negative zero.
+    #[inline]
+    fn exact_bits(self) -> u64 {
+        self.to_bits()
+    }
 
     /// The smaller of two values (total: the first if equal).
     #[inline]
@@ -390,6 +398,10 @@ impl Real for f32 {
     fn to_bits(self) -> u64 {
         // `+ 0.0` maps -0.0 to +0.0 and leaves every other value unchanged.
         (self + 0.0).to_bits() as u64
+    }
+    #[inline]
+    fn exact_bits(self) -> u64 {
+        f32::to_bits(self) as u64
     }
     #[inline]
     fn from_bits(bits: u64) -> Option<Self> {

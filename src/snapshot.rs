@@ -121,6 +121,10 @@ pub enum RestoreError {
     /// A value fails the check the API applies to it (mass, size,
     /// stiffness, configuration, repeated particles, degenerate rest shape).
     Invalid(Error),
+    /// A rollback save state ([`World::load_state`]) of another topology:
+    /// items were added or removed (or the world restored or reset) since
+    /// it was saved, or it was saved by another world.
+    TopologyChanged,
 }
 
 impl fmt::Display for RestoreError {
@@ -139,6 +143,7 @@ impl fmt::Display for RestoreError {
             RestoreError::DeadParticle => "a constraint names a removed particle",
             RestoreError::DeadBody => "a joint names a removed or missing body",
             RestoreError::DeadSlotNotEmpty => "a removed particle slot carries state",
+            RestoreError::TopologyChanged => "save state of another topology (items added or removed since)",
             RestoreError::Invalid(e) => return write!(f, "invalid value: {e}"),
         };
         f.write_str(s)
@@ -273,7 +278,13 @@ impl<
     pub fn restore(&mut self, buf: &[u8]) -> Result<(), RestoreError> {
         let body = checked_body::<R>(&Self::CAPS, buf)?;
         // Cannot fail: the same bytes passed the same checks just above.
-        crate::with_core!(grow self, c => Core::read_state(&mut StateReader::new(body), &Self::CAPS, Some(&mut c)))
+        crate::with_core!(grow self, c => Core::read_state(&mut StateReader::new(body), &Self::CAPS, Some(&mut c)))?;
+        // The topology is now the snapshot's, whatever it was before: name
+        // it after the snapshot (its CRC), not after this world's history.
+        let crc = buf.get(buf.len().saturating_sub(TRAILER_BYTES)..).unwrap_or_default();
+        self.topology = 0;
+        self.fold_topology(crate::savestate::Topo::Restore, 0, 0, |h| h.put_bytes(crc));
+        Ok(())
     }
 }
 
@@ -307,6 +318,17 @@ fn header<R: Real>(caps: &Caps, body_len: u32) -> [u8; HEADER_BYTES] {
     }
     put_at(&mut h, 48, &body_len.to_le_bytes());
     h
+}
+
+/// Bytes 8..48 of a snapshot's header, the layout fingerprint (scalar,
+/// features, crate version, capacities): shared with save states.
+pub(crate) fn layout_bytes<R: Real>(caps: &Caps) -> [u8; 40] {
+    let h = header::<R>(caps, 0);
+    let mut l = [0u8; 40];
+    for (d, &b) in l.iter_mut().zip(h.iter().skip(8)) {
+        *d = b;
+    }
+    l
 }
 
 /// [`World::snapshot`] (one copy per scalar).

@@ -16,6 +16,9 @@ use crate::snapshot::RestoreError;
 
 /// A consumer of the canonical state stream (little-endian, fixed width).
 pub(crate) trait StateSink {
+    /// Whether reals are written as their exact bits ([`Real::exact_bits`],
+    /// rollback save states) rather than canonical ones (`−0` as `+0`).
+    const EXACT: bool = false;
     /// Raw bytes.
     fn put_bytes(&mut self, b: &[u8]);
     #[inline]
@@ -33,7 +36,8 @@ pub(crate) trait StateSink {
     /// The canonical bit pattern (−0 → +0), `R::BYTES` bytes little-endian.
     #[inline]
     fn put_real<R: Real>(&mut self, r: R) {
-        let b = r.to_bits().to_le_bytes();
+        let bits = if Self::EXACT { r.exact_bits() } else { r.to_bits() };
+        let b = bits.to_le_bytes();
         self.put_bytes(&b[..R::BYTES]);
     }
     #[inline]
@@ -59,11 +63,18 @@ pub(crate) trait StateSink {
 pub(crate) struct StateReader<'a> {
     buf: &'a [u8],
     pos: usize,
+    /// Keep the sign of a zero (rollback save states, which store exact
+    /// bits) instead of reading `−0` as `+0`.
+    exact: bool,
 }
 
 impl<'a> StateReader<'a> {
     pub(crate) const fn new(buf: &'a [u8]) -> Self {
-        Self { buf, pos: 0 }
+        Self { buf, pos: 0, exact: false }
+    }
+    /// A reader of exact bit patterns ([`Real::exact_bits`]): `−0` stays `−0`.
+    pub(crate) const fn new_exact(buf: &'a [u8]) -> Self {
+        Self { buf, pos: 0, exact: true }
     }
     /// Bytes consumed so far.
     pub(crate) fn pos(&self) -> usize {
@@ -118,7 +129,7 @@ impl<'a> StateReader<'a> {
             bits |= u64::from(b) << (8 * i);
         }
         let x = R::from_bits(bits).ok_or(RestoreError::NonFinite)?;
-        Ok(x + R::ZERO)
+        Ok(if self.exact { x } else { x + R::ZERO })
     }
     pub(crate) fn get_vec3<R: Real>(&mut self) -> Result<Vec3<R>, RestoreError> {
         Ok(Vec3::new(self.get_real()?, self.get_real()?, self.get_real()?))

@@ -20,7 +20,8 @@ use crate::joint::Joint;
 use crate::math::Vec3;
 use crate::particle::{ParticleDesc, ParticleStore, ALIVE, HAS_TARGET};
 use crate::real::Real;
-use crate::state::Fnv1a;
+use crate::savestate::Topo;
+use crate::state::{Fnv1a, StateSink};
 use crate::stats::StepStats;
 use crate::store::{Grow, Shared, Unique};
 
@@ -96,6 +97,11 @@ pub struct World<
     /// computed for.
     pub(crate) passes: u32,
     pub(crate) last_stats: StepStats,
+    /// Fingerprint of the topology: a hash chain over every structural
+    /// change (items added, with their contents, or removed; restore,
+    /// reset), checked by [`World::load_state`]. Not state: not hashed or
+    /// snapshotted (see [`crate::savestate`]).
+    pub(crate) topology: u64,
 }
 
 impl<
@@ -130,6 +136,7 @@ impl<
             body_grid: BroadphaseStore::new(),
             group_damping: [R::ZERO; DAMPING_GROUPS],
             frame: 0,
+            topology: 0,
             last_stats: StepStats {
                 contacts_found: 0,
                 contacts_dropped: 0,
@@ -182,6 +189,7 @@ impl<
         self.core_grow().clear(config);
         let (_, mut s) = self.core_mut();
         s.clear();
+        self.fold_topology(Topo::Reset, 0, 0, |_| ());
         Ok(())
     }
     /// This world type's capacities.
@@ -244,6 +252,13 @@ impl<
     pub fn add_particle(&mut self, desc: ParticleDesc<R>) -> Result<ParticleHandle> {
         desc.validate()?;
         let (index, generation) = self.particles.grow().insert(&desc)?;
+        self.fold_topology(Topo::AddParticle, index, generation, |h| {
+            h.put_vec3(desc.position);
+            h.put_vec3(desc.velocity);
+            h.put_real(desc.inv_mass);
+            h.put_real(desc.radius);
+            h.put_u8(desc.group);
+        });
         Ok(ParticleHandle { index, generation })
     }
     /// Removes a particle and every constraint (and particle attachment)
@@ -251,7 +266,9 @@ impl<
     /// how many constraints and attachments were removed with it. The slot is reused by a later
     /// `add_particle` with a new generation.
     pub fn remove_particle(&mut self, h: ParticleHandle) -> Result<u32> {
-        crate::with_core!(self, c => c.remove_particle(h))
+        let removed = crate::with_core!(self, c => c.remove_particle(h))?;
+        self.fold_topology(Topo::RemoveParticle, h.index, h.generation, |_| ());
+        Ok(removed)
     }
     /// Live particles.
     #[must_use]
@@ -380,6 +397,7 @@ impl<
 
     fn insert_constraint(&mut self, c: Constraint<R>) -> Result<ConstraintHandle> {
         let (index, generation) = self.constraints.insert(c)?;
+        self.fold_topology(Topo::AddConstraint, index, generation, |h| c.write_state(h));
         Ok(ConstraintHandle { index, generation })
     }
     /// A distance constraint whose rest length is the particles' current
@@ -467,7 +485,9 @@ impl<
     }
     /// Removes a constraint.
     pub fn remove_constraint(&mut self, h: ConstraintHandle) -> Result<()> {
-        self.constraints.remove(h.index, h.generation).map(|_| ())
+        self.constraints.remove(h.index, h.generation)?;
+        self.fold_topology(Topo::RemoveConstraint, h.index, h.generation, |_| ());
+        Ok(())
     }
     /// A constraint, read-only.
     pub fn constraint(&self, h: ConstraintHandle) -> Result<&Constraint<R>> {
@@ -488,6 +508,7 @@ impl<
     pub fn add_collider(&mut self, collider: Collider<R>) -> Result<ColliderHandle> {
         let c = collider.validated()?;
         let (index, generation) = self.colliders.insert(c)?;
+        self.fold_topology(Topo::AddCollider, index, generation, |h| c.write_state(h));
         // (Sleeping bodies have no contacts: a new collider wakes them.)
         self.bodies.view_mut().wake_all();
         Ok(ColliderHandle { index, generation })
@@ -495,6 +516,7 @@ impl<
     /// Removes a static collider (and wakes every sleeping body).
     pub fn remove_collider(&mut self, h: ColliderHandle) -> Result<()> {
         self.colliders.remove(h.index, h.generation).map(|_| ())?;
+        self.fold_topology(Topo::RemoveCollider, h.index, h.generation, |_| ());
         self.bodies.view_mut().wake_all();
         Ok(())
     }

@@ -28,6 +28,7 @@ mod rigid;
 mod rigid_no_alloc;
 mod rollback;
 mod rollback_contacts;
+mod savestate;
 mod sizes;
 mod sleep;
 mod snapshot;

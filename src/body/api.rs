@@ -12,6 +12,8 @@ use crate::joint::{
 };
 use crate::math::{Quat, Vec3};
 use crate::real::Real;
+use crate::savestate::Topo;
+use crate::state::StateSink;
 use crate::world::World;
 
 /// World angular momentum about the centre of mass of a body with orientation
@@ -173,6 +175,29 @@ impl<
     pub fn add_body(&mut self, desc: BodyDesc<R>) -> Result<BodyHandle> {
         let d = desc.validated()?;
         let (index, generation) = self.bodies.grow().insert(&d)?;
+        self.fold_topology(Topo::AddBody, index, generation, |h| {
+            h.put_vec3(d.position);
+            h.put_quat(d.orientation);
+            h.put_vec3(d.velocity);
+            h.put_vec3(d.angular_velocity);
+            h.put_real(d.inv_mass);
+            h.put_vec3(d.inv_inertia);
+            let (tag, a, b, c) = match d.shape {
+                None => (0, R::ZERO, R::ZERO, R::ZERO),
+                Some(BodyShape::Sphere { radius }) => (1, radius, R::ZERO, R::ZERO),
+                Some(BodyShape::Cuboid { half_extents: e }) => (2, e.x, e.y, e.z),
+                Some(BodyShape::Capsule { radius, half_height }) => (3, radius, half_height, R::ZERO),
+            };
+            h.put_u8(tag);
+            for v in [a, b, c] {
+                h.put_real(v);
+            }
+            let m = d.material;
+            for v in [m.static_friction, m.dynamic_friction, m.restitution] {
+                h.put_u8(v.is_some() as u8);
+                h.put_real(v.unwrap_or(R::ZERO));
+            }
+        });
         Ok(BodyHandle { index, generation })
     }
     /// Removes a body and every joint that uses it; returns how many joints
@@ -197,6 +222,7 @@ impl<
             }
         }
         self.bodies.view_mut().kill(i as usize);
+        self.fold_topology(Topo::RemoveBody, h.index, h.generation, |_| ());
         Ok(removed)
     }
     /// Live bodies.
@@ -374,6 +400,7 @@ impl<
             base.damping = desc.damping;
         }
         let (index, generation) = self.joints.insert(joint)?;
+        self.fold_topology(Topo::AddJoint, index, generation, |h| joint.write_state(h));
         self.wake_slot(b1);
         self.wake_slot(b2);
         Ok(JointHandle { index, generation })
@@ -390,13 +417,16 @@ impl<
         let b = self.bidx(body)? as u32;
         let j = ParticleAttach::new(p, b, anchor, stiffness, self.config.passes())?;
         let (index, generation) = self.joints.insert(Joint::Particle(j))?;
+        self.fold_topology(Topo::AddJoint, index, generation, |h| Joint::Particle(j).write_state(h));
         self.wake_joint(index, generation);
         Ok(JointHandle { index, generation })
     }
     /// Removes a joint.
     pub fn remove_joint(&mut self, h: JointHandle) -> Result<()> {
         self.wake_joint(h.index, h.generation);
-        self.joints.remove(h.index, h.generation).map(|_| ())
+        self.joints.remove(h.index, h.generation)?;
+        self.fold_topology(Topo::RemoveJoint, h.index, h.generation, |_| ());
+        Ok(())
     }
     /// A joint, read-only.
     pub fn joint(&self, h: JointHandle) -> Result<&Joint<R>> {
