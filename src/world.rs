@@ -62,8 +62,8 @@ const fn clamp_const(x: u32, max: u32) -> u32 {
 ///   `Box::new_zeroed` is a valid world; see `tests/storage.rs`;
 /// - on the stack, `World::new(config)` (a `const fn` too).
 ///
-/// Its size for `f32` is `520 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 ×
-/// CONTACTS + 72 × COLLIDERS + 214 × BODIES + 136 × JOINTS + 84 ×
+/// Its size for `f32` is `568 + 94 × PARTICLES + 48 × CONSTRAINTS + 40 ×
+/// CONTACTS + 72 × COLLIDERS + 222 × BODIES + 136 × JOINTS + 84 ×
 /// BODY_CONTACTS` bytes, up to alignment padding (`tests/sizes.rs`; of a
 /// particle's 94 bytes 32 and of a body's 214 bytes 60 are the step's
 /// scratch, docs/BENCHMARKS.md).

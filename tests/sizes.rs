@@ -84,15 +84,15 @@ fn world_storage_per_slot_has_the_documented_size() {
 #[test]
 fn scene_worlds_have_the_documented_sizes() {
     // The whole world is a fixed header (config, counters, damping groups,
-    // stats, empty body storage: 560 bytes for f32) plus the per-slot sizes
-    // above: for the chain, 560 + 32·94 + 31·48 + 1·40 + 1·72 = 5168 bytes.
+    // stats, empty body storage: 568 bytes for f32) plus the per-slot sizes
+    // above: for the chain, 568 + 32·94 + 31·48 + 1·40 + 1·72 = 5176 bytes.
     let [p, c, k, s, ..] = per_slot::<f32>();
-    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 560, "empty f32 world header");
-    assert_eq!(size_of::<ChainWorld<f32>>(), 560 + 32 * p + 31 * c + k + s, "the chain is header + slots");
+    assert_eq!(size_of::<World<f32, 0, 0, 0, 0>>(), 568, "empty f32 world header");
+    assert_eq!(size_of::<ChainWorld<f32>>(), 568 + 32 * p + 31 * c + k + s, "the chain is header + slots");
     // (world, actual, documented), bytes.
     let table = [
-        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5168),
-        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8552),
+        ("ChainWorld<f32>", size_of::<ChainWorld<f32>>(), 5176),
+        ("ChainWorld<Q32>", size_of::<ChainWorld<Q32>>(), 8560),
     ];
     for (name, actual, documented) in table {
         assert_eq!(actual, documented, "size_of::<{name}>() changed: update docs/BENCHMARKS.md");

@@ -7,7 +7,7 @@
 //! split along its `(i, j)–(i+1, j+1)` diagonal). Particles have a 1 cm
 //! radius so they rest on the sphere and the plane; self-collision is off.
 //!
-//! Stack: [`ClothWorld<f32>`] is the largest scene world, 501 528 bytes
+//! Stack: [`ClothWorld<f32>`] is the largest scene world, 501 784 bytes
 //! (`core::mem::size_of::<ClothWorld<f32>>()`, printed by the harness's
 //! `sizes` command). [`super::run`] builds it in place: measured, running
 //! the cloth needs under 576 KiB of stack in a release build and under
