@@ -55,7 +55,7 @@ fn perturb<
 ) {
     let one = R::ONE;
     let mut config = *w.config();
-    config.gravity = config.gravity * (one + one);
+    config.gravity *= one + one;
     config.iterations += 1;
     w.set_config(config).unwrap();
     w.set_group_damping(1, R::HALF).unwrap();
@@ -334,9 +334,17 @@ fn crafted_values_out_of_contract_are_rejected_and_change_nothing() {
         (edit(particle_field(n, 5), &[0]), RestoreError::InvalidTag, "a live particle saved as removed"),
         (edit(particle_field(n, 5) + 2, &[1]), RestoreError::InvalidTag, "a removed particle saved as live"),
         (edit(particle_field(n, 5), &[0x81]), RestoreError::InvalidTag, "an unknown flag"),
-        (edit(particle_field(n, 0) + 24, &1.0f32.to_le_bytes()), RestoreError::DeadSlotNotEmpty, "a removed slot moved"),
+        (
+            edit(particle_field(n, 0) + 24, &1.0f32.to_le_bytes()),
+            RestoreError::DeadSlotNotEmpty,
+            "a removed slot moved",
+        ),
         (edit(SAVE_HEADER_BYTES + 28 + 12, &0u32.to_le_bytes()), RestoreError::Invalid(Error::InvalidConfig), "dt 0"),
-        (edit(SAVE_HEADER_BYTES + 28 + 65, &2.0f32.to_le_bytes()), RestoreError::Invalid(Error::InvalidStiffness), "damping 2"),
+        (
+            edit(SAVE_HEADER_BYTES + 28 + 65, &2.0f32.to_le_bytes()),
+            RestoreError::Invalid(Error::InvalidStiffness),
+            "damping 2",
+        ),
         (edit(56, &[0xAA]), RestoreError::TopologyChanged, "the fingerprint"),
         (edit(48, &[4]), RestoreError::TopologyChanged, "the particle slot count"),
         (edit(68, &[1]), RestoreError::InvalidTag, "the reserved word"),

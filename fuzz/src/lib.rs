@@ -1191,3 +1191,112 @@ pub fn scalar(data: &[u8]) {
         }
     }
 }
+
+/// `load_state`: bytes fed to [`World::load_state`] of a world with
+/// particles, bodies and joints, built from a program. The first byte picks
+/// how the bytes are made:
+/// - `0`: the rest of the input, raw;
+/// - `1`: the world's own save state (taken, then the world stepped on),
+///   with byte edits (position, value) applied;
+/// - `2`: as `1`, then cut or extended by up to 255 bytes.
+///
+/// Invariants: `load_state` never panics; on `Err` the world is unchanged
+/// (state hash, snapshot and save state); on `Ok` an unedited save gives
+/// back the saved state hash, and whatever the edits the world is one the
+/// API could have built: its snapshot restores into a fresh world (every
+/// check of `restore`), it passes `check_world` and steps with every
+/// `step_checked` post-condition.
+pub fn load_state(data: &[u8]) {
+    load_state_in::<6, 6, 6, 3, 4, 6, 8>(data);
+}
+
+fn load_state_in<
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    data: &[u8],
+) {
+    type W<
+        const P: usize,
+        const C: usize,
+        const K: usize,
+        const S: usize,
+        const B: usize,
+        const J: usize,
+        const BK: usize,
+    > = World<f32, P, C, K, S, B, J, BK>;
+    let snapshot = |w: &W<P, C, K, S, B, J, BK>| {
+        let mut buf = vec![0u8; W::<P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
+        let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
+        buf.truncate(n);
+        buf
+    };
+    let save = |w: &W<P, C, K, S, B, J, BK>| {
+        let mut buf = vec![0u8; W::<P, C, K, S, B, J, BK>::SAVE_STATE_MAX_BYTES];
+        let n = w.save_state(&mut buf).expect("SAVE_STATE_MAX_BYTES always suffices");
+        assert_eq!(n, w.state_size(), "save_state and state_size disagree");
+        buf.truncate(n);
+        buf
+    };
+    let mut b = Bytes::new(data);
+    let mode = b.u8() % 3;
+    let prog_len = b.u8() as usize;
+    let rest = data.get(2..).unwrap_or(&[]);
+    let (prog, rest) = rest.split_at(prog_len.min(rest.len()));
+    let mut w = world_from::<f32, P, C, K, S, B, J, BK>(prog, 6);
+    let mut edits = 0;
+    let mut saved_hash = None;
+    let bytes: Vec<u8> = if mode == 0 {
+        rest.to_vec()
+    } else {
+        let mut buf = save(&w);
+        saved_hash = Some(w.state_hash());
+        for _ in 0..2 {
+            let _ = w.step();
+        }
+        let original = buf.clone();
+        let mut e = Bytes::new(rest);
+        let count = if rest.is_empty() { 0 } else { e.u8() % 8 };
+        for _ in 0..count {
+            let pos = e.u16() as usize % buf.len();
+            buf[pos] = e.u8();
+        }
+        if mode == 2 {
+            let d = e.u8() as usize;
+            if e.u8() & 1 == 0 {
+                buf.truncate(buf.len().saturating_sub(d));
+            } else {
+                buf.extend((0..d).map(|i| i as u8));
+            }
+        }
+        edits = usize::from(buf != original);
+        buf
+    };
+    let (hash, snap, state) = (w.state_hash(), snapshot(&w), save(&w));
+    match w.load_state(&bytes) {
+        Err(e) => {
+            assert_eq!(w.state_hash(), hash, "load_state error {e:?} changed the world's hash");
+            assert_eq!(snapshot(&w), snap, "load_state error {e:?} changed the world");
+            assert_eq!(save(&w), state, "load_state error {e:?} changed the world's dynamic state");
+            assert!(mode == 0 || edits > 0, "an unedited save state was rejected: {e:?}");
+        }
+        Ok(()) => {
+            if let (Some(h), 0) = (saved_hash, edits) {
+                assert_eq!(w.state_hash(), h, "an unedited save state did not give back the saved state");
+            }
+            let mut fresh =
+                W::<P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
+            fresh.restore(&snapshot(&w)).expect("a loaded world is one restore accepts");
+            assert_eq!(fresh.state_hash(), w.state_hash(), "restored copy differs");
+            check_world(&w, false);
+            for _ in 0..3 {
+                step_checked(&mut w);
+            }
+        }
+    }
+}
