@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Link-time proof that World::step, World::restore and World::snapshot cannot
-# panic: builds panic-never/ for thumbv7em-none-eabihf in release with LTO at
-# opt-level 3, "s" and "z" (each in its own target dir, panic-never/target/opt-*);
+# Link-time proof that World::step, World::restore, World::snapshot,
+# World::load_state and World::save_state cannot panic: builds panic-never/
+# for thumbv7em-none-eabihf in release with LTO at opt-level 3, "s" and "z"
+# (each in its own target dir, panic-never/target/opt-*);
 # its panic handler references an undefined symbol, so the link fails if any
 # panic path survives optimisation. Exit status 0 = proved at every level.
 #   scripts/panic-never.sh                  the proof at opt-level 3, s and z
@@ -42,7 +43,7 @@ for level in $levels; do
   dir=target/opt-$level
   log=target/panic-never-opt-$level.log
   if CARGO_PROFILE_RELEASE_OPT_LEVEL=$level cargo build --release --target-dir "$dir" 2>"$log"; then
-    echo "panic-never: opt-level $level OK, no panic path in the linked step/restore/snapshot"
+    echo "panic-never: opt-level $level OK, no panic path in the linked step/restore/snapshot/load_state/save_state"
   else
     grep -m3 'undefined symbol\|referenced by' "$log" || tail -20 "$log"
     echo "panic-never: opt-level $level FAILED, a panic path remains (run with --locate $level to list them)"

@@ -1,5 +1,6 @@
 //! The "panic-never" proof: this binary calls `World::step`,
-//! `World::restore` and `World::snapshot` of the canonical world types
+//! `World::restore`, `World::snapshot`, `World::load_state` and
+//! `World::save_state` of the canonical world types
 //! (`ChainWorld<f32>` and a world type with every feature), and its `#[panic_handler]`
 //! calls a function that is declared but defined nowhere. After optimisation
 //! (LTO, `opt-level = 3`) the linker keeps the panic handler only if some
@@ -68,6 +69,9 @@ pub extern "C" fn _start() -> ! {
     let _ = black_box(w.restore(buf));
     let mut out = [0u8; 64];
     let _ = black_box(w.snapshot(black_box(&mut out[..])));
+    // A rollback save state: any bytes, no panic path either.
+    let _ = black_box(w.load_state(black_box(&SNAPSHOT)));
+    let _ = black_box(w.save_state(black_box(&mut out[..])));
     // The same three calls on the every-feature world. Its contents are
     // opaque too: whatever a user or a restore put in it, no panic path.
     let mut f: FullWorld = FullWorld::new(smolpbd::WorldConfig::default());
@@ -75,6 +79,8 @@ pub extern "C" fn _start() -> ! {
     let _ = black_box(f.step());
     let _ = black_box(f.restore(black_box(&SNAPSHOT)));
     let _ = black_box(f.snapshot(black_box(&mut out[..])));
+    let _ = black_box(f.load_state(black_box(&SNAPSHOT)));
+    let _ = black_box(f.save_state(black_box(&mut out[..])));
     loop {
         core::hint::spin_loop();
     }

@@ -56,6 +56,54 @@ impl StateSink for ExactSink<'_> {
     }
 }
 
+/// `s` cut into pieces of `n > 0` bytes (a shorter tail is not yielded).
+///
+/// Not `chunks_exact`: zipping two trusted-random-access iterators (as a
+/// `ChunksExact` and a slice iterator are) computes their lengths in an
+/// out-of-line `size()`, and at opt-level "z" `ChunksExact`'s division by
+/// the chunk size keeps a division-by-zero panic path (`panic-never/`).
+pub(super) fn pieces(s: &[u8], n: usize) -> Pieces<'_> {
+    Pieces { rest: s, n }
+}
+
+/// [`pieces`] of a mutable slice.
+pub(super) fn pieces_mut(s: &mut [u8], n: usize) -> PiecesMut<'_> {
+    PiecesMut { rest: s, n }
+}
+
+/// See [`pieces`].
+pub(super) struct Pieces<'a> {
+    rest: &'a [u8],
+    n: usize,
+}
+
+impl<'a> Iterator for Pieces<'a> {
+    type Item = &'a [u8];
+    #[inline]
+    fn next(&mut self) -> Option<&'a [u8]> {
+        let (a, b) = self.rest.split_at_checked(self.n)?;
+        self.rest = b;
+        Some(a)
+    }
+}
+
+/// See [`pieces_mut`].
+pub(super) struct PiecesMut<'a> {
+    rest: &'a mut [u8],
+    n: usize,
+}
+
+impl<'a> Iterator for PiecesMut<'a> {
+    type Item = &'a mut [u8];
+    #[inline]
+    fn next(&mut self) -> Option<&'a mut [u8]> {
+        let rest = core::mem::take(&mut self.rest);
+        let (a, b) = rest.split_at_mut_checked(self.n)?;
+        self.rest = b;
+        Some(a)
+    }
+}
+
 /// Writes `x`'s exact bits into the `R::BYTES` bytes of `d`.
 #[inline(always)]
 pub(super) fn put<R: Real>(d: &mut [u8], x: R) {
@@ -77,8 +125,8 @@ pub(super) fn get<R: Real>(s: &[u8]) -> Option<R> {
 /// One array section: `N` reals per item.
 pub(super) fn put_items<R: Real, T, const N: usize>(o: &mut Out<'_>, src: &[T], f: impl Fn(&T) -> [R; N]) {
     let d = o.take(src.len() * N * R::BYTES);
-    for (c, t) in d.chunks_exact_mut(N * R::BYTES).zip(src) {
-        for (cc, x) in c.chunks_exact_mut(R::BYTES).zip(f(t)) {
+    for (c, t) in pieces_mut(d, N * R::BYTES).zip(src) {
+        for (cc, x) in pieces_mut(c, R::BYTES).zip(f(t)) {
             put(cc, x);
         }
     }
@@ -89,7 +137,7 @@ pub(super) fn put_items<R: Real, T, const N: usize>(o: &mut Out<'_>, src: &[T], 
 pub(super) fn read<R: Real, const N: usize>(c: &[u8]) -> ([R; N], bool) {
     let mut v = [R::ZERO; N];
     let mut ok = true;
-    for (x, cc) in v.iter_mut().zip(c.chunks_exact(R::BYTES)) {
+    for (x, cc) in v.iter_mut().zip(pieces(c, R::BYTES)) {
         match get::<R>(cc) {
             Some(r) => *x = r,
             None => ok = false,
@@ -104,7 +152,7 @@ pub(super) fn all_finite<R: Real>(s: &[u8]) -> bool {
         return true;
     }
     let mut ok = true;
-    for c in s.chunks_exact(R::BYTES) {
+    for c in pieces(s, R::BYTES) {
         ok &= get::<R>(c).is_some();
     }
     ok
@@ -112,7 +160,7 @@ pub(super) fn all_finite<R: Real>(s: &[u8]) -> bool {
 
 /// Fills `dst` from an array section of `N` reals per item (validated).
 pub(super) fn get_items<R: Real, T, const N: usize>(s: &[u8], dst: &mut [T], f: impl Fn([R; N]) -> T) {
-    for (c, t) in s.chunks_exact(N * R::BYTES).zip(dst) {
+    for (c, t) in pieces(s, N * R::BYTES).zip(dst) {
         *t = f(read::<R, N>(c).0);
     }
 }

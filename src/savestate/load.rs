@@ -1,6 +1,6 @@
 //! [`crate::World::load_state`]: every value validated first, then copied.
 
-use super::codec::{all_finite, get, get_items, read, set_motor, to_q4, to_v3, In};
+use super::codec::{all_finite, get, get_items, pieces, read, set_motor, to_q4, to_v3, In};
 use super::{attachment_bytes, fixed_bytes, motor_bytes, motors, Layout, Res, SAVE_HEADER_BYTES, SAVE_MAGIC};
 use crate::body::{self, Bodies};
 use crate::config::WorldConfig;
@@ -131,9 +131,8 @@ fn check_particles<R: Real, A: Access>(ps: &Particles<'_, R, A>, s: &Sections<'_
     }
     let (mut tag, mut mass, mut dirty) = (false, false, false);
     let v = 3 * R::BYTES;
-    let slots = ps.flags.iter().zip(s.pflags).zip(s.pw.chunks_exact(R::BYTES));
-    let vecs =
-        s.px.chunks_exact(v).zip(s.pv.chunks_exact(v)).zip(s.pforce.chunks_exact(v).zip(s.ptarget.chunks_exact(v)));
+    let slots = ps.flags.iter().zip(s.pflags).zip(pieces(s.pw, R::BYTES));
+    let vecs = pieces(s.px, v).zip(pieces(s.pv, v)).zip(pieces(s.pforce, v).zip(pieces(s.ptarget, v)));
     for (((&cur, &f), w), ((x, vel), (force, target))) in slots.zip(vecs) {
         tag |= f & !(particle::ALIVE | particle::HAS_TARGET) != 0 || (f ^ cur) & particle::ALIVE != 0;
         let w = get::<R>(w).unwrap_or(R::ZERO);
@@ -170,10 +169,10 @@ fn check_bodies<R: Real, A: Access>(bs: &Bodies<'_, R, A>, s: &Sections<'_>, bou
     let unit = |q: Quat<R>| (q.length_squared() - R::ONE).abs() <= tol;
     let [x, q, xp, qp, v, om, f, t, tx, tq] = s.b;
     let (v3s, q4s) = (3 * R::BYTES, 4 * R::BYTES);
-    let poses = x.chunks_exact(v3s).zip(q.chunks_exact(q4s)).zip(xp.chunks_exact(v3s).zip(qp.chunks_exact(q4s)));
-    let motion = v.chunks_exact(v3s).zip(om.chunks_exact(v3s)).zip(f.chunks_exact(v3s).zip(t.chunks_exact(v3s)));
-    let target = tx.chunks_exact(v3s).zip(tq.chunks_exact(q4s));
-    let words = s.btimer.chunks_exact(4).zip(s.bisland.chunks_exact(4));
+    let poses = pieces(x, v3s).zip(pieces(q, q4s)).zip(pieces(xp, v3s).zip(pieces(qp, q4s)));
+    let motion = pieces(v, v3s).zip(pieces(om, v3s)).zip(pieces(f, v3s).zip(pieces(t, v3s)));
+    let target = pieces(tx, v3s).zip(pieces(tq, q4s));
+    let words = pieces(s.btimer, 4).zip(pieces(s.bisland, 4));
     let word = |c: &[u8]| {
         let mut a = [0u8; 4];
         for (d, &b) in a.iter_mut().zip(c) {
@@ -236,7 +235,7 @@ pub(super) fn load_state<R: Real, const RIGID: bool>(
         return Err(RestoreError::NonFinite);
     }
     if RIGID {
-        for (j, d) in motors(c.joints.slots()).zip(s.motors.chunks_exact(motor_bytes::<R>())) {
+        for (j, d) in motors(c.joints.slots()).zip(pieces(s.motors, motor_bytes::<R>())) {
             set_motor(&mut j.clone(), d, passes)?;
         }
     }
@@ -274,7 +273,7 @@ pub(super) fn load_state<R: Real, const RIGID: bool>(
             *d = fl;
         }
         for (arr, src) in [(&mut bs.sleep_timer[..], s.btimer), (&mut bs.island[..], s.bisland)] {
-            for (d, c) in arr.iter_mut().zip(src.chunks_exact(4)) {
+            for (d, c) in arr.iter_mut().zip(pieces(src, 4)) {
                 let mut a = [0u8; 4];
                 for (x, &b) in a.iter_mut().zip(c) {
                     *x = b;
@@ -287,7 +286,7 @@ pub(super) fn load_state<R: Real, const RIGID: bool>(
         Some(Constraint::Attachment(a)) => Some(&mut a.target),
         _ => None,
     });
-    for (t, d) in targets.zip(s.attach.chunks_exact(attachment_bytes::<R>())) {
+    for (t, d) in targets.zip(pieces(s.attach, attachment_bytes::<R>())) {
         *t = to_v3(read(d).0);
     }
     if RIGID {
@@ -295,7 +294,7 @@ pub(super) fn load_state<R: Real, const RIGID: bool>(
             Some(j @ (Joint::Hinge(_) | Joint::Prismatic(_))) => Some(j),
             _ => None,
         });
-        for (j, d) in joints.zip(s.motors.chunks_exact(motor_bytes::<R>())) {
+        for (j, d) in joints.zip(pieces(s.motors, motor_bytes::<R>())) {
             let _ = set_motor(j, d, passes);
         }
     }

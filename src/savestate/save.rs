@@ -1,6 +1,6 @@
 //! [`crate::World::save_state`]: one array section per field.
 
-use super::codec::{put, put_items, put_motor, q4, v3, ExactSink, Out};
+use super::codec::{pieces_mut, put, put_items, put_motor, q4, v3, ExactSink, Out};
 use super::{attachment_bytes, attachments, fixed_bytes, motor_bytes, motors, put_at, Layout, SAVE_HEADER_BYTES};
 use crate::engine::Core;
 use crate::real::Real;
@@ -59,27 +59,23 @@ pub(super) fn write_state<R: Real, const RIGID: bool>(
             *d = f;
         }
         for arr in [&bs.sleep_timer, &bs.island] {
-            for (d, &v) in o.take(4 * arr.len()).chunks_exact_mut(4).zip(arr.iter()) {
+            for (d, &v) in pieces_mut(o.take(4 * arr.len()), 4).zip(arr.iter()) {
                 for (b, s) in d.iter_mut().zip(v.to_le_bytes()) {
                     *b = s;
                 }
             }
         }
     }
-    for (d, t) in o
-        .take(layout.attachments * attachment_bytes::<R>())
-        .chunks_exact_mut(3 * R::BYTES)
+    for (d, t) in pieces_mut(o.take(layout.attachments * attachment_bytes::<R>()), 3 * R::BYTES)
         .zip(attachments(c.constraints.slots()))
     {
-        for (cc, x) in d.chunks_exact_mut(R::BYTES).zip(v3(t)) {
+        for (cc, x) in pieces_mut(d, R::BYTES).zip(v3(t)) {
             put(cc, x);
         }
     }
     if RIGID {
-        for (d, j) in o
-            .take(layout.motors * motor_bytes::<R>())
-            .chunks_exact_mut(motor_bytes::<R>())
-            .zip(motors(c.joints.slots()))
+        for (d, j) in
+            pieces_mut(o.take(layout.motors * motor_bytes::<R>()), motor_bytes::<R>()).zip(motors(c.joints.slots()))
         {
             put_motor(d, j);
         }
