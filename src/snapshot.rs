@@ -2,6 +2,11 @@
 //! and step on with the same bits (Box2D v3's `b2World_Snapshot`, Jolt's
 //! `StateRecorder` with validation).
 //!
+//! Snapshots are for bytes from anywhere (a peer, a file). To roll a world
+//! back to one of its own earlier states at memory speed, use the save
+//! states of [`crate::savestate`] ([`World::save_state`],
+//! [`World::load_state`]), which skip the topology.
+//!
 //! # Format (version 2)
 //! All integers are fixed-width little-endian; reals are their canonical bit
 //! patterns (`−0` written as `+0`), `R::BYTES` bytes each; counts and indices

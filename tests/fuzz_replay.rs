@@ -244,3 +244,16 @@ fn body_ops_seeded_random_programs_keep_invariants() {
 fn body_restore_seeded_random_inputs_keep_invariants() {
     prng_run(0x5eed_0006, 300, 400, bodies::body_restore);
 }
+
+#[test]
+fn load_state_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("load_state", bodies::load_state);
+}
+
+#[test]
+fn load_state_seeded_random_inputs_keep_invariants() {
+    for data in [&[][..], &[0], &[1], &[2, 0], &[255], &[0xff; 64]] {
+        bodies::load_state(data);
+    }
+    prng_run(0x5eed_0007, 300, 400, bodies::load_state);
+}

@@ -125,9 +125,25 @@ pub(super) fn get<R: Real>(s: &[u8]) -> Option<R> {
 /// One array section: `N` reals per item.
 pub(super) fn put_items<R: Real, T, const N: usize>(o: &mut Out<'_>, src: &[T], f: impl Fn(&T) -> [R; N]) {
     let d = o.take(src.len() * N * R::BYTES);
-    for (c, t) in pieces_mut(d, N * R::BYTES).zip(src) {
-        for (cc, x) in pieces_mut(c, R::BYTES).zip(f(t)) {
-            put(cc, x);
+    if R::BYTES == 4 {
+        put_items_w::<R, T, N, 4>(d, src, f);
+    } else {
+        put_items_w::<R, T, N, 8>(d, src, f);
+    }
+}
+
+/// [`put_items`] for reals of `W` bytes. Arrays of arrays (`as_chunks`),
+/// not `chunks_exact`: the zip of two slice iterators has no run-time
+/// division (see [`pieces`]) and compiles to wide stores.
+#[inline(always)]
+fn put_items_w<R: Real, T, const N: usize, const W: usize>(d: &mut [u8], src: &[T], f: impl Fn(&T) -> [R; N]) {
+    let (words, _) = d.as_chunks_mut::<W>();
+    let (items, _) = words.as_chunks_mut::<N>();
+    for (c, t) in items.iter_mut().zip(src) {
+        for (w, x) in c.iter_mut().zip(f(t)) {
+            for (b, s) in w.iter_mut().zip(x.exact_bits().to_le_bytes()) {
+                *b = s;
+            }
         }
     }
 }
@@ -146,22 +162,63 @@ pub(super) fn read<R: Real, const N: usize>(c: &[u8]) -> ([R; N], bool) {
     (v, ok)
 }
 
+/// The real of the exact bits in `w` (`W` = `R::BYTES`), if finite.
+#[inline(always)]
+fn word<R: Real, const W: usize>(w: &[u8; W]) -> Option<R> {
+    let mut a = [0u8; 8];
+    for (d, &b) in a.iter_mut().zip(w) {
+        *d = b;
+    }
+    R::from_bits(u64::from_le_bytes(a))
+}
+
 /// Whether every real of an array section is finite (always, for fixed point).
 pub(super) fn all_finite<R: Real>(s: &[u8]) -> bool {
     if !matches!(R::KIND, crate::real::ScalarKind::F32) {
         return true;
     }
+    if R::BYTES == 4 {
+        all_finite_w::<R, 4>(s)
+    } else {
+        all_finite_w::<R, 8>(s)
+    }
+}
+
+#[inline(always)]
+fn all_finite_w<R: Real, const W: usize>(s: &[u8]) -> bool {
     let mut ok = true;
-    for c in pieces(s, R::BYTES) {
-        ok &= get::<R>(c).is_some();
+    if W == 4 {
+        // An f32 is finite unless its exponent bits are all ones: the same
+        // test as `f32::is_finite`, on the bits, so the loop vectorises.
+        for w in s.as_chunks::<4>().0 {
+            ok &= u32::from_le_bytes(*w) & 0x7F80_0000 != 0x7F80_0000;
+        }
+    } else {
+        for w in s.as_chunks::<W>().0 {
+            ok &= word::<R, W>(w).is_some();
+        }
     }
     ok
 }
 
 /// Fills `dst` from an array section of `N` reals per item (validated).
 pub(super) fn get_items<R: Real, T, const N: usize>(s: &[u8], dst: &mut [T], f: impl Fn([R; N]) -> T) {
-    for (c, t) in pieces(s, N * R::BYTES).zip(dst) {
-        *t = f(read::<R, N>(c).0);
+    if R::BYTES == 4 {
+        get_items_w::<R, T, N, 4>(s, dst, f);
+    } else {
+        get_items_w::<R, T, N, 8>(s, dst, f);
+    }
+}
+
+#[inline(always)]
+fn get_items_w<R: Real, T, const N: usize, const W: usize>(s: &[u8], dst: &mut [T], f: impl Fn([R; N]) -> T) {
+    let (items, _) = s.as_chunks::<W>().0.as_chunks::<N>();
+    for (c, t) in items.iter().zip(dst) {
+        let mut v = [R::ZERO; N];
+        for (x, w) in v.iter_mut().zip(c) {
+            *x = word::<R, W>(w).unwrap_or(R::ZERO);
+        }
+        *t = f(v);
     }
 }
 
