@@ -8,10 +8,12 @@
 //! valid program) and panics only when an invariant of the API is broken.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
 
+use smolpbd::joint::Joint;
 use smolpbd::{
-    BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, ConstraintHandle, DistanceKind, Frame, JointDesc,
-    JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat, Real, Shape,
+    BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, Constraint, ConstraintHandle, DistanceKind, Frame,
+    JointDesc, JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat, Real, Shape,
     SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
 };
 
@@ -41,6 +43,7 @@ pub type BodyWorld<R> = smolpbd::world!(R {
 pub const MAX_STEPS: u32 = 48;
 
 /// A reader over the fuzz bytes; reads past the end give zeros.
+#[derive(Clone)]
 pub struct Bytes<'a> {
     data: &'a [u8],
     pos: usize,
@@ -147,6 +150,13 @@ struct Pool {
 }
 
 impl Pool {
+    /// The pool every program starts with, made once (handles carry no
+    /// scalar, so one pool serves every world; making it is a good part of
+    /// a short program's time).
+    fn start() -> Self {
+        static START: OnceLock<Pool> = OnceLock::new();
+        START.get_or_init(Self::new::<f32>).clone()
+    }
     fn new<R: FuzzReal>() -> Self {
         // Handles from a bigger world: indices 12.. are out of range for OpsWorld.
         let mut big = <smolpbd::world!(R { particles: 16, constraints: 1, contacts: 1, colliders: 4 })>::new(
@@ -288,10 +298,21 @@ fn collider<R: FuzzReal>(b: &mut Bytes) -> Collider<R> {
     c
 }
 
-/// Checks what must hold of any world at any time (finite state) and, after
-/// a step, what the step promises: positions inside `config.bounds`, speeds
-/// at most `config.max_speed` (relative slack 10⁻⁴ for the rounding of the
-/// clamp, plus 10⁻³ m/s for fixed point's LSBs).
+/// Checks what must hold of any world at any time and, after a step, what
+/// the step promises:
+/// - every value the public getters read back is finite: the
+///   configuration, each particle's position, velocity, inverse mass and
+///   radius, each constraint's rest length, rest volume or target, each
+///   collider's shape and material, each contact's normal and correction,
+///   each body's pose, velocities, inverse mass and inertia, angular
+///   momentum and shape, each joint's anchors, hinge angle and slider
+///   position;
+/// - bodies have a unit orientation (the integrator renormalises; 10⁻³
+///   relative, the API's own tolerance);
+/// - after a step, every particle (fixed and kinematic ones too) is inside
+///   `config.bounds` and no faster than `config.max_speed` (relative slack
+///   10⁻⁴ for the rounding of the clamp, plus 10⁻³ m/s for fixed point's
+///   LSBs); the bodies' bounds and speeds are checked by [`step_checked`].
 pub fn check_world<
     R: FuzzReal,
     const P: usize,
@@ -306,11 +327,29 @@ pub fn check_world<
     after_step: bool,
 ) {
     let cfg = w.config();
+    let reals = [
+        cfg.dt,
+        cfg.damping,
+        cfg.static_friction,
+        cfg.dynamic_friction,
+        cfg.restitution,
+        cfg.max_speed,
+        cfg.bounds,
+        cfg.contact_push_speed,
+        cfg.sleep_linear_speed,
+        cfg.sleep_angular_speed,
+    ];
+    assert!(cfg.gravity.is_finite() && reals.iter().all(|r| r.is_finite()), "non-finite config {cfg:?}");
     let bounds = cfg.bounds.to_f64();
     let max_speed = cfg.max_speed.to_f64();
     for (h, x, r) in w.particles() {
         let v = w.velocity(h).expect("a listed particle is live");
-        assert!(x.is_finite() && v.is_finite() && r.is_finite(), "non-finite particle {h:?}: x={x:?} v={v:?}");
+        let m = w.inv_mass(h).expect("a listed particle is live");
+        assert!(
+            x.is_finite() && v.is_finite() && r.is_finite() && m.is_finite(),
+            "non-finite particle {h:?}: x={x:?} v={v:?} r={r:?} w={m:?}"
+        );
+        assert_eq!(w.position(h), Ok(x), "position() and particles() disagree");
         if after_step {
             for c in x.to_array() {
                 assert!(c.to_f64().abs() <= bounds, "particle {h:?} at {x:?} outside bounds {bounds}");
@@ -319,18 +358,59 @@ pub fn check_world<
             assert!(speed <= max_speed * (1.0 + 1e-4) + 1e-3, "particle {h:?} speed {speed} > max_speed {max_speed}");
         }
     }
-    // Bodies: finite, with a unit orientation (the integrator renormalises;
-    // 10⁻³ relative, the API's own tolerance); after a step also inside the
-    // bounds and no faster than `max_speed` (see `step_checked`).
-    for (h, x, q, _) in w.bodies() {
+    for (h, c) in w.constraints() {
+        let ok = match c {
+            Constraint::Distance(d) => d.rest_length().is_finite(),
+            Constraint::Attachment(a) => a.target().is_finite(),
+            Constraint::Volume(v) => v.rest_volume().is_finite(),
+            Constraint::Bending(_) => true,
+        };
+        assert!(ok, "non-finite constraint {h:?}: {c:?}");
+    }
+    for (h, c) in w.colliders() {
+        let shape = match c.shape {
+            Shape::Plane { normal, offset } => normal.is_finite() && offset.is_finite(),
+            Shape::Sphere { center, radius } => center.is_finite() && radius.is_finite(),
+            Shape::Box { center, rotation, half_extents } => {
+                center.is_finite() && rotation.is_finite() && half_extents.is_finite()
+            }
+            Shape::Capsule { a, b, radius } => a.is_finite() && b.is_finite() && radius.is_finite(),
+        };
+        let material = [c.static_friction, c.dynamic_friction, c.restitution];
+        assert!(shape && material.iter().flatten().all(|r| r.is_finite()), "non-finite collider {h:?}: {c:?}");
+    }
+    for c in w.contacts() {
+        assert!(c.normal.is_finite() && c.normal_correction.is_finite(), "non-finite contact {c:?}");
+    }
+    for (h, x, q, shape) in w.bodies() {
         let v = w.body_velocity(h).expect("a listed body is live");
         let om = w.body_angular_velocity(h).expect("a listed body is live");
+        let m = w.body_inv_mass(h).expect("a listed body is live");
+        let ii = w.body_inv_inertia(h).expect("a listed body is live");
+        let l = w.body_angular_momentum(h).expect("a listed body is live");
+        let shape_ok = match shape {
+            None => true,
+            Some(BodyShape::Sphere { radius }) => radius.is_finite(),
+            Some(BodyShape::Cuboid { half_extents }) => half_extents.is_finite(),
+            Some(BodyShape::Capsule { radius, half_height }) => radius.is_finite() && half_height.is_finite(),
+        };
         assert!(
-            x.is_finite() && q.is_finite() && v.is_finite() && om.is_finite(),
-            "non-finite body {h:?}: x={x:?} q={q:?} v={v:?} omega={om:?}"
+            x.is_finite() && q.is_finite() && v.is_finite() && om.is_finite() && m.is_finite() && ii.is_finite(),
+            "non-finite body {h:?}: x={x:?} q={q:?} v={v:?} omega={om:?} m⁻¹={m:?} I⁻¹={ii:?}"
         );
+        assert!(l.is_finite() && shape_ok, "non-finite body {h:?}: L={l:?} (omega={om:?} I⁻¹={ii:?}) {shape:?}");
         let n2 = q.length_squared().to_f64();
         assert!((n2 - 1.0).abs() <= 3e-3, "body {h:?} orientation not unit: |q|² = {n2}");
+    }
+    for (h, j) in w.joints() {
+        let (a1, a2) = w.joint_anchors(h).expect("a listed joint is live");
+        assert!(a1.is_finite() && a2.is_finite(), "non-finite anchors of joint {h:?}: {a1:?} {a2:?} ({j:?})");
+        let reading = match j {
+            Joint::Hinge(_) => w.hinge_angle(h).expect("a hinge"),
+            Joint::Prismatic(_) => w.slider_position(h).expect("a slider"),
+            _ => R::ZERO,
+        };
+        assert!(reading.is_finite(), "non-finite reading {reading:?} of joint {h:?}: {j:?}");
     }
 }
 
@@ -772,7 +852,10 @@ pub fn step_checked<
 
 /// `world_ops`: an arbitrary sequence of API calls and steps on an
 /// [`OpsWorld<f32>`] (particles, constraints, colliders); panics if an
-/// invariant breaks.
+/// invariant breaks: a failed call changed the state, a step broke a
+/// post-condition of [`step_checked`], a value read back is not finite
+/// ([`check_world`]), or the world's snapshot after an op does not restore
+/// to the same state, or a restored fork diverges ([`world_ops_in`]).
 pub fn world_ops(data: &[u8]) {
     world_ops_in::<f32, 12, 16, 8, 3, 0, 0, 0>(data);
 }
@@ -780,10 +863,13 @@ pub fn world_ops(data: &[u8]) {
 /// `body_ops`: the `world_ops` programs on a [`BodyWorld<f32>`] and a
 /// [`BodyWorld<Q32>`] (the particle ops plus rigid bodies, joints, particle
 /// attachments, body kinematic targets, motors, body forces and impulses),
-/// then the `determinism` check (twin and snapshot fork) on a
-/// [`BodyWorld<f32>`]; panics if an invariant breaks.
+/// then the `determinism` check (twin, restore after every op, snapshot
+/// forks every [`REFORK_OPS`] ops) on a [`BodyWorld<f32>`]; panics if an
+/// invariant breaks. (The restore checks and forks of [`world_ops_in`] run
+/// on the Q32 world; the f32 world has `determinism`'s.)
 pub fn body_ops(data: &[u8]) {
-    world_ops_in::<f32, 6, 6, 6, 3, 4, 6, 8>(data);
+    // (The f32 world's restore checks are `determinism_in`'s.)
+    ops_in::<f32, 6, 6, 6, 3, 4, 6, 8>(data, false);
     world_ops_in::<Q32, 6, 6, 6, 3, 4, 6, 8>(data);
     determinism_in::<6, 6, 6, 3, 4, 6, 8>(data);
 }
@@ -800,6 +886,14 @@ pub fn world_ops_with<R: FuzzReal>(data: &[u8]) {
 }
 
 /// [`world_ops`] on a world of any scalar and capacities.
+///
+/// After every op: [`check_world`], and the world's snapshot restores into
+/// a second world of the same type to the same state hash
+/// ([`restores_to_same_state`]). At pseudo-random ops (one in
+/// [`FORK_ODDS`], chosen by a hash of the input, so the programs decode as
+/// before) that restored world is forked and fed the next [`FORK_OPS`] ops
+/// of the program in lockstep with the original (steps included); the two
+/// must stay bit-identical.
 pub fn world_ops_in<
     R: FuzzReal,
     const P: usize,
@@ -812,12 +906,45 @@ pub fn world_ops_in<
 >(
     data: &[u8],
 ) {
+    ops_in::<R, P, C, K, S, B, J, BK>(data, true);
+}
+
+/// [`world_ops_in`], with the restore checks and forks only if `restores`
+/// (`body_ops` leaves them to `determinism_in` for its f32 world).
+fn ops_in<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    data: &[u8],
+    restores: bool,
+) {
     let mut b = Bytes::new(data);
     let mut w = World::<R, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
-    let mut pool = Pool::new::<R>();
+    let mut pool = Pool::start();
     let mut steps = 0;
+    let mut restored = w.clone();
+    // (No state hashes to 0 in practice: the first op is always checked.)
+    let mut last = 0;
+    let mut buf = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
+    let seed = fnv1a(data);
+    let mut fork: Option<Fork<'_, World<R, P, C, K, S, B, J, BK>>> = None;
+    let mut op = 0;
     while !b.is_empty() {
         apply_op(&mut w, &mut pool, &mut b, &mut steps);
+        if let Some(f) = fork.as_mut() {
+            apply_op(&mut f.world, &mut f.pool, &mut f.bytes, &mut f.steps);
+            assert_eq!(f.world.state_hash(), w.state_hash(), "a world restored at op {} diverged at op {op}", f.from);
+            assert_eq!(f.bytes.pos, b.pos, "a restored world decoded the program differently at op {op}");
+            if op - f.from >= FORK_OPS {
+                fork = None;
+            }
+        }
         if TRACE.load(Ordering::Relaxed) {
             eprintln!("  config {:?}", w.config());
             for (h, x, _) in w.particles() {
@@ -835,17 +962,96 @@ pub fn world_ops_in<
             }
         }
         check_world(&w, false);
+        if restores {
+            restores_to_same_state(&w, &mut restored, &mut buf, &mut last, op);
+            if fork.is_none() && !b.is_empty() && mix(seed, op).is_multiple_of(FORK_ODDS) {
+                let world = restored.clone();
+                fork = Some(Fork { world, pool: pool.clone(), steps, bytes: b.clone(), from: op });
+            }
+        }
+        op += 1;
     }
 }
 
-/// `determinism`: two worlds fed the same calls stay bit-identical, and a
-/// world forked at an arbitrary op by snapshot → restore into a fresh world
-/// (what a lockstep peer receives) and continued with the same calls stays
-/// identical to the original, op by op, on an [`OpsWorld<f32>`] (the body
-/// world is checked the same way by [`body_ops`]).
+/// A world restored from another's snapshot, fed the rest of the program
+/// in lockstep with it: its own handle pool, step count and reader.
+struct Fork<'a, W> {
+    world: W,
+    pool: Pool,
+    steps: u32,
+    bytes: Bytes<'a>,
+    /// The op after which it was restored.
+    from: usize,
+}
+
+/// How many ops a [`world_ops_in`] fork follows the original for.
+pub const FORK_OPS: usize = 4;
+
+/// A [`world_ops_in`] fork starts after one op in this many (when none runs).
+pub const FORK_ODDS: u64 = 8;
+
+/// 64-bit FNV-1a of the input: the seed of the fork choices.
+fn fnv1a(data: &[u8]) -> u64 {
+    data.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// SplitMix64's finaliser of `seed + op`: a pseudo-random value per op.
+fn mix(seed: u64, op: usize) -> u64 {
+    let mut z = seed.wrapping_add((op as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The world's snapshot (into `buf`, `SNAPSHOT_MAX_BYTES` long) restores
+/// into `into` (a world of the same type holding some earlier state, as a
+/// rollback would find it) to the same state hash and frame. `last` is the
+/// hash of the state checked last (that `into` holds): if the world's is
+/// still that one (the op failed or changed nothing), the check is not
+/// repeated.
+pub fn restores_to_same_state<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<R, P, C, K, S, B, J, BK>,
+    into: &mut World<R, P, C, K, S, B, J, BK>,
+    buf: &mut [u8],
+    last: &mut u64,
+    op: usize,
+) {
+    let hash = w.state_hash();
+    if hash == *last {
+        return;
+    }
+    *last = hash;
+    let n = w.snapshot(buf).expect("SNAPSHOT_MAX_BYTES always suffices");
+    if let Err(e) = into.restore(&buf[..n]) {
+        panic!("the world's own snapshot after op {op} does not restore: {e:?}");
+    }
+    assert_eq!(into.state_hash(), hash, "restored from its own snapshot after op {op}, another state");
+    assert_eq!(into.frame(), w.frame(), "restored after op {op}, another frame");
+}
+
+/// `determinism`: two worlds fed the same calls stay bit-identical; after
+/// every op the world's snapshot restores into a second world to the same
+/// state hash; and a world forked by snapshot → restore into a fresh world
+/// (what a lockstep peer receives) at op `data[0] % 16` and again every
+/// [`REFORK_OPS`] ops after it, to the end of the program, is continued
+/// with the same calls and stays identical to the original, op by op, on
+/// an [`OpsWorld<f32>`] (the body world is checked the same way by
+/// [`body_ops`]).
 pub fn determinism(data: &[u8]) {
     determinism_in::<12, 16, 8, 3, 0, 0, 0>(data);
 }
+
+/// The `determinism` fork is made again from the original every this many ops.
+pub const REFORK_OPS: usize = 16;
 
 fn determinism_in<
     const P: usize,
@@ -863,23 +1069,28 @@ fn determinism_in<
     let mut b2 = Bytes::new(data.get(1..).unwrap_or(&[]));
     let mut a = World::<f32, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
     let mut twin = a.clone();
-    let (mut pa, mut pt) = (Pool::new::<f32>(), Pool::new::<f32>());
+    let mut restored = a.clone();
+    // (No state hashes to 0 in practice: the first op is always checked.)
+    let mut last = 0;
+    let mut buf = vec![0u8; World::<f32, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
+    let (mut pa, mut pt) = (Pool::start(), Pool::start());
     let (mut sa, mut st) = (0, 0);
-    let mut forked: Option<(World<f32, P, C, K, S, B, J, BK>, Pool, u32, Bytes)> = None;
+    let mut forked: Option<Fork<'_, World<f32, P, C, K, S, B, J, BK>>> = None;
     let mut op = 0;
     while !b1.is_empty() {
-        if op == fork_at {
-            let f = fork(&a);
-            assert_eq!(f.state_hash(), a.state_hash(), "a fork starts equal");
-            forked = Some((f, pa.clone(), sa, Bytes { data: b1.data, pos: b1.pos }));
+        if op >= fork_at && (op - fork_at).is_multiple_of(REFORK_OPS) {
+            let world = fork(&a);
+            assert_eq!(world.state_hash(), a.state_hash(), "a fork starts equal");
+            forked = Some(Fork { world, pool: pa.clone(), steps: sa, bytes: b1.clone(), from: op });
         }
         apply_op(&mut a, &mut pa, &mut b1, &mut sa);
         apply_op(&mut twin, &mut pt, &mut b2, &mut st);
         assert_eq!(a.state_hash(), twin.state_hash(), "same calls, different state at op {op}");
-        if let Some((f, pf, sf, bf)) = forked.as_mut() {
-            apply_op(f, pf, bf, sf);
-            assert_eq!(a.state_hash(), f.state_hash(), "forked world diverged at op {op}");
+        if let Some(f) = forked.as_mut() {
+            apply_op(&mut f.world, &mut f.pool, &mut f.bytes, &mut f.steps);
+            assert_eq!(a.state_hash(), f.world.state_hash(), "world forked before op {} diverged at op {op}", f.from);
         }
+        restores_to_same_state(&a, &mut restored, &mut buf, &mut last, op);
         op += 1;
     }
 }
@@ -921,7 +1132,7 @@ fn world_from<
 ) -> World<R, P, C, K, S, B, J, BK> {
     let mut b = Bytes::new(program);
     let mut w = World::<R, P, C, K, S, B, J, BK>::try_new(WorldConfig::default()).expect("default config is valid");
-    let mut pool = Pool::new::<R>();
+    let mut pool = Pool::start();
     let mut steps = MAX_STEPS.saturating_sub(max_steps);
     while !b.is_empty() {
         apply_op(&mut w, &mut pool, &mut b, &mut steps);
