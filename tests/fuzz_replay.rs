@@ -139,6 +139,18 @@ regression!(restore_bytes, restored_particle_outside_bounds);
 // test, which NaN passed).
 regression!(restore_bytes, own_snapshot_rejected_non_finite);
 
+// A static collider whose surface lies near f32::MAX: each pass pushed the
+// particle by ~10³⁸ m and the contact's accumulated correction λ_n (what
+// `contacts()` reports, and the friction bound μ λ) overflowed to ∞ (found
+// by the read-back property). Fixed: λ_n saturates at `R::MAX`.
+regression!(world_ops, collider_near_f32_max_contact_correction_overflowed_to_infinity);
+// A body at rest with an inverse inertia of 10⁻⁴⁰ on one axis (a legal,
+// subnormal value): `body_angular_momentum` multiplied ω = 0 by
+// 1/10⁻⁴⁰ = ∞ and returned NaN (found by the read-back property: every
+// value a getter returns is finite). Fixed: an axis at rest has no angular
+// momentum, and I ω beyond the scalar's range saturates.
+regression!(body_ops, resting_body_with_subnormal_inverse_inertia_had_nan_angular_momentum);
+
 #[test]
 fn empty_and_tiny_inputs_are_valid_programs() {
     for data in [&[][..], &[0], &[255], &[20, 0, 0, 0], &[0xff; 64]] {

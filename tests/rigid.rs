@@ -1013,3 +1013,45 @@ fn heavy_bar_dragged_by_light_attached_particles_takes_their_momentum_in_every_s
         assert!((momentum - 0.1).abs() < 0.02 * 0.1, "{scalar}: total momentum {momentum}, want 0.1 ± 2 %");
     }
 }
+
+#[test]
+fn angular_momentum_is_finite_for_an_inverse_inertia_whose_reciprocal_overflows() {
+    // I⁻¹ = 10⁻⁴⁰ (subnormal, accepted by the API): 1/I⁻¹ is ∞ in f32.
+    // At rest L is exactly zero; spinning about that axis it saturates at
+    // ±f32::MAX (I ω is beyond f32's range), about another axis it is the
+    // ordinary I ω. Rotated bodies too (the rotation of a near-MAX vector
+    // must not overflow to ∞ − ∞).
+    let inv_inertia = Vec3::new(1e-40, 1.0, 1.0);
+    let q = Quat::from_axis_angle(Vec3::new(1.0, 1.0, 0.0), 0.7);
+    let cases: [(Quat<f32>, Vec3<f32>); 4] = [
+        (Quat::IDENTITY, Vec3::ZERO),
+        (Quat::IDENTITY, Vec3::new(2.0, 0.0, 0.0)),
+        (Quat::IDENTITY, Vec3::new(0.0, -3.0, 0.0)),
+        (q, q.mul_vec3(Vec3::new(-5.0, 1.0, 0.0))),
+    ];
+    for (i, (q, om)) in cases.into_iter().enumerate() {
+        let mut w = BodyWorld::new(zero_g());
+        let d = BodyDesc {
+            orientation: q,
+            angular_velocity: om,
+            inv_mass: 1.0,
+            inv_inertia,
+            ..BodyDesc::fixed(Vec3::ZERO)
+        };
+        let h = w.add_body(d).unwrap();
+        let l = w.body_angular_momentum(h).unwrap();
+        assert!(l.is_finite(), "case {i}: L = {l:?}");
+        // (Scaled down first: rotating a vector near f32::MAX back would overflow.)
+        let lb = q.conjugate().mul_vec3(l * 1e-30);
+        match i {
+            0 => assert_eq!(l, Vec3::ZERO, "at rest"),
+            1 => assert_eq!(l, Vec3::new(f32::MAX, 0.0, 0.0), "saturated"),
+            2 => assert_eq!(l, Vec3::new(0.0, -3.0, 0.0)),
+            _ => {
+                let lx = -f32::MAX * 1e-30;
+                let off = lb.y.abs().max(lb.z.abs());
+                assert!((lb.x - lx).abs() < 1e-5 * -lx && off < 1e-5 * -lx, "saturated, rotated: {lb:?}");
+            }
+        }
+    }
+}

@@ -17,11 +17,39 @@ use crate::world::World;
 /// World angular momentum about the centre of mass of a body with orientation
 /// `q`, angular velocity `omega` (world axes) and inverse principal moments
 /// `inv_inertia`: `L = R I_b Rᵀ ω` (zero for an axis with infinite inertia).
+///
+/// Always finite. An inverse moment near zero (in f32 below 2.9·10⁻³⁹,
+/// e.g. the subnormal 10⁻⁴⁰ the API accepts) has a reciprocal beyond the
+/// scalar's range: an axis at rest then has no angular momentum (not
+/// `0 · ∞ = NaN`), and a spinning one saturates at `±R::MAX`, as fixed
+/// point saturates. The rotation of such a vector would overflow in its
+/// intermediate terms (`|v| + 4|v|`), so it then rotates a 16th of it (a
+/// power of two: exact) and scales back, saturating. Every finite case
+/// computes what it always did, bit for bit.
 pub(crate) fn angular_momentum<R: Real>(q: Quat<R>, omega: Vec3<R>, inv_inertia: Vec3<R>) -> Vec3<R> {
     let wb = q.conjugate().mul_vec3(omega);
     let ii = inv_inertia;
     let inv = |x: R| if x == R::ZERO { R::ZERO } else { x.recip() };
-    q.mul_vec3(wb.mul_elem(Vec3::new(inv(ii.x), inv(ii.y), inv(ii.z))))
+    let saturate = |l: R, sign: R| {
+        if l.is_finite() {
+            l
+        } else if sign == R::ZERO {
+            R::ZERO
+        } else if sign > R::ZERO {
+            R::MAX
+        } else {
+            -R::MAX
+        }
+    };
+    let axis = |w: R, ii: R| saturate(w * inv(ii), w);
+    let lb = Vec3::new(axis(wb.x, ii.x), axis(wb.y, ii.y), axis(wb.z, ii.z));
+    let l = q.mul_vec3(lb);
+    if l.is_finite() {
+        return l;
+    }
+    let sixteenth = q.mul_vec3(lb * R::from_ratio(1, 16));
+    let up = |x: R| saturate(x * R::from_int(16), x);
+    Vec3::new(up(sixteenth.x), up(sixteenth.y), up(sixteenth.z))
 }
 
 /// What kind of joint to add, with its kind-specific settings.
@@ -236,7 +264,9 @@ impl<
         Ok(self.bodies.inv_inertia[self.bidx(h)?])
     }
     /// World angular momentum about the centre of mass, `L = R I_b Rᵀ ω`
-    /// (zero for an axis with infinite inertia).
+    /// (zero for an axis with infinite inertia). Always finite: where `I ω`
+    /// is beyond the scalar's range (an inverse inertia near zero, such as
+    /// a subnormal one in f32) it saturates at `±R::MAX`.
     pub fn body_angular_momentum(&self, h: BodyHandle) -> Result<Vec3<R>> {
         let i = self.bidx(h)?;
         Ok(angular_momentum(self.bodies.q[i], self.bodies.omega[i], self.bodies.inv_inertia[i]))

@@ -274,7 +274,14 @@ pub(crate) fn project<R: Real>(contacts: &mut Contacts<R>, particles: &mut Parti
             let cv = n.dot(*pa) - c.dist;
             if cv < R::ZERO {
                 *pa -= n * cv;
-                c.lambda -= cv;
+                // A collider whose surface lies near the scalar's range (a
+                // plane offset or sphere radius near `f32::MAX`, accepted as
+                // finite) pushes by ~10³⁸ m, and the sum over the passes
+                // overflowed to ∞ (found by the read-back property of the
+                // `world_ops` fuzz target: `contacts()` reported it, and
+                // `μ_d · ∞` with μ_d = 0 would be NaN). It saturates at
+                // `R::MAX`; every finite sum is unchanged.
+                c.lambda = (c.lambda - cv).min(R::MAX);
             }
             if c.lambda > R::ZERO {
                 let dx = *pa - xa;
