@@ -13,8 +13,8 @@ use std::sync::OnceLock;
 use smolpbd::joint::Joint;
 use smolpbd::{
     BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, Constraint, ConstraintHandle, DistanceKind, Frame,
-    JointDesc, JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat, Real, Shape,
-    SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
+    JointDesc, JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat, Real,
+    Shape, SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
 };
 
 /// When set, every decoded op and the world after it are printed to stderr
