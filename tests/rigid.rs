@@ -1055,3 +1055,33 @@ fn angular_momentum_is_finite_for_an_inverse_inertia_whose_reciprocal_overflows(
         }
     }
 }
+
+#[test]
+fn spin_survives_an_inverse_inertia_whose_reciprocal_overflows() {
+    // I⁻¹ = (10⁻⁴⁰, 1, 1): the x axis has (nearly) infinite inertia and
+    // 1/I⁻¹ is ∞ in f32. Torque-free, Euler's equations keep ω = (0, 2, 0)
+    // and ω = (2, 0, 0) constant (ω̇_z = (I_x − I_y) ω_x ω_y / I_z with
+    // ω_x or ω_y = 0). The gyroscopic step computed ∞ · 0 = NaN, the
+    // orientation fell back and the speed clamp zeroed ω: the body stopped
+    // dead in its first step, silently. Now it keeps spinning (the
+    // gyroscopic update is skipped when it is not finite, and counted).
+    for om in [Vec3::new(0.0, 2.0, 0.0), Vec3::new(2.0, 0.0, 0.0)] {
+        let mut w = BodyWorld::new(zero_g());
+        let d = BodyDesc {
+            angular_velocity: om,
+            inv_mass: 1.0,
+            inv_inertia: Vec3::new(1e-40, 1.0, 1.0),
+            ..BodyDesc::fixed(Vec3::ZERO)
+        };
+        let h = w.add_body(d).unwrap();
+        for _ in 0..60 {
+            w.step().unwrap();
+        }
+        let got = w.body_angular_velocity(h).unwrap();
+        assert!((got - om).length() < 1e-4, "ω0 {om:?}: ω after 1 s {got:?}");
+        // One second at 2 rad/s: a rotation by 2 rad about ω's axis.
+        let q = w.body_orientation(h).unwrap();
+        let want = Quat::from_axis_angle(om * 0.5, 2.0);
+        assert!(q.dot(want).abs() > 1.0 - 1e-4, "ω0 {om:?}: q {q:?}, want {want:?}");
+    }
+}

@@ -576,7 +576,19 @@ impl<R: Real> Bodies<'_, R, Unique> {
                 let inertia = Vec3::new(safe_recip(inv_i.x), safe_recip(inv_i.y), safe_recip(inv_i.z));
                 let l = wb.mul_elem(inertia);
                 let dl = gyroscopic_step(l, inv_i, h) - l + tb * h;
-                *omega_i += q.mul_vec3(dl.mul_elem(inv_i));
+                let next = *omega_i + q.mul_vec3(dl.mul_elem(inv_i));
+                if next.is_finite() {
+                    *omega_i = next;
+                } else {
+                    // An inverse moment whose reciprocal is beyond the
+                    // scalar's range (f32 below 2.9·10⁻³⁹, e.g. a subnormal
+                    // the API accepts) makes `L = I ω` ∞ or ∞ · 0 = NaN; the
+                    // orientation then fell back and the speed clamp zeroed
+                    // ω, so such a body stopped dead, silently. Its torque-free
+                    // ω is kept instead (exact for a spin about a principal
+                    // axis) and the skipped update counted.
+                    stats.degenerate_skipped += 1;
+                }
             }
             let o = *omega_i;
             let dq = Quat::from_xyzw(o.x, o.y, o.z, R::ZERO) * *q_i;
