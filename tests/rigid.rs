@@ -1085,3 +1085,33 @@ fn spin_survives_an_inverse_inertia_whose_reciprocal_overflows() {
         assert!(q.dot(want).abs() > 1.0 - 1e-4, "ω0 {om:?}: q {q:?}, want {want:?}");
     }
 }
+
+/// A joint whose anchor on a rotated body lies near `f32::MAX` (the API
+/// accepts any finite anchor): the world-space anchors `joint_anchors` reads
+/// back are finite — the rotation of such a vector overflows in its
+/// intermediate terms, which gave ±∞ — and equal the exact rotation within
+/// 1e-6 relative (found by the load_state corpus under the fuzz targets'
+/// read-back property).
+#[test]
+fn joint_anchors_read_back_finite_for_an_anchor_near_f32_max() {
+    let mut w: BodyWorld = World::new(WorldConfig::default());
+    let quarter = Quat::from_axis_angle(Vec3::X, core::f32::consts::FRAC_PI_2);
+    let b =
+        w.add_body(BodyDesc::sphere(Vec3::new(0.0, 1.0, 0.0), 0.5, 1000.0).unwrap().with_orientation(quarter)).unwrap();
+    let far = Vec3::new(0.0, 3.0e38, 0.0);
+    let j = w
+        .add_joint(JointDesc::new(
+            JointKind::Ball { swing: None, twist: None },
+            None,
+            Frame::at(Vec3::new(0.0, 1.0, 1.0)),
+            Some(b),
+            Frame::at(far),
+        ))
+        .unwrap();
+    let (a1, a2) = w.joint_anchors(j).unwrap();
+    assert_eq!(a1, Vec3::new(0.0, 1.0, 1.0));
+    assert!(a2.is_finite(), "{a2:?}");
+    // A quarter turn about x takes +y to +z: (0, 1, 3e38).
+    assert!((a2.z / 3.0e38 - 1.0).abs() < 1e-6, "{a2:?}");
+    assert!(a2.x.abs() < 1e32 && (a2.y - 1.0).abs() < 1e32, "{a2:?}");
+}

@@ -54,6 +54,32 @@ pub(crate) fn angular_momentum<R: Real>(q: Quat<R>, omega: Vec3<R>, inv_inertia:
     Vec3::new(up(sixteenth.x), up(sixteenth.y), up(sixteenth.z))
 }
 
+/// `x + q·a`, the world position of a body-local anchor, for a read-back:
+/// always finite. An anchor near the scalar's range (the API accepts any
+/// finite one) overflows in the rotation's intermediate terms (`|a| + 4|a|`);
+/// then a 16th of it is rotated (a power of two: exact) and scaled back,
+/// saturating at `±R::MAX`. Every finite case computes what it always did.
+pub(crate) fn anchor_point<R: Real>(x: Vec3<R>, q: Quat<R>, a: Vec3<R>) -> Vec3<R> {
+    let p = x + q.mul_vec3(a);
+    if p.is_finite() {
+        return p;
+    }
+    let r = q.mul_vec3(a * R::from_ratio(1, 16));
+    let up = |x: R, r: R| {
+        let v = x + r * R::from_int(16);
+        if v.is_finite() {
+            v
+        } else if v > R::ZERO {
+            R::MAX
+        } else if v < R::ZERO {
+            -R::MAX
+        } else {
+            R::ZERO
+        }
+    };
+    Vec3::new(up(x.x, r.x), up(x.y, r.y), up(x.z, r.z))
+}
+
 /// What kind of joint to add, with its kind-specific settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointKind<R> {
@@ -518,15 +544,20 @@ impl<
     /// the body point.
     pub fn joint_anchors(&self, h: JointHandle) -> Result<(Vec3<R>, Vec3<R>)> {
         let j = self.joints.get(h.index, h.generation)?;
+        let at = |b: usize, anchor: Vec3<R>| anchor_point(self.bodies.x[b], self.bodies.q[b], anchor);
         Ok(match j {
-            Joint::Particle(a) => {
-                let b = a.body as usize;
-                (self.particles.x[a.particle as usize], self.bodies.x[b] + self.bodies.q[b].mul_vec3(a.anchor))
-            }
+            Joint::Particle(a) => (self.particles.x[a.particle as usize], at(a.body as usize, a.anchor)),
             _ => match j.base() {
                 Some(base) => {
+                    let end = |b: u32, f: &Frame<R>, p: Vec3<R>| {
+                        if p.is_finite() || b as usize >= self.bodies.x.len() {
+                            p
+                        } else {
+                            at(b as usize, f.anchor)
+                        }
+                    };
                     let (p1, p2) = base.poses(&self.bodies.view());
-                    (p1.p, p2.p)
+                    (end(base.b1, &base.f1, p1.p), end(base.b2, &base.f2, p2.p))
                 }
                 None => (Vec3::ZERO, Vec3::ZERO),
             },
