@@ -37,7 +37,7 @@ pub type OpsWorld<R> = World<R, 32, 32, 32, 4, 8, 4, 32>;
 /// Frames of the canonical program.
 pub const FRAMES: u32 = 300;
 /// Seed of the canonical program.
-pub const SEED: u64 = 0x5eed_0f_a11_0b5;
+pub const SEED: u64 = 0x5eed_0fa1_10b5;
 /// Bytes of the snapshot buffer [`run`] keeps on its stack (the largest
 /// snapshot of [`OpsWorld`], the Q32.32 one).
 pub const SNAPSHOT_BYTES: usize = OpsWorld::<Q32>::SNAPSHOT_MAX_BYTES;
