@@ -31,7 +31,7 @@
 #                       not in the loaded image, so the footprint is the same), which
 #                       scripts/size-report.sh reads; the other columns keep the caller's setting
 #   --core-tests        also run the core crate's `cargo test` (lib + tests) under qemu-aarch64
-#   --full-hosted       aarch64, i686, i586 and x86_64 small run every scene full length
+#   --full-hosted       aarch64, i686, i586, wasm32 and x86_64 small run every scene full length
 #                       (pyramid_large 10 frames) instead of HOSTED_PREFIX / I586_PREFIX (what CI
 #                       runs: 120 frames, the contact-heavy scenes 60, pyramid_large 10; i586:
 #                       pyramid, bin, cloth, cloth_box and pour 60, pyramid_large 10, the rest full)
@@ -275,7 +275,15 @@ run() { # column profile -> writes $OUT/$c.$p.txt and .rc
                    if ((full_hosted)); then cmd+=(--prefix-scene pyramid_large "$PYRAMID_LARGE_CUT")
                    elif [[ $c == i586 ]]; then cmd+=("${I586_PREFIX[@]}")
                    else cmd+=("${HOSTED_PREFIX[@]}"); fi ;;
-        wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT") ;;
+        wasm32)  cmd=(node "$ROOT/wasm/run.mjs" "$bin" --prefix-scene pyramid_large "$PYRAMID_LARGE_CUT")
+                 # run.mjs takes per-scene caps only: HOSTED_PREFIX spelled out per scene
+                 if ((full_hosted == 0)); then
+                     local sc
+                     for sc in chain pour soft_block cradle spin capsule_chain door drop cloth_bar stack dominoes; do
+                         cmd+=(--prefix-scene "$sc" 120)
+                     done
+                     for sc in pyramid bin cloth cloth_box; do cmd+=(--prefix-scene "$sc" 60); done
+                 fi ;;
         *)       # the runner of the crate's .cargo/config.toml, so there is one source of truth
                  local runner
                  runner="$(sed -n 's/^runner = "\(.*\)"$/\1/p' "$ROOT/$crate/.cargo/config.toml")"
