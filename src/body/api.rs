@@ -32,17 +32,6 @@ pub(crate) fn angular_momentum<R: Real>(q: Quat<R>, omega: Vec3<R>, inv_inertia:
     let wb = q.conjugate().mul_vec3(omega);
     let ii = inv_inertia;
     let inv = |x: R| if x == R::ZERO { R::ZERO } else { x.recip() };
-    let saturate = |l: R, sign: R| {
-        if l.is_finite() {
-            l
-        } else if sign == R::ZERO {
-            R::ZERO
-        } else if sign > R::ZERO {
-            R::MAX
-        } else {
-            -R::MAX
-        }
-    };
     let axis = |w: R, ii: R| saturate(w * inv(ii), w);
     let lb = Vec3::new(axis(wb.x, ii.x), axis(wb.y, ii.y), axis(wb.z, ii.z));
     let l = q.mul_vec3(lb);
@@ -52,6 +41,19 @@ pub(crate) fn angular_momentum<R: Real>(q: Quat<R>, omega: Vec3<R>, inv_inertia:
     let sixteenth = q.mul_vec3(lb * R::from_ratio(1, 16));
     let up = |x: R| saturate(x * R::from_int(16), x);
     Vec3::new(up(sixteenth.x), up(sixteenth.y), up(sixteenth.z))
+}
+
+/// `l` if finite, else `±R::MAX` by the sign of `sign` (zero for a zero `sign`).
+fn saturate<R: Real>(l: R, sign: R) -> R {
+    if l.is_finite() {
+        l
+    } else if sign == R::ZERO {
+        R::ZERO
+    } else if sign > R::ZERO {
+        R::MAX
+    } else {
+        -R::MAX
+    }
 }
 
 /// `x + q·a`, the world position of a body-local anchor, for a read-back:
@@ -65,18 +67,8 @@ pub(crate) fn anchor_point<R: Real>(x: Vec3<R>, q: Quat<R>, a: Vec3<R>) -> Vec3<
         return p;
     }
     let r = q.mul_vec3(a * R::from_ratio(1, 16));
-    let up = |x: R, r: R| {
-        let v = x + r * R::from_int(16);
-        if v.is_finite() {
-            v
-        } else if v > R::ZERO {
-            R::MAX
-        } else if v < R::ZERO {
-            -R::MAX
-        } else {
-            R::ZERO
-        }
-    };
+    // (x is finite, so an overflow of the sum has the sign of r)
+    let up = |x: R, r: R| saturate(x + r * R::from_int(16), r);
     Vec3::new(up(x.x, r.x), up(x.y, r.y), up(x.z, r.z))
 }
 
