@@ -269,3 +269,7 @@ fn load_state_seeded_random_inputs_keep_invariants() {
     }
     prng_run(0x5eed_0007, 300, 400, bodies::load_state);
 }
+// A loaded save state put a slider's anchors at ±1e30 and f32::MAX: the
+// reading `(p₂ − p₁)·axis` overflowed to ∞ − ∞ = NaN (fixed: the reading
+// falls back to the saturated anchors at a quarter scale and saturates).
+regression!(load_state, loaded_joint_reading_not_finite);

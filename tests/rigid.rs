@@ -1115,3 +1115,39 @@ fn joint_anchors_read_back_finite_for_an_anchor_near_f32_max() {
     assert!((a2.z / 3.0e38 - 1.0).abs() < 1e-6, "{a2:?}");
     assert!(a2.x.abs() < 1e32 && (a2.y - 1.0).abs() < 1e32, "{a2:?}");
 }
+
+/// A slider whose anchor sits near f32::MAX on both components off its axis
+/// and far along it: `p₂ − p₁` overflows in the plain formula. The reading
+/// stays finite and is the saturated anchors' separation along the axis
+/// (the world x axis here), to a relative 1e-6.
+#[test]
+fn slider_position_reads_back_finite_for_an_anchor_near_f32_max() {
+    let mut w: BodyWorld = World::new(WorldConfig::default());
+    let b = w.add_body(BodyDesc::sphere(Vec3::new(0.0, 1.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
+    let j = w
+        .add_joint(JointDesc::new(
+            JointKind::Prismatic { limits: None, motor: SliderMotor::Off },
+            None,
+            Frame::at(Vec3::new(-3.0e38, 0.0, 0.0)),
+            Some(b),
+            Frame::at(Vec3::new(3.0e38, f32::MAX, f32::MAX)),
+        ))
+        .unwrap();
+    let s = w.slider_position(j).unwrap();
+    assert!(s.is_finite(), "{s}");
+    // 3e38 − (−3e38) = 6e38 > f32::MAX: the reading saturates at +MAX.
+    assert_eq!(s, f32::MAX);
+    let mut w2: BodyWorld = World::new(WorldConfig::default());
+    let b2 = w2.add_body(BodyDesc::sphere(Vec3::new(0.0, 1.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
+    let j2 = w2
+        .add_joint(JointDesc::new(
+            JointKind::Prismatic { limits: None, motor: SliderMotor::Off },
+            None,
+            Frame::at(Vec3::new(1.0e38, 0.0, 0.0)),
+            Some(b2),
+            Frame::at(Vec3::new(2.0e38, f32::MAX, f32::MAX)),
+        ))
+        .unwrap();
+    let s2 = w2.slider_position(j2).unwrap();
+    assert!((s2 / 1.0e38 - 1.0).abs() < 1e-6, "{s2}");
+}

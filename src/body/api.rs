@@ -524,10 +524,25 @@ impl<
             _ => Err(Error::WrongKind),
         }
     }
-    /// The current position of a slider, m.
+    /// The current position of a slider, m: the second anchor's offset from
+    /// the first along the first frame's x axis. Always finite: anchors near
+    /// the scalar's range give a reading saturated at `±R::MAX`.
     pub fn slider_position(&self, h: JointHandle) -> Result<R> {
         match self.joints.get(h.index, h.generation)? {
-            Joint::Prismatic(j) => Ok(j.position(&self.bodies.view())),
+            Joint::Prismatic(j) => {
+                let s = j.position(&self.bodies.view());
+                if s.is_finite() {
+                    return Ok(s);
+                }
+                // Anchors near the scalar's range overflow the difference or
+                // the dot product: measure between the saturated anchors at a
+                // quarter scale (exact: a power of two) and saturate back.
+                let (p1, p2) = self.joint_anchors(h)?;
+                let (a, _) = j.base.poses(&self.bodies.view());
+                let quarter = R::from_ratio(1, 4);
+                let s = (p2 * quarter - p1 * quarter).dot(a.axis(0));
+                Ok(saturate(s * R::from_int(4), s))
+            }
             _ => Err(Error::WrongKind),
         }
     }
