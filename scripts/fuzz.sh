@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs cargo-fuzz targets for a bounded time on nightly (default 60 s each;
 # `scripts/fuzz.sh 300` for five minutes; `scripts/fuzz.sh 45 world_ops scalar`
-# for some targets only, default every target), starting from the checked-in
+# for some targets only, default every target; FUZZ_SEED below), starting from the checked-in
 # corpus. New corpus entries go to a scratch directory, so the checked-in
 # corpus only changes by hand (`cargo +nightly fuzz cmin`, keep it small).
 # A crash leaves its input in fuzz/artifacts/<target>/ and fails the script;
@@ -20,13 +20,21 @@ jobs="${FUZZ_JOBS:-1}"
 if [ "${FUZZ_PREBUILT:-0}" != 1 ]; then
   for t in $targets; do cargo +nightly fuzz build "$t" >/dev/null 2>&1 || cargo +nightly fuzz build "$t"; done
 fi
+# FUZZ_SEED=N: libFuzzer's random seed (default: a fresh one per run), and no comparison-guided
+# mutations (-use_cmp=0: the operands it records include addresses, which differ from run to
+# run). Then a run replays the same corpus and tries the same inputs in the same order on any
+# machine (a slower machine stops earlier in the same sequence): a CI run that passed here for
+# as long passes there, and a crash it reports reproduces with the same command. The long
+# campaigns leave it unset.
+seed_arg=()
+if [ -n "${FUZZ_SEED:-}" ]; then seed_arg=(-seed="$FUZZ_SEED" -use_cmp=0); fi
 logs=$(mktemp -d)
 fuzz_one() { # target -> $logs/$t.log, $logs/$t.out
   local t="$1" scratch
   scratch=$(mktemp -d)
   # -timeout: one input taking over 10 s is a finding (restore_bytes must be
   # linear in the buffer, world_ops bounded by MAX_STEPS).
-  cargo +nightly fuzz run "$t" "$scratch" "corpus/$t" -- -max_total_time="$secs" -timeout=10 -print_final_stats=1 \
+  cargo +nightly fuzz run "$t" "$scratch" "corpus/$t" -- -max_total_time="$secs" -timeout=10 -print_final_stats=1 "${seed_arg[@]}" \
     >"$logs/$t.log" 2>&1 || true
   rm -rf "$scratch"
 }

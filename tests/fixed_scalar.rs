@@ -262,6 +262,107 @@ fn f64_conversions_round_saturate_and_reject_non_finite() {
     check("Q32 from_f64", Q32::from_f64(-2.5), -2.5, 0.0);
 }
 
+/// `from_f64` rounds to nearest with ties to even (in lsb), saturates at
+/// both ends, and flushes what is below half an lsb (subnormals included) to
+/// zero; `to_f64` is exact for Q16 and rounds Q32's 64-bit raw value to
+/// nearest, ties to even.
+#[test]
+fn f64_conversions_round_ties_to_even_in_lsb() {
+    // (input in lsb, expected raw)
+    let ties: [(f64, i64); 8] =
+        [(0.5, 0), (1.5, 2), (2.5, 2), (-0.5, 0), (-1.5, -2), (-2.5, -2), (0.5000001, 1), (-0.4999999, 0)];
+    for (x, raw) in ties {
+        assert_eq!(Q16::from_f64(x * LSB16).to_raw() as i64, raw, "Q16 {x} lsb");
+        assert_eq!(Q32::from_f64(x * LSB32).to_raw(), raw, "Q32 {x} lsb");
+    }
+    assert_eq!(Q16::from_f64(5e-324).to_raw(), 0);
+    assert_eq!(Q32::from_f64(-5e-324).to_raw(), 0);
+    assert_eq!(Q16::from_f64(32768.0), Q16::MAX);
+    assert_eq!(Q16::from_f64(-32768.0).to_raw(), i32::MIN);
+    assert_eq!(Q16::from_f64(-40000.0).to_raw(), i32::MIN);
+    assert_eq!(Q32::from_f64(f64::MAX), Q32::MAX);
+    assert_eq!(Q32::from_f64(f64::MIN).to_raw(), i64::MIN);
+    // Q16: every raw value is exact in f64.
+    for raw in [i32::MIN, -65537, -1, 0, 1, 65535, i32::MAX] {
+        assert_eq!(Q16::from_raw(raw).to_f64(), raw as f64 / 65536.0);
+        assert_eq!(Q16::from_f64(Q16::from_raw(raw).to_f64()).to_raw(), raw);
+    }
+    // Q32: at 2⁵⁴ lsb f64's ulp is 4 lsb, so 2⁵⁴ + 1 lsb rounds down and
+    // 2⁵⁴ + 3 lsb up to the next f64.
+    let base = 1i64 << 54;
+    assert_eq!(Q32::from_raw(base + 1).to_f64(), base as f64 / 4294967296.0);
+    assert_eq!(Q32::from_raw(base + 3).to_f64(), (base + 4) as f64 / 4294967296.0);
+}
+
+/// The exact rational value of a printed decimal, read back to the nearest
+/// raw value of a scalar with `frac` fraction bits (integer arithmetic only).
+fn read_back(text: &str, frac: u32) -> i128 {
+    let (neg, body) = match text.strip_prefix('-') {
+        Some(b) => (true, b),
+        None => (false, text),
+    };
+    let (int, dec) = body.split_once('.').unwrap_or((body, ""));
+    let int: i128 = int.parse().expect("integer part");
+    let digits: i128 = if dec.is_empty() { 0 } else { dec.parse().expect("decimals") };
+    let den = 10i128.pow(dec.len() as u32);
+    // round((int + digits/den) · 2^frac), halves up (no decimal is a tie: den is 2^d·5^d)
+    let num = (int * den + digits) << frac;
+    let raw = (2 * num + den) / (2 * den);
+    if neg {
+        -raw
+    } else {
+        raw
+    }
+}
+
+/// `{}` prints the fewest decimals that read back (to nearest) as the same
+/// value; `{:.N}` the value rounded to N decimals, ties to even, as Rust
+/// prints the (exact) f64 of a Q16 value; width and fill apply to the whole
+/// number, sign included.
+#[test]
+fn display_is_the_shortest_decimal_that_reads_back_and_precision_rounds() {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for i in 0..20_000u32 {
+        let r = next();
+        let q16 = Q16::from_raw((r as i32) >> (i % 32));
+        let q32 = Q32::from_raw((r as i64) >> (i % 64));
+        let values: [(&dyn std::fmt::Display, u32, i128); 2] =
+            [(&q16, 16, q16.to_raw() as i128), (&q32, 32, q32.to_raw() as i128)];
+        for (value, frac, raw) in values {
+            let text = value.to_string();
+            assert_eq!(read_back(&text, frac), raw, "{text} does not read back");
+            // one decimal fewer (rounded to nearest) no longer does
+            if let Some((_, dec)) = text.split_once('.') {
+                let shorter = format!("{:.*}", dec.len() - 1, value);
+                assert_ne!(read_back(&shorter, frac), raw, "{text}: {shorter} reads back too");
+            }
+        }
+        let p = (i % 12) as usize;
+        assert_eq!(format!("{q16:.p$}"), format!("{:.p$}", q16.to_f64()), "Q16 raw {}", q16.to_raw());
+    }
+    assert_eq!(Q16::ONE.to_string(), "1");
+    assert_eq!(Q16::from_raw(-98304).to_string(), "-1.5");
+    assert_eq!(Q16::EPSILON.to_string(), "0.00002");
+    assert_eq!(Q16::MAX.to_string(), "32767.99998");
+    assert_eq!(Q16::MIN.to_string(), "-32768");
+    assert_eq!(Q32::MIN.to_string(), "-2147483648");
+    assert_eq!(Q32::MAX.to_string(), "2147483647.9999999998");
+    assert_eq!(format!("{:.2}", Q16::from_raw(-65535)), "-1.00");
+    assert_eq!(format!("{:.0}", Q16::HALF), "0");
+    assert_eq!(format!("{:.0}", Q16::from_raw(3 << 15)), "2");
+    assert_eq!(format!("{:>7}|{:<6}|{:+}", Q16::from_raw(-98304), Q16::HALF, Q16::ONE), "   -1.5|0.5   |+1");
+    assert_eq!(format!("{:08.3}", Q16::from_raw(-98304)), "-001.500");
+    assert_eq!(format!("{:?}", Q32::ONE), "Q32(1)");
+    // more decimals than the buffer holds print 64
+    assert_eq!(format!("{:.70}", Q16::HALF), format!("0.5{}", "0".repeat(63)));
+}
+
 #[test]
 fn bits_round_trip_and_q16_rejects_patterns_wider_than_32_bits() {
     for raw in [0, 1, -1, i32::MAX, i32::MIN, 65536] {

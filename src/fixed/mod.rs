@@ -1,9 +1,11 @@
 //! Fixed-point scalars: [`Q16`] (Q16.16 on `i32`) and [`Q32`] (Q32.32 on
 //! `i64`), for FPU-less microcontrollers and lockstep games.
 //!
-//! Both wrap the `fixed` crate's `I16F16` / `I32F32` and implement
-//! [`Real`], so every world, constraint and scene runs on them unchanged:
-//! `World<Q16, …>`, `smolpbd::scenes::run::<Q16>(…)`.
+//! Both are a two's-complement integer (`i32` / `i64`) scaled by `2^−16` /
+//! `2^−32`, the layout of the `fixed` crate's `I16F16` / `I32F32` (convert
+//! with `Q16::from_raw(x.to_bits())` and `I16F16::from_bits(q.to_raw())`),
+//! and implement [`Real`], so every world, constraint and scene runs on them
+//! unchanged: `World<Q16, …>`, `smolpbd::scenes::run::<Q16>(…)`.
 //!
 //! ## Range and resolution
 //! | scalar | storage | range | resolution (1 lsb) | `√MAX` (squares saturate above) |
@@ -15,13 +17,13 @@
 //! Integer overflow panics in debug builds and wraps in release, which would
 //! split the two profiles (and a wrap is a teleport). So nothing here uses the
 //! plain integer operators on values:
-//! - `+ −` are the `fixed` crate's `saturating_add` / `saturating_sub`;
+//! - `+ −` are the integers' `saturating_add` / `saturating_sub`;
 //! - `× ÷` are computed exactly on the raw bits in the double-width integer
 //!   (`i64` / `i128`), rounded to nearest and saturated to `[MIN, MAX]`:
 //!   `×` adds ½ lsb before the arithmetic shift, so its ties go toward +∞;
-//!   `÷` rounds ties away from zero. Not the `fixed` crate's
-//!   `saturating_mul` / `saturating_div`: those round toward −∞ / toward
-//!   zero, and the −½ lsb bias of every product made the 5 s Q16 chain
+//!   `÷` rounds ties away from zero. Not a truncating product (the `fixed`
+//!   crate's `saturating_mul` / `saturating_div` round toward −∞ / toward
+//!   zero): the −½ lsb bias of every product made the 5 s Q16 chain
 //!   *gain* 17 J (measured; it loses 0.9 J now, like f32). Ties are rare in
 //!   a general product (1 in 2¹⁶) but every product by a power of two below
 //!   1 has them, so solver code does not multiply accumulated quantities by
@@ -39,8 +41,10 @@
 //! - [`Real::sin_cos`] is integer-only (range reduction by a wide multiply
 //!   with `1/2π`, Taylor series in Q2.62), within 1 lsb;
 //! - [`Real::from_f64`] (nearest, ties to even, saturating; NaN/inf give 0)
-//!   / [`Real::to_f64`] exist for host set-up and rendering only; the solver
-//!   never converts through floats.
+//!   / [`Real::to_f64`] (nearest, ties to even: exact for Q16) exist for host
+//!   set-up and rendering only; the solver never converts through floats;
+//! - `{}` prints the shortest decimal that reads back as the same value
+//!   (nearest), `{:.N}` the value rounded to N decimals (ties to even).
 //!
 //! ## Which scenes are safe
 //! The solver computes lengths through [`Real::length3`], so positions may
@@ -72,7 +76,6 @@
 mod trig;
 
 use crate::real::{Real, ScalarKind};
-use ::fixed::types::{I16F16, I32F32};
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// `round(√n)` (nearest; `isqrt` floors, and `n − s² > s` means
@@ -89,17 +92,112 @@ macro_rules! isqrt_round {
     }};
 }
 
+/// Bytes enough for `Display`: 20 integer digits, a point and
+/// [`MAX_DECIMALS`] decimals.
+const DECIMAL_BUF: usize = 24 + MAX_DECIMALS;
+/// Most decimals `{:.N}` prints (more print this many; every value is exact
+/// within 32).
+const MAX_DECIMALS: usize = 64;
+
+/// `(n + ½) >> s`-style division by `2^s`, ties to even.
+fn shr_round_even(n: u128, s: u32) -> u128 {
+    if s == 0 {
+        return n;
+    }
+    let (q, rem, half) = (n >> s, n & ((1u128 << s) - 1), 1u128 << (s - 1));
+    if rem > half || (rem == half && q & 1 == 1) {
+        q + 1
+    } else {
+        q
+    }
+}
+
+/// `fr / 2^frac` (`fr < 2^frac`, `frac ≤ 32`) to `d ≤ frac` decimals, ties to
+/// even: `round(fr · 5^d / 2^(frac − d))`; `10^d` means it rounded up to 1.
+fn decimals_of(fr: u64, frac: u32, d: u32) -> u128 {
+    shr_round_even(fr as u128 * 5u128.pow(d), frac - d)
+}
+
+/// Writes `v` in decimal, at least `width` digits, at `buf[at..]`; the new end.
+fn put_digits(buf: &mut [u8], mut at: usize, mut v: u128, width: usize) -> usize {
+    let mut tmp = [b'0'; 40];
+    let mut n = 0;
+    while (v > 0 || n < width) && n < tmp.len() {
+        tmp[n] = b'0' + (v % 10) as u8;
+        v /= 10;
+        n += 1;
+    }
+    for &c in tmp[..n].iter().rev() {
+        if let Some(b) = buf.get_mut(at) {
+            *b = c;
+            at += 1;
+        }
+    }
+    at
+}
+
+/// The decimal text of `|raw| / 2^frac` into `buf`, its length: to
+/// `precision` decimals (ties to even) or, without one, the fewest decimals
+/// that read back (to nearest) as the same raw value.
+fn decimal(raw: i64, frac: u32, precision: Option<usize>, buf: &mut [u8; DECIMAL_BUF]) -> usize {
+    let mag = raw.unsigned_abs();
+    let (mut int, fr) = (mag >> frac, mag & ((1u64 << frac) - 1));
+    let at = 0;
+    let (digits, shown, zeros) = match precision {
+        Some(p) => {
+            let p = p.min(MAX_DECIMALS);
+            let q = (p as u32).min(frac);
+            let mut c = decimals_of(fr, frac, q);
+            // To no decimals a tie goes to the even integer, not to 0.
+            if q == 0 && fr == 1 << (frac - 1) && int & 1 == 1 {
+                c = 1;
+            }
+            if c == 10u128.pow(q) {
+                int += 1;
+                c = 0;
+            }
+            (c, q as usize, p - q as usize)
+        }
+        None => {
+            let mut found = (0, 0);
+            if fr != 0 {
+                for d in 1..=frac {
+                    let c = decimals_of(fr, frac, d);
+                    // read back: round(c · 2^frac / 10^d) = round(c · 2^(frac−d) / 5^d)
+                    let (num, den) = (c << (frac - d), 5u128.pow(d));
+                    let back = (2 * num + den) / (2 * den);
+                    if c < 10u128.pow(d) && back == fr as u128 {
+                        found = (c, d as usize);
+                        break;
+                    }
+                }
+            }
+            (found.0, found.1, 0)
+        }
+    };
+    let mut at = put_digits(buf, at, int as u128, 1);
+    if shown + zeros > 0 {
+        buf[at] = b'.';
+        at = put_digits(buf, at + 1, digits, shown);
+        for _ in 0..zeros {
+            buf[at] = b'0';
+            at += 1;
+        }
+    }
+    at
+}
+
 macro_rules! fixed_real {
     (
         $(#[$doc:meta])*
-        $name:ident, $fix:ty, $raw:ty, $uraw:ty, $wide:ty, $uwide:ty,
+        $name:ident, $raw:ty, $uraw:ty, $wide:ty, $uwide:ty,
         frac: $frac:expr, kind: $kind:expr, bytes: $bytes:expr,
         wide_ops: $(#[$wide_inline:meta])+
     ) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
         #[repr(transparent)]
-        pub struct $name($fix);
+        pub struct $name($raw);
 
         impl $name {
             /// The value with this raw two's-complement representation
@@ -107,42 +205,34 @@ macro_rules! fixed_real {
             #[inline]
             #[must_use]
             pub const fn from_raw(raw: $raw) -> Self {
-                Self(<$fix>::from_bits(raw))
+                Self(raw)
             }
             /// The raw two's-complement representation.
             #[inline]
             #[must_use]
             pub const fn to_raw(self) -> $raw {
-                self.0.to_bits()
-            }
-            /// From the `fixed` crate's type.
-            #[inline]
-            #[must_use]
-            pub const fn from_fixed(x: $fix) -> Self {
-                Self(x)
-            }
-            /// As the `fixed` crate's type.
-            #[inline]
-            #[must_use]
-            pub const fn to_fixed(self) -> $fix {
                 self.0
             }
             /// The most negative value (`−MAX − 1 lsb`); only saturation
             /// reaches it.
-            pub const MIN: Self = Self(<$fix>::MIN);
+            pub const MIN: Self = Self(<$raw>::MIN);
             /// Fraction bits.
             pub const FRAC_BITS: u32 = $frac;
         }
 
         impl core::fmt::Debug for $name {
             fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                write!(f, "{}({})", stringify!($name), self.0)
+                write!(f, "{}({})", stringify!($name), self)
             }
         }
 
         impl core::fmt::Display for $name {
             fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                core::fmt::Display::fmt(&self.0, f)
+                let mut buf = [0u8; DECIMAL_BUF];
+                let n = decimal(self.0 as i64, $frac, f.precision(), &mut buf);
+                // Only ASCII digits and '.' are written. `pad_integral` adds
+                // the sign, width and fill (`pad` would cut at the precision).
+                f.pad_integral(self.0 >= 0, "", core::str::from_utf8(&buf[..n]).unwrap_or("?"))
             }
         }
 
@@ -177,13 +267,13 @@ macro_rules! fixed_real {
             /// Saturating; `x / 0` is `±MAX` by the sign of `x`, `0 / 0 = 0`.
             $(#[$wide_inline])+
             fn div(self, o: Self) -> Self {
-                if o.0 == <$fix>::ZERO {
-                    if self.0 > <$fix>::ZERO {
-                        Self(<$fix>::MAX)
-                    } else if self.0 < <$fix>::ZERO {
-                        Self(-<$fix>::MAX)
+                if o.0 == 0 {
+                    if self.0 > 0 {
+                        Self(<$raw>::MAX)
+                    } else if self.0 < 0 {
+                        Self(-<$raw>::MAX)
                     } else {
-                        Self(<$fix>::ZERO)
+                        Self(0)
                     }
                 } else {
                     // `(a · 2^f) / b` in the wide type (|a · 2^f| < 2^(2·bits−1)),
@@ -229,13 +319,13 @@ macro_rules! fixed_real {
         }
 
         impl Real for $name {
-            const ZERO: Self = Self(<$fix>::ZERO);
-            const ONE: Self = Self(<$fix>::from_bits(1 << $frac));
-            const TWO: Self = Self(<$fix>::from_bits(2 << $frac));
-            const HALF: Self = Self(<$fix>::from_bits(1 << ($frac - 1)));
-            const MAX: Self = Self(<$fix>::MAX);
-            const EPSILON: Self = Self(<$fix>::DELTA);
-            const TINY: Self = Self(<$fix>::DELTA);
+            const ZERO: Self = Self(0);
+            const ONE: Self = Self(1 << $frac);
+            const TWO: Self = Self(2 << $frac);
+            const HALF: Self = Self(1 << ($frac - 1));
+            const MAX: Self = Self(<$raw>::MAX);
+            const EPSILON: Self = Self(1);
+            const TINY: Self = Self(1);
             const KIND: ScalarKind = $kind;
             const BYTES: usize = $bytes;
 
@@ -261,12 +351,17 @@ macro_rules! fixed_real {
             }
             #[inline]
             fn to_f64(self) -> f64 {
-                self.0.to_num::<f64>()
+                // `as` rounds to nearest, ties to even (exact for i32); the
+                // power-of-two scale is exact.
+                self.0 as f64 * (1.0 / (1u64 << $frac) as f64)
             }
             #[inline]
             fn from_f64(x: f64) -> Self {
                 if x.is_finite() {
-                    Self(<$fix>::saturating_from_num(x))
+                    // The scale is exact (a power of two; a product beyond
+                    // f64's range is ±∞ and saturates below). `rint` rounds to
+                    // nearest, ties to even; `as` saturates at MIN / MAX.
+                    Self(libm::rint(x * (1u64 << $frac) as f64) as $raw)
                 } else {
                     Self::ZERO
                 }
@@ -335,19 +430,19 @@ macro_rules! fixed_real {
 }
 
 fixed_real! {
-    /// Signed Q16.16 fixed point on `i32` (`fixed::types::I16F16`):
+    /// Signed Q16.16 fixed point on `i32` (the layout of `fixed::types::I16F16`):
     /// range ±32768, resolution 2⁻¹⁶ ≈ 1.5·10⁻⁵, every operation saturating
     /// (see the [module docs](self)).
-    Q16, I16F16, i32, u32, i64, u64,
+    Q16, i32, u32, i64, u64,
     frac: 16, kind: ScalarKind::Q16_16, bytes: 4,
     wide_ops: #[inline]
 }
 
 fixed_real! {
-    /// Signed Q32.32 fixed point on `i64` (`fixed::types::I32F32`):
+    /// Signed Q32.32 fixed point on `i64` (the layout of `fixed::types::I32F32`):
     /// range ±2³¹, resolution 2⁻³² ≈ 2.3·10⁻¹⁰, every operation saturating
     /// (see the [module docs](self)).
-    Q32, I32F32, i64, u64, i128, u128,
+    Q32, i64, u64, i128, u128,
     frac: 32, kind: ScalarKind::Q32_32, bytes: 8,
     // The 128-bit products and quotients are ~40 instructions each on the
     // 32-bit targets; inlined at every use they made Q32.32 most of a
