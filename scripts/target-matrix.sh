@@ -588,8 +588,10 @@ PY
 
 # --- self-test: the check must be able to fail ---------------------------------------------------
 if ((self_test)); then
-    build_and_run x86_64 release
-    build_and_run x86_64-perturbed release
+    # the two builds and runs at once (--jobs), as the matrix does
+    spawn x86_64 release
+    spawn x86_64-perturbed release
+    collect_jobs
     # A correct run with one hash line changed in the middle of the chain's sequence (the final
     # hash untouched): a difference only the sequence comparison can see.
     awk '!done && $1 == "hash" && $2 == "chain" && $3 == "f32" && $4 == 120 {
