@@ -1122,32 +1122,23 @@ fn joint_anchors_read_back_finite_for_an_anchor_near_f32_max() {
 /// (the world x axis here), to a relative 1e-6.
 #[test]
 fn slider_position_reads_back_finite_for_an_anchor_near_f32_max() {
-    let mut w: BodyWorld = World::new(WorldConfig::default());
-    let b = w.add_body(BodyDesc::sphere(Vec3::new(0.0, 1.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
-    let j = w
-        .add_joint(JointDesc::new(
-            JointKind::Prismatic { limits: None, motor: SliderMotor::Off },
-            None,
-            Frame::at(Vec3::new(-3.0e38, 0.0, 0.0)),
-            Some(b),
-            Frame::at(Vec3::new(3.0e38, f32::MAX, f32::MAX)),
-        ))
-        .unwrap();
-    let s = w.slider_position(j).unwrap();
-    assert!(s.is_finite(), "{s}");
+    // The reading of a slider from a world anchor `x1` to `x2` on a body at (0, 1, 0).
+    let reading = |x1: f32, x2: Vec3<f32>| {
+        let mut w: BodyWorld = World::new(WorldConfig::default());
+        let b = w.add_body(BodyDesc::sphere(Vec3::new(0.0, 1.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
+        let j = w
+            .add_joint(JointDesc::new(
+                JointKind::Prismatic { limits: None, motor: SliderMotor::Off },
+                None,
+                Frame::at(Vec3::new(x1, 0.0, 0.0)),
+                Some(b),
+                Frame::at(x2),
+            ))
+            .unwrap();
+        w.slider_position(j).unwrap()
+    };
     // 3e38 − (−3e38) = 6e38 > f32::MAX: the reading saturates at +MAX.
-    assert_eq!(s, f32::MAX);
-    let mut w2: BodyWorld = World::new(WorldConfig::default());
-    let b2 = w2.add_body(BodyDesc::sphere(Vec3::new(0.0, 1.0, 0.0), 0.5, 1000.0).unwrap()).unwrap();
-    let j2 = w2
-        .add_joint(JointDesc::new(
-            JointKind::Prismatic { limits: None, motor: SliderMotor::Off },
-            None,
-            Frame::at(Vec3::new(1.0e38, 0.0, 0.0)),
-            Some(b2),
-            Frame::at(Vec3::new(2.0e38, f32::MAX, f32::MAX)),
-        ))
-        .unwrap();
-    let s2 = w2.slider_position(j2).unwrap();
-    assert!((s2 / 1.0e38 - 1.0).abs() < 1e-6, "{s2}");
+    assert_eq!(reading(-3.0e38, Vec3::new(3.0e38, f32::MAX, f32::MAX)), f32::MAX);
+    let s = reading(1.0e38, Vec3::new(2.0e38, f32::MAX, f32::MAX));
+    assert!((s / 1.0e38 - 1.0).abs() < 1e-6, "{s}");
 }

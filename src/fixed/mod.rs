@@ -142,7 +142,6 @@ fn put_digits(buf: &mut [u8], mut at: usize, mut v: u128, width: usize) -> usize
 fn decimal(raw: i64, frac: u32, precision: Option<usize>, buf: &mut [u8; DECIMAL_BUF]) -> usize {
     let mag = raw.unsigned_abs();
     let (mut int, fr) = (mag >> frac, mag & ((1u64 << frac) - 1));
-    let at = 0;
     let (digits, shown, zeros) = match precision {
         Some(p) => {
             let p = p.min(MAX_DECIMALS);
@@ -175,7 +174,7 @@ fn decimal(raw: i64, frac: u32, precision: Option<usize>, buf: &mut [u8; DECIMAL
             (found.0, found.1, 0)
         }
     };
-    let mut at = put_digits(buf, at, int as u128, 1);
+    let mut at = put_digits(buf, 0, int as u128, 1);
     if shown + zeros > 0 {
         buf[at] = b'.';
         at = put_digits(buf, at + 1, digits, shown);
