@@ -273,3 +273,90 @@ fn load_state_seeded_random_inputs_keep_invariants() {
 // reading `(p₂ − p₁)·axis` overflowed to ∞ − ∞ = NaN (fixed: the reading
 // falls back to the saturated anchors at a quarter scale and saturates).
 regression!(load_state, loaded_joint_reading_not_finite);
+
+#[test]
+fn input_decode_corpus_and_regressions_replay_without_breaking_invariants() {
+    replay("input_decode", bodies::input_decode);
+}
+
+/// A frame a peer might send, encoded: items added (a particle, a kinematic
+/// particle, two boxes and a hinge), then pushed, posed,
+/// driven and removed through the handles the adds return (the handles are
+/// found by applying the same inputs to a fresh world of the fuzz body's type).
+fn peer_frame<R: smolpbd::Real>() -> Vec<u8> {
+    use smolpbd::{BodyDesc, Frame, Input, JointDesc, JointKind, Motor, ParticleDesc, Stiffness, Vec3};
+    let r = |x: f64| R::from_f64(x);
+    let v = |x: f64, y: f64, z: f64| Vec3::new(r(x), r(y), r(z));
+    let mut w = smolpbd::World::<R, 6, 6, 6, 3, 4, 6, 8>::new(smolpbd::WorldConfig::default());
+    let mut out = Vec::new();
+    let mut send = |w: &mut smolpbd::World<R, 6, 6, 6, 3, 4, 6, 8>, input: Input<R>| {
+        let mut buf = vec![0u8; Input::<R>::MAX_ENCODED_BYTES];
+        let n = input.encode(&mut buf).expect("fits");
+        out.extend_from_slice(&buf[..n]);
+        w.apply(&input).expect("a valid input")
+    };
+    use smolpbd::Applied::{Added, AddedBody, AddedJoint};
+    let Added(p) = send(&mut w, Input::AddParticle(ParticleDesc::new(v(0.0, 2.0, 0.0)).with_radius(r(0.1)))) else {
+        unreachable!()
+    };
+    let Added(k) = send(&mut w, Input::AddParticle(ParticleDesc::new(v(1.0, 2.0, 0.0)).fixed())) else {
+        unreachable!()
+    };
+    let cube = BodyDesc::cuboid(v(0.0, 1.0, 0.0), Vec3::splat(r(0.25)), r(500.0)).expect("valid");
+    let AddedBody(a) = send(&mut w, Input::AddBody(cube)) else { unreachable!() };
+    let AddedBody(b) = send(&mut w, Input::AddBody(BodyDesc { position: v(0.6, 1.0, 0.0), ..cube })) else {
+        unreachable!()
+    };
+    let hinge = JointDesc::new(
+        JointKind::Hinge { limits: Some((r(-0.5), r(0.5))), motor: Motor::Off },
+        Some(a),
+        Frame::at(v(0.3, 0.0, 0.0)),
+        Some(b),
+        Frame::at(v(-0.3, 0.0, 0.0)),
+    );
+    let AddedJoint(j) = send(&mut w, Input::AddJoint(hinge)) else { unreachable!() };
+    send(&mut w, Input::Impulse { particle: p, impulse: v(0.1, 0.0, 0.0) });
+    send(&mut w, Input::Force { particle: p, force: v(0.0, 3.0, 0.0) });
+    send(&mut w, Input::BodyImpulse { body: a, impulse: v(0.0, 0.0, 2.0), point: v(0.0, 1.2, 0.0) });
+    let q = smolpbd::Quat::IDENTITY;
+    send(&mut w, Input::BodyPose { body: b, position: v(0.6, 1.1, 0.0), orientation: q });
+    send(&mut w, Input::BodyVelocity { body: b, velocity: v(0.0, -1.0, 0.0), angular_velocity: v(0.0, 0.5, 0.0) });
+    send(
+        &mut w,
+        Input::HingeMotor { joint: j, motor: Motor::Angle { target: r(0.25), stiffness: Stiffness::Pbd(r(0.5)) } },
+    );
+    send(&mut w, Input::KinematicTarget { particle: k, target: v(1.0, 2.1, 0.0) });
+    send(&mut w, Input::RemoveJoint(j));
+    send(&mut w, Input::RemoveBody(a));
+    send(&mut w, Input::RemoveParticle(p));
+    out
+}
+
+#[test]
+fn input_decode_peer_frames_with_byte_edits_keep_invariants() {
+    // Each frame whole (every input applies), then with 1–4 byte edits
+    // (an edited input may decode to another valid input, fail to apply or
+    // stop the frame), in each scalar.
+    let frames = [peer_frame::<f32>(), peer_frame::<smolpbd::Q16>(), peer_frame::<smolpbd::Q32>()];
+    let mut rng = SplitMix(0x5eed_0008);
+    for (scalar, frame) in frames.iter().enumerate() {
+        let mut data = vec![scalar as u8, 0];
+        data.extend_from_slice(frame);
+        bodies::input_decode(&data);
+        if std::env::var_os("SMOLPBD_WRITE_INPUT_CORPUS").is_some() {
+            let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/input_decode");
+            std::fs::create_dir_all(&dir).expect("corpus dir");
+            std::fs::write(dir.join(format!("peer_frame_{scalar}")), &data).expect("written");
+        }
+        for _ in 0..150 {
+            let mut edited = data.clone();
+            for _ in 0..1 + rng.next() % 4 {
+                let pos = 2 + (rng.next() as usize) % frame.len();
+                edited[pos] = rng.next() as u8;
+            }
+            let r = std::panic::catch_unwind(|| bodies::input_decode(&edited));
+            assert!(r.is_ok(), "an edited peer frame broke an invariant: {edited:02x?}");
+        }
+    }
+    prng_run(0x5eed_0009, 200, 300, bodies::input_decode);
+}

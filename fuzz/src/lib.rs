@@ -13,8 +13,8 @@ use std::sync::OnceLock;
 use smolpbd::joint::Joint;
 use smolpbd::{
     BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, Constraint, ConstraintHandle, DistanceKind, Frame,
-    JointDesc, JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat, Real,
-    Shape, SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
+    Input, JointDesc, JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat,
+    Real, Shape, SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
 };
 
 /// When set, every decoded op and the world after it are printed to stderr
@@ -1509,5 +1509,68 @@ fn load_state_in<
                 step_checked(&mut w);
             }
         }
+    }
+}
+
+/// `input_decode`: arbitrary bytes as one frame of inputs received from a
+/// peer, decoded back to back with `Input::decode` and applied with
+/// `World::apply` to a world built from a program. The first byte picks the
+/// scalar (`% 3`: f32, Q16.16, Q32.32), the second the length of the
+/// program that builds the world ([`apply_op`]); the rest is the frame.
+///
+/// Invariants: `decode` never panics; it takes at least one byte, no more
+/// than are left, and at most `Input::MAX_ENCODED_BYTES`; a decoded input
+/// encodes to the same number of bytes and decodes back to itself (decoding
+/// canonicalises −0, so the bytes may differ there only); on `Err` from
+/// `apply` the world is unchanged (state hash, snapshot and save state); on
+/// `Ok` every `check_world` property holds. Decoding stops at the first
+/// malformed input (a peer's frame is rejected from there). The world then
+/// steps with every `step_checked` post-condition.
+pub fn input_decode(data: &[u8]) {
+    let mut b = Bytes::new(data);
+    let scalar = b.u8() % 3;
+    let prog_len = b.u8() as usize;
+    let rest = data.get(2..).unwrap_or(&[]);
+    let (prog, frame) = rest.split_at(prog_len.min(rest.len()));
+    match scalar {
+        0 => input_decode_in::<f32>(prog, frame),
+        1 => input_decode_in::<Q16>(prog, frame),
+        _ => input_decode_in::<Q32>(prog, frame),
+    }
+}
+
+fn input_decode_in<R: FuzzReal>(prog: &[u8], frame: &[u8]) {
+    type W<R> = World<R, 6, 6, 6, 3, 4, 6, 8>;
+    let image = |w: &W<R>| {
+        let mut snap = vec![0u8; W::<R>::SNAPSHOT_MAX_BYTES];
+        let n = w.snapshot(&mut snap).expect("SNAPSHOT_MAX_BYTES always suffices");
+        snap.truncate(n);
+        let mut save = vec![0u8; W::<R>::SAVE_STATE_MAX_BYTES];
+        let n = w.save_state(&mut save).expect("SAVE_STATE_MAX_BYTES always suffices");
+        save.truncate(n);
+        (w.state_hash(), snap, save)
+    };
+    let mut w = world_from::<R, 6, 6, 6, 3, 4, 6, 8>(prog, 6);
+    let mut pos = 0;
+    while let Some(bytes) = frame.get(pos..).filter(|b| !b.is_empty()) {
+        let Ok((input, n)) = Input::<R>::decode(bytes) else { break };
+        assert!(
+            (1..=bytes.len().min(Input::<R>::MAX_ENCODED_BYTES)).contains(&n),
+            "decode took {n} bytes of {}",
+            bytes.len()
+        );
+        let mut enc = vec![0u8; Input::<R>::MAX_ENCODED_BYTES];
+        let m = input.encode(&mut enc).expect("MAX_ENCODED_BYTES always suffices");
+        assert_eq!(m, n, "{input:?} encodes to {m} bytes but decoded from {n}");
+        assert_eq!(Input::<R>::decode(&enc[..m]), Ok((input, m)), "{input:?} does not decode back to itself");
+        let before = image(&w);
+        match w.apply(&input) {
+            Err(e) => assert!(image(&w) == before, "apply({input:?}) failed with {e:?} but changed the world"),
+            Ok(_) => check_world(&w, false),
+        }
+        pos += n;
+    }
+    for _ in 0..2 {
+        step_checked(&mut w);
     }
 }

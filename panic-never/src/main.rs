@@ -1,6 +1,6 @@
 //! The "panic-never" proof: this binary calls `World::step`,
-//! `World::restore`, `World::snapshot`, `World::load_state` and
-//! `World::save_state` of the canonical world types
+//! `World::restore`, `World::snapshot`, `World::load_state`,
+//! `World::save_state`, `Input::decode` and `World::apply` of the canonical world types
 //! (`ChainWorld<f32>` and a world type with every feature), and its `#[panic_handler]`
 //! calls a function that is declared but defined nowhere. After optimisation
 //! (LTO, `opt-level = 3`) the linker keeps the panic handler only if some
@@ -81,6 +81,13 @@ pub extern "C" fn _start() -> ! {
     let _ = black_box(f.snapshot(black_box(&mut out[..])));
     let _ = black_box(f.load_state(black_box(&SNAPSHOT)));
     let _ = black_box(f.save_state(black_box(&mut out[..])));
+    // A frame of inputs from a peer: decoded back to back and applied;
+    // malformed bytes and inputs that do not fit the world are errors.
+    let mut frame: &[u8] = black_box(&SNAPSHOT);
+    while let Ok((input, n)) = smolpbd::Input::<f32>::decode(frame) {
+        let _ = black_box(input);
+        frame = frame.get(n..).unwrap_or(&[]);
+    }
     loop {
         core::hint::spin_loop();
     }
