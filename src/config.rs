@@ -9,6 +9,7 @@ use crate::snapshot::RestoreError;
 /// How a world steps. `Default` gives the documented defaults; the fields are
 /// public so a `const` config can be written out for a `static` world.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct WorldConfig<R> {
     /// Gravity acceleration, m/s². Default `(0, -9.81, 0)` (y is up).
     pub gravity: Vec3<R>,

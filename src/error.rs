@@ -7,6 +7,7 @@ use core::fmt;
 
 /// What a user can get wrong when calling the API.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {
     /// A value was NaN or infinite.

@@ -19,6 +19,7 @@ macro_rules! handle_type {
     ($(#[$m:meta])* $name:ident) => {
         $(#[$m])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        #[cfg_attr(feature = "defmt", derive(defmt::Format))]
         pub struct $name {
             pub(crate) index: u32,
             pub(crate) generation: u32,

@@ -130,6 +130,7 @@ pub enum Input<R> {
 
 /// What [`World::apply`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Applied {
     /// The input took effect.

@@ -15,6 +15,7 @@ use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAss
 
 /// Which scalar a world runs on: part of the snapshot layout fingerprint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[repr(u8)]
 pub enum ScalarKind {
     /// IEEE-754 binary32 with `libm` for sqrt and transcendentals.

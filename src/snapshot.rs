@@ -70,6 +70,7 @@ const FEATURES: u8 = if cfg!(feature = "xpbd") { 1 } else { 0 };
 
 /// Why [`World::snapshot`] (or [`crate::Input::encode`]) failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum SnapshotError {
     /// The buffer is shorter than the `needed` bytes. Its contents are
@@ -93,6 +94,7 @@ impl core::error::Error for SnapshotError {}
 /// Why [`World::restore`] (or [`crate::Input::decode`]) rejected its bytes.
 /// On any of these the world is unchanged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum RestoreError {
     /// The bytes end before the data they announce.

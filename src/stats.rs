@@ -2,6 +2,7 @@
 
 /// Statistics of one [`crate::World::step`], summed over its substeps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct StepStats {
     /// Contacts generated (kept), summed over detections: particle
     /// contacts are detected every substep (at most `CONTACTS` per

@@ -219,6 +219,21 @@ macro_rules! fixed_real {
             pub const FRAC_BITS: u32 = $frac;
         }
 
+        /// `Q16(1.5)`: the value as the nearest `f64` (exact for Q16.16,
+        /// and for Q32.32 within ±2²¹), formatted on the host.
+        #[cfg(feature = "defmt")]
+        impl defmt::Format for $name {
+            fn format(&self, f: defmt::Formatter<'_>) {
+                // (a literal format string per type: an interned `{=str}`
+                // argument would print quoted inside a derived struct)
+                if $frac == 16 {
+                    defmt::write!(f, "Q16({=f64})", self.to_f64())
+                } else {
+                    defmt::write!(f, "Q32({=f64})", self.to_f64())
+                }
+            }
+        }
+
         impl core::fmt::Debug for $name {
             fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
                 write!(f, "{}({})", stringify!($name), self)

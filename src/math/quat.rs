@@ -10,6 +10,7 @@ use core::ops::Mul;
 
 /// A quaternion `x i + y j + z k + w`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Quat<R> {
     /// i component.
     pub x: R,

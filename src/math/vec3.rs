@@ -5,6 +5,7 @@ use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// A 3-vector of `R` (12 bytes for `f32` and Q16.16, 24 for Q32.32).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Vec3<R> {
     /// x component.
     pub x: R,
