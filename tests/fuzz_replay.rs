@@ -360,3 +360,10 @@ fn input_decode_peer_frames_with_byte_edits_keep_invariants() {
     }
     prng_run(0x5eed_0009, 200, 300, bodies::input_decode);
 }
+// A Q16.16 body after the speed clamp at 1000.0100 m/s with max_speed 1000:
+// the clamp scales `v / max_speed`, whose components have Q16.16's 1.5·10⁻⁵
+// resolution, so it holds max_speed within a few 10⁻⁵ relative, and the
+// fuzz check's 10⁻⁵ slack (right for f32 and Q32) was tighter than the
+// scalar can represent (fixed in the check: 10⁻⁴ in Q16.16, as for
+// particles). The first fuzz target to step Q16.16 bodies found it.
+regression!(input_decode, q16_body_speed_clamp_within_resolution);

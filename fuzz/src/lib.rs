@@ -816,8 +816,12 @@ pub fn step_checked<
     let stats = unchanged_on_err(w, |w| w.state_hash(), |w| w.step());
     let Some(stats) = stats else { return };
     // After a step every body is inside the bounds and no faster than
-    // `max_speed` in v and ω (the clamp scales to max_speed: 1e-5 slack).
-    let (bounds, vmax) = (w.config().bounds, w.config().max_speed.to_f64() * (1.0 + 1e-5));
+    // `max_speed` in v and ω. The clamp scales `v / max_speed` back to
+    // max_speed, so it holds within that ratio's resolution: 1e-5 relative
+    // slack in f32 and Q32.32, 1e-4 in Q16.16 (a component of the ratio is
+    // a multiple of 1.5e-5 there; the particle check allows 1e-4 too).
+    let slack = if R::KIND == smolpbd::ScalarKind::Q16_16 { 1e-4 } else { 1e-5 };
+    let (bounds, vmax) = (w.config().bounds, w.config().max_speed.to_f64() * (1.0 + slack));
     for (h, x, _, _) in w.bodies() {
         let a = x.abs();
         assert!(a.x <= bounds && a.y <= bounds && a.z <= bounds, "body {h:?} outside the bounds: {x:?}");
@@ -825,7 +829,7 @@ pub fn step_checked<
         if w.is_body_sleeping(h).expect("live") {
             assert!(v == Vec3::ZERO && om == Vec3::ZERO, "sleeping body {h:?} moves: {v:?} {om:?}");
         }
-        let om_max = (w.config().max_speed * R::from_int(1000)).to_f64() * (1.0 + 1e-5);
+        let om_max = (w.config().max_speed * R::from_int(1000)).to_f64() * (1.0 + slack);
         assert!(v.length().to_f64() <= vmax && om.length().to_f64() <= om_max, "body {h:?} too fast: {v:?} {om:?}");
     }
     assert_eq!(w.frame(), frame + 1, "a step advances the frame counter by one");
