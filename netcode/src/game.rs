@@ -13,8 +13,8 @@
 
 use serde::{Deserialize, Serialize};
 use smolpbd::{
-    world, BodyDesc, BodyHandle, Collider, DistanceKind, ParticleDesc, ParticleHandle, Quat, Shape,
-    Stiffness, Vec3, WorldConfig,
+    world, BodyDesc, BodyHandle, Collider, DistanceKind, ParticleDesc, ParticleHandle, Quat, Shape, Stiffness, Vec3,
+    WorldConfig,
 };
 
 /// Cloth banner particles per side.
@@ -406,10 +406,10 @@ pub fn bot(seed: u64, player: usize, frame: i32) -> PadInput {
         7 => PadInput::RIGHT | PadInput::UP,
         _ => PadInput::RIGHT | PadInput::DOWN,
     };
-    if (r >> 8) % 3 == 0 {
+    if (r >> 8).is_multiple_of(3) {
         b |= PadInput::TUG;
     }
-    if frame == start && (r >> 16) % 4 == 0 {
+    if frame == start && (r >> 16).is_multiple_of(4) {
         b |= PadInput::KICK;
     }
     PadInput(b)

@@ -50,7 +50,11 @@ pub fn run_pair(peer: &Path, port: u16, extra: [&[&str]; 2], timeout: Duration) 
         if !status.success() {
             return Err(format!("peer {player} failed ({status}): {text}"));
         }
-        let line = text.lines().rev().find(|l| l.starts_with("player=")).ok_or(format!("peer {player}: no report in {text:?}"))?;
+        let line = text
+            .lines()
+            .rev()
+            .find(|l| l.starts_with("player="))
+            .ok_or(format!("peer {player}: no report in {text:?}"))?;
         reports.push(PeerReport::parse(line).ok_or(format!("peer {player}: unreadable report {line:?}"))?);
     }
     let [a, b]: [PeerReport; 2] = reports.try_into().map_err(|_| "two reports".to_owned())?;

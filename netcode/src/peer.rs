@@ -41,7 +41,8 @@ pub struct PeerOptions {
 }
 
 impl PeerOptions {
-    /// Defaults: 1000 frames at 60 Hz, input delay 2, prediction window 8,
+    /// Defaults: 1000 frames at 60 Hz, input delay 0 (every late remote input
+    /// is a rollback: the most work for the rollback), prediction window 8,
     /// checksums every 10 frames, 30–60 ms and 5 % loss, a 50 s timeout.
     #[must_use]
     pub fn new(port: u16, remote: SocketAddr, player: usize) -> Self {
@@ -51,7 +52,7 @@ impl PeerOptions {
             player,
             frames: 1000,
             hz: 60,
-            input_delay: 2,
+            input_delay: 0,
             max_prediction: 8,
             desync_interval: 10,
             link: LinkConfig { seed: 0x11 + player as u64, ..LinkConfig::default() },
@@ -259,10 +260,8 @@ pub fn run(opt: &PeerOptions) -> Result<PeerReport, String> {
                     linger_until.get_or_insert(now + LINGER);
                 }
                 GgrsEvent::WaitRecommendation { .. } => report.wait_recommendations += 1,
-                GgrsEvent::Disconnected { addr } => {
-                    if linger_until.is_none() {
-                        return Err(format!("{addr} disconnected at frame {frame_now}: {report}"));
-                    }
+                GgrsEvent::Disconnected { addr } if linger_until.is_none() => {
+                    return Err(format!("{addr} disconnected at frame {frame_now}: {report}"));
                 }
                 _ => {}
             }
@@ -275,9 +274,7 @@ pub fn run(opt: &PeerOptions) -> Result<PeerReport, String> {
                 next_tick = now; // (after a stall of the whole process: no burst)
             }
             let frame = session.current_frame();
-            session
-                .add_local_input(opt.player, bot(opt.seed, opt.player, frame))
-                .map_err(|e| format!("input: {e}"))?;
+            session.add_local_input(opt.player, bot(opt.seed, opt.player, frame)).map_err(|e| format!("input: {e}"))?;
             let requests = session.advance_frame().map_err(|e| format!("advance: {e}"))?;
             let confirmed = session.confirmed_frame();
             handle_requests(&mut game, requests, |f, c| saves[f as usize % saves.len()] = (f, c));

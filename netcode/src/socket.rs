@@ -30,7 +30,12 @@ pub struct LinkConfig {
 impl Default for LinkConfig {
     /// 30–60 ms one way, 5 % loss.
     fn default() -> Self {
-        Self { latency_min: Duration::from_millis(30), latency_max: Duration::from_millis(60), loss_per_mille: 50, seed: 1 }
+        Self {
+            latency_min: Duration::from_millis(30),
+            latency_max: Duration::from_millis(60),
+            loss_per_mille: 50,
+            seed: 1,
+        }
     }
 }
 

@@ -2,7 +2,7 @@
 //! delayed link; prints one report line (`player=... checksum=...`).
 //!
 //! ```text
-//! peer --port 7000 --remote 127.0.0.1:7001 --player 0 [--frames 1000] [--hz 60] [--delay 2]
+//! peer --port 7000 --remote 127.0.0.1:7001 --player 0 [--frames 1000] [--hz 60] [--delay 0]
 //!      [--latency 30-60] [--loss-per-mille 50] [--interval 10] [--fault none|gravity-ulp]
 //!      [--seed 7] [--timeout 50]
 //! ```

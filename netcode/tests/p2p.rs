@@ -1,0 +1,49 @@
+//! Two `peer` processes in a GGRS `P2PSession` over 127.0.0.1, through
+//! GGRS's UDP socket behind 30–60 ms of latency and 5 % loss each way,
+//! desync detection on (every 10 frames).
+
+use smolpbd_netcode::harness::run_pair;
+use std::path::Path;
+use std::time::Duration;
+
+const PEER: &str = env!("CARGO_BIN_EXE_peer");
+/// Both pairs finish in about 20 s; a hung peer fails the test here.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// Ports of this test process (two per pair), away from the `duel`
+/// binary's default 27400.
+fn port(pair: u16) -> u16 {
+    30_000 + (std::process::id() % 8_000) as u16 * 4 + 2 * pair
+}
+
+#[test]
+fn two_peers_on_a_lossy_delayed_link_confirm_frame_1000_with_equal_checksums_and_no_desync() {
+    let args: &[&str] = &["--frames", "1000"];
+    let [a, b] = run_pair(Path::new(PEER), port(0), [args, args], TIMEOUT).unwrap();
+    eprintln!("{a}\n{b}");
+    for p in [&a, &b] {
+        assert!(p.desyncs.is_empty(), "player {}: desync at frame {:?}", p.player, p.desyncs.first());
+        assert!(p.last_frame > 1000, "player {} ran past the result frame", p.player);
+        assert!(p.rollbacks >= 20, "player {}: {} rollbacks: the link was not late enough", p.player, p.rollbacks);
+        let loss = p.link.dropped as f64 / p.link.sent as f64;
+        assert!((0.03..0.08).contains(&loss), "player {}: loss {loss}", p.player);
+        assert_eq!(p.contacts_dropped, 0);
+    }
+    assert!(a.checksum.is_some());
+    assert_eq!(a.checksum, b.checksum, "the confirmed frame 1000 of both peers");
+    assert_eq!(a.checksum, a.reference, "the offline run of the same inputs");
+    assert_eq!(b.checksum, b.reference);
+}
+
+#[test]
+fn one_ulp_more_gravity_on_one_peer_is_reported_as_a_desync_by_both() {
+    let args: &[&str] = &["--frames", "600"];
+    let [a, b] =
+        run_pair(Path::new(PEER), port(1), [args, &["--frames", "600", "--fault", "gravity-ulp"]], TIMEOUT).unwrap();
+    eprintln!("{a}\n{b}");
+    for p in [&a, &b] {
+        let first = p.desyncs.first().unwrap_or_else(|| panic!("player {}: no DesyncDetected: {p}", p.player));
+        // The first checksum report (frame 10) already differs.
+        assert!(first.frame <= 100, "player {}: first desync at frame {}", p.player, first.frame);
+    }
+}
