@@ -68,7 +68,7 @@ fn table(r: &[PeerReport; 2]) {
     let hex = |c: Option<u128>| c.map_or_else(|| "-".to_owned(), |c| format!("{c:032x}"));
     println!(
         "  {:>6} {:>6} {:>6} {:>9} {:>7} {:>6} {:>5} {:>6} {:>7} {:>5} {:>8} {:>6} {:>7}  checksum of the confirmed frame",
-        "player", "frame", "last", "rollbacks", "resim", "stalls", "sent", "lost", "lost %", "ping", "desyncs", "first", "wall s"
+        "player", "target", "last", "rollbacks", "resim", "stalls", "sent", "lost", "lost %", "ping", "desyncs", "first", "wall s"
     );
     for p in r {
         let first = p.desyncs.first().map_or_else(|| "-".to_owned(), |d| d.frame.to_string());
