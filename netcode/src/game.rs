@@ -124,10 +124,13 @@ impl Vars {
         }
     }
 
-    /// FNV-1a (64-bit) over the encoding.
+    /// FNV-1a (64-bit) over the encoding, finished with [`splitmix`] (FNV
+    /// alone mixes its last bytes into few bits).
     #[must_use]
     pub fn hash(&self) -> u64 {
-        self.encode().iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3))
+        splitmix(
+            self.encode().iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)),
+        )
     }
 }
 
@@ -168,7 +171,7 @@ pub fn config() -> WorldConfig<f32> {
     WorldConfig { substeps: 8, iterations: 1, particle_collisions: false, damping: 0.01, ..WorldConfig::default() }
 }
 
-/// Builds the arena into an empty `world` (in place: the world is ~100 KB).
+/// Builds the arena into an empty `world`.
 ///
 /// # Errors
 /// None with these capacities; a smaller world would return `CapacityFull`.
@@ -250,8 +253,7 @@ pub struct Game {
 }
 
 impl Game {
-    /// A new game at frame 0. The world is built in place on the heap (no
-    /// 100 KB temporary on the stack), from zeroed memory.
+    /// A new game at frame 0, its world (45 KB) on the heap.
     #[must_use]
     pub fn new() -> Self {
         let mut world = Box::new(ArenaWorld::zeroed());

@@ -10,10 +10,10 @@ const PEER: &str = env!("CARGO_BIN_EXE_peer");
 /// Both pairs finish in about 20 s; a hung peer fails the test here.
 const TIMEOUT: Duration = Duration::from_secs(60);
 
-/// Ports of this test process (two per pair), away from the `duel`
+/// Ports of this test process (two per pair, three pairs), away from the `duel`
 /// binary's default 27400.
 fn port(pair: u16) -> u16 {
-    30_000 + (std::process::id() % 8_000) as u16 * 4 + 2 * pair
+    30_000 + (std::process::id() % 5_000) as u16 * 6 + 2 * pair
 }
 
 #[test]
@@ -35,15 +35,28 @@ fn two_peers_on_a_lossy_delayed_link_confirm_frame_1000_with_equal_checksums_and
     assert_eq!(b.checksum, b.reference);
 }
 
-#[test]
-fn one_ulp_more_gravity_on_one_peer_is_reported_as_a_desync_by_both() {
+/// Runs a pair with `fault` on player 1; the first desync frame of each.
+fn faulty_pair(pair: u16, fault: &str) -> [i32; 2] {
     let args: &[&str] = &["--frames", "600"];
     let [a, b] =
-        run_pair(Path::new(PEER), port(1), [args, &["--frames", "600", "--fault", "gravity-ulp"]], TIMEOUT).unwrap();
+        run_pair(Path::new(PEER), port(pair), [args, &["--frames", "600", "--fault", fault]], TIMEOUT).unwrap();
     eprintln!("{a}\n{b}");
-    for p in [&a, &b] {
-        let first = p.desyncs.first().unwrap_or_else(|| panic!("player {}: no DesyncDetected: {p}", p.player));
-        // The first checksum report (frame 10) already differs.
-        assert!(first.frame <= 100, "player {}: first desync at frame {}", p.player, first.frame);
+    [&a, &b].map(|p| p.desyncs.first().unwrap_or_else(|| panic!("player {}: no DesyncDetected: {p}", p.player)).frame)
+}
+
+#[test]
+fn one_ulp_more_gravity_on_one_peer_is_reported_as_a_desync_by_both() {
+    // The first checksum report (frame 10) already differs.
+    for first in faulty_pair(1, "gravity-ulp") {
+        assert!(first <= 100, "first desync at frame {first}");
+    }
+}
+
+#[test]
+fn a_rollback_that_does_not_reproduce_the_first_run_is_reported_as_a_desync_by_both() {
+    // One ulp more gravity on player 1's re-simulated steps only: frames
+    // that were never rolled back agree; the first rollback splits them.
+    for first in faulty_pair(2, "gravity-ulp-on-resim") {
+        assert!(first <= 300, "first desync at frame {first}");
     }
 }

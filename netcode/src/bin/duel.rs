@@ -1,9 +1,11 @@
-//! Two `peer` processes over 127.0.0.1 (the binary beside this one): a
-//! clean pair, and beside it a pair where player 1 has one ulp more
-//! gravity, which must be reported as a desync. Prints the figures and
-//! exits non-zero if the clean pair's confirmed checksums differ (from each
-//! other or from the offline run), if it saw a desync, or if the faulty
-//! pair did not.
+//! Pairs of `peer` processes over 127.0.0.1 (the binary beside this one),
+//! all at once: a clean pair; a pair where player 1 has one ulp more
+//! gravity on every step; a pair where player 1 has it on re-simulated
+//! steps only (a rollback that does not reproduce the first run). Both
+//! faulty pairs must be reported as desyncs. Prints the figures and exits
+//! non-zero if the clean pair's confirmed checksums differ (from each
+//! other or from the offline run), if it saw a desync, or if a faulty pair
+//! did not.
 //!
 //! `duel [--frames 1000] [--port 27400] [--timeout 60]`
 
@@ -27,10 +29,16 @@ fn main() {
             run_pair(&peer, port, [f, f], timeout)
         })
     };
-    let faulty = {
-        let f: &[&str] = &["--frames", "600"];
-        run_pair(&peer, port + 2, [f, &["--frames", "600", "--fault", "gravity-ulp"]], timeout)
+    let faulty = |fault: &'static str, port: u16| {
+        let peer = peer.clone();
+        std::thread::spawn(move || {
+            run_pair(&peer, port, [&["--frames", "600"], &["--frames", "600", "--fault", fault]], timeout)
+        })
     };
+    let faulty = [
+        ("one ulp more gravity on player 1", faulty("gravity-ulp", port + 2)),
+        ("one ulp more gravity on player 1's re-simulated steps", faulty("gravity-ulp-on-resim", port + 4)),
+    ];
     let clean = clean.join().expect("the clean pair's thread");
     let mut ok = true;
     match &clean {
@@ -47,20 +55,22 @@ fn main() {
             ok = false;
         }
     }
-    match &faulty {
-        Ok(r) => {
-            println!("pair with one ulp more gravity on player 1:");
-            table(r);
-            let caught = r.iter().all(|p| !p.desyncs.is_empty());
-            println!("desync reported by both peers: {caught}");
-            ok &= caught;
-        }
-        Err(e) => {
-            println!("faulty pair failed: {e}");
-            ok = false;
+    for (what, pair) in faulty {
+        match pair.join().expect("a faulty pair's thread") {
+            Ok(r) => {
+                println!("pair with {what}:");
+                table(&r);
+                let caught = r.iter().all(|p| !p.desyncs.is_empty());
+                println!("desync reported by both peers: {caught}");
+                ok &= caught;
+            }
+            Err(e) => {
+                println!("pair with {what} failed: {e}");
+                ok = false;
+            }
         }
     }
-    println!("wall time of both pairs: {:.1} s", start.elapsed().as_secs_f64());
+    println!("wall time of the three pairs: {:.1} s", start.elapsed().as_secs_f64());
     std::process::exit(i32::from(!ok));
 }
 

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! peer --port 7000 --remote 127.0.0.1:7001 --player 0 [--frames 1000] [--hz 60] [--delay 0]
-//!      [--latency 30-60] [--loss-per-mille 50] [--interval 10] [--fault none|gravity-ulp]
+//!      [--latency 30-60] [--loss-per-mille 50] [--interval 10] [--fault none|gravity-ulp|gravity-ulp-on-resim]
 //!      [--seed 7] [--timeout 50]
 //! ```
 
@@ -65,7 +65,8 @@ fn parse(args: Vec<String>) -> Result<PeerOptions, String> {
     o.fault = match get("--fault").as_deref() {
         None | Some("none") => Fault::None,
         Some("gravity-ulp") => Fault::GravityUlp,
-        Some(f) => return Err(format!("--fault {f}: none or gravity-ulp")),
+        Some("gravity-ulp-on-resim") => Fault::GravityUlpOnResim,
+        Some(f) => return Err(format!("--fault {f}: none, gravity-ulp or gravity-ulp-on-resim")),
     };
     Ok(o)
 }
