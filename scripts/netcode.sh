@@ -4,11 +4,11 @@
 # - release build; the unit tests and the SyncTestSession tests (check distance 7 over 300
 #   frames passes and ends at the straight run's checksum; one ulp of gravity on re-simulated
 #   frames is reported as GgrsError::MismatchedChecksum);
-# - `duel`: two pairs of `peer` processes over 127.0.0.1 through GGRS's UDP socket behind
-#   30-60 ms one-way latency and 5 % loss, desync detection every 10 frames, at once: a clean
-#   pair to the confirmed frame 1000 (both checksums equal, equal to an offline run of the same
-#   inputs, no DesyncDetected) and a pair where player 1 steps with one ulp more gravity (both
-#   peers must report DesyncDetected). Each pair has a 60 s timeout.
+# - `duel`: three pairs of `peer` processes over 127.0.0.1, at once, through GGRS's UDP socket
+#   behind 30-60 ms one-way latency and 5 % loss, desync detection every 10 frames: a clean pair
+#   to the confirmed frame 1000 (both checksums equal, equal to an offline run of the same inputs,
+#   no DesyncDetected), and two pairs where player 1 steps with one ulp more gravity, on every step
+#   or on re-simulated steps only (both peers must report DesyncDetected). 60 s timeout a pair.
 # Prints the figures (frames, rollbacks, re-simulated frames, packets sent and dropped, ping,
 # final checksums) and the wall and CPU time of the whole script. Exit status 0 = all passed.
 #   scripts/netcode.sh [--lint]
