@@ -27,6 +27,8 @@ fn two_peers_on_a_lossy_delayed_link_confirm_frame_1000_with_equal_checksums_and
         assert!(p.rollbacks >= 20, "player {}: {} rollbacks: the link was not late enough", p.player, p.rollbacks);
         let loss = p.link.dropped as f64 / p.link.sent as f64;
         assert!((0.03..0.08).contains(&loss), "player {}: loss {loss}", p.player);
+        // GGRS's round trip: twice 30-60 ms of the link, plus up to a tick on each side.
+        assert!((60..300).contains(&p.ping_ms), "player {}: ping {} ms", p.player, p.ping_ms);
         assert_eq!(p.contacts_dropped, 0);
     }
     assert!(a.checksum.is_some());
