@@ -14,8 +14,9 @@
 //! the original's snapshot of step `N / 2`; restored from that snapshot
 //! (mid-motion) it re-serialises to the same bytes and reproduces every one
 //! of the original's next hashes up to step `N`, ending in the original's
-//! final snapshot (`N` default 600; `pyramid_large`, the 465-box benchmark,
-//! 60). `tests/snapshot.rs` runs the same check at the debug length.
+//! final snapshot (`N` default 600; the rigid contact scenes 240;
+//! `pyramid_large`, the 465-box benchmark, 60: [`default_roundtrip_steps`]).
+//! `tests/snapshot.rs` runs the same check at the debug length.
 //!
 //! `record` builds the scene, and on every frame applies a scripted input
 //! stream (an impulse on one live particle every 20 frames, the kind of input
@@ -122,7 +123,7 @@ fn roundtrip_cmd(args: &[String]) -> Result<i32, String> {
     let mut bad = 0;
     for &scalar in &scalars {
         for &scene in &scenes {
-            let n = steps.unwrap_or(if scene == Scene::PyramidLarge { 60 } else { 600 });
+            let n = steps.unwrap_or_else(|| default_roundtrip_steps(scene));
             match roundtrip(scene, scalar, n) {
                 Ok(()) => println!("roundtrip {} {scalar:?} {n} steps ok", scene.name()),
                 Err(e) => {
@@ -133,6 +134,18 @@ fn roundtrip_cmd(args: &[String]) -> Result<i32, String> {
         }
     }
     Ok(if bad == 0 { 0 } else { 1 })
+}
+
+/// The round trip's default length: 600 steps; 240 for the rigid contact
+/// scenes (settled and resting by the midpoint, so both halves cover
+/// motion and rest; in Q32.32 a frame of them costs 10–140 M instructions),
+/// 60 for `pyramid_large`.
+pub fn default_roundtrip_steps(scene: Scene) -> usize {
+    match scene {
+        Scene::PyramidLarge => 60,
+        Scene::Stack | Scene::Pyramid | Scene::Bin | Scene::Dominoes | Scene::ClothBox => 240,
+        _ => 600,
+    }
 }
 
 /// The snapshot round trip of `scene` over `steps` steps (module docs).
