@@ -25,6 +25,16 @@ macro_rules! handle_type {
             pub(crate) generation: u32,
         }
         impl $name {
+            /// The handle with this slot index and generation, as
+            /// [`Self::index`] and [`Self::generation`] gave them (for
+            /// bindings, such as the C ABI, and for serialising handles). A
+            /// made-up handle is safe: the world rejects it with
+            /// [`Error::InvalidHandle`] or [`Error::StaleHandle`] unless it
+            /// names a live item.
+            #[must_use]
+            pub const fn from_raw(index: u32, generation: u32) -> Self {
+                Self { index, generation }
+            }
             /// The slot index (also the position in solve order).
             #[must_use]
             pub const fn index(self) -> u32 {
@@ -210,6 +220,13 @@ mod tests {
         assert_ne!(gc, ga);
         assert_eq!(s.get(c, gc), Ok(&3));
         assert_eq!(s.get(9, 0), Err(Error::InvalidHandle));
+    }
+
+    #[test]
+    fn from_raw_round_trips_index_and_generation() {
+        let h = ParticleHandle::from_raw(7, 3);
+        assert_eq!((h.index(), h.generation()), (7, 3));
+        assert_eq!(BodyHandle::from_raw(h.index(), h.generation()), BodyHandle { index: 7, generation: 3 });
     }
 
     #[test]
