@@ -1,0 +1,483 @@
+//! World life cycle, configuration, step, hash, snapshots and save states.
+
+use crate::class::{layout, world_mut, world_ref, SmolpbdWorld};
+use crate::ptr::{bytes, bytes_mut, out, out_opt, read};
+use crate::status::Status;
+use crate::types::{Config, StepStats};
+use smolpbd::WorldConfig;
+
+/// Facts of a capacity class (`smolpbd_class_get_info`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClassInfo {
+    /// Exact storage bytes of a world of this class in this build (at most
+    /// the class's `SMOLPBD_<CLASS>_WORLD_BYTES`).
+    pub world_bytes: usize,
+    /// Alignment the storage needs (at most `SMOLPBD_WORLD_ALIGN`).
+    pub world_align: usize,
+    /// Largest `smolpbd_world_snapshot` of this class, bytes.
+    pub snapshot_max_bytes: usize,
+    /// Largest `smolpbd_world_save_state` of this class, bytes.
+    pub save_state_max_bytes: usize,
+    /// Particle capacity.
+    pub particles: u32,
+    /// Constraint capacity.
+    pub constraints: u32,
+    /// Particle contacts per substep.
+    pub contacts: u32,
+    /// Static colliders.
+    pub colliders: u32,
+    /// Rigid bodies.
+    pub bodies: u32,
+    /// Joints.
+    pub joints: u32,
+    /// Body contacts per detection.
+    pub body_contacts: u32,
+}
+
+/// Number of live items of each kind (`smolpbd_world_counts`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Live particles.
+    pub particles: u32,
+    /// Constraints.
+    pub constraints: u32,
+    /// Colliders.
+    pub colliders: u32,
+    /// Bodies.
+    pub bodies: u32,
+    /// Joints.
+    pub joints: u32,
+}
+
+fn caps(class: u32) -> Option<smolpbd::Capacities> {
+    use crate::class::*;
+    match class {
+        SMOLPBD_CLASS_SMALL => Some(SMALL),
+        SMOLPBD_CLASS_MEDIUM => Some(MEDIUM),
+        SMOLPBD_CLASS_RIGID => Some(RIGID),
+        SMOLPBD_CLASS_MIXED => Some(MIXED),
+        _ => None,
+    }
+}
+
+/// Writes the default configuration (README "The step") into `*out`.
+///
+/// # Safety
+/// `out` is NULL or points to a writable `smolpbd_config`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_config_default(out_config: *mut Config) -> Status {
+    Status::of((|| {
+        out(out_config)?.put(WorldConfig::<f32>::default().into());
+        Ok(())
+    })())
+}
+
+/// Writes the facts of `class` (`SMOLPBD_CLASS_*`): storage size and
+/// alignment, largest snapshot and save state, capacities.
+///
+/// # Safety
+/// `out` is NULL or points to a writable `smolpbd_class_info`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_class_get_info(class: u32, out_info: *mut ClassInfo) -> Status {
+    Status::of((|| {
+        let o = out(out_info)?;
+        let (world_bytes, world_align, snapshot_max_bytes, save_state_max_bytes) = layout(class)?;
+        let c = caps(class).ok_or(Status::UnknownClass)?;
+        o.put(ClassInfo {
+            world_bytes,
+            world_align,
+            snapshot_max_bytes,
+            save_state_max_bytes,
+            particles: c.particles as u32,
+            constraints: c.constraints as u32,
+            contacts: c.contacts as u32,
+            colliders: c.colliders as u32,
+            bodies: c.bodies as u32,
+            joints: c.joints as u32,
+            body_contacts: c.body_contacts as u32,
+        });
+        Ok(())
+    })())
+}
+
+/// Makes an empty world of `class` with configuration `*config` in the
+/// caller's storage `mem` (`len` bytes, at least the class's
+/// `world_bytes`, aligned to `SMOLPBD_WORLD_ALIGN`) and stores its handle
+/// (the address `mem`) in `*out_world`. The world is built in place: it
+/// never passes through the stack, so `mem` can be a `static` buffer in
+/// `.bss`. `config` may be NULL for the defaults.
+///
+/// Errors (nothing written): `NULL_POINTER`, `MISALIGNED`,
+/// `UNKNOWN_CLASS`, `BUFFER_TOO_SMALL`, `INVALID_CONFIG` / `NON_FINITE` /
+/// `INVALID_ARGUMENT` for a bad configuration.
+///
+/// A world holds no pointers and owns no resources: it may be copied with
+/// `memcpy` to other storage of the same alignment, and forgotten without a
+/// call (`smolpbd_world_end` only marks the storage as no longer a world).
+///
+/// # Safety
+/// `mem` is NULL or points to `len` writable bytes that nothing else uses
+/// while the world lives; `config` is NULL or points to a readable
+/// `smolpbd_config`; `out_world` is NULL or points to a writable pointer.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_init(
+    mem: *mut core::ffi::c_void,
+    len: usize,
+    class: u32,
+    config: *const Config,
+    out_world: *mut *mut SmolpbdWorld,
+) -> Status {
+    Status::of((|| {
+        let o = out(out_world)?;
+        if mem.is_null() {
+            return Err(Status::NullPointer);
+        }
+        let (size, align, _, _) = layout(class)?;
+        if (mem as usize) % align.max(crate::class::SMOLPBD_WORLD_ALIGN) != 0 {
+            return Err(Status::Misaligned);
+        }
+        if len < size {
+            return Err(Status::BufferTooSmall);
+        }
+        let cfg = if config.is_null() {
+            WorldConfig::<f32>::default()
+        } else {
+            // SAFETY: non-null here; readable by the contract.
+            unsafe { read(config) }?.to_core()?
+        };
+        cfg.validate()?;
+        // SAFETY: `mem` is non-null, aligned for the class's Slot and at
+        // least its size (checked above), writable and ours by the
+        // contract. All-zero bytes are a valid Slot: the header words are
+        // integers and the world's zero bytes are `World::zeroed()` (a
+        // guarantee of the core, tested in its tests/storage.rs), so after
+        // `write_bytes` the storage holds an initialised value and may be
+        // referenced.
+        unsafe {
+            core::ptr::write_bytes(mem as *mut u8, 0, size);
+        }
+        init_class(mem, class, cfg);
+        o.put(mem as *mut SmolpbdWorld);
+        Ok(())
+    })())
+}
+
+/// Configures the zeroed storage `mem` as a world of `class` (sizes and
+/// alignment checked by the caller).
+fn init_class(mem: *mut core::ffi::c_void, class: u32, cfg: WorldConfig<f32>) {
+    macro_rules! init {
+        ($w:ty) => {{
+            // SAFETY: see smolpbd_world_init: zeroed, aligned, large enough,
+            // exclusively ours.
+            let slot = unsafe { &mut *(mem as *mut Slot<$w>) };
+            // Cannot fail: `cfg` was validated.
+            let _ = slot.world.reset(cfg);
+            slot.class = class;
+            slot.magic = MAGIC;
+        }};
+    }
+    use crate::class::*;
+    match class {
+        #[cfg(feature = "class-small")]
+        SMOLPBD_CLASS_SMALL => init!(SmallWorld),
+        #[cfg(feature = "class-medium")]
+        SMOLPBD_CLASS_MEDIUM => init!(MediumWorld),
+        #[cfg(feature = "class-rigid")]
+        SMOLPBD_CLASS_RIGID => init!(RigidWorld),
+        #[cfg(feature = "class-mixed")]
+        SMOLPBD_CLASS_MIXED => init!(MixedWorld),
+        _ => {}
+    }
+}
+
+/// Marks the world's storage as no longer a world: later calls with this
+/// pointer return `SMOLPBD_STATUS_NOT_A_WORLD`. The storage may then be
+/// reused for anything.
+///
+/// # Safety
+/// `world` is NULL or a pointer from `smolpbd_world_init` (the "Safety"
+/// section of ffi/README.md; the same for every `world` argument below).
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_end(world: *mut SmolpbdWorld) -> Status {
+    world_mut!(world, |_w| { Ok(()) }).then(|| {
+        // SAFETY: a valid world (just checked): its first word is the magic.
+        unsafe { core::ptr::write(world as *mut u32, 0) };
+    })
+}
+
+impl Status {
+    /// Runs `f` if `self` is `Ok`; returns `self`.
+    fn then(self, f: impl FnOnce()) -> Status {
+        if self == Status::Ok {
+            f();
+        }
+        self
+    }
+}
+
+/// Stores the world's class (`SMOLPBD_CLASS_*`).
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_class` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_class(world: *const SmolpbdWorld, out_class: *mut u32) -> Status {
+    world_ref!(world, |_w| {
+        // SAFETY: a valid world (resolved): its second word is the class.
+        let class = unsafe { core::ptr::read((world as *const u32).add(1)) };
+        out(out_class)?.put(class);
+        Ok(())
+    })
+}
+
+/// Empties the world and sets its configuration (`NULL`: the defaults), in
+/// place; `World::reset`. On a bad configuration nothing changes.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `config` is NULL or readable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_reset(world: *mut SmolpbdWorld, config: *const Config) -> Status {
+    world_mut!(world, |w| {
+        let cfg = if config.is_null() {
+            WorldConfig::default()
+        } else {
+            // SAFETY: non-null; readable by the contract.
+            unsafe { read(config) }?.to_core()?
+        };
+        w.reset(cfg)?;
+        Ok(())
+    })
+}
+
+/// Replaces the configuration (validated; `World::set_config`).
+///
+/// # Safety
+/// See `smolpbd_world_end`; `config` is NULL or readable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_set_config(world: *mut SmolpbdWorld, config: *const Config) -> Status {
+    world_mut!(world, |w| {
+        // SAFETY: NULL or readable by the contract.
+        let cfg = unsafe { read(config) }?.to_core()?;
+        w.set_config(cfg)?;
+        Ok(())
+    })
+}
+
+/// Stores the configuration.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_config` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_config(world: *const SmolpbdWorld, out_config: *mut Config) -> Status {
+    world_ref!(world, |w| {
+        out(out_config)?.put((*w.config()).into());
+        Ok(())
+    })
+}
+
+/// Sets the rigid-mode damping of particle group `group` (`1..=16`) to `k`
+/// (`[0, 1]`, the fraction of non-rigid motion removed per step).
+///
+/// # Safety
+/// See `smolpbd_world_end`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_set_group_damping(world: *mut SmolpbdWorld, group: u8, k: f32) -> Status {
+    world_mut!(world, |w| {
+        w.set_group_damping(group, k)?;
+        Ok(())
+    })
+}
+
+/// Advances the world by one step (`dt`, in `substeps` substeps) and stores
+/// its statistics in `*out_stats` (may be NULL). `INVALID_CONFIG` (nothing
+/// done) if the configuration is out of range.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_stats` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_step(world: *mut SmolpbdWorld, out_stats: *mut StepStats) -> Status {
+    world_mut!(world, |w| {
+        let o = out_opt(out_stats)?;
+        let stats = w.step()?;
+        if let Some(o) = o {
+            o.put(stats.into());
+        }
+        Ok(())
+    })
+}
+
+/// Stores the statistics of the last step.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_stats` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_last_stats(world: *const SmolpbdWorld, out_stats: *mut StepStats) -> Status {
+    world_ref!(world, |w| {
+        out(out_stats)?.put(w.last_stats().into());
+        Ok(())
+    })
+}
+
+/// Stores the number of steps taken since the world was made or reset.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_frame` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_frame(world: *const SmolpbdWorld, out_frame: *mut u64) -> Status {
+    world_ref!(world, |w| {
+        out(out_frame)?.put(w.frame());
+        Ok(())
+    })
+}
+
+/// Stores the state hash: 64-bit FNV-1a over all state that influences the
+/// future, the same on every target for the same calls (the determinism
+/// contract). Equal to the Rust `World::state_hash` of the same calls.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_hash` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_state_hash(world: *const SmolpbdWorld, out_hash: *mut u64) -> Status {
+    world_ref!(world, |w| {
+        out(out_hash)?.put(w.state_hash());
+        Ok(())
+    })
+}
+
+/// Stores the number of live items of each kind.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_counts` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_counts(world: *const SmolpbdWorld, out_counts: *mut Counts) -> Status {
+    world_ref!(world, |w| {
+        out(out_counts)?.put(Counts {
+            particles: w.particle_count() as u32,
+            constraints: w.constraint_count() as u32,
+            colliders: w.colliders().count() as u32,
+            bodies: w.body_count() as u32,
+            joints: w.joint_count() as u32,
+        });
+        Ok(())
+    })
+}
+
+/// Writes a snapshot (the whole world, validated and CRC-checked on
+/// restore; the README's "Snapshots") into `buf` (`cap` bytes) and stores
+/// its length in `*out_len`. `BUFFER_TOO_SMALL`: `*out_len` is the length
+/// needed, the world unchanged, `buf` unspecified. `buf` may be NULL when
+/// `cap` is 0 (to ask for the length).
+///
+/// # Safety
+/// See `smolpbd_world_end`; `buf` is NULL or `cap` writable bytes outside
+/// the world; `out_len` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_snapshot(
+    world: *const SmolpbdWorld,
+    buf: *mut u8,
+    cap: usize,
+    out_len: *mut usize,
+) -> Status {
+    world_ref!(world, |w| {
+        let o = out(out_len)?;
+        // SAFETY: NULL or `cap` writable bytes by the contract.
+        let b = unsafe { bytes_mut(buf, cap) }?;
+        match w.snapshot(b) {
+            Ok(n) => {
+                o.put(n);
+                Ok(())
+            }
+            Err(smolpbd::SnapshotError::BufferTooSmall { needed }) => {
+                o.put(needed);
+                Err(Status::BufferTooSmall)
+            }
+            Err(e) => Err(e.into()),
+        }
+    })
+}
+
+/// Replaces the world with the snapshot `buf` (`len` bytes, exactly what
+/// `smolpbd_world_snapshot` wrote, from a world of the same class and
+/// library version). Everything is checked first; on any error the world
+/// is unchanged.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `buf` is NULL or `len` readable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_restore(world: *mut SmolpbdWorld, buf: *const u8, len: usize) -> Status {
+    world_mut!(world, |w| {
+        // SAFETY: NULL or `len` readable bytes by the contract.
+        let b = unsafe { bytes(buf, len) }?;
+        if b.is_empty() && buf.is_null() {
+            return Err(Status::NullPointer);
+        }
+        w.restore(b)?;
+        Ok(())
+    })
+}
+
+/// Stores the exact length of a save state of the world now (it changes
+/// only when items are added or removed).
+///
+/// # Safety
+/// See `smolpbd_world_end`; `out_len` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_state_size(world: *const SmolpbdWorld, out_len: *mut usize) -> Status {
+    world_ref!(world, |w| {
+        out(out_len)?.put(w.state_size());
+        Ok(())
+    })
+}
+
+/// Writes a rollback save state (the dynamic state only, for
+/// `smolpbd_world_load_state` into this same world; the README's "Rollback
+/// save states") into `buf` and stores its length in `*out_len`.
+/// `BUFFER_TOO_SMALL`: `*out_len` is the length needed, nothing written.
+///
+/// # Safety
+/// See `smolpbd_world_snapshot`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_save_state(
+    world: *const SmolpbdWorld,
+    buf: *mut u8,
+    cap: usize,
+    out_len: *mut usize,
+) -> Status {
+    world_ref!(world, |w| {
+        let o = out(out_len)?;
+        // SAFETY: NULL or `cap` writable bytes by the contract.
+        let b = unsafe { bytes_mut(buf, cap) }?;
+        match w.save_state(b) {
+            Ok(n) => {
+                o.put(n);
+                Ok(())
+            }
+            Err(smolpbd::SnapshotError::BufferTooSmall { needed }) => {
+                o.put(needed);
+                Err(Status::BufferTooSmall)
+            }
+            Err(e) => Err(e.into()),
+        }
+    })
+}
+
+/// Loads a save state written by `smolpbd_world_save_state` of this world
+/// (or of one built by the same calls). `TOPOLOGY_CHANGED` if items were
+/// added or removed since; every value is checked first, and on any error
+/// the world is unchanged.
+///
+/// # Safety
+/// See `smolpbd_world_restore`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_load_state(world: *mut SmolpbdWorld, buf: *const u8, len: usize) -> Status {
+    world_mut!(world, |w| {
+        // SAFETY: NULL or `len` readable bytes by the contract.
+        let b = unsafe { bytes(buf, len) }?;
+        if b.is_empty() && buf.is_null() {
+            return Err(Status::NullPointer);
+        }
+        w.load_state(b)?;
+        Ok(())
+    })
+}
