@@ -108,7 +108,11 @@ static void error_paths(smolpbd_world *chain) {
     OK(smolpbd_particle_desc_default(v, &d));
 
     /* storage: too small, misaligned, unknown class, NULL */
-    expect(smolpbd_world_init(&scratch_storage, sizeof scratch_storage - 1, SMOLPBD_CLASS_SMALL, 0, &s),
+    smolpbd_class_info info;
+    OK(smolpbd_class_get_info(SMOLPBD_CLASS_SMALL, &info));
+    if (info.world_bytes > sizeof scratch_storage || info.world_align > SMOLPBD_WORLD_ALIGN)
+        expect(SMOLPBD_STATUS_UNKNOWN, SMOLPBD_STATUS_OK, "class storage within the header's constants");
+    expect(smolpbd_world_init(&scratch_storage, info.world_bytes - 1, SMOLPBD_CLASS_SMALL, 0, &s),
            SMOLPBD_STATUS_BUFFER_TOO_SMALL, "init into a buffer one byte short");
     expect(smolpbd_world_init(scratch_storage.bytes + 4, sizeof scratch_storage - 8, SMOLPBD_CLASS_SMALL, 0, &s),
            SMOLPBD_STATUS_MISALIGNED, "init into misaligned storage");
