@@ -210,7 +210,7 @@ pub unsafe extern "C" fn smolpbd_body_inv_mass(
 ) -> Status {
     world_ref!(world, |w| {
         let o = out(out_value)?;
-        o.put(w.body_inv_mass(body.into())?.into());
+        o.put(w.body_inv_mass(body.into())?);
         Ok(())
     })
 }

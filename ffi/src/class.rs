@@ -201,7 +201,7 @@ unsafe fn class_of(w: *const SmolpbdWorld) -> Result<u32, Status> {
     if w.is_null() {
         return Err(Status::NullPointer);
     }
-    if (w as usize) % SMOLPBD_WORLD_ALIGN != 0 {
+    if !(w as usize).is_multiple_of(SMOLPBD_WORLD_ALIGN) {
         return Err(Status::Misaligned);
     }
     // SAFETY: non-null and aligned (checked), readable by the contract.
@@ -221,7 +221,7 @@ unsafe fn class_of(w: *const SmolpbdWorld) -> Result<u32, Status> {
 pub(crate) unsafe fn resolve_mut<'a>(w: *mut SmolpbdWorld) -> Result<AnyMut<'a>, Status> {
     // SAFETY: the caller's contract includes class_of's.
     let class = unsafe { class_of(w) }?;
-    // SAFETY (every arm): the header says `smolpbd_world_init` made a world
+    // SAFETY: (every arm) the header says `smolpbd_world_init` made a world
     // of this class here, so the storage holds an initialised `Slot` of its
     // world type (aligned: checked in class_of, and init checked the
     // size); the caller guarantees exclusive access for 'a.
@@ -247,7 +247,7 @@ pub(crate) unsafe fn resolve_mut<'a>(w: *mut SmolpbdWorld) -> Result<AnyMut<'a>,
 pub(crate) unsafe fn resolve_ref<'a>(w: *const SmolpbdWorld) -> Result<AnyRef<'a>, Status> {
     // SAFETY: the caller's contract includes class_of's.
     let class = unsafe { class_of(w) }?;
-    // SAFETY (every arm): as in resolve_mut, shared.
+    // SAFETY: (every arm) as in resolve_mut, shared.
     unsafe {
         match class {
             #[cfg(feature = "class-small")]

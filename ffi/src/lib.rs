@@ -16,6 +16,8 @@
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
+// `Status::of((|| { ...; Ok(()) })())` stands for a `try` block: `?` inside, one status out.
+#![allow(clippy::redundant_closure_call)]
 
 pub mod body;
 pub mod class;

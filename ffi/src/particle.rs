@@ -114,7 +114,7 @@ pub unsafe extern "C" fn smolpbd_particle_inv_mass(
 ) -> Status {
     world_ref!(world, |w| {
         let o = out(out_value)?;
-        o.put(w.inv_mass(particle.into())?.into());
+        o.put(w.inv_mass(particle.into())?);
         Ok(())
     })
 }
@@ -130,7 +130,7 @@ pub unsafe extern "C" fn smolpbd_particle_radius(
 ) -> Status {
     world_ref!(world, |w| {
         let o = out(out_value)?;
-        o.put(w.radius(particle.into())?.into());
+        o.put(w.radius(particle.into())?);
         Ok(())
     })
 }
@@ -175,7 +175,7 @@ pub unsafe extern "C" fn smolpbd_particle_set_inv_mass(
     value: f32,
 ) -> Status {
     world_mut!(world, |w| {
-        w.set_inv_mass(particle.into(), value.into())?;
+        w.set_inv_mass(particle.into(), value)?;
         Ok(())
     })
 }

@@ -135,7 +135,7 @@ pub unsafe extern "C" fn smolpbd_world_init(
             return Err(Status::NullPointer);
         }
         let (size, align, _, _) = layout(class)?;
-        if (mem as usize) % align.max(crate::class::SMOLPBD_WORLD_ALIGN) != 0 {
+        if !(mem as usize).is_multiple_of(align.max(crate::class::SMOLPBD_WORLD_ALIGN)) {
             return Err(Status::Misaligned);
         }
         if len < size {
