@@ -577,7 +577,8 @@ if sizes:
             fh.write('# Firmware footprint in bytes: target text data bss. Written by\n'
                      '# `scripts/target-matrix.sh --update-footprint` (llvm-size -A of the release ELF, sections summed;\n'
                      '# wasm32: the .wasm file size as text). The matrix fails if text or data+bss grows by\n'
-                     '# more than 10 % (and 64 bytes): update this file in the commit that explains why.\n')
+                     '# more than 10 % (and 64 bytes): update this file in the commit that explains why.\n'
+                     '# cortex-m4f-c (the C firmware of ffi/) is written and checked by scripts/ffi.sh.\n')
             for t in sorted(old): fh.write(f'{t} {old[t][0]} {old[t][1]} {old[t][2]}\n')
         print(f'wrote {fp_path}')
 print(f'\n{"PASS" if bad == 0 else "FAIL"}: {bad} problem(s)'

@@ -37,7 +37,19 @@ static uint32_t semihosting_call(uint32_t op, const void *arg) {
     return r0;
 }
 
-void semihosting_write0(const char *s) { semihosting_call(0x04, s); /* SYS_WRITE0 */ }
+/* Output goes to the host's stdout: SYS_OPEN of ":tt" for writing (mode 4) gives its handle (QEMU
+ * sends SYS_WRITE0 to stderr instead), then SYS_WRITE. */
+void semihosting_write0(const char *s) {
+    static int32_t handle = -1;
+    if (handle < 0) {
+        const uint32_t open_args[3] = {(uint32_t)(uintptr_t)":tt", 4, 3};
+        handle = (int32_t)semihosting_call(0x01, open_args);
+    }
+    uint32_t n = 0;
+    while (s[n]) n++;
+    const uint32_t write_args[3] = {(uint32_t)handle, (uint32_t)(uintptr_t)s, n};
+    semihosting_call(0x05, write_args);
+}
 
 void semihosting_exit(int status) {
     /* SYS_EXIT with ADP_Stopped_ApplicationExit (QEMU exits 0) or ADP_Stopped_RunTimeErrorUnknown (1) */
