@@ -18,6 +18,8 @@
 #   scripts/ffi.sh                      all of it (what CI runs)
 #   scripts/ffi.sh --update-header      regenerate ffi/include/smolpbd.h, then check the rest
 #   scripts/ffi.sh --update-footprint   write the cortex-m4f-c line of firmware/footprint.txt
+#   scripts/ffi.sh --install-cbindgen   cargo install the pinned cbindgen if it is missing, and stop
+#                                       (CI runs this early, in the background)
 #
 # Needs: cbindgen $CBINDGEN_VERSION (cargo install cbindgen --locked --version $CBINDGEN_VERSION),
 # cc, arm-none-eabi-gcc (Debian gcc-arm-none-eabi), the rustup target thumbv7em-none-eabihf and
@@ -32,7 +34,14 @@ for a in "$@"; do
     case "$a" in
         --update-header) update_header=1 ;;
         --update-footprint) update_footprint=1 ;;
-        -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        --install-cbindgen)
+            if [[ "$(cbindgen --version 2>/dev/null)" == "cbindgen $CBINDGEN_VERSION" ]]; then
+                echo "ffi: cbindgen $CBINDGEN_VERSION present"
+            else
+                cargo install cbindgen --locked --version "$CBINDGEN_VERSION"
+            fi
+            exit 0 ;;
+        -h|--help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "ffi.sh: unknown option $a" >&2; exit 2 ;;
     esac
 done

@@ -8,7 +8,8 @@
 #                   riscv64gc-unknown-linux-gnu powerpc64le-unknown-linux-gnu
 #   rustup          llvm-tools (llvm-size for the footprint check)
 #   apt             gcc cross linkers with their C libraries (sysroots) for aarch64, i686 (also
-#                   links i586), s390x, riscv64 and powerpc64le; llvm; nodejs and python3 only if
+#                   links i586), s390x, riscv64 and powerpc64le; llvm; gcc-arm-none-eabi (the C
+#                   firmware of scripts/ffi.sh); nodejs and python3 only if
 #                   the machine has no node / python3
 #   .tools/qemu-user  qemu-user 10.0.2 (static binaries: qemu-aarch64, -s390x, -riscv64,
 #                   -ppc64le), the one version the matrix trusts, unpacked from bookworm-backports'
@@ -30,9 +31,10 @@ TARGETS=(thumbv7em-none-eabihf thumbv6m-none-eabi thumbv7m-none-eabi
          i686-unknown-linux-gnu i586-unknown-linux-gnu s390x-unknown-linux-gnu
          riscv64gc-unknown-linux-gnu powerpc64le-unknown-linux-gnu)
 # llvm: llvm-dwarfdump for scripts/size-report.sh (rustup's llvm-tools does not ship it).
+# gcc-arm-none-eabi: the C firmware of the C ABI (scripts/ffi.sh; freestanding, so no newlib).
 APT_PKGS=(gcc-aarch64-linux-gnu libc6-dev-arm64-cross gcc-i686-linux-gnu libc6-dev-i386-cross
           gcc-s390x-linux-gnu libc6-dev-s390x-cross gcc-riscv64-linux-gnu libc6-dev-riscv64-cross
-          gcc-powerpc64le-linux-gnu libc6-dev-ppc64el-cross llvm)
+          gcc-powerpc64le-linux-gnu libc6-dev-ppc64el-cross llvm gcc-arm-none-eabi)
 # The pinned qemu-user (see above): version and the SHA-256 of its .deb.
 QEMU_USER_VERSION='1:10.0.2+ds-2+deb13u1~bpo12+1'
 QEMU_USER_SHA256=10a2dec99f2b2d0b1097ff0375aea35b89322d6631fc96700511b02e05bf6fef
