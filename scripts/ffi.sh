@@ -90,7 +90,12 @@ rc=0; "$out/host-static" >"$out/host-static.txt" || rc=$?; check_run "host (stat
 rc=0; "$out/host-shared" >"$out/host-shared.txt" || rc=$?
 diff <(tail -n +2 "$out/host-static.txt") <(tail -n +2 "$out/host-shared.txt") >/dev/null ||
     die "the shared-library program printed other lines than the static one"
-note "host C program (static and shared library): chain hash = golden $golden"
+# the example of ffi/README.md compiles and runs (exit 0)
+python3 -c 'import re, sys; print(re.search(r"## A short example\n\n```c\n(.*?)```", open(sys.argv[1]).read(), re.S).group(1))' \
+    README.md >"$out/readme-example.c"
+cc "${CFLAGS[@]}" "$out/readme-example.c" target/release/libsmolpbd.a -o "$out/readme-example"
+"$out/readme-example" || die "the example of ffi/README.md failed"
+note "host C program (static and shared library): chain hash = golden $golden; the README example runs"
 
 # --- 4. Cortex-M4F: thumbv7em staticlib, arm-none-eabi-gcc, qemu ----------------------------------
 command -v arm-none-eabi-gcc >/dev/null || die "arm-none-eabi-gcc missing (apt-get install gcc-arm-none-eabi; scripts/install-tools.sh)"
