@@ -117,6 +117,21 @@ diff <(grep '^hash ' "$out/host-static.txt") <(grep '^hash ' "$out/cortex-m4f-c.
     die "the Cortex-M4F hash sequence differs from the host's"
 note "Cortex-M4F C firmware under qemu (mps2-an386): the host's hash sequence, final = golden $golden"
 
+# Every function of the header, kept by the linker (-u) in a freestanding image of the library with
+# all four classes: the whole ABI links without a C library, and how many panic call sites it can
+# reach (index checks in the core's accessors after the handle was validated: unreachable, and they
+# would trap through `udf`, never unwind; counted so that a change shows).
+CARGO_TARGET_DIR="$FFI/target/m4-all" cargo rustc -q --release --target thumbv7em-none-eabihf --crate-type staticlib
+mapfile -t abi < <(python3 -c 'import re, sys; print("\n".join(re.findall(r"^\w[\w ]*?\**\b(smolpbd_\w+)\(", open(sys.argv[1]).read(), re.M)))' include/smolpbd.h)
+((${#abi[@]} > 50)) || die "found only ${#abi[@]} functions in the header"
+keep=(); for f in "${abi[@]}"; do keep+=("-Wl,-u,$f"); done
+arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c11 -Os -ffp-contract=off \
+    -ffreestanding -nostdlib -Wall -Wextra -Werror -Iinclude -Iexamples -T examples/cortex-m4f/link.ld \
+    -Wl,--gc-sections -Wl,-z,noexecstack "${keep[@]}" examples/cortex-m4f/startup.c examples/cortex-m4f/main.c \
+    examples/chain.c "$M4_TARGET_DIR/../m4-all/thumbv7em-none-eabihf/release/libsmolpbd.a" -o "$out/cortex-m4f-abi.elf"
+sites="$(arm-none-eabi-objdump -d "$out/cortex-m4f-abi.elf" | grep -cE '\bbl?\.?w?\s+[0-9a-f]+ <[^>]*panic' || true)"
+note "all ${#abi[@]} ABI functions link freestanding for thumbv7em (all classes: text $(arm-none-eabi-size "$out/cortex-m4f-abi.elf" | awk 'NR==2{print $1}') B); panic call sites reachable: $sites"
+
 # --- 5. footprint -----------------------------------------------------------------------------------
 LLVM_SIZE="$(find "$(rustc --print sysroot)" -name llvm-size -type f | head -1)"
 [[ -x $LLVM_SIZE ]] || die "llvm-size missing: rustup component add llvm-tools"
