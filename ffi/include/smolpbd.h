@@ -610,7 +610,7 @@ typedef struct {
 extern "C" {
 #endif // __cplusplus
 
-// Stores `SMOLPBD_ABI_VERSION` of the library (compare it with the
+// Returns `SMOLPBD_ABI_VERSION` of the library (compare it with the
 // header's).
 uint32_t smolpbd_abi_version(void);
 
@@ -723,6 +723,23 @@ smolpbd_status smolpbd_body_inv_mass(const smolpbd_world *world,
                                      smolpbd_body body,
                                      float *out_value);
 
+// Stores a body's inverse principal moments of inertia (body axes), 1/(kg m²).
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_inv_inertia(const smolpbd_world *world,
+                                        smolpbd_body body,
+                                        smolpbd_vec3 *out_value);
+
+// Stores a body's world angular momentum about its centre of mass, N m s
+// (always finite: saturated where it would overflow).
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_angular_momentum(const smolpbd_world *world,
+                                             smolpbd_body body,
+                                             smolpbd_vec3 *out_value);
+
 // Teleports a body to `position` and `orientation` (unit within 1e-3);
 // wakes it.
 //
@@ -800,6 +817,14 @@ smolpbd_status smolpbd_body_is_sleeping(const smolpbd_world *world,
 // See `smolpbd_body_add`.
 smolpbd_status smolpbd_body_wake(smolpbd_world *world,
                                  smolpbd_body body);
+
+// Stores 1 if the body may sleep (the default), 0 if it never does.
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_can_sleep(const smolpbd_world *world,
+                                      smolpbd_body body,
+                                      uint8_t *out_can_sleep);
 
 // Whether a body may sleep (`1`, the default) or never (`0`; wakes it).
 //
@@ -1256,6 +1281,17 @@ smolpbd_status smolpbd_world_snapshot(const smolpbd_world *world,
 smolpbd_status smolpbd_world_restore(smolpbd_world *world,
                                      const uint8_t *buf,
                                      size_t len);
+
+// Checks whether the `len` bytes at `buf` are a snapshot that
+// `smolpbd_world_restore` would accept into a world of `class` (every
+// check of a restore, no world needed, nothing changed): `OK` or the code
+// the restore would return.
+//
+// # Safety
+// `buf` is NULL or `len` readable bytes.
+smolpbd_status smolpbd_snapshot_check(uint32_t class_,
+                                      const uint8_t *buf,
+                                      size_t len);
 
 // Stores the exact length of a save state of the world now (it changes
 // only when items are added or removed).

@@ -215,6 +215,41 @@ pub unsafe extern "C" fn smolpbd_body_inv_mass(
     })
 }
 
+/// Stores a body's inverse principal moments of inertia (body axes), 1/(kg m²).
+///
+/// # Safety
+/// See `smolpbd_body_add`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_body_inv_inertia(
+    world: *const SmolpbdWorld,
+    body: BodyHandle,
+    out_value: *mut Vec3,
+) -> Status {
+    world_ref!(world, |w| {
+        let o = out(out_value)?;
+        o.put(w.body_inv_inertia(body.into())?.into());
+        Ok(())
+    })
+}
+
+/// Stores a body's world angular momentum about its centre of mass, N m s
+/// (always finite: saturated where it would overflow).
+///
+/// # Safety
+/// See `smolpbd_body_add`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_body_angular_momentum(
+    world: *const SmolpbdWorld,
+    body: BodyHandle,
+    out_value: *mut Vec3,
+) -> Status {
+    world_ref!(world, |w| {
+        let o = out(out_value)?;
+        o.put(w.body_angular_momentum(body.into())?.into());
+        Ok(())
+    })
+}
+
 /// Teleports a body to `position` and `orientation` (unit within 1e-3);
 /// wakes it.
 ///
@@ -345,6 +380,23 @@ pub unsafe extern "C" fn smolpbd_body_is_sleeping(
 pub unsafe extern "C" fn smolpbd_body_wake(world: *mut SmolpbdWorld, body: BodyHandle) -> Status {
     world_mut!(world, |w| {
         w.wake_body(body.into())?;
+        Ok(())
+    })
+}
+
+/// Stores 1 if the body may sleep (the default), 0 if it never does.
+///
+/// # Safety
+/// See `smolpbd_body_add`.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_body_can_sleep(
+    world: *const SmolpbdWorld,
+    body: BodyHandle,
+    out_can_sleep: *mut u8,
+) -> Status {
+    world_ref!(world, |w| {
+        let o = out(out_can_sleep)?;
+        o.put(w.body_can_sleep(body.into())? as u8);
         Ok(())
     })
 }

@@ -44,7 +44,7 @@ pub const SMOLPBD_CHAIN_FRAMES: u32 = 300;
 /// --release`).
 pub const SMOLPBD_CHAIN_GOLDEN_F32: u64 = 0xf863f4be73bccd43;
 
-/// Stores `SMOLPBD_ABI_VERSION` of the library (compare it with the
+/// Returns `SMOLPBD_ABI_VERSION` of the library (compare it with the
 /// header's).
 #[no_mangle]
 pub extern "C" fn smolpbd_abi_version() -> u32 {

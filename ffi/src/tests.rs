@@ -452,6 +452,9 @@ fn snapshot_round_trip_and_rejected_snapshots() {
         assert_eq!(smolpbd_world_restore(w, null(), 0), Status::NullPointer);
         let (_m, medium) = make(SMOLPBD_CLASS_MEDIUM, None);
         assert_eq!(smolpbd_world_restore(medium, buf.as_ptr(), n), Status::LayoutMismatch);
+        assert_eq!(smolpbd_snapshot_check(SMOLPBD_CLASS_SMALL, buf.as_ptr(), n), Status::Ok);
+        assert_eq!(smolpbd_snapshot_check(SMOLPBD_CLASS_RIGID, buf.as_ptr(), n), Status::LayoutMismatch);
+        assert_eq!(smolpbd_snapshot_check(9, buf.as_ptr(), n), Status::UnknownClass);
         assert_eq!(hash(w), at60);
         // Restored into a fresh world of the class, it continues as the original did.
         let (_t, other) = make(SMOLPBD_CLASS_SMALL, None);
@@ -523,6 +526,18 @@ fn rigid_class_runs_a_motorised_hinge_and_reads_it_back() {
         let mut q = Quat { x: 0.0, y: 0.0, z: 0.0, w: 0.0 };
         assert_eq!(smolpbd_body_orientation(w, door, &mut q), Status::Ok);
         assert!((q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0).abs() < 1e-4);
+        let (mut ii, mut l) = (Vec3::default(), Vec3::default());
+        assert_eq!(smolpbd_body_inv_inertia(w, door, &mut ii), Status::Ok);
+        assert!(ii.x > 0.0 && ii.y > 0.0 && ii.z > 0.0);
+        assert_eq!(smolpbd_body_angular_momentum(w, door, &mut l), Status::Ok);
+        assert!(l.y > 0.0, "turning about +y: {l:?}");
+        let mut can = 9u8;
+        assert_eq!(smolpbd_body_can_sleep(w, door, &mut can), Status::Ok);
+        assert_eq!(can, 1);
+        assert_eq!(smolpbd_body_set_can_sleep(w, door, 2), Status::InvalidArgument);
+        assert_eq!(smolpbd_body_set_can_sleep(w, door, 0), Status::Ok);
+        assert_eq!(smolpbd_body_can_sleep(w, door, &mut can), Status::Ok);
+        assert_eq!(can, 0);
         let mut removed = 0;
         assert_eq!(smolpbd_body_remove(w, door, &mut removed), Status::Ok);
         assert_eq!(removed, 1, "the hinge went with the door");

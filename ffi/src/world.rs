@@ -417,6 +417,37 @@ pub unsafe extern "C" fn smolpbd_world_restore(world: *mut SmolpbdWorld, buf: *c
     })
 }
 
+/// Checks whether the `len` bytes at `buf` are a snapshot that
+/// `smolpbd_world_restore` would accept into a world of `class` (every
+/// check of a restore, no world needed, nothing changed): `OK` or the code
+/// the restore would return.
+///
+/// # Safety
+/// `buf` is NULL or `len` readable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_snapshot_check(class: u32, buf: *const u8, len: usize) -> Status {
+    Status::of((|| {
+        // SAFETY: NULL or `len` readable bytes by the contract.
+        let b = unsafe { bytes(buf, len) }?;
+        if b.is_empty() && buf.is_null() {
+            return Err(Status::NullPointer);
+        }
+        use crate::class::*;
+        match class {
+            #[cfg(feature = "class-small")]
+            SMOLPBD_CLASS_SMALL => SmallWorld::check_snapshot(b)?,
+            #[cfg(feature = "class-medium")]
+            SMOLPBD_CLASS_MEDIUM => MediumWorld::check_snapshot(b)?,
+            #[cfg(feature = "class-rigid")]
+            SMOLPBD_CLASS_RIGID => RigidWorld::check_snapshot(b)?,
+            #[cfg(feature = "class-mixed")]
+            SMOLPBD_CLASS_MIXED => MixedWorld::check_snapshot(b)?,
+            _ => return Err(Status::UnknownClass),
+        }
+        Ok(())
+    })())
+}
+
 /// Stores the exact length of a save state of the world now (it changes
 /// only when items are added or removed).
 ///
