@@ -65,6 +65,11 @@ elif ! diff -u include/smolpbd.h "$tmp"; then
 fi
 note "header ffi/include/smolpbd.h is current (cbindgen $have)"
 
+# the library's libm is the root lock's (the determinism contract pins it; the matrix checks it too)
+libm_of() { awk '/^name = "libm"$/{getline; print $3; exit}' "$1" | tr -d '"'; }
+[[ "$(libm_of Cargo.lock)" == "$(libm_of "$ROOT/Cargo.lock")" ]] ||
+    die "ffi/Cargo.lock pins libm $(libm_of Cargo.lock), Cargo.lock $(libm_of "$ROOT/Cargo.lock")"
+
 # --- 2. format, lints, unit tests ----------------------------------------------------------------
 cargo fmt -- --check || die "cargo fmt (ffi/)"
 cargo clippy -q --all-targets -- -D warnings

@@ -670,7 +670,7 @@ fi
 # --- libm pin (checked after the builds, which may have updated the lock files) ---------------
 libm_of() { awk '/^name = "libm"$/{getline; print $3; exit}' "$1" | tr -d '"'; }
 root_libm="$(libm_of "$ROOT/Cargo.lock")"
-for lock in "$ROOT"/firmware/*/Cargo.lock "$ROOT"/wasm/Cargo.lock; do
+for lock in "$ROOT"/firmware/*/Cargo.lock "$ROOT"/wasm/Cargo.lock "$ROOT"/ffi/Cargo.lock; do
     [[ -f $lock ]] || continue
     l="$(libm_of "$lock")"
     if [[ -n $l && $l != "$root_libm" ]]; then
