@@ -73,7 +73,8 @@ libm_of() { awk '/^name = "libm"$/{getline; print $3; exit}' "$1" | tr -d '"'; }
 # --- 2. format, lints, unit tests ----------------------------------------------------------------
 cargo fmt -- --check || die "cargo fmt (ffi/)"
 cargo clippy -q --all-targets -- -D warnings
-cargo test -q 2>&1 | tail -3
+cargo test -q >"$out/cargo-test.log" 2>&1 || { cat "$out/cargo-test.log"; die "cargo test (ffi/)"; }
+grep '^test result' "$out/cargo-test.log"
 note "fmt, clippy and tests of ffi/"
 
 # --- 3. host: static and shared library, the C program against each -------------------------------
