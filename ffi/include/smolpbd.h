@@ -1176,8 +1176,9 @@ smolpbd_status smolpbd_world_init(void *mem,
 // reused for anything.
 //
 // # Safety
-// `world` is NULL or a pointer from `smolpbd_world_init` (the "Safety"
-// section of ffi/README.md; the same for every `world` argument below).
+// `world` is NULL or a pointer from `smolpbd_world_init`, used by one
+// call at a time (ffi/README.md "Storage and safety"; the same for every
+// `world` argument below).
 smolpbd_status smolpbd_world_end(smolpbd_world *world);
 
 // Stores the world's class (`SMOLPBD_CLASS_*`).

@@ -268,7 +268,7 @@ pub(crate) unsafe fn resolve_ref<'a>(w: *const SmolpbdWorld) -> Result<AnyRef<'a
 /// [`Status`]. The body is expanded once per class.
 macro_rules! world_mut {
     ($w:expr, |$x:ident| $body:block) => {{
-        // SAFETY: the function's C contract (ffi/README.md "Safety"):
+        // SAFETY: the function's C contract (ffi/README.md "Storage and safety"):
         // `$w` is NULL or a world pointer from smolpbd_world_init, used by
         // one call at a time.
         match unsafe { $crate::class::resolve_mut($w) } {

@@ -2,7 +2,7 @@
 //! [`Status::NullPointer`], a misaligned pointer [`Status::Misaligned`], a
 //! length beyond `isize::MAX` [`Status::InvalidArgument`]. What cannot be checked (that a non-NULL
 //! pointer points to memory of the right size) is the caller's contract
-//! (ffi/README.md "Safety").
+//! (ffi/README.md "Storage and safety").
 
 use crate::status::Status;
 

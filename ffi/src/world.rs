@@ -197,8 +197,9 @@ fn init_class(mem: *mut core::ffi::c_void, class: u32, cfg: WorldConfig<f32>) {
 /// reused for anything.
 ///
 /// # Safety
-/// `world` is NULL or a pointer from `smolpbd_world_init` (the "Safety"
-/// section of ffi/README.md; the same for every `world` argument below).
+/// `world` is NULL or a pointer from `smolpbd_world_init`, used by one
+/// call at a time (ffi/README.md "Storage and safety"; the same for every
+/// `world` argument below).
 #[no_mangle]
 pub unsafe extern "C" fn smolpbd_world_end(world: *mut SmolpbdWorld) -> Status {
     world_mut!(world, |_w| { Ok(()) }).then(|| {
