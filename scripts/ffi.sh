@@ -7,10 +7,12 @@
 #      buffer checks, stale handles, world unchanged on error, snapshot and save-state round trips,
 #      the chain scene in every particle class against smolpbd::scenes::golden);
 #   3. the host: libsmolpbd.a and libsmolpbd.so (release), ffi/examples/host.c compiled with
-#      cc -Wall -Wextra -Werror against each, run: the chain scene's final hash must equal the golden;
+#      cc -Wall -Wextra -Werror against each, run: the chain and door scenes' final hashes must equal
+#      their goldens; the example of ffi/README.md compiles and runs;
 #   4. the Cortex-M4F: libsmolpbd.a for thumbv7em-none-eabihf (class-small only, what the example
 #      uses), ffi/examples/cortex-m4f/ compiled with arm-none-eabi-gcc (freestanding, -nostdlib), run
 #      under qemu-system-arm -machine mps2-an386 with semihosting: the same hash lines as the host;
+#      then an image that keeps every ABI function (all classes) and also runs the door scene;
 #   5. the C firmware's size (llvm-size -A, loaded sections, as scripts/target-matrix.sh counts
 #      them) against its `cortex-m4f-c` line in firmware/footprint.txt (fails on > 10 % and 64 bytes
 #      growth, like the matrix).
@@ -82,19 +84,29 @@ note "fmt, clippy and tests of ffi/"
 # --- 3. host: static and shared library, the C program against each -------------------------------
 cargo build -q --release
 CFLAGS=(-std=c11 -O2 -Wall -Wextra -Werror -pedantic -ffp-contract=off -Iinclude -Iexamples)
-cc "${CFLAGS[@]}" examples/host.c examples/chain.c target/release/libsmolpbd.a -o "$out/host-static"
-cc "${CFLAGS[@]}" examples/host.c examples/chain.c -Ltarget/release -lsmolpbd -Wl,-rpath,"$FFI/target/release" \
-    -o "$out/host-shared"
-# the golden as the header states it (its tests check it equals smolpbd::scenes::golden), in hex
-golden="$(python3 -c 'import re, sys; print("%016x" % int(re.search(r"#define SMOLPBD_CHAIN_GOLDEN_F32 (\d+)", open(sys.argv[1]).read()).group(1)))' include/smolpbd.h)"
-check_run() { # name file: exit 0, `result chain f32 ok`, final hash = golden, `done 0`
-    local name="$1" f="$2" rc="$3"
+cc "${CFLAGS[@]}" examples/host.c examples/chain.c examples/door.c target/release/libsmolpbd.a -o "$out/host-static"
+cc "${CFLAGS[@]}" examples/host.c examples/chain.c examples/door.c -Ltarget/release -lsmolpbd \
+    -Wl,-rpath,"$FFI/target/release" -o "$out/host-shared"
+# the goldens as the header states them (its tests check they equal smolpbd::scenes::golden), in hex
+golden_of() {
+    python3 -c 'import re, sys; print("%016x" % int(re.search(r"#define SMOLPBD_%s_GOLDEN_F32 (\d+)" % sys.argv[2], open(sys.argv[1]).read()).group(1)))' \
+        include/smolpbd.h "$1"
+}
+golden="$(golden_of CHAIN)" door_golden="$(golden_of DOOR)"
+check_run() { # name file rc scene...: exit 0, `result <scene> f32 ok` with the golden, `done 0`
+    local name="$1" f="$2" rc="$3"; shift 3
     cat "$f"
     ((rc == 0)) || die "$name exited $rc"
-    grep -qx "result chain f32 ok 300 $golden $golden" "$f" || die "$name: no 'result chain f32 ok' with the golden $golden"
+    local scene
+    for scene in "$@"; do
+        case $scene in
+            chain) grep -qx "result chain f32 ok 300 $golden $golden" "$f" ;;
+            door) grep -qx "result door f32 ok 180 $door_golden $door_golden" "$f" ;;
+        esac || die "$name: no 'result $scene f32 ok' with its golden"
+    done
     grep -qx 'done 0' "$f" || die "$name: checks failed"
 }
-rc=0; "$out/host-static" >"$out/host-static.txt" || rc=$?; check_run "host (static)" "$out/host-static.txt" "$rc"
+rc=0; "$out/host-static" >"$out/host-static.txt" || rc=$?; check_run "host (static)" "$out/host-static.txt" "$rc" chain door
 rc=0; "$out/host-shared" >"$out/host-shared.txt" || rc=$?
 diff <(tail -n +2 "$out/host-static.txt") <(tail -n +2 "$out/host-shared.txt") >/dev/null ||
     die "the shared-library program printed other lines than the static one"
@@ -103,7 +115,7 @@ python3 -c 'import re, sys; print(re.search(r"## A short example\n\n```c\n(.*?)`
     README.md >"$out/readme-example.c"
 cc "${CFLAGS[@]}" "$out/readme-example.c" target/release/libsmolpbd.a -o "$out/readme-example"
 "$out/readme-example" || die "the example of ffi/README.md failed"
-note "host C program (static and shared library): chain hash = golden $golden; the README example runs"
+note "host C program (static and shared library): chain hash = golden $golden, door = golden $door_golden; the README example runs"
 
 # --- 4. Cortex-M4F: thumbv7em staticlib, arm-none-eabi-gcc, qemu ----------------------------------
 command -v arm-none-eabi-gcc >/dev/null || die "arm-none-eabi-gcc missing (apt-get install gcc-arm-none-eabi; scripts/install-tools.sh)"
@@ -120,25 +132,31 @@ arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -st
 runner="$(sed -n 's/^runner = "\(.*\)"$/\1/p' "$ROOT/firmware/cortex-m4f/.cargo/config.toml")"
 read -r -a cmd <<<"$runner"; cmd[0]="$ROOT/firmware/cortex-m4f/${cmd[0]}"
 rc=0; timeout 300 "${cmd[@]}" "$elf" >"$out/cortex-m4f-c.txt" </dev/null || rc=$?
-check_run "cortex-m4f C firmware" "$out/cortex-m4f-c.txt" "$rc"
-diff <(grep '^hash ' "$out/host-static.txt") <(grep '^hash ' "$out/cortex-m4f-c.txt") ||
+check_run "cortex-m4f C firmware" "$out/cortex-m4f-c.txt" "$rc" chain
+diff <(grep '^hash chain ' "$out/host-static.txt") <(grep '^hash ' "$out/cortex-m4f-c.txt") ||
     die "the Cortex-M4F hash sequence differs from the host's"
 note "Cortex-M4F C firmware under qemu (mps2-an386): the host's hash sequence, final = golden $golden"
 
 # Every function of the header, kept by the linker (-u) in a freestanding image of the library with
 # all four classes: the whole ABI links without a C library, and how many panic call sites it can
 # reach (index checks in the core's accessors after the handle was validated: unreachable, and they
-# would trap through `udf`, never unwind; counted so that a change shows).
+# would trap through `udf`, never unwind; counted so that a change shows). The image runs the chain
+# and the door (a RIGID world) under qemu: the host's hash lines.
 CARGO_TARGET_DIR="$FFI/target/m4-all" cargo rustc -q --release --target thumbv7em-none-eabihf --crate-type staticlib
 mapfile -t abi < <(python3 -c 'import re, sys; print("\n".join(re.findall(r"^\w[\w ]*?\**\b(smolpbd_\w+)\(", open(sys.argv[1]).read(), re.M)))' include/smolpbd.h)
 ((${#abi[@]} > 50)) || die "found only ${#abi[@]} functions in the header"
 keep=(); for f in "${abi[@]}"; do keep+=("-Wl,-u,$f"); done
 arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c11 -Os -ffp-contract=off \
     -ffreestanding -nostdlib -Wall -Wextra -Werror -Iinclude -Iexamples -T examples/cortex-m4f/link.ld \
-    -Wl,--gc-sections -Wl,-z,noexecstack "${keep[@]}" examples/cortex-m4f/startup.c examples/cortex-m4f/main.c \
-    examples/chain.c "$M4_TARGET_DIR/../m4-all/thumbv7em-none-eabihf/release/libsmolpbd.a" -o "$out/cortex-m4f-abi.elf"
+    -Wl,--gc-sections -Wl,-z,noexecstack -DEXAMPLE_DOOR "${keep[@]}" examples/cortex-m4f/startup.c \
+    examples/cortex-m4f/main.c examples/chain.c examples/door.c "$FFI/target/m4-all/thumbv7em-none-eabihf/release/libsmolpbd.a" \
+    -o "$out/cortex-m4f-abi.elf"
+rc=0; timeout 300 "${cmd[@]}" "$out/cortex-m4f-abi.elf" >"$out/cortex-m4f-abi.txt" </dev/null || rc=$?
+check_run "cortex-m4f image of the whole ABI" "$out/cortex-m4f-abi.txt" "$rc" chain door
+diff <(grep '^hash ' "$out/host-static.txt") <(grep '^hash ' "$out/cortex-m4f-abi.txt") ||
+    die "the Cortex-M4F hash sequence (whole ABI) differs from the host's"
 sites="$(arm-none-eabi-objdump -d "$out/cortex-m4f-abi.elf" | grep -cE '\bbl?\.?w?\s+[0-9a-f]+ <[^>]*panic' || true)"
-note "all ${#abi[@]} ABI functions link freestanding for thumbv7em (all classes: text $(arm-none-eabi-size "$out/cortex-m4f-abi.elf" | awk 'NR==2{print $1}') B); panic call sites reachable: $sites"
+note "chain and door on the Cortex-M4F = the host's hashes; all ${#abi[@]} ABI functions link freestanding for thumbv7em (all classes: text $(arm-none-eabi-size "$out/cortex-m4f-abi.elf" | awk 'NR==2{print $1}') B); panic call sites reachable: $sites"
 
 # --- 5. footprint -----------------------------------------------------------------------------------
 LLVM_SIZE="$(find "$(rustc --print sysroot)" -name llvm-size -type f | head -1)"

@@ -1,9 +1,9 @@
-/* The chain scene through the C ABI on the host: links libsmolpbd.a (scripts/ffi.sh builds it), prints
- * the example's lines and exits 0 when the final state hash equals the golden (chain.c). */
+/* The chain and door scenes through the C ABI on the host: links libsmolpbd.a or libsmolpbd.so
+ * (scripts/ffi.sh builds both), prints the examples' lines and exits 0 when every final state hash
+ * equals its golden and every check passed (chain.c, door.c). */
 #include <stdio.h>
 
-#include "chain.h"
-#include "smolpbd.h"
+#include "example.h"
 
 void example_print(const char *line) { fputs(line, stdout); }
 
@@ -13,5 +13,8 @@ int main(void) {
         return 2;
     }
     puts("target host-c");
-    return example_run() == 0 ? 0 : 1;
+    int failures = example_chain();
+    failures += example_door();
+    printf("done %d\n", failures);
+    return failures == 0 ? 0 : 1;
 }

@@ -24,6 +24,14 @@
 // --release`).
 #define SMOLPBD_CHAIN_GOLDEN_F32 17898418442923199811ull
 
+// Frames of the canonical `door` scene (`smolpbd::scenes::Scene::Door.frames()`).
+#define SMOLPBD_DOOR_FRAMES 180
+
+// Golden state hash of the `door` scene in f32 after its frames
+// (`smolpbd::scenes::golden(Scene::Door, ScalarKind::F32)`; checked equal
+// by this crate's tests).
+#define SMOLPBD_DOOR_GOLDEN_F32 4795427962770978575
+
 // Class: up to 64 particles, 256 constraints, 128 particle contacts per
 // substep, 8 colliders; f32.
 #define SMOLPBD_CLASS_SMALL 1

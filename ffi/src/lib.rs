@@ -44,6 +44,13 @@ pub const SMOLPBD_CHAIN_FRAMES: u32 = 300;
 /// --release`).
 pub const SMOLPBD_CHAIN_GOLDEN_F32: u64 = 0xf863f4be73bccd43;
 
+/// Frames of the canonical `door` scene (`smolpbd::scenes::Scene::Door.frames()`).
+pub const SMOLPBD_DOOR_FRAMES: u32 = 180;
+/// Golden state hash of the `door` scene in f32 after its frames
+/// (`smolpbd::scenes::golden(Scene::Door, ScalarKind::F32)`; checked equal
+/// by this crate's tests).
+pub const SMOLPBD_DOOR_GOLDEN_F32: u64 = 0x428cc8532af0770f;
+
 /// Returns `SMOLPBD_ABI_VERSION` of the library (compare it with the
 /// header's).
 #[no_mangle]

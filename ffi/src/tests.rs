@@ -8,7 +8,7 @@ use crate::particle::*;
 use crate::status::Status;
 use crate::types::*;
 use crate::world::*;
-use crate::{SMOLPBD_CHAIN_FRAMES, SMOLPBD_CHAIN_GOLDEN_F32};
+use crate::{SMOLPBD_CHAIN_FRAMES, SMOLPBD_CHAIN_GOLDEN_F32, SMOLPBD_DOOR_FRAMES, SMOLPBD_DOOR_GOLDEN_F32};
 use core::ptr::{null, null_mut};
 use smolpbd::scenes::{golden, Scene};
 use smolpbd::ScalarKind;
@@ -103,6 +103,42 @@ fn chain_through_the_abi_equals_the_golden_in_every_particle_class() {
         let (_s, w) = chain(class);
         step(w, SMOLPBD_CHAIN_FRAMES);
         assert_eq!(hash(w), SMOLPBD_CHAIN_GOLDEN_F32, "class {class}");
+    }
+}
+
+#[test]
+fn door_through_the_abi_equals_the_golden_in_both_body_classes() {
+    assert_eq!(Some(SMOLPBD_DOOR_GOLDEN_F32), golden(Scene::Door, ScalarKind::F32));
+    assert_eq!(SMOLPBD_DOOR_FRAMES, Scene::Door.frames());
+    for class in [SMOLPBD_CLASS_RIGID, SMOLPBD_CLASS_MIXED] {
+        // smolpbd::scenes::rigid_door: config, populate, as ffi/examples/door.c.
+        let mut cfg = Config::from(smolpbd::WorldConfig::<f32>::default());
+        cfg.substeps = 8;
+        cfg.iterations = 1;
+        cfg.particle_collisions = 0;
+        let (_s, w) = make(class, Some(&cfg));
+        let mut d = BodyDesc::from(smolpbd::BodyDesc::fixed(smolpbd::Vec3::ZERO));
+        let mut door = BodyHandle::default();
+        let mut j = core::mem::MaybeUninit::<JointDesc>::uninit();
+        let mut hinge = JointHandle::default();
+        // SAFETY: a world and valid pointers.
+        unsafe {
+            assert_eq!(smolpbd_body_desc_cuboid(v(0.5, 1.0, 0.0), v(0.5, 1.0, 0.025), 250.0, &mut d), Status::Ok);
+            assert_eq!(smolpbd_body_add(w, &d, &mut door), Status::Ok);
+            assert_eq!(smolpbd_joint_desc_default(SMOLPBD_JOINT_HINGE, j.as_mut_ptr()), Status::Ok);
+            let mut jd = j.assume_init();
+            assert_eq!(smolpbd_frame_with_axis(v(0.0, 1.0, 0.0), v(0.0, 1.0, 0.0), &mut jd.frame1), Status::Ok);
+            assert_eq!(smolpbd_frame_with_axis(v(-0.5, 0.0, 0.0), v(0.0, 1.0, 0.0), &mut jd.frame2), Status::Ok);
+            jd.has_body2 = 1;
+            jd.body2 = door;
+            jd.has_limits = 1;
+            jd.lo = -0.1;
+            jd.hi = 1.2;
+            jd.motor = MotorDesc { kind: SMOLPBD_MOTOR_VELOCITY, speed: 1.5, max_effort: 40.0, ..MotorDesc::default() };
+            assert_eq!(smolpbd_joint_add(w, &jd, &mut hinge), Status::Ok);
+        }
+        step(w, SMOLPBD_DOOR_FRAMES);
+        assert_eq!(hash(w), SMOLPBD_DOOR_GOLDEN_F32, "class {class}");
     }
 }
 

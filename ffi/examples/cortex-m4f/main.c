@@ -1,9 +1,10 @@
 /* The chain scene through the C ABI on a Cortex-M4F (mps2-an386 under qemu-system-arm, semihosting):
  * links the thumbv7em-none-eabihf libsmolpbd.a, prints the same lines as the host program and exits
- * with status 0 when the final state hash equals the golden (../chain.c). */
+ * with status 0 when the final state hash equals the golden (../chain.c). Built with -DEXAMPLE_DOOR
+ * (and a library with the RIGID class) it runs the door scene too (../door.c). */
 #include <stdint.h>
 
-#include "../chain.h"
+#include "../example.h"
 #include "semihosting.h"
 #include "smolpbd.h"
 
@@ -24,5 +25,12 @@ int main(void) {
         semihosting_write0("error - - library and header ABI versions differ\n");
         return 1;
     }
-    return example_run();
+    int failures = example_chain();
+#ifdef EXAMPLE_DOOR
+    failures += example_door();
+#endif
+    ex_put_str("done ");
+    ex_put_dec((uint64_t)failures);
+    ex_flush();
+    return failures;
 }
