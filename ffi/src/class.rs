@@ -64,9 +64,10 @@ pub const SMOLPBD_CLASS_MIXED: u32 = 4;
 pub const SMOLPBD_WORLD_ALIGN: usize = 8;
 
 // Storage bytes of each class: at least `size_of` the class's `Slot` on
-// every target (checked at compile time below; the exact figure of this
-// build is `smolpbd_world_size`). The 64-bit figures; 32-bit targets need a
-// little less (`usize` lengths).
+// every target (checked at compile time below; the exact figure of a build
+// is `smolpbd_class_get_info`'s `world_bytes`). The 64-bit figures, which
+// the tests check exactly on 64-bit hosts; 32-bit targets need 176 bytes
+// less (`usize` lengths).
 /// Storage bytes of a `SMOLPBD_CLASS_SMALL` world (every target).
 pub const SMOLPBD_SMALL_WORLD_BYTES: usize = 24576;
 /// Storage bytes of a `SMOLPBD_CLASS_MEDIUM` world (every target).
