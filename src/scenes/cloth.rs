@@ -16,7 +16,7 @@
 use crate::collision::{Collider, Shape};
 use crate::config::WorldConfig;
 use crate::constraint::{DistanceKind, Stiffness};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::handle::ParticleHandle;
 use crate::math::Vec3;
 use crate::particle::ParticleDesc;
@@ -42,6 +42,51 @@ pub const CONSTRAINTS: usize = STRUCTURAL + SHEAR + BENDING;
 /// Contacts per substep: each particle touches at most the sphere and the
 /// floor.
 pub const CONTACTS: usize = 2 * N * N;
+
+/// One family of constraints over the grid, added colour by colour: for
+/// each colour `(ci, cj)` (`cj` outer, each in `0..step`), every `(i, j)`
+/// with `i = start.0 + ci, start.0 + ci + step.0, … < end.0` (`j` likewise,
+/// the outer loop) gets a constraint on the particles `(i + di, j + dj)` of
+/// `at` (the first two for a distance, all four for a bending).
+struct Family {
+    bending: bool,
+    start: (u8, u8),
+    end: (u8, u8),
+    step: (u8, u8),
+    at: [(i8, i8); 4],
+}
+
+/// The cloth's constraints in solve order. Each family is coloured by
+/// `(i mod step.0, j mod step.1)`, with the step its stencil's extent, so
+/// that the constraints of one colour share no particle.
+const FAMILIES: [Family; 7] = {
+    const fn distance(end: (u8, u8), step: (u8, u8), a: (i8, i8), b: (i8, i8)) -> Family {
+        Family { bending: false, start: (0, 0), end, step, at: [a, b, (0, 0), (0, 0)] }
+    }
+    const fn bending(start: (u8, u8), step: (u8, u8), at: [(i8, i8); 4]) -> Family {
+        Family { bending: true, start, end: (M, M), step, at }
+    }
+    // The grid's last index, and its side.
+    const M: u8 = N as u8 - 1;
+    const S: u8 = N as u8;
+    [
+        // Structural along x, by the parity of i; then along z, by the parity of j.
+        distance((M, S), (2, 1), (0, 0), (1, 0)),
+        distance((S, M), (1, 2), (0, 0), (0, 1)),
+        // Shear: both diagonals of every cell, each family by the parity of i.
+        distance((M, M), (2, 1), (0, 0), (1, 1)),
+        distance((M, M), (2, 1), (1, 0), (0, 1)),
+        // Bending across every interior edge. Cell (i, j) is split into the
+        // triangles (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1); a bending
+        // constraint names the edge, then the opposite corner of each triangle.
+        // The cell's diagonal, between its two triangles.
+        bending((0, 0), (2, 2), [(0, 0), (1, 1), (1, 0), (0, 1)]),
+        // Grid edge along x between the cells (i, j−1) and (i, j).
+        bending((0, 1), (2, 3), [(0, 0), (1, 0), (1, 1), (0, -1)]),
+        // Grid edge along z between the cells (i−1, j) and (i, j).
+        bending((1, 0), (3, 2), [(0, 0), (0, 1), (1, 1), (-1, 0)]),
+    ]
+};
 
 /// The cloth's world type: 1024 particles, 6727 constraints, 2048 contacts,
 /// 2 colliders.
@@ -78,8 +123,6 @@ pub fn populate<R: Real>(w: &mut ClothWorld<R>) -> Result<()> {
             push(&mut h, w.add_particle(d)?)?;
         }
     }
-    let at = |i: usize, j: usize| h[j * N + i];
-
     // Constraint order: Gauss-Seidel projects in insertion order, and when
     // consecutive constraints share a particle each one waits for the
     // previous one's result (sqrt, division): ~12 ns per projection. Added
@@ -87,65 +130,29 @@ pub fn populate<R: Real>(w: &mut ClothWorld<R>) -> Result<()> {
     // same parity never share a particle — consecutive projections are
     // independent and overlap: 4.6 ns (docs/BENCHMARKS.md). Still one fixed,
     // documented order, so determinism is unaffected.
-    let rigid = Stiffness::RIGID;
-    // Structural along x, by the parity of i; then along z, by the parity of j.
-    for p in 0..2 {
-        for j in 0..N {
-            for i in (p..N - 1).step_by(2) {
-                w.add_distance(at(i, j), at(i + 1, j), DistanceKind::Equal, rigid)?;
-            }
-        }
-    }
-    for p in 0..2 {
-        for j in (p..N - 1).step_by(2) {
-            for i in 0..N {
-                w.add_distance(at(i, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
-            }
-        }
-    }
-    // Shear: both diagonals of every cell, each family by the parity of i.
-    for p in 0..2 {
-        for j in 0..N - 1 {
-            for i in (p..N - 1).step_by(2) {
-                w.add_distance(at(i, j), at(i + 1, j + 1), DistanceKind::Equal, rigid)?;
-            }
-        }
-    }
-    for p in 0..2 {
-        for j in 0..N - 1 {
-            for i in (p..N - 1).step_by(2) {
-                w.add_distance(at(i + 1, j), at(i, j + 1), DistanceKind::Equal, rigid)?;
-            }
-        }
-    }
-    // Bending across every interior edge. Cell (i, j) is split into the
-    // triangles (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1). Each family
-    // is coloured by (i mod a, j mod b) with a × b its stencil's extent.
     let bend = Stiffness::Pbd(R::from_ratio(1, 20));
-    for (pi, pj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-        for j in (pj..N - 1).step_by(2) {
-            for i in (pi..N - 1).step_by(2) {
-                // The cell's diagonal, between its two triangles.
-                w.add_bending(at(i, j), at(i + 1, j + 1), at(i + 1, j), at(i, j + 1), bend)?;
-            }
-        }
-    }
-    for pj in 0..3 {
-        for pi in 0..2 {
-            for j in (1 + pj..N - 1).step_by(3) {
-                for i in (pi..N - 1).step_by(2) {
-                    // Grid edge along x between the cells (i, j−1) and (i, j).
-                    w.add_bending(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j - 1), bend)?;
-                }
-            }
-        }
-    }
-    for pj in 0..2 {
-        for pi in 0..3 {
-            for j in (pj..N - 1).step_by(2) {
-                for i in (1 + pi..N - 1).step_by(3) {
-                    // Grid edge along z between the cells (i−1, j) and (i, j).
-                    w.add_bending(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i - 1, j), bend)?;
+    for f in &FAMILIES {
+        let (start, end, step) = (f.start, f.end, f.step);
+        for cj in 0..step.1 {
+            for ci in 0..step.0 {
+                let mut j = (start.1 + cj) as usize;
+                while j < end.1 as usize {
+                    let mut i = (start.0 + ci) as usize;
+                    while i < end.0 as usize {
+                        // (`start` keeps every `i + di` and `j + dj` in the grid.)
+                        let at = |(di, dj): (i8, i8)| {
+                            let k = j.wrapping_add_signed(dj as isize) * N + i.wrapping_add_signed(di as isize);
+                            h.get(k).copied().ok_or(Error::InvalidHandle)
+                        };
+                        let (a, b) = (at(f.at[0])?, at(f.at[1])?);
+                        if f.bending {
+                            w.add_bending(a, b, at(f.at[2])?, at(f.at[3])?, bend)?;
+                        } else {
+                            w.add_distance(a, b, DistanceKind::Equal, Stiffness::RIGID)?;
+                        }
+                        i += step.0 as usize;
+                    }
+                    j += step.1 as usize;
                 }
             }
         }
