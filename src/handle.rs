@@ -60,6 +60,22 @@ handle_type!(
 );
 
 /// One slot: the item (if alive) and its generation.
+/// Flag bit of a live slot in the particle and body stores.
+pub(crate) const ALIVE: u8 = 1;
+
+/// Checks a handle's (`index`, `generation`) against a structure-of-arrays
+/// store's per-slot `generations` and `flags` ([`ALIVE`]: the slot is live;
+/// the particle and the body stores), which have one entry per slot. Not
+/// generic: one copy serves every store and every capacity.
+pub(crate) fn check_soa(generations: &[u32], flags: &[u8], index: u32, generation: u32) -> Result<usize> {
+    let i = index as usize;
+    match (generations.get(i), flags.get(i)) {
+        (Some(&g), Some(&f)) if g == generation && f & ALIVE != 0 => Ok(i),
+        (Some(_), Some(_)) => Err(Error::StaleHandle),
+        _ => Err(Error::InvalidHandle),
+    }
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct Slot<T> {
     pub(crate) generation: u32,

@@ -70,6 +70,7 @@ pub mod error;
 pub mod fixed;
 pub mod handle;
 pub mod input;
+mod insert;
 pub mod joint;
 pub mod math;
 pub mod particle;

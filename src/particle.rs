@@ -13,7 +13,7 @@ use crate::state::{StateReader, StateSink};
 use crate::store::{Access, Grow, Unique};
 
 /// Flag: the slot holds a live particle.
-pub(crate) const ALIVE: u8 = 1;
+pub(crate) const ALIVE: u8 = crate::handle::ALIVE;
 /// Flag: a kinematic target was set for the coming step.
 pub(crate) const HAS_TARGET: u8 = 2;
 
@@ -142,14 +142,7 @@ impl<R: Real, A: Access> Particles<'_, R, A> {
     }
     /// Checks a handle's (index, generation).
     pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
-        let i = index as usize;
-        if i >= self.len() {
-            return Err(Error::InvalidHandle);
-        }
-        if self.generation[i] != generation || !self.is_alive(i) {
-            return Err(Error::StaleHandle);
-        }
-        Ok(i)
+        crate::handle::check_soa(&self.generation, &self.flags, index, generation)
     }
     /// Writes the state of every slot, in slot order.
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {

@@ -122,12 +122,12 @@ macro_rules! soa {
             /// A shared view.
             #[inline]
             pub(crate) fn view(&self) -> $view<'_, $($g,)* $crate::store::Shared> {
-                $view { $( $f: &self.$f[..], )* $( $e: &self.$e, )* }
+                $view { $( $f: if N == 0 { &[] } else { &self.$f[..] }, )* $( $e: &self.$e, )* }
             }
             /// An exclusive view with the lengths fixed.
             #[inline]
             pub(crate) fn view_mut(&mut self) -> $view<'_, $($g,)* $crate::store::Unique> {
-                $view { $( $f: &mut self.$f[..], )* $( $e: &mut self.$e, )* }
+                $view { $( $f: if N == 0 { &mut [] } else { &mut self.$f[..] }, )* $( $e: &mut self.$e, )* }
             }
             /// An exclusive view that can change the lengths.
             #[inline]

@@ -12,16 +12,17 @@ use crate::collision::contact::ContactStore;
 use crate::collision::{Collider, ContactInfo};
 use crate::config::WorldConfig;
 use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
-use crate::constraint::{Attachment, Bending, Constraint, Distance, DistanceKind, Stiffness, Volume};
+use crate::constraint::{Constraint, DistanceKind, Stiffness};
 use crate::engine::{Caps, Core, Scratch};
 use crate::error::{Error, Result};
 use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, SlotStore};
+use crate::insert::Links;
 use crate::joint::Joint;
 use crate::math::Vec3;
 use crate::particle::{ParticleDesc, ParticleStore, ALIVE, HAS_TARGET};
 use crate::real::Real;
 use crate::savestate::Topo;
-use crate::state::{Fnv1a, StateSink};
+use crate::state::Fnv1a;
 use crate::stats::StepStats;
 use crate::store::{Grow, Shared, Unique};
 
@@ -253,16 +254,7 @@ impl<
     /// Adds a particle (validated: finite, non-negative inverse mass and
     /// radius, group in range).
     pub fn add_particle(&mut self, desc: ParticleDesc<R>) -> Result<ParticleHandle> {
-        desc.validate()?;
-        let (index, generation) = self.particles.grow().insert(&desc)?;
-        self.fold_topology(Topo::AddParticle, index, generation, |h| {
-            h.put_vec3(desc.position);
-            h.put_vec3(desc.velocity);
-            h.put_real(desc.inv_mass);
-            h.put_real(desc.radius);
-            h.put_u8(desc.group);
-        });
-        Ok(ParticleHandle { index, generation })
+        crate::insert::add_particle(&mut self.particles.grow(), &mut self.topology, &desc)
     }
     /// Removes a particle and every constraint (and particle attachment)
     /// that uses it (so nothing ever points at a removed particle). Returns
@@ -283,8 +275,8 @@ impl<
     pub fn constraint_count(&self) -> usize {
         self.constraints.len()
     }
-    fn pidx(&self, h: ParticleHandle) -> Result<usize> {
-        self.particles.view().check(h.index, h.generation)
+    pub(crate) fn pidx(&self, h: ParticleHandle) -> Result<usize> {
+        crate::handle::check_soa(&self.particles.generation, &self.particles.flags, h.index, h.generation)
     }
     /// Position, m.
     pub fn position(&self, h: ParticleHandle) -> Result<Vec3<R>> {
@@ -398,10 +390,17 @@ impl<
 
     // ----- constraints ---------------------------------------------------
 
-    fn insert_constraint(&mut self, c: Constraint<R>) -> Result<ConstraintHandle> {
-        let (index, generation) = self.constraints.insert(c)?;
-        self.fold_topology(Topo::AddConstraint, index, generation, |h| c.write_state(h));
-        Ok(ConstraintHandle { index, generation })
+    /// The particles, configuration and constraint slots, borrowed for
+    /// the capacity-free `add_*` code ([`crate::insert`]).
+    fn links(&mut self) -> Links<'_, R> {
+        Links {
+            x: &self.particles.x,
+            generation: &self.particles.generation,
+            flags: &self.particles.flags,
+            config: &self.config,
+            constraints: &mut self.constraints,
+            topology: &mut self.topology,
+        }
     }
     /// A distance constraint whose rest length is the particles' current
     /// distance.
@@ -412,9 +411,7 @@ impl<
         kind: DistanceKind,
         stiffness: Stiffness<R>,
     ) -> Result<ConstraintHandle> {
-        let (ia, ib) = (self.pidx(a)?, self.pidx(b)?);
-        let rest = (self.particles.x[ia] - self.particles.x[ib]).length();
-        self.add_distance_with_rest(a, b, rest, kind, stiffness)
+        self.links().distance(a, b, None, kind, stiffness)
     }
     /// A distance constraint with an explicit rest length `rest ≥ 0`, m.
     pub fn add_distance_with_rest(
@@ -425,9 +422,7 @@ impl<
         kind: DistanceKind,
         stiffness: Stiffness<R>,
     ) -> Result<ConstraintHandle> {
-        let (ia, ib) = (self.pidx(a)?, self.pidx(b)?);
-        let c = Distance::new(ia as u32, ib as u32, rest, kind, stiffness, self.config.passes())?;
-        self.insert_constraint(Constraint::Distance(c))
+        self.links().distance(a, b, Some(rest), kind, stiffness)
     }
     /// Attaches particle `a` to the world point `target`.
     pub fn add_attachment(
@@ -436,9 +431,7 @@ impl<
         target: Vec3<R>,
         stiffness: Stiffness<R>,
     ) -> Result<ConstraintHandle> {
-        let ia = self.pidx(a)?;
-        let c = Attachment::new(ia as u32, target, stiffness, self.config.passes())?;
-        self.insert_constraint(Constraint::Attachment(c))
+        self.links().attachment(a, target, stiffness)
     }
     /// Moves an attachment's target point.
     pub fn set_attachment_target(&mut self, h: ConstraintHandle, target: Vec3<R>) -> Result<()> {
@@ -466,10 +459,7 @@ impl<
         o1: ParticleHandle,
         stiffness: Stiffness<R>,
     ) -> Result<ConstraintHandle> {
-        let idx = [self.pidx(e0)?, self.pidx(e1)?, self.pidx(o0)?, self.pidx(o1)?];
-        let rest = idx.map(|i| self.particles.x[i]);
-        let c = Bending::new(idx.map(|i| i as u32), rest, stiffness, self.config.passes())?;
-        self.insert_constraint(Constraint::Bending(c))
+        self.links().bending([e0, e1, o0, o1], stiffness)
     }
     /// A tetrahedral volume constraint; the rest volume is the current one
     /// (it must not be ~0).
@@ -481,10 +471,7 @@ impl<
         d: ParticleHandle,
         stiffness: Stiffness<R>,
     ) -> Result<ConstraintHandle> {
-        let idx = [self.pidx(a)?, self.pidx(b)?, self.pidx(c)?, self.pidx(d)?];
-        let rest = idx.map(|i| self.particles.x[i]);
-        let v = Volume::new(idx.map(|i| i as u32), rest, stiffness, self.config.passes())?;
-        self.insert_constraint(Constraint::Volume(v))
+        self.links().volume([a, b, c, d], stiffness)
     }
     /// Removes a constraint.
     pub fn remove_constraint(&mut self, h: ConstraintHandle) -> Result<()> {

@@ -165,7 +165,7 @@ impl<
     > World<R, P, C, K, S, B, J, BK>
 {
     fn bidx(&self, h: BodyHandle) -> Result<usize> {
-        self.bodies.view().check(h.index, h.generation)
+        crate::handle::check_soa(&self.bodies.generation, &self.bodies.flags, h.index, h.generation)
     }
     /// Wakes body slot `i` with its island (`WORLD`: nothing).
     fn wake_slot(&mut self, i: u32) {
@@ -461,7 +461,7 @@ impl<
         anchor: Vec3<R>,
         stiffness: Stiffness<R>,
     ) -> Result<JointHandle> {
-        let p = self.particles.view().check(particle.index, particle.generation)? as u32;
+        let p = self.pidx(particle)? as u32;
         let b = self.bidx(body)? as u32;
         let j = ParticleAttach::new(p, b, anchor, stiffness, self.config.passes())?;
         let (index, generation) = self.joints.insert(Joint::Particle(j))?;

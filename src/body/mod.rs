@@ -26,7 +26,7 @@ use crate::stats::StepStats;
 use crate::store::{Access, Grow, Unique};
 
 /// Flag: the slot holds a live body.
-pub(crate) const ALIVE: u8 = 1;
+pub(crate) const ALIVE: u8 = crate::handle::ALIVE;
 /// Flag: a kinematic target pose was set for the coming step.
 pub(crate) const HAS_TARGET: u8 = 2;
 /// Flag: the body sleeps with its island ([`Bodies::island`]): it is not
@@ -296,17 +296,6 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
     /// Whether slot `i` exists and holds a live body.
     pub(crate) fn is_alive(&self, i: usize) -> bool {
         self.flags.get(i).is_some_and(|f| f & ALIVE != 0)
-    }
-    /// Checks a handle's (index, generation).
-    pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
-        let i = index as usize;
-        if i >= self.len() {
-            return Err(Error::InvalidHandle);
-        }
-        if self.generation[i] != generation || !self.is_alive(i) {
-            return Err(Error::StaleHandle);
-        }
-        Ok(i)
     }
 
     /// World-frame `I⁻¹ a` for body `i`: `R (I_b⁻¹ ⊙ (Rᵀ a))`.

@@ -95,6 +95,17 @@ pub(crate) enum Topo {
     Restore,
 }
 
+/// Folds a structural change into the topology fingerprint `topology`
+/// ([`World::fold_topology`], for the capacity-free `add_*` code).
+pub(crate) fn fold_topology(topology: &mut u64, op: Topo, index: u32, generation: u32, item: impl FnOnce(&mut Fnv1a)) {
+    let mut h = Fnv1a(*topology ^ Fnv1a::OFFSET);
+    h.put_u8(op as u8);
+    h.put_u32(index);
+    h.put_u32(generation);
+    item(&mut h);
+    *topology = h.0;
+}
+
 pub(super) type Res<T> = core::result::Result<T, RestoreError>;
 
 /// Bytes of the fixed part of the payload.
@@ -141,12 +152,7 @@ impl<
 
     /// Folds a structural change into the topology fingerprint.
     pub(crate) fn fold_topology(&mut self, op: Topo, index: u32, generation: u32, item: impl FnOnce(&mut Fnv1a)) {
-        let mut h = Fnv1a(self.topology ^ Fnv1a::OFFSET);
-        h.put_u8(op as u8);
-        h.put_u32(index);
-        h.put_u32(generation);
-        item(&mut h);
-        self.topology = h.0;
+        fold_topology(&mut self.topology, op, index, generation, item);
     }
 
     /// The bytes [`World::save_state`] writes for this world now (they
