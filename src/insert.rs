@@ -88,24 +88,24 @@ impl<R: Real> Links<'_, R> {
         let c = Attachment::new(ia, target, stiffness, self.config.passes())?;
         self.insert(Constraint::Attachment(c))
     }
-    /// The slots and positions of four particles.
-    fn four(&self, h: [ParticleHandle; 4]) -> Result<([u32; 4], [Vec3<R>; 4])> {
-        let mut idx = [0; 4];
-        let mut x = [Vec3::ZERO; 4];
+    /// The slots and positions of four particles, into `idx` and `x`.
+    fn four(&self, h: [ParticleHandle; 4], idx: &mut [u32; 4], x: &mut [Vec3<R>; 4]) -> Result<()> {
         for ((h, i), x) in h.iter().zip(idx.iter_mut()).zip(x.iter_mut()) {
             (*i, *x) = self.at(*h)?;
         }
-        Ok((idx, x))
+        Ok(())
     }
     /// [`crate::World::add_bending`].
     pub(crate) fn bending(&mut self, h: [ParticleHandle; 4], stiffness: Stiffness<R>) -> Result<ConstraintHandle> {
-        let (idx, rest) = self.four(h)?;
-        let c = Bending::new(idx, rest, stiffness, self.config.passes())?;
-        self.insert(Constraint::Bending(c))
+        let (mut idx, mut rest) = ([0; 4], [Vec3::ZERO; 4]);
+        self.four(h, &mut idx, &mut rest)?;
+        let c = Bending::new(idx, rest, stiffness, self.config.passes()).map(Constraint::Bending)?;
+        self.insert(c)
     }
     /// [`crate::World::add_volume`].
     pub(crate) fn volume(&mut self, h: [ParticleHandle; 4], stiffness: Stiffness<R>) -> Result<ConstraintHandle> {
-        let (idx, rest) = self.four(h)?;
+        let (mut idx, mut rest) = ([0; 4], [Vec3::ZERO; 4]);
+        self.four(h, &mut idx, &mut rest)?;
         let v = Volume::new(idx, rest, stiffness, self.config.passes())?;
         self.insert(Constraint::Volume(v))
     }

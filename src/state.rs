@@ -162,6 +162,27 @@ impl StateSink for Fnv1a {
             self.0 = self.0.wrapping_mul(Self::PRIME);
         }
     }
+    // The default methods' bytes, out of line for the same reason: one copy
+    // (per scalar) instead of a real's canonicalisation and byte split, or an
+    // integer's byte split, inlined at each field of the traversal.
+    #[inline(never)]
+    fn put_real<R: Real>(&mut self, r: R) {
+        self.put_bytes(&r.to_bits().to_le_bytes()[..R::BYTES]);
+    }
+    #[inline(never)]
+    fn put_u8(&mut self, v: u8) {
+        self.put_bytes(&[v]);
+    }
+    #[inline(never)]
+    fn put_u32(&mut self, v: u32) {
+        self.put_bytes(&v.to_le_bytes());
+    }
+    #[inline(never)]
+    fn put_vec3<R: Real>(&mut self, v: Vec3<R>) {
+        self.put_real(v.x);
+        self.put_real(v.y);
+        self.put_real(v.z);
+    }
 }
 
 #[cfg(test)]

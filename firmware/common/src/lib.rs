@@ -542,21 +542,34 @@ pub fn run_ops(target: &mut dyn Target, out: &mut dyn Out, scalar: ScalarKind) -
     }
 }
 
+/// The `<scene> <scalar>` of a line, printed as one field (one call instead of three at each
+/// of the runner's lines: flash).
+struct Key<'a>(&'a str, &'a str);
+
+impl Field for Key<'_> {
+    #[inline(never)]
+    fn put_to(&self, out: &mut dyn Out) {
+        out.put(self.0.as_bytes());
+        out.put(b" ");
+        out.put(self.1.as_bytes());
+    }
+}
+
 /// Runs one (scene, scalar) pair; returns 1 if it is a mismatch or an error.
 pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar: ScalarKind) -> u32 {
-    let (sn, kn) = (scene.name(), scalar_name(scalar));
+    let key = Key(scene.name(), scalar_name(scalar));
     if !scalar_available(scalar) {
-        outln!(out, "skip ", sn, " ", kn, " scalar type not in smolpbd yet");
+        outln!(out, "skip ", key, " scalar type not in smolpbd yet");
         return 0;
     }
     match target.fits(scene, scalar) {
         Fit::Run => {}
         Fit::Skip(why) => {
-            outln!(out, "skip ", sn, " ", kn, " ", why);
+            outln!(out, "skip ", key, " ", why);
             return 0;
         }
         Fit::StackTooSmall { need, have } => {
-            outln!(out, "skip ", sn, " ", kn, " needs ", need, " bytes of stack, has ", have);
+            outln!(out, "skip ", key, " needs ", need, " bytes of stack, has ", have);
             return 0;
         }
     }
@@ -577,7 +590,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
             _ => None,
         };
         let n = cost.map_or(1, |c| budget_frames(frames, c));
-        outln!(out, "budget ", sn, " ", kn, " ", cost.unwrap_or(0), " ", CI_BUDGET, " ", n);
+        outln!(out, "budget ", key, " ", cost.unwrap_or(0), " ", CI_BUDGET, " ", n);
         frames = frames.min(n);
         if frames == 1 {
             one = Some((r1, h1, target.after_run()));
@@ -586,7 +599,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
     let cut = frames < scene.frames();
     let (result, stack) = if let Some((r1, h1, stack)) = one {
         if let Some(h) = h1 {
-            outln!(out, "hash ", sn, " ", kn, " ", 1u32, " ", Hex(h, 16));
+            outln!(out, "hash ", key, " ", 1u32, " ", Hex(h, 16));
         }
         (r1, stack)
     } else {
@@ -604,7 +617,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
                     }
                 }
                 if prints_hash(frame, frames) {
-                    outln!(out, "hash ", sn, " ", kn, " ", frame, " ", Hex(hash, 16));
+                    outln!(out, "hash ", key, " ", frame, " ", Hex(hash, 16));
                 }
                 last = target.ticks();
             };
@@ -612,29 +625,29 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
         };
         let stack = target.after_run();
         if last.is_some() && frames > 1 {
-            outln!(out, "perf ", sn, " ", kn, " ", frames, " ", sum, " ", max);
+            outln!(out, "perf ", key, " ", frames, " ", sum, " ", max);
         }
         (result, stack)
     };
     if let Some(s) = stack {
-        outln!(out, "stack ", sn, " ", kn, " ", s.bytes);
+        outln!(out, "stack ", key, " ", s.bytes);
     }
     let gold = golden(scene, scalar);
     match result {
         Err(RunError::Core(e)) => {
-            outln!(out, "error ", sn, " ", kn, " ", error_name(e));
+            outln!(out, "error ", key, " ", error_name(e));
             1
         }
         Err(RunError::NotInBuild) => {
-            outln!(out, "skip ", sn, " ", kn, " not in this build (features)");
+            outln!(out, "skip ", key, " not in this build (features)");
             0
         }
         Ok(_) if stack.is_some_and(|s| s.overflowed) => {
-            outln!(out, "error ", sn, " ", kn, " stack overflow (guard word overwritten)");
+            outln!(out, "error ", key, " stack overflow (guard word overwritten)");
             1
         }
         Ok(h) if cut => {
-            outln!(out, "result ", sn, " ", kn, " prefix ", frames, " ", Hex(h, 16), " -");
+            outln!(out, "result ", key, " prefix ", frames, " ", Hex(h, 16), " -");
             0
         }
         Ok(h) => {
@@ -643,7 +656,7 @@ pub fn run_one(target: &mut dyn Target, out: &mut dyn Out, scene: Scene, scalar:
                 Some(_) => ("mismatch", 1),
                 None => ("nogolden", 0),
             };
-            out!(out, "result ", sn, " ", kn, " ", verdict, " ", frames, " ", Hex(h, 16), " ");
+            out!(out, "result ", key, " ", verdict, " ", frames, " ", Hex(h, 16), " ");
             match gold {
                 Some(g) => outln!(out, Hex(g, 16)),
                 None => outln!(out, "-"),
