@@ -110,18 +110,10 @@ impl<R: Real> WorldConfig<R> {
     };
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {
-        let finite = self.gravity.is_finite()
-            && self.dt.is_finite()
-            && self.damping.is_finite()
-            && self.static_friction.is_finite()
-            && self.dynamic_friction.is_finite()
-            && self.restitution.is_finite()
-            && self.max_speed.is_finite()
-            && self.bounds.is_finite()
-            && self.contact_push_speed.is_finite()
-            && self.sleep_linear_speed.is_finite()
-            && self.sleep_angular_speed.is_finite();
-        if !finite {
+        // Every real of the configuration, as its state traversal lists them.
+        let mut finite = crate::state::AllFinite(true);
+        self.write_state(&mut finite);
+        if !finite.0 {
             return Err(Error::NonFinite);
         }
         let ok = self.dt > R::ZERO

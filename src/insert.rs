@@ -88,24 +88,21 @@ impl<R: Real> Links<'_, R> {
         let c = Attachment::new(ia, target, stiffness, self.config.passes())?;
         self.insert(Constraint::Attachment(c))
     }
-    /// The slots and positions of four particles, into `idx` and `x`.
-    fn four(&self, h: [ParticleHandle; 4], idx: &mut [u32; 4], x: &mut [Vec3<R>; 4]) -> Result<()> {
-        for ((h, i), x) in h.iter().zip(idx.iter_mut()).zip(x.iter_mut()) {
-            (*i, *x) = self.at(*h)?;
-        }
-        Ok(())
+    /// The slots and positions of four particles.
+    fn four(&self, h: [ParticleHandle; 4]) -> Result<([u32; 4], [Vec3<R>; 4])> {
+        let [a, b, c, d] = h.map(|h| self.at(h));
+        let ((ia, xa), (ib, xb), (ic, xc), (id, xd)) = (a?, b?, c?, d?);
+        Ok(([ia, ib, ic, id], [xa, xb, xc, xd]))
     }
     /// [`crate::World::add_bending`].
     pub(crate) fn bending(&mut self, h: [ParticleHandle; 4], stiffness: Stiffness<R>) -> Result<ConstraintHandle> {
-        let (mut idx, mut rest) = ([0; 4], [Vec3::ZERO; 4]);
-        self.four(h, &mut idx, &mut rest)?;
+        let (idx, rest) = self.four(h)?;
         let c = Bending::new(idx, rest, stiffness, self.config.passes()).map(Constraint::Bending)?;
         self.insert(c)
     }
     /// [`crate::World::add_volume`].
     pub(crate) fn volume(&mut self, h: [ParticleHandle; 4], stiffness: Stiffness<R>) -> Result<ConstraintHandle> {
-        let (mut idx, mut rest) = ([0; 4], [Vec3::ZERO; 4]);
-        self.four(h, &mut idx, &mut rest)?;
+        let (idx, rest) = self.four(h)?;
         let v = Volume::new(idx, rest, stiffness, self.config.passes())?;
         self.insert(Constraint::Volume(v))
     }

@@ -238,18 +238,27 @@ impl<R: Real> Particles<'_, R, Grow> {
             self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
             self.group.push(d.group).map_err(|_| Error::CapacityFull)?;
         } else {
-            self.x[i] = d.position;
-            self.p[i] = d.position;
-            self.v[i] = d.velocity;
-            self.w[i] = d.inv_mass;
-            self.radius[i] = d.radius;
-            self.force[i] = Vec3::ZERO;
-            self.target[i] = Vec3::ZERO;
-            self.flags[i] = ALIVE;
-            self.group[i] = d.group;
+            // A dead slot `i < len()`: every array has it (`get_mut` keeps
+            // this panic-free, and nothing is written unless all of them do).
+            let (Some(x), Some(p), Some(v), Some(w), Some(radius), Some(force), Some(target), Some(flags), Some(group)) = (
+                self.x.get_mut(i),
+                self.p.get_mut(i),
+                self.v.get_mut(i),
+                self.w.get_mut(i),
+                self.radius.get_mut(i),
+                self.force.get_mut(i),
+                self.target.get_mut(i),
+                self.flags.get_mut(i),
+                self.group.get_mut(i),
+            ) else {
+                return Err(Error::CapacityFull);
+            };
+            (*x, *p, *v, *w, *radius) = (d.position, d.position, d.velocity, d.inv_mass, d.radius);
+            (*force, *target, *flags, *group) = (Vec3::ZERO, Vec3::ZERO, ALIVE, d.group);
         }
+        let generation = self.generation.get(i).copied().ok_or(Error::CapacityFull)?;
         *self.live += 1;
-        Ok((i as u32, self.generation[i]))
+        Ok((i as u32, generation))
     }
     /// Reads what [`Particles::write_state`] wrote, validating every slot:
     /// at most `cap` slots; flags only `ALIVE | HAS_TARGET`; a live slot has

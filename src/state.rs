@@ -185,6 +185,19 @@ impl StateSink for Fnv1a {
     }
 }
 
+/// A [`StateSink`] that checks that every real written is finite: validates
+/// a value through its state traversal (the list of its reals that the hash
+/// and the snapshot use).
+pub(crate) struct AllFinite(pub(crate) bool);
+
+impl StateSink for AllFinite {
+    fn put_bytes(&mut self, _: &[u8]) {}
+    #[inline(never)]
+    fn put_real<R: Real>(&mut self, r: R) {
+        self.0 &= r.is_finite();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -385,7 +385,7 @@ impl<R: Real> Core<'_, R> {
 /// saturated to [−1, 1], so that the square cannot overflow: with
 /// `max_speed = 1e30`, |v|² = ∞ and ∞ > ∞ is false, which let √3·10³⁰ m/s
 /// through (found by the `world_ops` fuzz target). `v` must be finite.
-#[inline]
+#[inline(never)]
 pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
     // Fast path for the common case, with the same answer as below: if every
     // component is within `max_speed / 4`, then `|uᵢ|` is 1/4 plus rounding
@@ -393,10 +393,19 @@ pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> 
     // fixed-point rounding of `max_speed / 4` and of `v / max_speed` even
     // for a `max_speed` of a few LSB. It saves three divisions per particle
     // per substep (this runs twice per substep for every particle).
-    let quarter = Vec3::splat(max_speed * R::from_ratio(1, 4));
-    if v.clamp(-quarter, quarter) == v {
+    // (`−q ≤ c ≤ q` is exactly `c.clamp(−q, q) == c`, NaN included.)
+    let q = max_speed * R::from_ratio(1, 4);
+    let within = |c: R| c >= -q && c <= q;
+    if within(v.x) && within(v.y) && within(v.z) {
         return None;
     }
+    clamp_speed_slow(v, max_speed)
+}
+
+/// The rest of [`clamp_speed`], past its fast path: out of line (one copy for
+/// its callers; it runs only for particles faster than `max_speed / 4`).
+#[inline]
+fn clamp_speed_slow<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
     let vmax = Vec3::splat(max_speed);
     let vc = v.clamp(-vmax, vmax);
     let u = vc / max_speed;

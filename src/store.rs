@@ -152,9 +152,11 @@ macro_rules! soa {
 
         #[allow(dead_code)]
         impl<'a, $($g: $crate::real::Real,)*> $view<'a, $($g,)* $crate::store::Grow> {
-            /// Empties every array (the extras are left as they are).
+            /// Empties every array (the extras are left as they are). An
+            /// array without capacity is always empty: skipped (inlined for a
+            /// store with `N = 0`, the whole call folds away).
             pub(crate) fn clear_arrays(&mut self) {
-                $( self.$f.clear(); )*
+                $( if self.$f.capacity() != 0 { self.$f.clear(); } )*
             }
             /// The same arrays with their lengths fixed.
             #[inline]

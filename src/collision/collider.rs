@@ -115,47 +115,31 @@ impl<R: Real> Collider<R> {
     /// [`Error::InvalidConfig`] for a friction `< 0` or a restitution outside
     /// `[0, 1]`.
     pub(crate) fn validated(self) -> Result<Self> {
-        let mut finite = true;
-        for m in [self.static_friction, self.dynamic_friction, self.restitution].into_iter().flatten() {
-            finite &= m.is_finite();
+        // Every real of the collider, as its state traversal lists them.
+        let mut finite = crate::state::AllFinite(true);
+        self.write_state(&mut finite);
+        if !finite.0 {
+            return Err(Error::NonFinite);
         }
         let shape = match self.shape {
             Shape::Plane { normal, offset } => {
-                if !finite || !normal.is_finite() || !offset.is_finite() {
-                    return Err(Error::NonFinite);
-                }
                 let n = normal.normalize_or_zero();
                 if n == Vec3::ZERO {
                     return Err(Error::InvalidSize);
                 }
                 Shape::Plane { normal: n, offset }
             }
-            Shape::Sphere { center, radius } => {
-                if !finite || !center.is_finite() || !radius.is_finite() {
-                    return Err(Error::NonFinite);
-                }
+            Shape::Sphere { radius, .. } | Shape::Capsule { radius, .. } => {
                 if radius <= R::ZERO {
                     return Err(Error::InvalidSize);
                 }
                 self.shape
             }
             Shape::Box { center, rotation, half_extents: e } => {
-                if !finite || !center.is_finite() || !rotation.is_finite() || !e.is_finite() {
-                    return Err(Error::NonFinite);
-                }
                 if e.x <= R::ZERO || e.y <= R::ZERO || e.z <= R::ZERO || rotation.length() <= R::EPSILON {
                     return Err(Error::InvalidSize);
                 }
                 Shape::Box { center, rotation: rotation.normalize(), half_extents: e }
-            }
-            Shape::Capsule { a, b, radius } => {
-                if !finite || !a.is_finite() || !b.is_finite() || !radius.is_finite() {
-                    return Err(Error::NonFinite);
-                }
-                if radius <= R::ZERO {
-                    return Err(Error::InvalidSize);
-                }
-                self.shape
             }
         };
         let bad_friction = |m: Option<R>| m.is_some_and(|m| m < R::ZERO);

@@ -47,7 +47,7 @@
 #![no_std]
 
 mod out;
-pub use out::{put_dec, Field, Hex, Out};
+pub use out::{end_line, put_dec, Field, Hex, Out};
 
 use smolpbd::scenes::golden;
 #[cfg(feature = "all-scenes")]

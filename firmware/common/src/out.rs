@@ -118,8 +118,15 @@ macro_rules! outln {
     ($out:expr $(, $field:expr)* $(,)?) => {{
         let o: &mut dyn $crate::Out = $out;
         $( $crate::Field::put_to(&$field, o); )*
-        o.put(b"\n");
+        $crate::end_line(o);
     }};
+}
+
+/// Ends a line: `\n` (one out-of-line call at each of the runner's lines instead of a `put`
+/// with its arguments: flash).
+#[inline(never)]
+pub fn end_line(out: &mut dyn Out) {
+    out.put(b"\n");
 }
 
 #[cfg(test)]
