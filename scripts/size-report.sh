@@ -10,7 +10,7 @@
 #                   stale; the matrix's own target/matrix/ is never touched):
 #                     cortex-m4f     firmware/cortex-m4f, thumbv7em-none-eabihf, every scene x 3 scalars
 #                     cortex-m4f-cc  the same with --no-default-features --features chain-cloth (the
-#                                    38 KiB flash budget build: chain + cloth in f32, opt-level "s")
+#                                    32 KiB flash budget build: chain + cloth in f32, opt-level "s")
 #                     riscv32        firmware/riscv32, riscv32imac-unknown-none-elf, every scene x 3 scalars
 #                     cortex-m0      firmware/cortex-m0, thumbv6m-none-eabi, every scene in f32 + Q16.16
 #                     cortex-m0-q32  firmware/cortex-m0, every scene in Q32.32 (the second M0 image)

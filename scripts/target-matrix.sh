@@ -36,7 +36,7 @@
 #                       runs: 120 frames, the contact-heavy scenes 60, pyramid_large 10; i586:
 #                       pyramid, bin, cloth, cloth_box and pour 60, pyramid_large 10, the rest full)
 #   --update-footprint  rewrite firmware/footprint.txt from this build instead of checking it
-#   --budget-open       report cortex-m4f-cc over its 40 KiB flash budget as an OPEN item (printed
+#   --budget-open       report cortex-m4f-cc over its 32 KiB flash budget as an OPEN item (printed
 #                       in the footprint table and the last line) instead of failing; the footprint
 #                       growth check against firmware/footprint.txt still fails. CI no longer
 #                       passes it: the budget is met (firmware/README.md).
@@ -67,7 +67,7 @@
 # products by library calls) are ~4.85 MB, more than the mps2-an385's 4 MiB of code memory.
 # Columns: the six targets, plus cortex-m4f-cc in release: the Cortex-M4F firmware restricted to
 # the chain and the cloth in f32 (feature chain-cloth), whose flash (text + data) must stay within
-# 40 KiB (FLASH_BUDGET below).
+# 32 KiB (FLASH_BUDGET below).
 #
 # Needs (scripts/install-tools.sh installs all of it, as root, on Debian 12):
 #   x86_64      the host toolchain
@@ -106,7 +106,7 @@ full_hosted=0
 # (the rigid pipeline) runs the 55-box pyramid and the bin full length there, and pyramid_large
 # runs full length on x86_64 release (the reference, compared with its golden).
 PYRAMID_LARGE_CUT=10
-FLASH_BUDGET=40960   # bytes (40 KiB): cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
+FLASH_BUDGET=32768   # bytes (32 KiB): cortex-m4f-cc text + data (chain + cloth, f32, opt-level "s")
 targets=("${ALL_TARGETS[@]}")
 profiles=(release)
 core_tests=0

@@ -59,7 +59,6 @@ handle_type!(
     JointHandle
 );
 
-/// One slot: the item (if alive) and its generation.
 /// Flag bit of a live slot in the particle and body stores.
 pub(crate) const ALIVE: u8 = 1;
 
@@ -76,6 +75,7 @@ pub(crate) fn check_soa(generations: &[u32], flags: &[u8], index: u32, generatio
     }
 }
 
+/// One slot: the item (if alive) and its generation.
 #[derive(Clone, Debug)]
 pub(crate) struct Slot<T> {
     pub(crate) generation: u32,

@@ -385,6 +385,10 @@ impl<R: Real> Core<'_, R> {
 /// saturated to [−1, 1], so that the square cannot overflow: with
 /// `max_speed = 1e30`, |v|² = ∞ and ∞ > ∞ is false, which let √3·10³⁰ m/s
 /// through (found by the `world_ops` fuzz target). `v` must be finite.
+///
+/// Out of line: it runs for every particle twice per substep, but one copy
+/// for its callers is ~350 bytes less flash than the two inlined ones, for
+/// no measurable cost (the M4F's chain: 0.4 % fewer instructions).
 #[inline(never)]
 pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
     // Fast path for the common case, with the same answer as below: if every
@@ -393,19 +397,12 @@ pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> 
     // fixed-point rounding of `max_speed / 4` and of `v / max_speed` even
     // for a `max_speed` of a few LSB. It saves three divisions per particle
     // per substep (this runs twice per substep for every particle).
-    // (`−q ≤ c ≤ q` is exactly `c.clamp(−q, q) == c`, NaN included.)
+    // `−q ≤ c ≤ q` is exactly `c.clamp(−q, q) == c` (a NaN is outside both).
     let q = max_speed * R::from_ratio(1, 4);
     let within = |c: R| c >= -q && c <= q;
     if within(v.x) && within(v.y) && within(v.z) {
         return None;
     }
-    clamp_speed_slow(v, max_speed)
-}
-
-/// The rest of [`clamp_speed`], past its fast path: out of line (one copy for
-/// its callers; it runs only for particles faster than `max_speed / 4`).
-#[inline]
-fn clamp_speed_slow<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
     let vmax = Vec3::splat(max_speed);
     let vc = v.clamp(-vmax, vmax);
     let u = vc / max_speed;

@@ -119,7 +119,11 @@ macro_rules! soa {
             pub(crate) const fn new() -> Self {
                 Self { $( $f: heapless::Vec::new(), )* $( $e: $init, )* }
             }
-            /// A shared view.
+            /// A shared view. (A store with `N = 0` has empty arrays: its
+            /// views are `&[]`, constants, not the arrays' addresses and
+            /// lengths read from the store; a particle-only world's empty
+            /// body store then costs the views of `World::step`,
+            /// `state_hash`, ... next to nothing.)
             #[inline]
             pub(crate) fn view(&self) -> $view<'_, $($g,)* $crate::store::Shared> {
                 $view { $( $f: if N == 0 { &[] } else { &self.$f[..] }, )* $( $e: &self.$e, )* }

@@ -33,7 +33,7 @@
 //!   core runs here with no change); without it, `scene-<name>` features pick scenes one by one
 //!   (each through its own generic runner, [`run_scene`], which monomorphises only that world
 //!   type). `scalar-f32`, `scalar-q16`, `scalar-q32` pick the scalars (`all-scalars` = the three).
-//! - `chain-cloth` = `scene-chain` + `scene-cloth` + `scalar-f32`: the 38 KiB flash budget build
+//! - `chain-cloth` = `scene-chain` + `scene-cloth` + `scalar-f32`: the 32 KiB flash budget build
 //!   of the Cortex-M4F (built with `--no-default-features`).
 //! - `ci-prefix`: run each (scene, scalar) for as many frames as fit [`CI_BUDGET`] emulated
 //!   instructions on this target, from frame 1's measured cost ([`budget_frames`]; the CI
