@@ -13,7 +13,7 @@ use crate::state::{StateReader, StateSink};
 use crate::store::{Access, Grow, Unique};
 
 /// Flag: the slot holds a live particle.
-pub(crate) const ALIVE: u8 = 1;
+pub(crate) const ALIVE: u8 = crate::handle::ALIVE;
 /// Flag: a kinematic target was set for the coming step.
 pub(crate) const HAS_TARGET: u8 = 2;
 
@@ -142,14 +142,7 @@ impl<R: Real, A: Access> Particles<'_, R, A> {
     }
     /// Checks a handle's (index, generation).
     pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
-        let i = index as usize;
-        if i >= self.len() {
-            return Err(Error::InvalidHandle);
-        }
-        if self.generation[i] != generation || !self.is_alive(i) {
-            return Err(Error::StaleHandle);
-        }
-        Ok(i)
+        crate::handle::check_soa(&self.generation, &self.flags, index, generation)
     }
     /// Writes the state of every slot, in slot order.
     pub(crate) fn write_state<S: StateSink>(&self, s: &mut S) {
@@ -245,18 +238,27 @@ impl<R: Real> Particles<'_, R, Grow> {
             self.flags.push(ALIVE).map_err(|_| Error::CapacityFull)?;
             self.group.push(d.group).map_err(|_| Error::CapacityFull)?;
         } else {
-            self.x[i] = d.position;
-            self.p[i] = d.position;
-            self.v[i] = d.velocity;
-            self.w[i] = d.inv_mass;
-            self.radius[i] = d.radius;
-            self.force[i] = Vec3::ZERO;
-            self.target[i] = Vec3::ZERO;
-            self.flags[i] = ALIVE;
-            self.group[i] = d.group;
+            // A dead slot `i < len()`: every array has it (`get_mut` keeps
+            // this panic-free, and nothing is written unless all of them do).
+            let (Some(x), Some(p), Some(v), Some(w), Some(radius), Some(force), Some(target), Some(flags), Some(group)) = (
+                self.x.get_mut(i),
+                self.p.get_mut(i),
+                self.v.get_mut(i),
+                self.w.get_mut(i),
+                self.radius.get_mut(i),
+                self.force.get_mut(i),
+                self.target.get_mut(i),
+                self.flags.get_mut(i),
+                self.group.get_mut(i),
+            ) else {
+                return Err(Error::CapacityFull);
+            };
+            (*x, *p, *v, *w, *radius) = (d.position, d.position, d.velocity, d.inv_mass, d.radius);
+            (*force, *target, *flags, *group) = (Vec3::ZERO, Vec3::ZERO, ALIVE, d.group);
         }
+        let generation = self.generation.get(i).copied().ok_or(Error::CapacityFull)?;
         *self.live += 1;
-        Ok((i as u32, self.generation[i]))
+        Ok((i as u32, generation))
     }
     /// Reads what [`Particles::write_state`] wrote, validating every slot:
     /// at most `cap` slots; flags only `ALIVE | HAS_TARGET`; a live slot has

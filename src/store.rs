@@ -119,15 +119,19 @@ macro_rules! soa {
             pub(crate) const fn new() -> Self {
                 Self { $( $f: heapless::Vec::new(), )* $( $e: $init, )* }
             }
-            /// A shared view.
+            /// A shared view. (A store with `N = 0` has empty arrays: its
+            /// views are `&[]`, constants, not the arrays' addresses and
+            /// lengths read from the store; a particle-only world's empty
+            /// body store then costs the views of `World::step`,
+            /// `state_hash`, ... next to nothing.)
             #[inline]
             pub(crate) fn view(&self) -> $view<'_, $($g,)* $crate::store::Shared> {
-                $view { $( $f: &self.$f[..], )* $( $e: &self.$e, )* }
+                $view { $( $f: if N == 0 { &[] } else { &self.$f[..] }, )* $( $e: &self.$e, )* }
             }
             /// An exclusive view with the lengths fixed.
             #[inline]
             pub(crate) fn view_mut(&mut self) -> $view<'_, $($g,)* $crate::store::Unique> {
-                $view { $( $f: &mut self.$f[..], )* $( $e: &mut self.$e, )* }
+                $view { $( $f: if N == 0 { &mut [] } else { &mut self.$f[..] }, )* $( $e: &mut self.$e, )* }
             }
             /// An exclusive view that can change the lengths.
             #[inline]
@@ -152,9 +156,11 @@ macro_rules! soa {
 
         #[allow(dead_code)]
         impl<'a, $($g: $crate::real::Real,)*> $view<'a, $($g,)* $crate::store::Grow> {
-            /// Empties every array (the extras are left as they are).
+            /// Empties every array (the extras are left as they are). An
+            /// array without capacity is always empty: skipped (inlined for a
+            /// store with `N = 0`, the whole call folds away).
             pub(crate) fn clear_arrays(&mut self) {
-                $( self.$f.clear(); )*
+                $( if self.$f.capacity() != 0 { self.$f.clear(); } )*
             }
             /// The same arrays with their lengths fixed.
             #[inline]
