@@ -386,10 +386,13 @@ impl<R: Real> Core<'_, R> {
 /// `max_speed = 1e30`, |v|² = ∞ and ∞ > ∞ is false, which let √3·10³⁰ m/s
 /// through (found by the `world_ops` fuzz target). `v` must be finite.
 ///
-/// Out of line: it runs for every particle twice per substep, but one copy
-/// for its callers is ~350 bytes less flash than the two inlined ones, for
-/// no measurable cost (the M4F's chain: 0.4 % fewer instructions).
-#[inline(never)]
+/// It runs for every particle twice per substep. On bare metal it is out of
+/// line: one copy for its callers is ~350 bytes less flash than the two
+/// inlined ones (the M4F's chain: 0.4 % fewer instructions). Elsewhere it is
+/// inlined: out of line it cost x86_64 19 % of the chain's instructions per
+/// frame and 5 % of the cloth's (f32; callgrind). Inlining changes no bit.
+#[cfg_attr(target_os = "none", inline(never))]
+#[cfg_attr(not(target_os = "none"), inline)]
 pub(crate) fn clamp_speed<R: Real>(v: Vec3<R>, max_speed: R) -> Option<Vec3<R>> {
     // Fast path for the common case, with the same answer as below: if every
     // component is within `max_speed / 4`, then `|uᵢ|` is 1/4 plus rounding
