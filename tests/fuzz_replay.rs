@@ -367,3 +367,11 @@ fn input_decode_peer_frames_with_byte_edits_keep_invariants() {
 // scalar can represent (fixed in the check: 10⁻⁴ in Q16.16, as for
 // particles). The first fuzz target to step Q16.16 bodies found it.
 regression!(input_decode, q16_body_speed_clamp_within_resolution);
+// Particles with radii near the scalar's range in contact with each other:
+// the pair contact's summed correction `λ −= C` overflowed to ∞ over the
+// passes and `contacts()` read it back (world_ops, and restore_bytes from a
+// restored world; found 2 and 6 minutes into 31-minute campaigns). The
+// collider contact saturated its sum at `R::MAX` since an earlier finding;
+// the pair contact now does too (every finite sum unchanged).
+regression!(world_ops, pair_contact_correction_sum_overflowed);
+regression!(restore_bytes, restored_pair_contact_correction_sum_overflowed);

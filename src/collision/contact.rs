@@ -329,7 +329,11 @@ pub(crate) fn project<R: Real>(contacts: &mut Contacts<R>, particles: &mut Parti
                 }
                 *pa -= da;
                 *pb += db;
-                c.lambda -= cv;
+                // Saturated at `R::MAX` as the collider contact's sum is: two
+                // radii near the scalar's range overflowed it to ∞ over the
+                // passes (found by `world_ops` and `restore_bytes`). Every
+                // finite sum is unchanged.
+                c.lambda = (c.lambda - cv).min(R::MAX);
             }
             if c.lambda > R::ZERO {
                 let n = c.normal;
