@@ -199,9 +199,13 @@ fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
 #[test]
 fn open_findings_still_fail_until_fixed() {
     // An input under fuzz/open/<target>/ is a finding not yet fixed: it
-    // must still fail; once fixed it moves to fuzz/regressions/ (none open).
+    // must still fail; once fixed it moves to fuzz/regressions/. Open:
+    // world_ops/pair_contact_normal_not_finite (a particle-pair contact whose
+    // normal is (0, NaN, 0): `normalize_or_zero` of a difference of two
+    // positions that overflowed, read back by `contacts()`).
     let targets = [
-        ("body_ops", bodies::body_ops as fn(&[u8])),
+        ("world_ops", bodies::world_ops as fn(&[u8])),
+        ("body_ops", bodies::body_ops),
         ("body_restore", bodies::body_restore),
         ("restore_bytes", bodies::restore_bytes),
     ];
