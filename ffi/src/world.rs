@@ -51,6 +51,22 @@ pub struct Counts {
     pub joints: u32,
 }
 
+/// The length a snapshot or save state wrote, or on `BufferTooSmall` the
+/// length it needs, into `o`; the two buffer-writing calls share it.
+fn written(r: Result<usize, smolpbd::SnapshotError>, o: crate::ptr::Out<usize>) -> Result<(), Status> {
+    match r {
+        Ok(n) => {
+            o.put(n);
+            Ok(())
+        }
+        Err(smolpbd::SnapshotError::BufferTooSmall { needed }) => {
+            o.put(needed);
+            Err(Status::BufferTooSmall)
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
 fn caps(class: u32) -> Option<smolpbd::Capacities> {
     use crate::class::*;
     match class {
@@ -384,17 +400,7 @@ pub unsafe extern "C" fn smolpbd_world_snapshot(
         let o = out(out_len)?;
         // SAFETY: NULL or `cap` writable bytes by the contract.
         let b = unsafe { bytes_mut(buf, cap) }?;
-        match w.snapshot(b) {
-            Ok(n) => {
-                o.put(n);
-                Ok(())
-            }
-            Err(smolpbd::SnapshotError::BufferTooSmall { needed }) => {
-                o.put(needed);
-                Err(Status::BufferTooSmall)
-            }
-            Err(e) => Err(e.into()),
-        }
+        written(w.snapshot(b), o)
     })
 }
 
@@ -480,17 +486,7 @@ pub unsafe extern "C" fn smolpbd_world_save_state(
         let o = out(out_len)?;
         // SAFETY: NULL or `cap` writable bytes by the contract.
         let b = unsafe { bytes_mut(buf, cap) }?;
-        match w.save_state(b) {
-            Ok(n) => {
-                o.put(n);
-                Ok(())
-            }
-            Err(smolpbd::SnapshotError::BufferTooSmall { needed }) => {
-                o.put(needed);
-                Err(Status::BufferTooSmall)
-            }
-            Err(e) => Err(e.into()),
-        }
+        written(w.save_state(b), o)
     })
 }
 

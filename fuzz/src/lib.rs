@@ -1407,6 +1407,46 @@ pub fn scalar(data: &[u8]) {
     }
 }
 
+/// The world's snapshot, exactly as long as written.
+fn snapshot_bytes<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<R, P, C, K, S, B, J, BK>,
+) -> Vec<u8> {
+    let mut buf = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
+    let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
+    buf.truncate(n);
+    buf
+}
+
+/// The world's save state, exactly as long as written (and as
+/// `state_size` says).
+fn save_bytes<
+    R: FuzzReal,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
+    w: &World<R, P, C, K, S, B, J, BK>,
+) -> Vec<u8> {
+    let mut buf = vec![0u8; World::<R, P, C, K, S, B, J, BK>::SAVE_STATE_MAX_BYTES];
+    let n = w.save_state(&mut buf).expect("SAVE_STATE_MAX_BYTES always suffices");
+    assert_eq!(n, w.state_size(), "save_state and state_size disagree");
+    buf.truncate(n);
+    buf
+}
+
 /// `load_state`: bytes fed to [`World::load_state`] of a world with
 /// particles, bodies and joints, built from a program. The first byte picks
 /// how the bytes are made:
@@ -1445,19 +1485,7 @@ fn load_state_in<
         const J: usize,
         const BK: usize,
     > = World<f32, P, C, K, S, B, J, BK>;
-    let snapshot = |w: &W<P, C, K, S, B, J, BK>| {
-        let mut buf = vec![0u8; W::<P, C, K, S, B, J, BK>::SNAPSHOT_MAX_BYTES];
-        let n = w.snapshot(&mut buf).expect("SNAPSHOT_MAX_BYTES always suffices");
-        buf.truncate(n);
-        buf
-    };
-    let save = |w: &W<P, C, K, S, B, J, BK>| {
-        let mut buf = vec![0u8; W::<P, C, K, S, B, J, BK>::SAVE_STATE_MAX_BYTES];
-        let n = w.save_state(&mut buf).expect("SAVE_STATE_MAX_BYTES always suffices");
-        assert_eq!(n, w.state_size(), "save_state and state_size disagree");
-        buf.truncate(n);
-        buf
-    };
+    let (snapshot, save) = (snapshot_bytes::<f32, P, C, K, S, B, J, BK>, save_bytes::<f32, P, C, K, S, B, J, BK>);
     let mut b = Bytes::new(data);
     let mode = b.u8() % 3;
     let prog_len = b.u8() as usize;
@@ -1545,15 +1573,7 @@ pub fn input_decode(data: &[u8]) {
 
 fn input_decode_in<R: FuzzReal>(prog: &[u8], frame: &[u8]) {
     type W<R> = World<R, 6, 6, 6, 3, 4, 6, 8>;
-    let image = |w: &W<R>| {
-        let mut snap = vec![0u8; W::<R>::SNAPSHOT_MAX_BYTES];
-        let n = w.snapshot(&mut snap).expect("SNAPSHOT_MAX_BYTES always suffices");
-        snap.truncate(n);
-        let mut save = vec![0u8; W::<R>::SAVE_STATE_MAX_BYTES];
-        let n = w.save_state(&mut save).expect("SAVE_STATE_MAX_BYTES always suffices");
-        save.truncate(n);
-        (w.state_hash(), snap, save)
-    };
+    let image = |w: &W<R>| (w.state_hash(), snapshot_bytes(w), save_bytes(w));
     let mut w = world_from::<R, 6, 6, 6, 3, 4, 6, 8>(prog, 6);
     let mut pos = 0;
     while let Some(bytes) = frame.get(pos..).filter(|b| !b.is_empty()) {
