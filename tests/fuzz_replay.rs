@@ -123,6 +123,12 @@ regression!(world_ops, attached_particle_near_f32_max_predicted_infinity);
 // clamp let √3·10³⁰ m/s through (fixed: the length is compared in units of
 // max_speed).
 regression!(world_ops, speed_clamp_overflowed_for_huge_max_speed);
+// Two particles at (f32::MAX, ±f32::MAX, f32::MAX) in contact: their
+// difference is (0, ∞, 0), and `normalize_or_zero` divided it by its
+// infinite length, so the pair contact's normal read back as (0, NaN, 0).
+// Fixed: `normalize_or_zero` of a vector whose length overflows is zero,
+// as documented, and the contact takes its fallback normal.
+regression!(world_ops, pair_contact_normal_not_finite);
 // A restored snapshot with particles at 10⁶ m (bounds 10⁴: legal, the API
 // may teleport a particle outside and the step brings it back) and a radius
 // of 2·10³⁴ m over a total inverse mass of 10⁻⁶: the pair contact's
@@ -199,10 +205,8 @@ fn body_restore_corpus_and_regressions_replay_without_breaking_invariants() {
 #[test]
 fn open_findings_still_fail_until_fixed() {
     // An input under fuzz/open/<target>/ is a finding not yet fixed: it
-    // must still fail; once fixed it moves to fuzz/regressions/. Open:
-    // world_ops/pair_contact_normal_not_finite (a particle-pair contact whose
-    // normal is (0, NaN, 0): `normalize_or_zero` of a difference of two
-    // positions that overflowed, read back by `contacts()`).
+    // must still fail; once fixed it moves to fuzz/regressions/. None is
+    // open today.
     let targets = [
         ("world_ops", bodies::world_ops as fn(&[u8])),
         ("body_ops", bodies::body_ops),

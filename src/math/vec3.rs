@@ -70,14 +70,22 @@ impl<R: Real> Vec3<R> {
     pub(crate) fn length_fast(self) -> R {
         R::length3_fast(self.x, self.y, self.z)
     }
-    /// The unit vector along `self`, or zero if `self` is (nearly) zero.
-    #[inline]
+    /// The unit vector along `self`, or zero if `self` is (nearly) zero or
+    /// its length is not finite (f32: a component beyond ~1.8·10¹⁹ or
+    /// infinite; callers handle zero, e.g. with a fallback direction).
+    // Out of line on bare metal (flash: one copy instead of one per call
+    // site, as `step::clamp_speed`), inline elsewhere; no bit changes.
+    #[cfg_attr(not(target_os = "none"), inline)]
+    #[cfg_attr(target_os = "none", inline(never))]
     #[must_use]
     pub fn normalize_or_zero(self) -> Self {
-        // The plain length is enough here: where it overflows (∞) or
-        // underflows (0) the result is the zero vector, never NaN.
+        // The plain length. Where it underflows (0), is NaN or overflows (∞)
+        // the result is the zero vector, never NaN: `x / ∞` is NaN for an
+        // infinite component, such as the difference of two positions near
+        // `f32::MAX` (found by the `world_ops` fuzz target: a particle-pair
+        // contact normal of (0, NaN, 0)). Fixed point's length saturates.
         let l = self.length_fast();
-        if l > R::EPSILON {
+        if l > R::EPSILON && l.is_finite() {
             // Divide, not multiply by `1/l`: in Q16.16 `1/l` of a 5000 m
             // vector is 13 lsb (±4 %), while `x / l` is rounded once.
             self / l
@@ -229,6 +237,24 @@ mod tests {
         let n = V::new(0.0, 3.0, 4.0).normalize();
         assert!((n.length() - 1.0).abs() < 1e-6);
         assert_eq!(n, V::new(0.0, 0.6, 0.8));
+    }
+
+    #[test]
+    fn normalize_of_an_overflowed_length_is_zero_not_nan() {
+        // |v| overflows f32 for each (the last two have an infinite
+        // component: the difference of two positions near f32::MAX).
+        for v in [
+            V::new(0.0, 1e20, 0.0),
+            V::new(f32::MAX, -f32::MAX, 1.0),
+            V::new(0.0, f32::INFINITY, 0.0),
+            V::new(-f32::INFINITY, 5.0, f32::INFINITY),
+            V::new(f32::NAN, 1.0, 0.0),
+        ] {
+            assert_eq!(v.normalize(), V::ZERO, "{v:?}");
+        }
+        // The largest vectors whose length is finite keep their direction.
+        let n = V::new(3e18, 4e18, 0.0).normalize();
+        assert!((n - V::new(0.6, 0.8, 0.0)).length() < 1e-6, "{n:?}");
     }
 
     #[test]
