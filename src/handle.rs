@@ -133,6 +133,10 @@ impl<T> Slots<T> {
     pub(crate) fn len(&self) -> usize {
         self.live as usize
     }
+    /// Number of slots, live or free.
+    pub(crate) fn capacity(&self) -> usize {
+        self.slots.capacity()
+    }
     /// The slot index the next insertion would use, if any.
     pub(crate) fn next_free(&self) -> Option<usize> {
         if let Some(i) = self.slots.iter().position(|s| s.item.is_none()) {

@@ -50,13 +50,13 @@ pub(crate) struct Links<'a, R: Real> {
 
 impl<R: Real> Links<'_, R> {
     /// The slot of a live particle, and its position.
-    fn at(&self, h: ParticleHandle) -> Result<(u32, Vec3<R>)> {
+    pub(crate) fn at(&self, h: ParticleHandle) -> Result<(u32, Vec3<R>)> {
         let i = check_soa(self.generation, self.flags, h.index, h.generation)?;
         // (Every array has one entry per slot: the `get` cannot fail.)
         let x = self.x.get(i).copied().ok_or(Error::InvalidHandle)?;
         Ok((i as u32, x))
     }
-    fn insert(&mut self, c: Constraint<R>) -> Result<ConstraintHandle> {
+    pub(crate) fn insert(&mut self, c: Constraint<R>) -> Result<ConstraintHandle> {
         let (index, generation) = self.constraints.insert(c)?;
         fold_topology(self.topology, Topo::AddConstraint, index, generation, |h| c.write_state(h));
         Ok(ConstraintHandle { index, generation })

@@ -90,7 +90,7 @@ pub use body::{BodyDesc, BodyShape, MassProperties, Material};
 pub use capacities::Capacities;
 pub use collision::{Collider, Shape};
 pub use config::WorldConfig;
-pub use constraint::{Constraint, DistanceKind, Stiffness};
+pub use constraint::{Constraint, DistanceKind, Stiffness, TetherLength};
 pub use error::{Error, Result};
 pub use fixed::{Q16, Q32};
 pub use handle::{BodyHandle, ColliderHandle, ConstraintHandle, JointHandle, ParticleHandle};

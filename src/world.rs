@@ -12,7 +12,7 @@ use crate::collision::contact::ContactStore;
 use crate::collision::{Collider, ContactInfo};
 use crate::config::WorldConfig;
 use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
-use crate::constraint::{Constraint, DistanceKind, Stiffness};
+use crate::constraint::{Constraint, DistanceKind, Stiffness, TetherLength};
 use crate::engine::{Caps, Core, Scratch};
 use crate::error::{Error, Result};
 use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, SlotStore};
@@ -393,14 +393,24 @@ impl<
     /// The particles, configuration and constraint slots, borrowed for
     /// the capacity-free `add_*` code ([`crate::insert`]).
     fn links(&mut self) -> Links<'_, R> {
-        Links {
+        self.links_and(|_, _| ()).0
+    }
+    /// [`World::links`], and beside it what `other` borrows of the particle
+    /// broadphase's scratch and the particles' inverse masses.
+    #[inline(always)]
+    fn links_and<'a, T>(
+        &'a mut self,
+        other: impl FnOnce(&'a mut BroadphaseStore<P>, &'a [R]) -> T,
+    ) -> (Links<'a, R>, T) {
+        let links = Links {
             x: &self.particles.x,
             generation: &self.particles.generation,
             flags: &self.particles.flags,
             config: &self.config,
             constraints: &mut self.constraints,
             topology: &mut self.topology,
-        }
+        };
+        (links, other(&mut self.broadphase, &self.particles.w))
     }
     /// A distance constraint whose rest length is the particles' current
     /// distance.
@@ -423,6 +433,43 @@ impl<
         stiffness: Stiffness<R>,
     ) -> Result<ConstraintHandle> {
         self.links().distance(a, b, Some(rest), kind, stiffness)
+    }
+    /// Adds long-range attachments ("tethers", [`crate::constraint::tether`]):
+    /// for each anchor, in the order given, a [`DistanceKind::MaxLength`]
+    /// constraint from every particle it reaches, in slot order, to the
+    /// anchor, whose length is the shortest path between them over the
+    /// distance constraints' rest lengths (sticks and ropes;
+    /// [`TetherLength::Geodesic`]) or their straight distance now
+    /// ([`TetherLength::Straight`], for a cloth that is flat now). Particles
+    /// of inverse mass 0 get none. Anchor the cloth's or rope's pinned
+    /// particles; a hanging cloth then stretches only as far as its own
+    /// constraints let it locally, at any pass count. Returns the number of
+    /// tethers added (anchors × reached moving particles: mind the
+    /// constraint capacity).
+    ///
+    /// Errors, with the world unchanged: [`Error::InvalidHandle`] /
+    /// [`Error::StaleHandle`] for an anchor, [`Error::DuplicateParticle`]
+    /// for an anchor given twice, an invalid `stiffness`,
+    /// [`Error::CapacityFull`] when the tethers do not all fit, and
+    /// [`Error::NonFinite`] when a path's length overflows.
+    pub fn add_tethers(
+        &mut self,
+        anchors: &[ParticleHandle],
+        length: TetherLength,
+        stiffness: Stiffness<R>,
+    ) -> Result<usize> {
+        // The search's scratch: the particle broadphase's arrays (rebuilt by
+        // every substep, not state), one entry per particle slot.
+        let n = self.particles.x.len();
+        let (mut links, (mut bp, w)) = self.links_and(|b, w| (b.grow(), w));
+        bp.cell.clear();
+        bp.cand.clear();
+        for _ in 0..n {
+            let _ = bp.cell.push(0);
+            let _ = bp.cand.push(0);
+        }
+        let bp = bp.unique();
+        links.tethers(anchors, length, stiffness, w, bp.cell, bp.cand)
     }
     /// Attaches particle `a` to the world point `target`.
     pub fn add_attachment(

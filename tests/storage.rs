@@ -5,34 +5,12 @@
 //! thread's stack, and `world!` / `Capacities` / the aliases name the same
 //! types as the positional parameters.
 
+use crate::common::boxed_zeroed;
 use smolpbd::scenes::{self, Scene};
 use smolpbd::{
     world, BodyDesc, Capacities, Collider, DistanceKind, Error, ParticleDesc, ParticleWorld, RigidWorld, Shape,
     Stiffness, Vec3, World, WorldConfig, Q16, Q32,
 };
-
-/// A heap world built from zeroed memory, never on the stack.
-///
-/// Sound because every all-zero `World` is the value `World::zeroed()` (a
-/// documented guarantee of the crate, checked by
-/// `zeroed_heap_memory_is_the_zeroed_world` below). (`alloc_zeroed` rather
-/// than `Box::new_zeroed`, which needs Rust 1.92.)
-fn boxed_zeroed<W>() -> Box<W> {
-    use std::alloc::{alloc_zeroed, handle_alloc_error, Layout};
-    let layout = Layout::new::<W>();
-    assert!(layout.size() > 0);
-    // SAFETY: the layout is `W`'s and not zero-sized; the memory is zeroed,
-    // and `W` is a `smolpbd::World`, whose all-zero bit pattern is a valid
-    // value (`World::zeroed`: lengths 0, scalars 0, `MaybeUninit` slot
-    // buffers); `Box::from_raw` takes ownership of the global allocation.
-    unsafe {
-        let ptr = alloc_zeroed(layout).cast::<W>();
-        if ptr.is_null() {
-            handle_alloc_error(layout);
-        }
-        Box::from_raw(ptr)
-    }
-}
 
 /// The cloth scene's world at 64 × 64: room for the structural, shear and
 /// bending constraints and four contacts per particle (2.4 MB in f32).

@@ -36,6 +36,7 @@ mod snapshot;
 mod snapshot_format;
 mod storage;
 mod stress;
+mod tethers;
 mod xpbd;
 
 /// A `tests/*.rs` file that is not a module above would silently never run

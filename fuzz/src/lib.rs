@@ -14,7 +14,7 @@ use smolpbd::joint::Joint;
 use smolpbd::{
     BodyDesc, BodyHandle, BodyShape, Collider, ColliderHandle, Constraint, ConstraintHandle, DistanceKind, Frame,
     Input, JointDesc, JointHandle, JointKind, MassProperties, Material, Motor, ParticleDesc, ParticleHandle, Quat,
-    Real, Shape, SliderMotor, Stiffness, Vec3, World, WorldConfig, Q16, Q32,
+    Real, Shape, SliderMotor, Stiffness, TetherLength, Vec3, World, WorldConfig, Q16, Q32,
 };
 
 /// When set, every decoded op and the world after it are printed to stderr
@@ -512,10 +512,22 @@ fn apply_op<
         7 | 8 => {
             let q = [pool.particle(b), pool.particle(b), pool.particle(b), pool.particle(b)];
             let s = stiffness(b);
-            let r = if b.u8() & 1 == 0 {
+            let sel = b.u8();
+            let r = if sel & 1 == 0 {
                 unchanged_on_err(w, hash, |w| w.add_bending(q[0], q[1], q[2], q[3], s))
-            } else {
+            } else if sel & 0x80 == 0 {
                 unchanged_on_err(w, hash, |w| w.add_volume(q[0], q[1], q[2], q[3], s))
+            } else {
+                // Tethers to one to four of the particles (repeats are an
+                // error), by shortest path or straight distance; each is a
+                // constraint, so the count is the growth of the count.
+                let anchors = &q[..1 + (sel as usize >> 1) % 4];
+                let length = if sel & 0x40 == 0 { TetherLength::Geodesic } else { TetherLength::Straight };
+                let before = w.constraint_count();
+                if let Some(n) = unchanged_on_err(w, hash, |w| w.add_tethers(anchors, length, s)) {
+                    assert_eq!(w.constraint_count(), before + n, "add_tethers counts what it adds");
+                }
+                None
             };
             pool.constraints.extend(r);
         }

@@ -11,11 +11,13 @@
 pub mod attachment;
 pub mod bending;
 pub mod distance;
+pub mod tether;
 pub mod volume;
 
 pub use attachment::Attachment;
 pub use bending::Bending;
 pub use distance::{Distance, DistanceKind};
+pub use tether::TetherLength;
 pub use volume::Volume;
 
 use crate::constants::min_denominator;

@@ -15,6 +15,7 @@
 
 pub mod chain;
 pub mod cloth;
+pub mod cloth_hanging;
 pub mod cradle;
 pub mod ops;
 pub mod pour;

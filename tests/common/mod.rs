@@ -23,3 +23,26 @@ macro_rules! per_scalar_tests {
     )*};
 }
 pub(crate) use per_scalar_tests as per_scalar;
+
+/// A heap world built from zeroed memory, never on the stack.
+///
+/// Sound because every all-zero `World` is the value `World::zeroed()` (a
+/// documented guarantee of the crate, checked by
+/// `storage::zeroed_heap_memory_is_the_zeroed_world`). (`alloc_zeroed` rather
+/// than `Box::new_zeroed`, which needs Rust 1.92.)
+pub(crate) fn boxed_zeroed<W>() -> Box<W> {
+    use std::alloc::{alloc_zeroed, handle_alloc_error, Layout};
+    let layout = Layout::new::<W>();
+    assert!(layout.size() > 0);
+    // SAFETY: the layout is `W`'s and not zero-sized; the memory is zeroed,
+    // and `W` is a `smolpbd::World`, whose all-zero bit pattern is a valid
+    // value (`World::zeroed`: lengths 0, scalars 0, `MaybeUninit` slot
+    // buffers); `Box::from_raw` takes ownership of the global allocation.
+    unsafe {
+        let ptr = alloc_zeroed(layout).cast::<W>();
+        if ptr.is_null() {
+            handle_alloc_error(layout);
+        }
+        Box::from_raw(ptr)
+    }
+}
