@@ -32,6 +32,18 @@
 // by this crate's tests).
 #define SMOLPBD_DOOR_GOLDEN_F32 4795427962770978575
 
+// Golden state hash of the `chain` scene in Q16.16 (`golden(Scene::Chain, ScalarKind::Q16_16)`).
+#define SMOLPBD_CHAIN_GOLDEN_Q16 11690759293561022849ull
+
+// Golden state hash of the `chain` scene in Q32.32.
+#define SMOLPBD_CHAIN_GOLDEN_Q32 610917561885678278
+
+// Golden state hash of the `door` scene in Q16.16.
+#define SMOLPBD_DOOR_GOLDEN_Q16 6918336257012967068
+
+// Golden state hash of the `door` scene in Q32.32.
+#define SMOLPBD_DOOR_GOLDEN_Q32 11864720538432592094ull
+
 // Class: up to 64 particles, 256 constraints, 128 particle contacts per
 // substep, 8 colliders; f32.
 #define SMOLPBD_CLASS_SMALL 1
@@ -48,6 +60,30 @@
 // 16 colliders, 16 bodies, 64 joints (particle attachments included),
 // 256 body contacts; f32.
 #define SMOLPBD_CLASS_MIXED 4
+
+// Class: the capacities of `SMOLPBD_CLASS_SMALL`, Q16.16 (values `smolpbd_q16`).
+#define SMOLPBD_CLASS_SMALL_Q16 17
+
+// Class: the capacities of `SMOLPBD_CLASS_MEDIUM`, Q16.16.
+#define SMOLPBD_CLASS_MEDIUM_Q16 18
+
+// Class: the capacities of `SMOLPBD_CLASS_RIGID`, Q16.16.
+#define SMOLPBD_CLASS_RIGID_Q16 19
+
+// Class: the capacities of `SMOLPBD_CLASS_MIXED`, Q16.16.
+#define SMOLPBD_CLASS_MIXED_Q16 20
+
+// Class: the capacities of `SMOLPBD_CLASS_SMALL`, Q32.32 (values `smolpbd_q32`).
+#define SMOLPBD_CLASS_SMALL_Q32 33
+
+// Class: the capacities of `SMOLPBD_CLASS_MEDIUM`, Q32.32.
+#define SMOLPBD_CLASS_MEDIUM_Q32 34
+
+// Class: the capacities of `SMOLPBD_CLASS_RIGID`, Q32.32.
+#define SMOLPBD_CLASS_RIGID_Q32 35
+
+// Class: the capacities of `SMOLPBD_CLASS_MIXED`, Q32.32.
+#define SMOLPBD_CLASS_MIXED_Q32 36
 
 // Alignment every world storage needs, bytes (`_Alignas(SMOLPBD_WORLD_ALIGN)`).
 #define SMOLPBD_WORLD_ALIGN 8
@@ -87,6 +123,96 @@
 
 // Largest save state of a `SMOLPBD_CLASS_MIXED` world, bytes.
 #define SMOLPBD_MIXED_SAVE_STATE_MAX_BYTES 28981
+
+// Storage bytes of a `SMOLPBD_CLASS_SMALL_Q16` world (every target).
+#define SMOLPBD_SMALL_Q16_WORLD_BYTES 24576
+
+// Largest snapshot of a `SMOLPBD_CLASS_SMALL_Q16` world, bytes.
+#define SMOLPBD_SMALL_Q16_SNAPSHOT_MAX_BYTES 15413
+
+// Largest save state of a `SMOLPBD_CLASS_SMALL_Q16` world, bytes.
+#define SMOLPBD_SMALL_Q16_SAVE_STATE_MAX_BYTES 6693
+
+// Storage bytes of a `SMOLPBD_CLASS_MEDIUM_Q16` world (every target).
+#define SMOLPBD_MEDIUM_Q16_WORLD_BYTES 573120
+
+// Largest snapshot of a `SMOLPBD_CLASS_MEDIUM_Q16` world, bytes.
+#define SMOLPBD_MEDIUM_Q16_SNAPSHOT_MAX_BYTES 408725
+
+// Largest save state of a `SMOLPBD_CLASS_MEDIUM_Q16` world, bytes.
+#define SMOLPBD_MEDIUM_Q16_SAVE_STATE_MAX_BYTES 152805
+
+// Storage bytes of a `SMOLPBD_CLASS_RIGID_Q16` world (every target).
+#define SMOLPBD_RIGID_Q16_WORLD_BYTES 110656
+
+// Largest snapshot of a `SMOLPBD_CLASS_RIGID_Q16` world, bytes.
+#define SMOLPBD_RIGID_Q16_SNAPSHOT_MAX_BYTES 18389
+
+// Largest save state of a `SMOLPBD_CLASS_RIGID_Q16` world, bytes.
+#define SMOLPBD_RIGID_Q16_SAVE_STATE_MAX_BYTES 9893
+
+// Storage bytes of a `SMOLPBD_CLASS_MIXED_Q16` world (every target).
+#define SMOLPBD_MIXED_Q16_WORLD_BYTES 129184
+
+// Largest snapshot of a `SMOLPBD_CLASS_MIXED_Q16` world, bytes.
+#define SMOLPBD_MIXED_Q16_SNAPSHOT_MAX_BYTES 69637
+
+// Largest save state of a `SMOLPBD_CLASS_MIXED_Q16` world, bytes.
+#define SMOLPBD_MIXED_Q16_SAVE_STATE_MAX_BYTES 28981
+
+// Storage bytes of a `SMOLPBD_CLASS_SMALL_Q32` world (every target).
+#define SMOLPBD_SMALL_Q32_WORLD_BYTES 41904
+
+// Largest snapshot of a `SMOLPBD_CLASS_SMALL_Q32` world, bytes.
+#define SMOLPBD_SMALL_Q32_SNAPSHOT_MAX_BYTES 24649
+
+// Largest save state of a `SMOLPBD_CLASS_SMALL_Q32` world, bytes.
+#define SMOLPBD_SMALL_Q32_SAVE_STATE_MAX_BYTES 13209
+
+// Storage bytes of a `SMOLPBD_CLASS_MEDIUM_Q32` world (every target).
+#define SMOLPBD_MEDIUM_Q32_WORLD_BYTES 971696
+
+// Largest snapshot of a `SMOLPBD_CLASS_MEDIUM_Q32` world, bytes.
+#define SMOLPBD_MEDIUM_Q32_SNAPSHOT_MAX_BYTES 630857
+
+// Largest save state of a `SMOLPBD_CLASS_MEDIUM_Q32` world, bytes.
+#define SMOLPBD_MEDIUM_Q32_SAVE_STATE_MAX_BYTES 304473
+
+// Storage bytes of a `SMOLPBD_CLASS_RIGID_Q32` world (every target).
+#define SMOLPBD_RIGID_Q32_WORLD_BYTES 209968
+
+// Largest snapshot of a `SMOLPBD_CLASS_RIGID_Q32` world, bytes.
+#define SMOLPBD_RIGID_Q32_SNAPSHOT_MAX_BYTES 34441
+
+// Largest save state of a `SMOLPBD_CLASS_RIGID_Q32` world, bytes.
+#define SMOLPBD_RIGID_Q32_SAVE_STATE_MAX_BYTES 18969
+
+// Storage bytes of a `SMOLPBD_CLASS_MIXED_Q32` world (every target).
+#define SMOLPBD_MIXED_Q32_WORLD_BYTES 227664
+
+// Largest snapshot of a `SMOLPBD_CLASS_MIXED_Q32` world, bytes.
+#define SMOLPBD_MIXED_Q32_SNAPSHOT_MAX_BYTES 113593
+
+// Largest save state of a `SMOLPBD_CLASS_MIXED_Q32` world, bytes.
+#define SMOLPBD_MIXED_Q32_SAVE_STATE_MAX_BYTES 57321
+
+// Distance kind: `|a − b| = d` (a stick).
+#define SMOLPBD_DISTANCE_EQUAL 0
+
+// Distance kind: `|a − b| ≤ d` (a rope: slack allowed).
+#define SMOLPBD_DISTANCE_MAX 1
+
+// Distance kind: `|a − b| ≥ d` (a strut).
+#define SMOLPBD_DISTANCE_MIN 2
+
+// Bit of `smolpbd_material.mask`: `static_friction` is given.
+#define SMOLPBD_MATERIAL_STATIC_FRICTION 1
+
+// Bit of `smolpbd_material.mask`: `dynamic_friction` is given.
+#define SMOLPBD_MATERIAL_DYNAMIC_FRICTION 2
+
+// Bit of `smolpbd_material.mask`: `restitution` is given.
+#define SMOLPBD_MATERIAL_RESTITUTION 4
 
 // Collider shape: the half-space `normal·x ≥ offset` is free.
 #define SMOLPBD_SHAPE_PLANE 0
@@ -137,24 +263,6 @@
 // Motor kind: drive the relative speed (rad/s or m/s) to `speed` with at
 // most `max_effort` (N m or N).
 #define SMOLPBD_MOTOR_VELOCITY 2
-
-// Distance kind: `|a − b| = d` (a stick).
-#define SMOLPBD_DISTANCE_EQUAL 0
-
-// Distance kind: `|a − b| ≤ d` (a rope: slack allowed).
-#define SMOLPBD_DISTANCE_MAX 1
-
-// Distance kind: `|a − b| ≥ d` (a strut).
-#define SMOLPBD_DISTANCE_MIN 2
-
-// Bit of `smolpbd_material.mask`: `static_friction` is given.
-#define SMOLPBD_MATERIAL_STATIC_FRICTION 1
-
-// Bit of `smolpbd_material.mask`: `dynamic_friction` is given.
-#define SMOLPBD_MATERIAL_DYNAMIC_FRICTION 2
-
-// Bit of `smolpbd_material.mask`: `restitution` is given.
-#define SMOLPBD_MATERIAL_RESTITUTION 4
 
 // What a call did: `SMOLPBD_STATUS_OK`, or why it changed nothing.
 //
@@ -239,6 +347,9 @@ typedef enum {
     // An enum-valued argument (shape, joint kind, motor kind, distance kind)
     // or a flag has no meaning.
     SMOLPBD_STATUS_INVALID_ARGUMENT = 69,
+    // The world's class has another scalar than the call's values (an f32
+    // call on a Q16.16 world, a `_q16` call on an f32 world, ...).
+    SMOLPBD_STATUS_WRONG_SCALAR = 70,
     // An error this version of the bindings does not know (a newer core).
     SMOLPBD_STATUS_UNKNOWN = 127,
 } smolpbd_status;
@@ -282,11 +393,11 @@ typedef struct {
     smolpbd_vec3 half_extents;
 } smolpbd_body_shape;
 
-// Optional contact coefficients: bit `SMOLPBD_MATERIAL_*` of `mask` set
+// Optional contact coefficients: bit `crate::types::SMOLPBD_MATERIAL_*` of `mask` set
 // means that coefficient is given, clear means "the world default" (the
 // combine rule of the README's "Rigid contacts").
 typedef struct {
-    // `SMOLPBD_MATERIAL_STATIC_FRICTION | ..._DYNAMIC_FRICTION | ..._RESTITUTION`.
+    // `crate::types::SMOLPBD_MATERIAL_STATIC_FRICTION | ..._DYNAMIC_FRICTION | ..._RESTITUTION`.
     uint32_t mask;
     // μ_s, `≥ 0`.
     float static_friction;
@@ -558,6 +669,514 @@ typedef struct {
     float sleep_angular_speed;
 } smolpbd_config;
 
+// The raw bits of a Q16.16 value: `value = raw / 65536` (C `smolpbd_q16`).
+typedef int32_t smolpbd_q16;
+
+// A 3-vector, m (or m/s, N, ... as the call says).
+typedef struct {
+    // x.
+    smolpbd_q16 x;
+    // y (up in the canonical scenes).
+    smolpbd_q16 y;
+    // z.
+    smolpbd_q16 z;
+} smolpbd_vec3_q16;
+
+// A quaternion `x i + y j + z k + w` (unit length where it is a rotation).
+typedef struct {
+    // i component.
+    smolpbd_q16 x;
+    // j component.
+    smolpbd_q16 y;
+    // k component.
+    smolpbd_q16 z;
+    // Real part.
+    smolpbd_q16 w;
+} smolpbd_quat_q16;
+
+// A body's collision shape, in body coordinates (centred on the centre of
+// mass). Which fields count depends on `kind`.
+typedef struct {
+    // `SMOLPBD_BODY_SHAPE_*`.
+    uint32_t kind;
+    // Sphere and capsule radius, m, `> 0`.
+    smolpbd_q16 radius;
+    // Capsule half length of the axis segment, m, `≥ 0`.
+    smolpbd_q16 half_height;
+    // Box half extents, m, each `> 0`.
+    smolpbd_vec3_q16 half_extents;
+} smolpbd_body_shape_q16;
+
+// Optional contact coefficients: bit `crate::types::SMOLPBD_MATERIAL_*` of `mask` set
+// means that coefficient is given, clear means "the world default" (the
+// combine rule of the README's "Rigid contacts").
+typedef struct {
+    // `crate::types::SMOLPBD_MATERIAL_STATIC_FRICTION | ..._DYNAMIC_FRICTION | ..._RESTITUTION`.
+    uint32_t mask;
+    // μ_s, `≥ 0`.
+    smolpbd_q16 static_friction;
+    // μ_d, `≥ 0`.
+    smolpbd_q16 dynamic_friction;
+    // e, `[0, 1]`.
+    smolpbd_q16 restitution;
+} smolpbd_material_q16;
+
+// A new rigid body. Fill it with `smolpbd_body_desc_fixed_q16`,
+// `_dynamic`, `_sphere`, `_cuboid` or `_capsule` (which compute the mass
+// properties exactly as the Rust API does), then change fields.
+typedef struct {
+    // Centre of mass, m.
+    smolpbd_vec3_q16 position;
+    // Orientation, body → world; unit within 1e-3 (normalised on insertion).
+    smolpbd_quat_q16 orientation;
+    // Linear velocity, m/s.
+    smolpbd_vec3_q16 velocity;
+    // Angular velocity, world axes, rad/s.
+    smolpbd_vec3_q16 angular_velocity;
+    // Inverse mass, 1/kg (0: static or kinematic).
+    smolpbd_q16 inv_mass;
+    // Inverse principal moments, 1/(kg m²).
+    smolpbd_vec3_q16 inv_inertia;
+    // Collision shape.
+    smolpbd_body_shape_q16 shape;
+    // Contact coefficients (mask 0: the world defaults).
+    smolpbd_material_q16 material;
+} smolpbd_body_desc_q16;
+
+// A joint frame in body coordinates (for the world side: world
+// coordinates). Its x axis is the joint axis.
+typedef struct {
+    // Anchor, m, relative to the centre of mass in body axes.
+    smolpbd_vec3_q16 anchor;
+    // Orientation of the frame in body axes (unit within 2e-3);
+    // `smolpbd_frame_with_axis_q16` builds one from an axis.
+    smolpbd_quat_q16 rotation;
+} smolpbd_frame_q16;
+
+// A hinge or slider drive.
+typedef struct {
+    // `SMOLPBD_MOTOR_*`.
+    uint32_t kind;
+    // Position motor: target angle, rad (hinge) or position, m (slider).
+    smolpbd_q16 target;
+    // Position motor: PBD stiffness, `[0, 1]`.
+    smolpbd_q16 stiffness;
+    // Velocity motor: target speed, rad/s or m/s.
+    smolpbd_q16 speed;
+    // Velocity motor: largest torque, N m (hinge), or force, N (slider), `≥ 0`.
+    smolpbd_q16 max_effort;
+} smolpbd_motor_q16;
+
+// A joint between body 1 and body 2 (`has_body1 = 0`: the static world).
+//
+// Kind settings: ball uses `has_swing`, `swing`, `has_limits` (twist
+// range `lo..hi`); hinge uses `has_limits` (angle range), `motor`;
+// prismatic `has_limits` (position range), `motor`; distance `rest` and
+// `distance_kind`; fixed none.
+typedef struct {
+    // `SMOLPBD_JOINT_*`.
+    uint32_t kind;
+    // 1: `body1` is a body; 0: the static world.
+    uint8_t has_body1;
+    // 1: `body2` is a body; 0: the static world.
+    uint8_t has_body2;
+    // First body.
+    smolpbd_body body1;
+    // Second body.
+    smolpbd_body body2;
+    // Frame on body 1.
+    smolpbd_frame_q16 frame1;
+    // Frame on body 2.
+    smolpbd_frame_q16 frame2;
+    // PBD stiffness of the attachment and orientation parts, `[0, 1]` (1: rigid).
+    smolpbd_q16 stiffness;
+    // Linear damping of the relative motion, 1/s, `≥ 0`.
+    smolpbd_q16 linear_damping;
+    // Angular damping of the relative motion, 1/s, `≥ 0`.
+    smolpbd_q16 angular_damping;
+    // Ball: 1 if the swing cone `swing` (rad, `(0, π]`) applies.
+    uint8_t has_swing;
+    // Ball swing cone, rad.
+    smolpbd_q16 swing;
+    // 1 if `lo..hi` applies: ball twist (rad), hinge angle (rad), slider position (m).
+    uint8_t has_limits;
+    // Lower limit.
+    smolpbd_q16 lo;
+    // Upper limit.
+    smolpbd_q16 hi;
+    // Hinge or slider drive.
+    smolpbd_motor_q16 motor;
+    // Distance joint rest length, m, `≥ 0`.
+    smolpbd_q16 rest;
+    // Distance joint: `SMOLPBD_DISTANCE_*`.
+    uint32_t distance_kind;
+} smolpbd_joint_desc_q16;
+
+// A new particle. `smolpbd_particle_desc_default_q16` fills mass 1 kg,
+// radius 0, at rest, no damping group.
+typedef struct {
+    // Position, m.
+    smolpbd_vec3_q16 position;
+    // Velocity, m/s.
+    smolpbd_vec3_q16 velocity;
+    // Inverse mass, 1/kg, `≥ 0`; 0 = infinite mass (static, or kinematic).
+    // A mass `m` is `1.0f / m` (what `ParticleDescQ16::with_mass` stores).
+    smolpbd_q16 inv_mass;
+    // Collision radius, m, `≥ 0`.
+    smolpbd_q16 radius;
+    // Rigid-mode damping group `0..=16`; 0 = none.
+    uint8_t group;
+} smolpbd_particle_desc_q16;
+
+// A plane: `normal·x ≥ offset` is free (normal normalised on insertion).
+typedef struct {
+    // Outward normal (non-zero).
+    smolpbd_vec3_q16 normal;
+    // Offset along the normal, m.
+    smolpbd_q16 offset;
+} smolpbd_plane_q16;
+
+// A sphere collider.
+typedef struct {
+    // Centre, m.
+    smolpbd_vec3_q16 center;
+    // Radius, m, `> 0`.
+    smolpbd_q16 radius;
+} smolpbd_sphere_q16;
+
+// An oriented box collider.
+typedef struct {
+    // Centre, m.
+    smolpbd_vec3_q16 center;
+    // Orientation (normalised on insertion; non-zero).
+    smolpbd_quat_q16 rotation;
+    // Half extents, m, each `> 0`.
+    smolpbd_vec3_q16 half_extents;
+} smolpbd_box_q16;
+
+// A capsule collider.
+typedef struct {
+    // One end of the axis, m.
+    smolpbd_vec3_q16 a;
+    // The other end, m.
+    smolpbd_vec3_q16 b;
+    // Radius, m, `> 0`.
+    smolpbd_q16 radius;
+} smolpbd_capsule_q16;
+
+// The member of `smolpbd_collider_desc.data` that its `shape` names.
+typedef union {
+    // `SMOLPBD_SHAPE_PLANE`.
+    smolpbd_plane_q16 plane;
+    // `SMOLPBD_SHAPE_SPHERE`.
+    smolpbd_sphere_q16 sphere;
+    // `SMOLPBD_SHAPE_BOX`.
+    smolpbd_box_q16 box_;
+    // `SMOLPBD_SHAPE_CAPSULE`.
+    smolpbd_capsule_q16 capsule;
+} smolpbd_collider_shape_q16;
+
+// A static collider: a shape and an optional material.
+typedef struct {
+    // `SMOLPBD_SHAPE_*`.
+    uint32_t shape;
+    // The shape's parameters.
+    smolpbd_collider_shape_q16 data;
+    // Contact coefficients (mask 0: the world defaults).
+    smolpbd_material_q16 material;
+} smolpbd_collider_desc_q16;
+
+// How a world steps: `smolpbd_config_default_q16` fills the documented
+// defaults (README "The step"; every field's unit and range as in
+// `smolpbd::WorldConfig`).
+typedef struct {
+    // Gravity, m/s². Default `(0, -9.81, 0)`.
+    smolpbd_vec3_q16 gravity;
+    // Time of one step, s, `> 0`. Default `1/60`.
+    smolpbd_q16 dt;
+    // Substeps per step, `1..=64`. Default 4.
+    uint32_t substeps;
+    // Gauss-Seidel passes per substep, `1..=64`. Default 2.
+    uint32_t iterations;
+    // Fraction of velocity removed per step, `[0, 1]`. Default 0.
+    smolpbd_q16 damping;
+    // Default static friction, `≥ 0`. Default 0.5.
+    smolpbd_q16 static_friction;
+    // Default dynamic friction, `≥ 0`. Default 0.4.
+    smolpbd_q16 dynamic_friction;
+    // Default restitution, `[0, 1]`. Default 0.
+    smolpbd_q16 restitution;
+    // Particles collide with each other: 1 (default) or 0 (anything else
+    // is `SMOLPBD_STATUS_INVALID_ARGUMENT`).
+    uint8_t particle_collisions;
+    // Speed clamp, m/s, `≥ 1e-30`. Default 1000.
+    smolpbd_q16 max_speed;
+    // Positions are clamped to `[-bounds, bounds]³`, m, `> 0`. Default 10000.
+    smolpbd_q16 bounds;
+    // Fastest depenetration of an overlapping pair, m/s, `> 0`. Default 3.
+    smolpbd_q16 contact_push_speed;
+    // Frames under both sleep speeds before a body island sleeps; 0 (default) = never.
+    uint32_t sleep_frames;
+    // Sleep threshold of `|v|`, m/s, `≥ 0`. Default 0.05.
+    smolpbd_q16 sleep_linear_speed;
+    // Sleep threshold of `|ω|`, rad/s, `≥ 0`. Default 0.05.
+    smolpbd_q16 sleep_angular_speed;
+} smolpbd_config_q16;
+
+// The raw bits of a Q32.32 value: `value = raw / 2^32` (C `smolpbd_q32`).
+typedef int64_t smolpbd_q32;
+
+// A 3-vector, m (or m/s, N, ... as the call says).
+typedef struct {
+    // x.
+    smolpbd_q32 x;
+    // y (up in the canonical scenes).
+    smolpbd_q32 y;
+    // z.
+    smolpbd_q32 z;
+} smolpbd_vec3_q32;
+
+// A quaternion `x i + y j + z k + w` (unit length where it is a rotation).
+typedef struct {
+    // i component.
+    smolpbd_q32 x;
+    // j component.
+    smolpbd_q32 y;
+    // k component.
+    smolpbd_q32 z;
+    // Real part.
+    smolpbd_q32 w;
+} smolpbd_quat_q32;
+
+// A body's collision shape, in body coordinates (centred on the centre of
+// mass). Which fields count depends on `kind`.
+typedef struct {
+    // `SMOLPBD_BODY_SHAPE_*`.
+    uint32_t kind;
+    // Sphere and capsule radius, m, `> 0`.
+    smolpbd_q32 radius;
+    // Capsule half length of the axis segment, m, `≥ 0`.
+    smolpbd_q32 half_height;
+    // Box half extents, m, each `> 0`.
+    smolpbd_vec3_q32 half_extents;
+} smolpbd_body_shape_q32;
+
+// Optional contact coefficients: bit `crate::types::SMOLPBD_MATERIAL_*` of `mask` set
+// means that coefficient is given, clear means "the world default" (the
+// combine rule of the README's "Rigid contacts").
+typedef struct {
+    // `crate::types::SMOLPBD_MATERIAL_STATIC_FRICTION | ..._DYNAMIC_FRICTION | ..._RESTITUTION`.
+    uint32_t mask;
+    // μ_s, `≥ 0`.
+    smolpbd_q32 static_friction;
+    // μ_d, `≥ 0`.
+    smolpbd_q32 dynamic_friction;
+    // e, `[0, 1]`.
+    smolpbd_q32 restitution;
+} smolpbd_material_q32;
+
+// A new rigid body. Fill it with `smolpbd_body_desc_fixed_q32`,
+// `_dynamic`, `_sphere`, `_cuboid` or `_capsule` (which compute the mass
+// properties exactly as the Rust API does), then change fields.
+typedef struct {
+    // Centre of mass, m.
+    smolpbd_vec3_q32 position;
+    // Orientation, body → world; unit within 1e-3 (normalised on insertion).
+    smolpbd_quat_q32 orientation;
+    // Linear velocity, m/s.
+    smolpbd_vec3_q32 velocity;
+    // Angular velocity, world axes, rad/s.
+    smolpbd_vec3_q32 angular_velocity;
+    // Inverse mass, 1/kg (0: static or kinematic).
+    smolpbd_q32 inv_mass;
+    // Inverse principal moments, 1/(kg m²).
+    smolpbd_vec3_q32 inv_inertia;
+    // Collision shape.
+    smolpbd_body_shape_q32 shape;
+    // Contact coefficients (mask 0: the world defaults).
+    smolpbd_material_q32 material;
+} smolpbd_body_desc_q32;
+
+// A joint frame in body coordinates (for the world side: world
+// coordinates). Its x axis is the joint axis.
+typedef struct {
+    // Anchor, m, relative to the centre of mass in body axes.
+    smolpbd_vec3_q32 anchor;
+    // Orientation of the frame in body axes (unit within 2e-3);
+    // `smolpbd_frame_with_axis_q32` builds one from an axis.
+    smolpbd_quat_q32 rotation;
+} smolpbd_frame_q32;
+
+// A hinge or slider drive.
+typedef struct {
+    // `SMOLPBD_MOTOR_*`.
+    uint32_t kind;
+    // Position motor: target angle, rad (hinge) or position, m (slider).
+    smolpbd_q32 target;
+    // Position motor: PBD stiffness, `[0, 1]`.
+    smolpbd_q32 stiffness;
+    // Velocity motor: target speed, rad/s or m/s.
+    smolpbd_q32 speed;
+    // Velocity motor: largest torque, N m (hinge), or force, N (slider), `≥ 0`.
+    smolpbd_q32 max_effort;
+} smolpbd_motor_q32;
+
+// A joint between body 1 and body 2 (`has_body1 = 0`: the static world).
+//
+// Kind settings: ball uses `has_swing`, `swing`, `has_limits` (twist
+// range `lo..hi`); hinge uses `has_limits` (angle range), `motor`;
+// prismatic `has_limits` (position range), `motor`; distance `rest` and
+// `distance_kind`; fixed none.
+typedef struct {
+    // `SMOLPBD_JOINT_*`.
+    uint32_t kind;
+    // 1: `body1` is a body; 0: the static world.
+    uint8_t has_body1;
+    // 1: `body2` is a body; 0: the static world.
+    uint8_t has_body2;
+    // First body.
+    smolpbd_body body1;
+    // Second body.
+    smolpbd_body body2;
+    // Frame on body 1.
+    smolpbd_frame_q32 frame1;
+    // Frame on body 2.
+    smolpbd_frame_q32 frame2;
+    // PBD stiffness of the attachment and orientation parts, `[0, 1]` (1: rigid).
+    smolpbd_q32 stiffness;
+    // Linear damping of the relative motion, 1/s, `≥ 0`.
+    smolpbd_q32 linear_damping;
+    // Angular damping of the relative motion, 1/s, `≥ 0`.
+    smolpbd_q32 angular_damping;
+    // Ball: 1 if the swing cone `swing` (rad, `(0, π]`) applies.
+    uint8_t has_swing;
+    // Ball swing cone, rad.
+    smolpbd_q32 swing;
+    // 1 if `lo..hi` applies: ball twist (rad), hinge angle (rad), slider position (m).
+    uint8_t has_limits;
+    // Lower limit.
+    smolpbd_q32 lo;
+    // Upper limit.
+    smolpbd_q32 hi;
+    // Hinge or slider drive.
+    smolpbd_motor_q32 motor;
+    // Distance joint rest length, m, `≥ 0`.
+    smolpbd_q32 rest;
+    // Distance joint: `SMOLPBD_DISTANCE_*`.
+    uint32_t distance_kind;
+} smolpbd_joint_desc_q32;
+
+// A new particle. `smolpbd_particle_desc_default_q32` fills mass 1 kg,
+// radius 0, at rest, no damping group.
+typedef struct {
+    // Position, m.
+    smolpbd_vec3_q32 position;
+    // Velocity, m/s.
+    smolpbd_vec3_q32 velocity;
+    // Inverse mass, 1/kg, `≥ 0`; 0 = infinite mass (static, or kinematic).
+    // A mass `m` is `1.0f / m` (what `ParticleDescQ32::with_mass` stores).
+    smolpbd_q32 inv_mass;
+    // Collision radius, m, `≥ 0`.
+    smolpbd_q32 radius;
+    // Rigid-mode damping group `0..=16`; 0 = none.
+    uint8_t group;
+} smolpbd_particle_desc_q32;
+
+// A plane: `normal·x ≥ offset` is free (normal normalised on insertion).
+typedef struct {
+    // Outward normal (non-zero).
+    smolpbd_vec3_q32 normal;
+    // Offset along the normal, m.
+    smolpbd_q32 offset;
+} smolpbd_plane_q32;
+
+// A sphere collider.
+typedef struct {
+    // Centre, m.
+    smolpbd_vec3_q32 center;
+    // Radius, m, `> 0`.
+    smolpbd_q32 radius;
+} smolpbd_sphere_q32;
+
+// An oriented box collider.
+typedef struct {
+    // Centre, m.
+    smolpbd_vec3_q32 center;
+    // Orientation (normalised on insertion; non-zero).
+    smolpbd_quat_q32 rotation;
+    // Half extents, m, each `> 0`.
+    smolpbd_vec3_q32 half_extents;
+} smolpbd_box_q32;
+
+// A capsule collider.
+typedef struct {
+    // One end of the axis, m.
+    smolpbd_vec3_q32 a;
+    // The other end, m.
+    smolpbd_vec3_q32 b;
+    // Radius, m, `> 0`.
+    smolpbd_q32 radius;
+} smolpbd_capsule_q32;
+
+// The member of `smolpbd_collider_desc.data` that its `shape` names.
+typedef union {
+    // `SMOLPBD_SHAPE_PLANE`.
+    smolpbd_plane_q32 plane;
+    // `SMOLPBD_SHAPE_SPHERE`.
+    smolpbd_sphere_q32 sphere;
+    // `SMOLPBD_SHAPE_BOX`.
+    smolpbd_box_q32 box_;
+    // `SMOLPBD_SHAPE_CAPSULE`.
+    smolpbd_capsule_q32 capsule;
+} smolpbd_collider_shape_q32;
+
+// A static collider: a shape and an optional material.
+typedef struct {
+    // `SMOLPBD_SHAPE_*`.
+    uint32_t shape;
+    // The shape's parameters.
+    smolpbd_collider_shape_q32 data;
+    // Contact coefficients (mask 0: the world defaults).
+    smolpbd_material_q32 material;
+} smolpbd_collider_desc_q32;
+
+// How a world steps: `smolpbd_config_default_q32` fills the documented
+// defaults (README "The step"; every field's unit and range as in
+// `smolpbd::WorldConfig`).
+typedef struct {
+    // Gravity, m/s². Default `(0, -9.81, 0)`.
+    smolpbd_vec3_q32 gravity;
+    // Time of one step, s, `> 0`. Default `1/60`.
+    smolpbd_q32 dt;
+    // Substeps per step, `1..=64`. Default 4.
+    uint32_t substeps;
+    // Gauss-Seidel passes per substep, `1..=64`. Default 2.
+    uint32_t iterations;
+    // Fraction of velocity removed per step, `[0, 1]`. Default 0.
+    smolpbd_q32 damping;
+    // Default static friction, `≥ 0`. Default 0.5.
+    smolpbd_q32 static_friction;
+    // Default dynamic friction, `≥ 0`. Default 0.4.
+    smolpbd_q32 dynamic_friction;
+    // Default restitution, `[0, 1]`. Default 0.
+    smolpbd_q32 restitution;
+    // Particles collide with each other: 1 (default) or 0 (anything else
+    // is `SMOLPBD_STATUS_INVALID_ARGUMENT`).
+    uint8_t particle_collisions;
+    // Speed clamp, m/s, `≥ 1e-30`. Default 1000.
+    smolpbd_q32 max_speed;
+    // Positions are clamped to `[-bounds, bounds]³`, m, `> 0`. Default 10000.
+    smolpbd_q32 bounds;
+    // Fastest depenetration of an overlapping pair, m/s, `> 0`. Default 3.
+    smolpbd_q32 contact_push_speed;
+    // Frames under both sleep speeds before a body island sleeps; 0 (default) = never.
+    uint32_t sleep_frames;
+    // Sleep threshold of `|v|`, m/s, `≥ 0`. Default 0.05.
+    smolpbd_q32 sleep_linear_speed;
+    // Sleep threshold of `|ω|`, rad/s, `≥ 0`. Default 0.05.
+    smolpbd_q32 sleep_angular_speed;
+} smolpbd_config_q32;
+
 // Facts of a capacity class (`smolpbd_class_get_info`).
 typedef struct {
     // Exact storage bytes of a world of this class in this build (at most
@@ -682,15 +1301,6 @@ smolpbd_status smolpbd_body_add(smolpbd_world *world,
                                 const smolpbd_body_desc *desc,
                                 smolpbd_body *out_handle);
 
-// Removes a body and every joint that uses it; stores how many joints
-// went with it in `*out_removed` (may be NULL).
-//
-// # Safety
-// See `smolpbd_body_add`.
-smolpbd_status smolpbd_body_remove(smolpbd_world *world,
-                                   smolpbd_body body,
-                                   uint32_t *out_removed);
-
 // Stores a body's position (centre of mass), m.
 //
 // # Safety
@@ -811,37 +1421,6 @@ smolpbd_status smolpbd_body_set_kinematic_target(smolpbd_world *world,
                                                  smolpbd_vec3 position,
                                                  smolpbd_quat orientation);
 
-// Stores 1 if the body sleeps, else 0.
-//
-// # Safety
-// See `smolpbd_body_add`.
-smolpbd_status smolpbd_body_is_sleeping(const smolpbd_world *world,
-                                        smolpbd_body body,
-                                        uint8_t *out_sleeping);
-
-// Wakes a body and its island.
-//
-// # Safety
-// See `smolpbd_body_add`.
-smolpbd_status smolpbd_body_wake(smolpbd_world *world,
-                                 smolpbd_body body);
-
-// Stores 1 if the body may sleep (the default), 0 if it never does.
-//
-// # Safety
-// See `smolpbd_body_add`.
-smolpbd_status smolpbd_body_can_sleep(const smolpbd_world *world,
-                                      smolpbd_body body,
-                                      uint8_t *out_can_sleep);
-
-// Whether a body may sleep (`1`, the default) or never (`0`; wakes it).
-//
-// # Safety
-// See `smolpbd_body_add`.
-smolpbd_status smolpbd_body_set_can_sleep(smolpbd_world *world,
-                                          smolpbd_body body,
-                                          uint8_t can_sleep);
-
 // Fills `*out_frame` with a frame at `anchor` whose x axis (the joint
 // axis) is `axis` (any non-zero vector; `Frame::with_axis`).
 //
@@ -882,13 +1461,6 @@ smolpbd_status smolpbd_particle_attachment_add(smolpbd_world *world,
                                                smolpbd_vec3 anchor,
                                                float k,
                                                smolpbd_joint *out_handle);
-
-// Removes a joint.
-//
-// # Safety
-// See `smolpbd_body_add`.
-smolpbd_status smolpbd_joint_remove(smolpbd_world *world,
-                                    smolpbd_joint joint);
 
 // Replaces a hinge's motor (`SMOLPBD_MOTOR_POSITION`: target angle, rad);
 // `WRONG_KIND` for another joint.
@@ -957,15 +1529,6 @@ smolpbd_vec3 smolpbd_vec3_normalize(smolpbd_vec3 v);
 smolpbd_status smolpbd_particle_add(smolpbd_world *world,
                                     const smolpbd_particle_desc *desc,
                                     smolpbd_particle *out_handle);
-
-// Removes a particle and every constraint and attachment that uses it;
-// stores how many went with it in `*out_removed` (may be NULL).
-//
-// # Safety
-// See `smolpbd_particle_add`.
-smolpbd_status smolpbd_particle_remove(smolpbd_world *world,
-                                       smolpbd_particle particle,
-                                       uint32_t *out_removed);
 
 // Stores a particle's position, m.
 //
@@ -1117,13 +1680,6 @@ smolpbd_status smolpbd_volume_add(smolpbd_world *world,
                                   float k,
                                   smolpbd_constraint *out_handle);
 
-// Removes a constraint.
-//
-// # Safety
-// See `smolpbd_particle_add`.
-smolpbd_status smolpbd_constraint_remove(smolpbd_world *world,
-                                         smolpbd_constraint constraint);
-
 // Adds a static collider (validated and normalised: see
 // `smolpbd_collider_desc`); wakes every sleeping body.
 //
@@ -1133,26 +1689,11 @@ smolpbd_status smolpbd_collider_add(smolpbd_world *world,
                                     const smolpbd_collider_desc *desc,
                                     smolpbd_collider *out_handle);
 
-// Removes a static collider (and wakes every sleeping body).
-//
-// # Safety
-// See `smolpbd_particle_add`.
-smolpbd_status smolpbd_collider_remove(smolpbd_world *world,
-                                       smolpbd_collider collider);
-
 // Writes the default configuration (README "The step") into `*out`.
 //
 // # Safety
 // `out` is NULL or points to a writable `smolpbd_config`.
 smolpbd_status smolpbd_config_default(smolpbd_config *out_config);
-
-// Writes the facts of `class` (`SMOLPBD_CLASS_*`): storage size and
-// alignment, largest snapshot and save state, capacities.
-//
-// # Safety
-// `out` is NULL or points to a writable `smolpbd_class_info`.
-smolpbd_status smolpbd_class_get_info(uint32_t class_,
-                                      smolpbd_class_info *out_info);
 
 // Makes an empty world of `class` with configuration `*config` in the
 // caller's storage `mem` (`len` bytes, at least the class's
@@ -1162,7 +1703,8 @@ smolpbd_status smolpbd_class_get_info(uint32_t class_,
 // `.bss`. `config` may be NULL for the defaults.
 //
 // Errors (nothing written): `NULL_POINTER`, `MISALIGNED`,
-// `UNKNOWN_CLASS`, `BUFFER_TOO_SMALL`, `INVALID_CONFIG` / `NON_FINITE` /
+// `UNKNOWN_CLASS`, `WRONG_SCALAR` (a class of another scalar: use that
+// scalar's `smolpbd_world_init*`), `BUFFER_TOO_SMALL`, `INVALID_CONFIG` / `NON_FINITE` /
 // `INVALID_ARGUMENT` for a bad configuration.
 //
 // A world holds no pointers and owns no resources: it may be copied with
@@ -1178,23 +1720,6 @@ smolpbd_status smolpbd_world_init(void *mem,
                                   uint32_t class_,
                                   const smolpbd_config *config,
                                   smolpbd_world **out_world);
-
-// Marks the world's storage as no longer a world: later calls with this
-// pointer return `SMOLPBD_STATUS_NOT_A_WORLD`. The storage may then be
-// reused for anything.
-//
-// # Safety
-// `world` is NULL or a pointer from `smolpbd_world_init`, used by one
-// call at a time (ffi/README.md "Storage and safety"; the same for every
-// `world` argument below).
-smolpbd_status smolpbd_world_end(smolpbd_world *world);
-
-// Stores the world's class (`SMOLPBD_CLASS_*`).
-//
-// # Safety
-// See `smolpbd_world_end`; `out_class` is NULL or writable.
-smolpbd_status smolpbd_world_class(const smolpbd_world *world,
-                                   uint32_t *out_class);
 
 // Empties the world and sets its configuration (`NULL`: the defaults), in
 // place; `World::reset`. On a bad configuration nothing changes.
@@ -1226,6 +1751,1188 @@ smolpbd_status smolpbd_world_config(const smolpbd_world *world,
 smolpbd_status smolpbd_world_set_group_damping(smolpbd_world *world,
                                                uint8_t group,
                                                float k);
+
+// Fills `*out_desc` with a static body at `position` (identity
+// orientation, no shape, world material).
+//
+// # Safety
+// `out_desc` is NULL or writable (the same for every `smolpbd_body_desc_*`).
+smolpbd_status smolpbd_body_desc_fixed_q16(smolpbd_vec3_q16 position,
+                                           smolpbd_body_desc_q16 *out_desc);
+
+// Fills `*out_desc` with a dynamic body of `mass` (kg) and principal
+// moments `inertia` (kg m²), no shape.
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q16`.
+smolpbd_status smolpbd_body_desc_dynamic_q16(smolpbd_vec3_q16 position,
+                                             smolpbd_q16 mass,
+                                             smolpbd_vec3_q16 inertia,
+                                             smolpbd_body_desc_q16 *out_desc);
+
+// Fills `*out_desc` with a dynamic solid sphere of `radius` (m) and
+// `density` (kg/m³) with its shape (`BodyDescQ16::sphere`).
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q16`.
+smolpbd_status smolpbd_body_desc_sphere_q16(smolpbd_vec3_q16 position,
+                                            smolpbd_q16 radius,
+                                            smolpbd_q16 density,
+                                            smolpbd_body_desc_q16 *out_desc);
+
+// Fills `*out_desc` with a dynamic solid box of `half_extents` (m) and
+// `density` (kg/m³) with its shape (`BodyDescQ16::cuboid`).
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q16`.
+smolpbd_status smolpbd_body_desc_cuboid_q16(smolpbd_vec3_q16 position,
+                                            smolpbd_vec3_q16 half_extents,
+                                            smolpbd_q16 density,
+                                            smolpbd_body_desc_q16 *out_desc);
+
+// Fills `*out_desc` with a dynamic capsule (axis along body y) with its
+// shape (`BodyDescQ16::capsule`).
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q16`.
+smolpbd_status smolpbd_body_desc_capsule_q16(smolpbd_vec3_q16 position,
+                                             smolpbd_q16 radius,
+                                             smolpbd_q16 half_height,
+                                             smolpbd_q16 density,
+                                             smolpbd_body_desc_q16 *out_desc);
+
+// Adds a rigid body (validated: finite, `inv_mass ≥ 0`, inverse inertia
+// `≥ 0`, unit orientation within 1e-3, a valid shape and material).
+// `CAPACITY_FULL` in a class without bodies.
+//
+// # Safety
+// `world`: see `smolpbd_world_end`; `desc` NULL or readable; outputs NULL
+// or writable (the same for every function below).
+smolpbd_status smolpbd_body_add_q16(smolpbd_world *world,
+                                    const smolpbd_body_desc_q16 *desc,
+                                    smolpbd_body *out_handle);
+
+// Stores a body's position (centre of mass), m.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_position_q16(const smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_vec3_q16 *out_value);
+
+// Stores a body's orientation (body → world).
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_orientation_q16(const smolpbd_world *world,
+                                            smolpbd_body body,
+                                            smolpbd_quat_q16 *out_value);
+
+// Stores a body's linear velocity, m/s.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_velocity_q16(const smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_vec3_q16 *out_value);
+
+// Stores a body's angular velocity (world axes), rad/s.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_angular_velocity_q16(const smolpbd_world *world,
+                                                 smolpbd_body body,
+                                                 smolpbd_vec3_q16 *out_value);
+
+// Stores a body's inverse mass, 1/kg.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_inv_mass_q16(const smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_q16 *out_value);
+
+// Stores a body's inverse principal moments of inertia (body axes), 1/(kg m²).
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_inv_inertia_q16(const smolpbd_world *world,
+                                            smolpbd_body body,
+                                            smolpbd_vec3_q16 *out_value);
+
+// Stores a body's world angular momentum about its centre of mass, N m s
+// (always finite: saturated where it would overflow).
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_angular_momentum_q16(const smolpbd_world *world,
+                                                 smolpbd_body body,
+                                                 smolpbd_vec3_q16 *out_value);
+
+// Teleports a body to `position` and `orientation` (unit within 1e-3);
+// wakes it.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_set_pose_q16(smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_vec3_q16 position,
+                                         smolpbd_quat_q16 orientation);
+
+// Sets a body's linear (m/s) and angular (rad/s, world axes) velocity.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_set_velocity_q16(smolpbd_world *world,
+                                             smolpbd_body body,
+                                             smolpbd_vec3_q16 velocity,
+                                             smolpbd_vec3_q16 angular_velocity);
+
+// Adds a force at the centre of mass, N, for the next step.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_apply_force_q16(smolpbd_world *world,
+                                            smolpbd_body body,
+                                            smolpbd_vec3_q16 force);
+
+// Adds a torque, N m (world axes), for the next step.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_apply_torque_q16(smolpbd_world *world,
+                                             smolpbd_body body,
+                                             smolpbd_vec3_q16 torque);
+
+// Adds a force, N, at the world point `point`, m, for the next step.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_apply_force_at_q16(smolpbd_world *world,
+                                               smolpbd_body body,
+                                               smolpbd_vec3_q16 force,
+                                               smolpbd_vec3_q16 point);
+
+// Applies an impulse, N s, at the world point `point` now.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_apply_impulse_q16(smolpbd_world *world,
+                                              smolpbd_body body,
+                                              smolpbd_vec3_q16 impulse,
+                                              smolpbd_vec3_q16 point);
+
+// Moves a kinematic (infinite-mass) body to the pose over the next
+// step; `WRONG_KIND` for a body with mass.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_body_set_kinematic_target_q16(smolpbd_world *world,
+                                                     smolpbd_body body,
+                                                     smolpbd_vec3_q16 position,
+                                                     smolpbd_quat_q16 orientation);
+
+// Fills `*out_frame` with a frame at `anchor` whose x axis (the joint
+// axis) is `axis` (any non-zero vector; `Frame::with_axis`).
+//
+// # Safety
+// `out_frame` is NULL or writable.
+smolpbd_status smolpbd_frame_with_axis_q16(smolpbd_vec3_q16 anchor,
+                                           smolpbd_vec3_q16 axis,
+                                           smolpbd_frame_q16 *out_frame);
+
+// Fills `*out_desc` with a rigid, undamped joint of `kind`
+// (`SMOLPBD_JOINT_*`) between the world and the world, frames at the
+// origin, no limits, motor off, distance rest 0 (`SMOLPBD_DISTANCE_EQUAL`):
+// set the bodies and frames, then what the kind needs.
+//
+// # Safety
+// `out_desc` is NULL or writable.
+smolpbd_status smolpbd_joint_desc_default_q16(uint32_t kind,
+                                              smolpbd_joint_desc_q16 *out_desc);
+
+// Adds a joint (validated: live bodies, not a body with itself, unit
+// frame rotations, limits and motors in range, finite values).
+// `CAPACITY_FULL` in a class without joints.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_joint_add_q16(smolpbd_world *world,
+                                     const smolpbd_joint_desc_q16 *desc,
+                                     smolpbd_joint *out_handle);
+
+// Pins `particle` to the point `anchor` of `body` (body coordinates): a
+// joint (counted against the class's joints).
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_particle_attachment_add_q16(smolpbd_world *world,
+                                                   smolpbd_particle particle,
+                                                   smolpbd_body body,
+                                                   smolpbd_vec3_q16 anchor,
+                                                   smolpbd_q16 k,
+                                                   smolpbd_joint *out_handle);
+
+// Replaces a hinge's motor (`SMOLPBD_MOTOR_POSITION`: target angle, rad);
+// `WRONG_KIND` for another joint.
+//
+// # Safety
+// See `smolpbd_body_add_q16`; `motor` NULL or readable.
+smolpbd_status smolpbd_hinge_set_motor_q16(smolpbd_world *world,
+                                           smolpbd_joint joint,
+                                           const smolpbd_motor_q16 *motor);
+
+// Replaces a slider's motor (`SMOLPBD_MOTOR_POSITION`: target position,
+// m); `WRONG_KIND` for another joint.
+//
+// # Safety
+// See `smolpbd_hinge_set_motor_q16`.
+smolpbd_status smolpbd_slider_set_motor_q16(smolpbd_world *world,
+                                            smolpbd_joint joint,
+                                            const smolpbd_motor_q16 *motor);
+
+// Stores a hinge's current angle, rad.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_hinge_angle_q16(const smolpbd_world *world,
+                                       smolpbd_joint joint,
+                                       smolpbd_q16 *out_angle);
+
+// Stores a slider's current position, m.
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_slider_position_q16(const smolpbd_world *world,
+                                           smolpbd_joint joint,
+                                           smolpbd_q16 *out_position);
+
+// Stores the world positions of a joint's two anchors (a particle
+// attachment: the particle and the body point).
+//
+// # Safety
+// See `smolpbd_body_add_q16`.
+smolpbd_status smolpbd_joint_anchors_q16(const smolpbd_world *world,
+                                         smolpbd_joint joint,
+                                         smolpbd_vec3_q16 *out_anchor1,
+                                         smolpbd_vec3_q16 *out_anchor2);
+
+// Fills `*out_desc` with a particle of mass 1 kg and radius 0 at rest at
+// `position`, in no damping group (`ParticleDescQ16::new`).
+//
+// # Safety
+// `out_desc` is NULL or writable.
+smolpbd_status smolpbd_particle_desc_default_q16(smolpbd_vec3_q16 position,
+                                                 smolpbd_particle_desc_q16 *out_desc);
+
+// The unit vector along `v` (zero for a vector too short to normalise),
+// computed as the Rust API's `Vec3Q16::normalize` does: the same bits on
+// every target, so C set-up code can build a scene exactly as Rust does.
+smolpbd_vec3_q16 smolpbd_vec3_normalize_q16(smolpbd_vec3_q16 v);
+
+// Adds a particle (validated: finite, `inv_mass ≥ 0`, `radius ≥ 0`,
+// `group ≤ 16`) and stores its handle. A new item takes the lowest free
+// slot.
+//
+// # Safety
+// `world`: see `smolpbd_world_end`; `desc` NULL or readable; `out_handle`
+// NULL or writable (the same for every function of this file).
+smolpbd_status smolpbd_particle_add_q16(smolpbd_world *world,
+                                        const smolpbd_particle_desc_q16 *desc,
+                                        smolpbd_particle *out_handle);
+
+// Stores a particle's position, m.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_position_q16(const smolpbd_world *world,
+                                             smolpbd_particle particle,
+                                             smolpbd_vec3_q16 *out_value);
+
+// Stores a particle's velocity, m/s.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_velocity_q16(const smolpbd_world *world,
+                                             smolpbd_particle particle,
+                                             smolpbd_vec3_q16 *out_value);
+
+// Stores a particle's inverse mass, 1/kg.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_inv_mass_q16(const smolpbd_world *world,
+                                             smolpbd_particle particle,
+                                             smolpbd_q16 *out_value);
+
+// Stores a particle's collision radius, m.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_radius_q16(const smolpbd_world *world,
+                                           smolpbd_particle particle,
+                                           smolpbd_q16 *out_value);
+
+// Teleports a particle (its velocity is kept).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_set_position_q16(smolpbd_world *world,
+                                                 smolpbd_particle particle,
+                                                 smolpbd_vec3_q16 value);
+
+// Sets a particle's velocity, m/s.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_set_velocity_q16(smolpbd_world *world,
+                                                 smolpbd_particle particle,
+                                                 smolpbd_vec3_q16 value);
+
+// Sets a particle's inverse mass, 1/kg (`≥ 0`; 0 makes it static or kinematic).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_set_inv_mass_q16(smolpbd_world *world,
+                                                 smolpbd_particle particle,
+                                                 smolpbd_q16 value);
+
+// Adds a force, N, applied during the next step (then cleared).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_apply_force_q16(smolpbd_world *world,
+                                                smolpbd_particle particle,
+                                                smolpbd_vec3_q16 value);
+
+// Applies an impulse, N s, now (`v += w j`).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_apply_impulse_q16(smolpbd_world *world,
+                                                  smolpbd_particle particle,
+                                                  smolpbd_vec3_q16 value);
+
+// Moves a kinematic (infinite-mass) particle to `value` over the next
+// step; `WRONG_KIND` for a particle with mass.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_particle_set_kinematic_target_q16(smolpbd_world *world,
+                                                         smolpbd_particle particle,
+                                                         smolpbd_vec3_q16 value);
+
+// Adds a distance constraint between `a` and `b` whose rest length is
+// their current distance. `kind`: `SMOLPBD_DISTANCE_*`; `stiffness`: PBD
+// `[0, 1]` (1: rigid).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_distance_add_q16(smolpbd_world *world,
+                                        smolpbd_particle a,
+                                        smolpbd_particle b,
+                                        uint32_t kind,
+                                        smolpbd_q16 k,
+                                        smolpbd_constraint *out_handle);
+
+// Adds a distance constraint with the rest length `rest` (m, `≥ 0`).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_distance_add_with_rest_q16(smolpbd_world *world,
+                                                  smolpbd_particle a,
+                                                  smolpbd_particle b,
+                                                  smolpbd_q16 rest,
+                                                  uint32_t kind,
+                                                  smolpbd_q16 k,
+                                                  smolpbd_constraint *out_handle);
+
+// Attaches particle `a` to the world point `target` (move it with
+// `smolpbd_attachment_set_target_q16`).
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_attachment_add_q16(smolpbd_world *world,
+                                          smolpbd_particle a,
+                                          smolpbd_vec3_q16 target,
+                                          smolpbd_q16 k,
+                                          smolpbd_constraint *out_handle);
+
+// Moves an attachment's target point; `WRONG_KIND` for another constraint.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_attachment_set_target_q16(smolpbd_world *world,
+                                                 smolpbd_constraint attachment,
+                                                 smolpbd_vec3_q16 target);
+
+// Adds isometric bending across the edge `e0–e1` shared by the triangles
+// `(e0, e1, o0)` and `(e1, e0, o1)`; the rest shape is flat.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_bending_add_q16(smolpbd_world *world,
+                                       smolpbd_particle e0,
+                                       smolpbd_particle e1,
+                                       smolpbd_particle o0,
+                                       smolpbd_particle o1,
+                                       smolpbd_q16 k,
+                                       smolpbd_constraint *out_handle);
+
+// Adds a tetrahedral volume constraint; the rest volume is the current one.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_volume_add_q16(smolpbd_world *world,
+                                      smolpbd_particle a,
+                                      smolpbd_particle b,
+                                      smolpbd_particle c,
+                                      smolpbd_particle d,
+                                      smolpbd_q16 k,
+                                      smolpbd_constraint *out_handle);
+
+// Adds a static collider (validated and normalised: see
+// `smolpbd_collider_desc`); wakes every sleeping body.
+//
+// # Safety
+// See `smolpbd_particle_add_q16`.
+smolpbd_status smolpbd_collider_add_q16(smolpbd_world *world,
+                                        const smolpbd_collider_desc_q16 *desc,
+                                        smolpbd_collider *out_handle);
+
+// Writes the default configuration (README "The step") into `*out`.
+//
+// # Safety
+// `out` is NULL or points to a writable `smolpbd_config`.
+smolpbd_status smolpbd_config_default_q16(smolpbd_config_q16 *out_config);
+
+// Makes an empty world of `class` with configuration `*config` in the
+// caller's storage `mem` (`len` bytes, at least the class's
+// `world_bytes`, aligned to `SMOLPBD_WORLD_ALIGN`) and stores its handle
+// (the address `mem`) in `*out_world`. The world is built in place: it
+// never passes through the stack, so `mem` can be a `static` buffer in
+// `.bss`. `config` may be NULL for the defaults.
+//
+// Errors (nothing written): `NULL_POINTER`, `MISALIGNED`,
+// `UNKNOWN_CLASS`, `WRONG_SCALAR` (a class of another scalar: use that
+// scalar's `smolpbd_world_init_q16*`), `BUFFER_TOO_SMALL`, `INVALID_CONFIG` / `NON_FINITE` /
+// `INVALID_ARGUMENT` for a bad configuration.
+//
+// A world holds no pointers and owns no resources: it may be copied with
+// `memcpy` to other storage of the same alignment, and forgotten without a
+// call (`smolpbd_world_end` only marks the storage as no longer a world).
+//
+// # Safety
+// `mem` is NULL or points to `len` writable bytes that nothing else uses
+// while the world lives; `config` is NULL or points to a readable
+// `smolpbd_config`; `out_world` is NULL or points to a writable pointer.
+smolpbd_status smolpbd_world_init_q16(void *mem,
+                                      size_t len,
+                                      uint32_t class_,
+                                      const smolpbd_config_q16 *config,
+                                      smolpbd_world **out_world);
+
+// Empties the world and sets its configuration (`NULL`: the defaults), in
+// place; `World::reset`. On a bad configuration nothing changes.
+//
+// # Safety
+// See `smolpbd_world_end`; `config` is NULL or readable.
+smolpbd_status smolpbd_world_reset_q16(smolpbd_world *world,
+                                       const smolpbd_config_q16 *config);
+
+// Replaces the configuration (validated; `World::set_config`).
+//
+// # Safety
+// See `smolpbd_world_end`; `config` is NULL or readable.
+smolpbd_status smolpbd_world_set_config_q16(smolpbd_world *world,
+                                            const smolpbd_config_q16 *config);
+
+// Stores the configuration.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_config` is NULL or writable.
+smolpbd_status smolpbd_world_config_q16(const smolpbd_world *world,
+                                        smolpbd_config_q16 *out_config);
+
+// Sets the rigid-mode damping of particle group `group` (`1..=16`) to `k`
+// (`[0, 1]`, the fraction of non-rigid motion removed per step).
+//
+// # Safety
+// See `smolpbd_world_end`.
+smolpbd_status smolpbd_world_set_group_damping_q16(smolpbd_world *world,
+                                                   uint8_t group,
+                                                   smolpbd_q16 k);
+
+// Fills `*out_desc` with a static body at `position` (identity
+// orientation, no shape, world material).
+//
+// # Safety
+// `out_desc` is NULL or writable (the same for every `smolpbd_body_desc_*`).
+smolpbd_status smolpbd_body_desc_fixed_q32(smolpbd_vec3_q32 position,
+                                           smolpbd_body_desc_q32 *out_desc);
+
+// Fills `*out_desc` with a dynamic body of `mass` (kg) and principal
+// moments `inertia` (kg m²), no shape.
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q32`.
+smolpbd_status smolpbd_body_desc_dynamic_q32(smolpbd_vec3_q32 position,
+                                             smolpbd_q32 mass,
+                                             smolpbd_vec3_q32 inertia,
+                                             smolpbd_body_desc_q32 *out_desc);
+
+// Fills `*out_desc` with a dynamic solid sphere of `radius` (m) and
+// `density` (kg/m³) with its shape (`BodyDescQ32::sphere`).
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q32`.
+smolpbd_status smolpbd_body_desc_sphere_q32(smolpbd_vec3_q32 position,
+                                            smolpbd_q32 radius,
+                                            smolpbd_q32 density,
+                                            smolpbd_body_desc_q32 *out_desc);
+
+// Fills `*out_desc` with a dynamic solid box of `half_extents` (m) and
+// `density` (kg/m³) with its shape (`BodyDescQ32::cuboid`).
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q32`.
+smolpbd_status smolpbd_body_desc_cuboid_q32(smolpbd_vec3_q32 position,
+                                            smolpbd_vec3_q32 half_extents,
+                                            smolpbd_q32 density,
+                                            smolpbd_body_desc_q32 *out_desc);
+
+// Fills `*out_desc` with a dynamic capsule (axis along body y) with its
+// shape (`BodyDescQ32::capsule`).
+//
+// # Safety
+// See `smolpbd_body_desc_fixed_q32`.
+smolpbd_status smolpbd_body_desc_capsule_q32(smolpbd_vec3_q32 position,
+                                             smolpbd_q32 radius,
+                                             smolpbd_q32 half_height,
+                                             smolpbd_q32 density,
+                                             smolpbd_body_desc_q32 *out_desc);
+
+// Adds a rigid body (validated: finite, `inv_mass ≥ 0`, inverse inertia
+// `≥ 0`, unit orientation within 1e-3, a valid shape and material).
+// `CAPACITY_FULL` in a class without bodies.
+//
+// # Safety
+// `world`: see `smolpbd_world_end`; `desc` NULL or readable; outputs NULL
+// or writable (the same for every function below).
+smolpbd_status smolpbd_body_add_q32(smolpbd_world *world,
+                                    const smolpbd_body_desc_q32 *desc,
+                                    smolpbd_body *out_handle);
+
+// Stores a body's position (centre of mass), m.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_position_q32(const smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_vec3_q32 *out_value);
+
+// Stores a body's orientation (body → world).
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_orientation_q32(const smolpbd_world *world,
+                                            smolpbd_body body,
+                                            smolpbd_quat_q32 *out_value);
+
+// Stores a body's linear velocity, m/s.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_velocity_q32(const smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_vec3_q32 *out_value);
+
+// Stores a body's angular velocity (world axes), rad/s.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_angular_velocity_q32(const smolpbd_world *world,
+                                                 smolpbd_body body,
+                                                 smolpbd_vec3_q32 *out_value);
+
+// Stores a body's inverse mass, 1/kg.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_inv_mass_q32(const smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_q32 *out_value);
+
+// Stores a body's inverse principal moments of inertia (body axes), 1/(kg m²).
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_inv_inertia_q32(const smolpbd_world *world,
+                                            smolpbd_body body,
+                                            smolpbd_vec3_q32 *out_value);
+
+// Stores a body's world angular momentum about its centre of mass, N m s
+// (always finite: saturated where it would overflow).
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_angular_momentum_q32(const smolpbd_world *world,
+                                                 smolpbd_body body,
+                                                 smolpbd_vec3_q32 *out_value);
+
+// Teleports a body to `position` and `orientation` (unit within 1e-3);
+// wakes it.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_set_pose_q32(smolpbd_world *world,
+                                         smolpbd_body body,
+                                         smolpbd_vec3_q32 position,
+                                         smolpbd_quat_q32 orientation);
+
+// Sets a body's linear (m/s) and angular (rad/s, world axes) velocity.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_set_velocity_q32(smolpbd_world *world,
+                                             smolpbd_body body,
+                                             smolpbd_vec3_q32 velocity,
+                                             smolpbd_vec3_q32 angular_velocity);
+
+// Adds a force at the centre of mass, N, for the next step.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_apply_force_q32(smolpbd_world *world,
+                                            smolpbd_body body,
+                                            smolpbd_vec3_q32 force);
+
+// Adds a torque, N m (world axes), for the next step.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_apply_torque_q32(smolpbd_world *world,
+                                             smolpbd_body body,
+                                             smolpbd_vec3_q32 torque);
+
+// Adds a force, N, at the world point `point`, m, for the next step.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_apply_force_at_q32(smolpbd_world *world,
+                                               smolpbd_body body,
+                                               smolpbd_vec3_q32 force,
+                                               smolpbd_vec3_q32 point);
+
+// Applies an impulse, N s, at the world point `point` now.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_apply_impulse_q32(smolpbd_world *world,
+                                              smolpbd_body body,
+                                              smolpbd_vec3_q32 impulse,
+                                              smolpbd_vec3_q32 point);
+
+// Moves a kinematic (infinite-mass) body to the pose over the next
+// step; `WRONG_KIND` for a body with mass.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_body_set_kinematic_target_q32(smolpbd_world *world,
+                                                     smolpbd_body body,
+                                                     smolpbd_vec3_q32 position,
+                                                     smolpbd_quat_q32 orientation);
+
+// Fills `*out_frame` with a frame at `anchor` whose x axis (the joint
+// axis) is `axis` (any non-zero vector; `Frame::with_axis`).
+//
+// # Safety
+// `out_frame` is NULL or writable.
+smolpbd_status smolpbd_frame_with_axis_q32(smolpbd_vec3_q32 anchor,
+                                           smolpbd_vec3_q32 axis,
+                                           smolpbd_frame_q32 *out_frame);
+
+// Fills `*out_desc` with a rigid, undamped joint of `kind`
+// (`SMOLPBD_JOINT_*`) between the world and the world, frames at the
+// origin, no limits, motor off, distance rest 0 (`SMOLPBD_DISTANCE_EQUAL`):
+// set the bodies and frames, then what the kind needs.
+//
+// # Safety
+// `out_desc` is NULL or writable.
+smolpbd_status smolpbd_joint_desc_default_q32(uint32_t kind,
+                                              smolpbd_joint_desc_q32 *out_desc);
+
+// Adds a joint (validated: live bodies, not a body with itself, unit
+// frame rotations, limits and motors in range, finite values).
+// `CAPACITY_FULL` in a class without joints.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_joint_add_q32(smolpbd_world *world,
+                                     const smolpbd_joint_desc_q32 *desc,
+                                     smolpbd_joint *out_handle);
+
+// Pins `particle` to the point `anchor` of `body` (body coordinates): a
+// joint (counted against the class's joints).
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_particle_attachment_add_q32(smolpbd_world *world,
+                                                   smolpbd_particle particle,
+                                                   smolpbd_body body,
+                                                   smolpbd_vec3_q32 anchor,
+                                                   smolpbd_q32 k,
+                                                   smolpbd_joint *out_handle);
+
+// Replaces a hinge's motor (`SMOLPBD_MOTOR_POSITION`: target angle, rad);
+// `WRONG_KIND` for another joint.
+//
+// # Safety
+// See `smolpbd_body_add_q32`; `motor` NULL or readable.
+smolpbd_status smolpbd_hinge_set_motor_q32(smolpbd_world *world,
+                                           smolpbd_joint joint,
+                                           const smolpbd_motor_q32 *motor);
+
+// Replaces a slider's motor (`SMOLPBD_MOTOR_POSITION`: target position,
+// m); `WRONG_KIND` for another joint.
+//
+// # Safety
+// See `smolpbd_hinge_set_motor_q32`.
+smolpbd_status smolpbd_slider_set_motor_q32(smolpbd_world *world,
+                                            smolpbd_joint joint,
+                                            const smolpbd_motor_q32 *motor);
+
+// Stores a hinge's current angle, rad.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_hinge_angle_q32(const smolpbd_world *world,
+                                       smolpbd_joint joint,
+                                       smolpbd_q32 *out_angle);
+
+// Stores a slider's current position, m.
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_slider_position_q32(const smolpbd_world *world,
+                                           smolpbd_joint joint,
+                                           smolpbd_q32 *out_position);
+
+// Stores the world positions of a joint's two anchors (a particle
+// attachment: the particle and the body point).
+//
+// # Safety
+// See `smolpbd_body_add_q32`.
+smolpbd_status smolpbd_joint_anchors_q32(const smolpbd_world *world,
+                                         smolpbd_joint joint,
+                                         smolpbd_vec3_q32 *out_anchor1,
+                                         smolpbd_vec3_q32 *out_anchor2);
+
+// Fills `*out_desc` with a particle of mass 1 kg and radius 0 at rest at
+// `position`, in no damping group (`ParticleDescQ32::new`).
+//
+// # Safety
+// `out_desc` is NULL or writable.
+smolpbd_status smolpbd_particle_desc_default_q32(smolpbd_vec3_q32 position,
+                                                 smolpbd_particle_desc_q32 *out_desc);
+
+// The unit vector along `v` (zero for a vector too short to normalise),
+// computed as the Rust API's `Vec3Q32::normalize` does: the same bits on
+// every target, so C set-up code can build a scene exactly as Rust does.
+smolpbd_vec3_q32 smolpbd_vec3_normalize_q32(smolpbd_vec3_q32 v);
+
+// Adds a particle (validated: finite, `inv_mass ≥ 0`, `radius ≥ 0`,
+// `group ≤ 16`) and stores its handle. A new item takes the lowest free
+// slot.
+//
+// # Safety
+// `world`: see `smolpbd_world_end`; `desc` NULL or readable; `out_handle`
+// NULL or writable (the same for every function of this file).
+smolpbd_status smolpbd_particle_add_q32(smolpbd_world *world,
+                                        const smolpbd_particle_desc_q32 *desc,
+                                        smolpbd_particle *out_handle);
+
+// Stores a particle's position, m.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_position_q32(const smolpbd_world *world,
+                                             smolpbd_particle particle,
+                                             smolpbd_vec3_q32 *out_value);
+
+// Stores a particle's velocity, m/s.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_velocity_q32(const smolpbd_world *world,
+                                             smolpbd_particle particle,
+                                             smolpbd_vec3_q32 *out_value);
+
+// Stores a particle's inverse mass, 1/kg.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_inv_mass_q32(const smolpbd_world *world,
+                                             smolpbd_particle particle,
+                                             smolpbd_q32 *out_value);
+
+// Stores a particle's collision radius, m.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_radius_q32(const smolpbd_world *world,
+                                           smolpbd_particle particle,
+                                           smolpbd_q32 *out_value);
+
+// Teleports a particle (its velocity is kept).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_set_position_q32(smolpbd_world *world,
+                                                 smolpbd_particle particle,
+                                                 smolpbd_vec3_q32 value);
+
+// Sets a particle's velocity, m/s.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_set_velocity_q32(smolpbd_world *world,
+                                                 smolpbd_particle particle,
+                                                 smolpbd_vec3_q32 value);
+
+// Sets a particle's inverse mass, 1/kg (`≥ 0`; 0 makes it static or kinematic).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_set_inv_mass_q32(smolpbd_world *world,
+                                                 smolpbd_particle particle,
+                                                 smolpbd_q32 value);
+
+// Adds a force, N, applied during the next step (then cleared).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_apply_force_q32(smolpbd_world *world,
+                                                smolpbd_particle particle,
+                                                smolpbd_vec3_q32 value);
+
+// Applies an impulse, N s, now (`v += w j`).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_apply_impulse_q32(smolpbd_world *world,
+                                                  smolpbd_particle particle,
+                                                  smolpbd_vec3_q32 value);
+
+// Moves a kinematic (infinite-mass) particle to `value` over the next
+// step; `WRONG_KIND` for a particle with mass.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_particle_set_kinematic_target_q32(smolpbd_world *world,
+                                                         smolpbd_particle particle,
+                                                         smolpbd_vec3_q32 value);
+
+// Adds a distance constraint between `a` and `b` whose rest length is
+// their current distance. `kind`: `SMOLPBD_DISTANCE_*`; `stiffness`: PBD
+// `[0, 1]` (1: rigid).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_distance_add_q32(smolpbd_world *world,
+                                        smolpbd_particle a,
+                                        smolpbd_particle b,
+                                        uint32_t kind,
+                                        smolpbd_q32 k,
+                                        smolpbd_constraint *out_handle);
+
+// Adds a distance constraint with the rest length `rest` (m, `≥ 0`).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_distance_add_with_rest_q32(smolpbd_world *world,
+                                                  smolpbd_particle a,
+                                                  smolpbd_particle b,
+                                                  smolpbd_q32 rest,
+                                                  uint32_t kind,
+                                                  smolpbd_q32 k,
+                                                  smolpbd_constraint *out_handle);
+
+// Attaches particle `a` to the world point `target` (move it with
+// `smolpbd_attachment_set_target_q32`).
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_attachment_add_q32(smolpbd_world *world,
+                                          smolpbd_particle a,
+                                          smolpbd_vec3_q32 target,
+                                          smolpbd_q32 k,
+                                          smolpbd_constraint *out_handle);
+
+// Moves an attachment's target point; `WRONG_KIND` for another constraint.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_attachment_set_target_q32(smolpbd_world *world,
+                                                 smolpbd_constraint attachment,
+                                                 smolpbd_vec3_q32 target);
+
+// Adds isometric bending across the edge `e0–e1` shared by the triangles
+// `(e0, e1, o0)` and `(e1, e0, o1)`; the rest shape is flat.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_bending_add_q32(smolpbd_world *world,
+                                       smolpbd_particle e0,
+                                       smolpbd_particle e1,
+                                       smolpbd_particle o0,
+                                       smolpbd_particle o1,
+                                       smolpbd_q32 k,
+                                       smolpbd_constraint *out_handle);
+
+// Adds a tetrahedral volume constraint; the rest volume is the current one.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_volume_add_q32(smolpbd_world *world,
+                                      smolpbd_particle a,
+                                      smolpbd_particle b,
+                                      smolpbd_particle c,
+                                      smolpbd_particle d,
+                                      smolpbd_q32 k,
+                                      smolpbd_constraint *out_handle);
+
+// Adds a static collider (validated and normalised: see
+// `smolpbd_collider_desc`); wakes every sleeping body.
+//
+// # Safety
+// See `smolpbd_particle_add_q32`.
+smolpbd_status smolpbd_collider_add_q32(smolpbd_world *world,
+                                        const smolpbd_collider_desc_q32 *desc,
+                                        smolpbd_collider *out_handle);
+
+// Writes the default configuration (README "The step") into `*out`.
+//
+// # Safety
+// `out` is NULL or points to a writable `smolpbd_config`.
+smolpbd_status smolpbd_config_default_q32(smolpbd_config_q32 *out_config);
+
+// Makes an empty world of `class` with configuration `*config` in the
+// caller's storage `mem` (`len` bytes, at least the class's
+// `world_bytes`, aligned to `SMOLPBD_WORLD_ALIGN`) and stores its handle
+// (the address `mem`) in `*out_world`. The world is built in place: it
+// never passes through the stack, so `mem` can be a `static` buffer in
+// `.bss`. `config` may be NULL for the defaults.
+//
+// Errors (nothing written): `NULL_POINTER`, `MISALIGNED`,
+// `UNKNOWN_CLASS`, `WRONG_SCALAR` (a class of another scalar: use that
+// scalar's `smolpbd_world_init_q32*`), `BUFFER_TOO_SMALL`, `INVALID_CONFIG` / `NON_FINITE` /
+// `INVALID_ARGUMENT` for a bad configuration.
+//
+// A world holds no pointers and owns no resources: it may be copied with
+// `memcpy` to other storage of the same alignment, and forgotten without a
+// call (`smolpbd_world_end` only marks the storage as no longer a world).
+//
+// # Safety
+// `mem` is NULL or points to `len` writable bytes that nothing else uses
+// while the world lives; `config` is NULL or points to a readable
+// `smolpbd_config`; `out_world` is NULL or points to a writable pointer.
+smolpbd_status smolpbd_world_init_q32(void *mem,
+                                      size_t len,
+                                      uint32_t class_,
+                                      const smolpbd_config_q32 *config,
+                                      smolpbd_world **out_world);
+
+// Empties the world and sets its configuration (`NULL`: the defaults), in
+// place; `World::reset`. On a bad configuration nothing changes.
+//
+// # Safety
+// See `smolpbd_world_end`; `config` is NULL or readable.
+smolpbd_status smolpbd_world_reset_q32(smolpbd_world *world,
+                                       const smolpbd_config_q32 *config);
+
+// Replaces the configuration (validated; `World::set_config`).
+//
+// # Safety
+// See `smolpbd_world_end`; `config` is NULL or readable.
+smolpbd_status smolpbd_world_set_config_q32(smolpbd_world *world,
+                                            const smolpbd_config_q32 *config);
+
+// Stores the configuration.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_config` is NULL or writable.
+smolpbd_status smolpbd_world_config_q32(const smolpbd_world *world,
+                                        smolpbd_config_q32 *out_config);
+
+// Sets the rigid-mode damping of particle group `group` (`1..=16`) to `k`
+// (`[0, 1]`, the fraction of non-rigid motion removed per step).
+//
+// # Safety
+// See `smolpbd_world_end`.
+smolpbd_status smolpbd_world_set_group_damping_q32(smolpbd_world *world,
+                                                   uint8_t group,
+                                                   smolpbd_q32 k);
+
+// Q16.16 `num / den`, rounded to nearest (half away from zero); 0 for `den = 0`.
+smolpbd_q16 smolpbd_q16_from_ratio(int32_t num,
+                                   int32_t den);
+
+// Q16.16 of the integer `i` (saturating).
+smolpbd_q16 smolpbd_q16_from_int(int32_t i);
+
+// The Q16.16 value nearest to `x` (ties to even, saturating; NaN and ±∞ give 0).
+smolpbd_q16 smolpbd_q16_from_double(double x);
+
+// The value of the Q16.16 bits `q` as a `double` (exact: `q / 65536`).
+double smolpbd_q16_to_double(smolpbd_q16 q);
+
+// `a + b`, saturating.
+smolpbd_q16 smolpbd_q16_add(smolpbd_q16 a,
+                            smolpbd_q16 b);
+
+// `a − b`, saturating.
+smolpbd_q16 smolpbd_q16_sub(smolpbd_q16 a,
+                            smolpbd_q16 b);
+
+// `a × b`, rounded to nearest (ties toward +∞), saturating.
+smolpbd_q16 smolpbd_q16_mul(smolpbd_q16 a,
+                            smolpbd_q16 b);
+
+// `a / b`, rounded to nearest (ties away from zero), saturating.
+smolpbd_q16 smolpbd_q16_div(smolpbd_q16 a,
+                            smolpbd_q16 b);
+
+// `√a`, rounded to nearest; 0 for `a ≤ 0`.
+smolpbd_q16 smolpbd_q16_sqrt(smolpbd_q16 a);
+
+// Q32.32 `num / den`, rounded to nearest (half away from zero); 0 for `den = 0`.
+smolpbd_q32 smolpbd_q32_from_ratio(int32_t num,
+                                   int32_t den);
+
+// Q32.32 of the integer `i`.
+smolpbd_q32 smolpbd_q32_from_int(int32_t i);
+
+// The Q32.32 value nearest to `x` (ties to even, saturating; NaN and ±∞ give 0).
+smolpbd_q32 smolpbd_q32_from_double(double x);
+
+// The Q32.32 bits `q` as the nearest `double` (ties to even; exact for
+// `|q / 2^32| < 2^21`).
+double smolpbd_q32_to_double(smolpbd_q32 q);
+
+// `a + b`, saturating.
+smolpbd_q32 smolpbd_q32_add(smolpbd_q32 a,
+                            smolpbd_q32 b);
+
+// `a − b`, saturating.
+smolpbd_q32 smolpbd_q32_sub(smolpbd_q32 a,
+                            smolpbd_q32 b);
+
+// `a × b`, rounded to nearest (ties toward +∞), saturating.
+smolpbd_q32 smolpbd_q32_mul(smolpbd_q32 a,
+                            smolpbd_q32 b);
+
+// `a / b`, rounded to nearest (ties away from zero), saturating.
+smolpbd_q32 smolpbd_q32_div(smolpbd_q32 a,
+                            smolpbd_q32 b);
+
+// `√a`, rounded to nearest; 0 for `a ≤ 0`.
+smolpbd_q32 smolpbd_q32_sqrt(smolpbd_q32 a);
+
+// Removes a particle and every constraint and attachment that uses it;
+// stores how many went with it in `*out_removed` (may be NULL).
+//
+// # Safety
+// See `smolpbd_particle_add`.
+smolpbd_status smolpbd_particle_remove(smolpbd_world *world,
+                                       smolpbd_particle particle,
+                                       uint32_t *out_removed);
+
+// Removes a constraint.
+//
+// # Safety
+// See `smolpbd_particle_add`.
+smolpbd_status smolpbd_constraint_remove(smolpbd_world *world,
+                                         smolpbd_constraint constraint);
+
+// Removes a static collider (and wakes every sleeping body).
+//
+// # Safety
+// See `smolpbd_particle_add`.
+smolpbd_status smolpbd_collider_remove(smolpbd_world *world,
+                                       smolpbd_collider collider);
+
+// Removes a body and every joint that uses it; stores how many joints
+// went with it in `*out_removed` (may be NULL).
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_remove(smolpbd_world *world,
+                                   smolpbd_body body,
+                                   uint32_t *out_removed);
+
+// Stores 1 if the body sleeps, else 0.
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_is_sleeping(const smolpbd_world *world,
+                                        smolpbd_body body,
+                                        uint8_t *out_sleeping);
+
+// Wakes a body and its island.
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_wake(smolpbd_world *world,
+                                 smolpbd_body body);
+
+// Stores 1 if the body may sleep (the default), 0 if it never does.
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_can_sleep(const smolpbd_world *world,
+                                      smolpbd_body body,
+                                      uint8_t *out_can_sleep);
+
+// Whether a body may sleep (`1`, the default) or never (`0`; wakes it).
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_body_set_can_sleep(smolpbd_world *world,
+                                          smolpbd_body body,
+                                          uint8_t can_sleep);
+
+// Removes a joint.
+//
+// # Safety
+// See `smolpbd_body_add`.
+smolpbd_status smolpbd_joint_remove(smolpbd_world *world,
+                                    smolpbd_joint joint);
+
+// Writes the facts of `class` (`SMOLPBD_CLASS_*`): storage size and
+// alignment, largest snapshot and save state, capacities.
+//
+// # Safety
+// `out` is NULL or points to a writable `smolpbd_class_info`.
+smolpbd_status smolpbd_class_get_info(uint32_t class_,
+                                      smolpbd_class_info *out_info);
+
+// Marks the world's storage as no longer a world: later calls with this
+// pointer return `SMOLPBD_STATUS_NOT_A_WORLD`. The storage may then be
+// reused for anything.
+//
+// # Safety
+// `world` is NULL or a pointer from `smolpbd_world_init`, used by one
+// call at a time (ffi/README.md "Storage and safety"; the same for every
+// `world` argument below).
+smolpbd_status smolpbd_world_end(smolpbd_world *world);
+
+// Stores the world's class (`SMOLPBD_CLASS_*`).
+//
+// # Safety
+// See `smolpbd_world_end`; `out_class` is NULL or writable.
+smolpbd_status smolpbd_world_class(const smolpbd_world *world,
+                                   uint32_t *out_class);
 
 // Advances the world by one step (`dt`, in `substeps` substeps) and stores
 // its statistics in `*out_stats` (may be NULL). `INVALID_CONFIG` (nothing
@@ -1339,7 +3046,7 @@ smolpbd_status smolpbd_world_load_state(smolpbd_world *world,
 
 #endif  /* SMOLPBD_H */
 
-/* Storage for a world of CLASS (SMALL, MEDIUM, RIGID or MIXED), e.g. a static buffer in .bss:
+/* Storage for a world of CLASS (SMALL, MEDIUM, RIGID or MIXED; SMALL_Q16, ..., MIXED_Q32), e.g. a static buffer in .bss:
  *     static SMOLPBD_WORLD_STORAGE(SMALL) storage;
  *     smolpbd_world_init(&storage, sizeof storage, SMOLPBD_CLASS_SMALL, &config, &world); */
 #define SMOLPBD_WORLD_STORAGE(CLASS) \

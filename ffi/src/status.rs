@@ -87,6 +87,9 @@ pub enum Status {
     /// An enum-valued argument (shape, joint kind, motor kind, distance kind)
     /// or a flag has no meaning.
     InvalidArgument = 69,
+    /// The world's class has another scalar than the call's values (an f32
+    /// call on a Q16.16 world, a `_q16` call on an f32 world, ...).
+    WrongScalar = 70,
     /// An error this version of the bindings does not know (a newer core).
     Unknown = 127,
 }

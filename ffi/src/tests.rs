@@ -1,10 +1,13 @@
 //! Tests of the C ABI, called as C calls it: raw pointers into storage the
 //! test owns, status codes, outputs that must stay unchanged on error.
 
-use crate::body::*;
+use crate::api_f32::body::*;
+use crate::api_f32::desc::*;
+use crate::api_f32::particle::*;
+use crate::api_f32::values::*;
+use crate::api_f32::world::*;
 use crate::class::*;
-use crate::desc::*;
-use crate::particle::*;
+use crate::items::*;
 use crate::status::Status;
 use crate::types::*;
 use crate::world::*;
@@ -207,6 +210,54 @@ fn class_constants_bound_the_storage_and_are_exact_on_64_bit() {
             SMOLPBD_MIXED_WORLD_BYTES,
             SMOLPBD_MIXED_SNAPSHOT_MAX_BYTES,
             SMOLPBD_MIXED_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_SMALL_Q16,
+            SMOLPBD_SMALL_Q16_WORLD_BYTES,
+            SMOLPBD_SMALL_Q16_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_SMALL_Q16_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_MEDIUM_Q16,
+            SMOLPBD_MEDIUM_Q16_WORLD_BYTES,
+            SMOLPBD_MEDIUM_Q16_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_MEDIUM_Q16_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_RIGID_Q16,
+            SMOLPBD_RIGID_Q16_WORLD_BYTES,
+            SMOLPBD_RIGID_Q16_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_RIGID_Q16_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_MIXED_Q16,
+            SMOLPBD_MIXED_Q16_WORLD_BYTES,
+            SMOLPBD_MIXED_Q16_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_MIXED_Q16_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_SMALL_Q32,
+            SMOLPBD_SMALL_Q32_WORLD_BYTES,
+            SMOLPBD_SMALL_Q32_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_SMALL_Q32_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_MEDIUM_Q32,
+            SMOLPBD_MEDIUM_Q32_WORLD_BYTES,
+            SMOLPBD_MEDIUM_Q32_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_MEDIUM_Q32_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_RIGID_Q32,
+            SMOLPBD_RIGID_Q32_WORLD_BYTES,
+            SMOLPBD_RIGID_Q32_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_RIGID_Q32_SAVE_STATE_MAX_BYTES,
+        ),
+        (
+            SMOLPBD_CLASS_MIXED_Q32,
+            SMOLPBD_MIXED_Q32_WORLD_BYTES,
+            SMOLPBD_MIXED_Q32_SNAPSHOT_MAX_BYTES,
+            SMOLPBD_MIXED_Q32_SAVE_STATE_MAX_BYTES,
         ),
     ];
     for (class, bytes, snap, save) in table {

@@ -1,10 +1,9 @@
 //! World life cycle, configuration, step, hash, snapshots and save states.
 
 use crate::class::{layout, world_mut, world_ref, SmolpbdWorld};
-use crate::ptr::{bytes, bytes_mut, out, out_opt, read};
+use crate::ptr::{bytes, bytes_mut, out, out_opt};
 use crate::status::Status;
-use crate::types::{Config, StepStats};
-use smolpbd::WorldConfig;
+use crate::types::StepStats;
 
 /// Facts of a capacity class (`smolpbd_class_get_info`).
 #[repr(C)]
@@ -69,25 +68,14 @@ fn written(r: Result<usize, smolpbd::SnapshotError>, o: crate::ptr::Out<usize>) 
 
 fn caps(class: u32) -> Option<smolpbd::Capacities> {
     use crate::class::*;
-    match class {
+    // (the shape is the low nibble: the same capacities in every scalar)
+    match class & 15 {
         SMOLPBD_CLASS_SMALL => Some(SMALL),
         SMOLPBD_CLASS_MEDIUM => Some(MEDIUM),
         SMOLPBD_CLASS_RIGID => Some(RIGID),
         SMOLPBD_CLASS_MIXED => Some(MIXED),
         _ => None,
     }
-}
-
-/// Writes the default configuration (README "The step") into `*out`.
-///
-/// # Safety
-/// `out` is NULL or points to a writable `smolpbd_config`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_config_default(out_config: *mut Config) -> Status {
-    Status::of((|| {
-        out(out_config)?.put(WorldConfig::<f32>::default().into());
-        Ok(())
-    })())
 }
 
 /// Writes the facts of `class` (`SMOLPBD_CLASS_*`): storage size and
@@ -116,96 +104,6 @@ pub unsafe extern "C" fn smolpbd_class_get_info(class: u32, out_info: *mut Class
         });
         Ok(())
     })())
-}
-
-/// Makes an empty world of `class` with configuration `*config` in the
-/// caller's storage `mem` (`len` bytes, at least the class's
-/// `world_bytes`, aligned to `SMOLPBD_WORLD_ALIGN`) and stores its handle
-/// (the address `mem`) in `*out_world`. The world is built in place: it
-/// never passes through the stack, so `mem` can be a `static` buffer in
-/// `.bss`. `config` may be NULL for the defaults.
-///
-/// Errors (nothing written): `NULL_POINTER`, `MISALIGNED`,
-/// `UNKNOWN_CLASS`, `BUFFER_TOO_SMALL`, `INVALID_CONFIG` / `NON_FINITE` /
-/// `INVALID_ARGUMENT` for a bad configuration.
-///
-/// A world holds no pointers and owns no resources: it may be copied with
-/// `memcpy` to other storage of the same alignment, and forgotten without a
-/// call (`smolpbd_world_end` only marks the storage as no longer a world).
-///
-/// # Safety
-/// `mem` is NULL or points to `len` writable bytes that nothing else uses
-/// while the world lives; `config` is NULL or points to a readable
-/// `smolpbd_config`; `out_world` is NULL or points to a writable pointer.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_world_init(
-    mem: *mut core::ffi::c_void,
-    len: usize,
-    class: u32,
-    config: *const Config,
-    out_world: *mut *mut SmolpbdWorld,
-) -> Status {
-    Status::of((|| {
-        let o = out(out_world)?;
-        if mem.is_null() {
-            return Err(Status::NullPointer);
-        }
-        let (size, align, _, _) = layout(class)?;
-        if !(mem as usize).is_multiple_of(align.max(crate::class::SMOLPBD_WORLD_ALIGN)) {
-            return Err(Status::Misaligned);
-        }
-        if len < size {
-            return Err(Status::BufferTooSmall);
-        }
-        let cfg = if config.is_null() {
-            WorldConfig::<f32>::default()
-        } else {
-            // SAFETY: non-null here; readable by the contract.
-            unsafe { read(config) }?.to_core()?
-        };
-        cfg.validate()?;
-        // SAFETY: `mem` is non-null, aligned for the class's Slot and at
-        // least its size (checked above), writable and ours by the
-        // contract. All-zero bytes are a valid Slot: the header words are
-        // integers and the world's zero bytes are `World::zeroed()` (a
-        // guarantee of the core, tested in its tests/storage.rs), so after
-        // `write_bytes` the storage holds an initialised value and may be
-        // referenced.
-        unsafe {
-            core::ptr::write_bytes(mem as *mut u8, 0, size);
-        }
-        init_class(mem, class, cfg);
-        o.put(mem as *mut SmolpbdWorld);
-        Ok(())
-    })())
-}
-
-/// Configures the zeroed storage `mem` as a world of `class` (sizes and
-/// alignment checked by the caller).
-fn init_class(mem: *mut core::ffi::c_void, class: u32, cfg: WorldConfig<f32>) {
-    macro_rules! init {
-        ($w:ty) => {{
-            // SAFETY: see smolpbd_world_init: zeroed, aligned, large enough,
-            // exclusively ours.
-            let slot = unsafe { &mut *(mem as *mut Slot<$w>) };
-            // Cannot fail: `cfg` was validated.
-            let _ = slot.world.reset(cfg);
-            slot.class = class;
-            slot.magic = MAGIC;
-        }};
-    }
-    use crate::class::*;
-    match class {
-        #[cfg(feature = "class-small")]
-        SMOLPBD_CLASS_SMALL => init!(SmallWorld),
-        #[cfg(feature = "class-medium")]
-        SMOLPBD_CLASS_MEDIUM => init!(MediumWorld),
-        #[cfg(feature = "class-rigid")]
-        SMOLPBD_CLASS_RIGID => init!(RigidWorld),
-        #[cfg(feature = "class-mixed")]
-        SMOLPBD_CLASS_MIXED => init!(MixedWorld),
-        _ => {}
-    }
 }
 
 /// Marks the world's storage as no longer a world: later calls with this
@@ -244,64 +142,6 @@ pub unsafe extern "C" fn smolpbd_world_class(world: *const SmolpbdWorld, out_cla
         // SAFETY: a valid world (resolved): its second word is the class.
         let class = unsafe { core::ptr::read((world as *const u32).add(1)) };
         out(out_class)?.put(class);
-        Ok(())
-    })
-}
-
-/// Empties the world and sets its configuration (`NULL`: the defaults), in
-/// place; `World::reset`. On a bad configuration nothing changes.
-///
-/// # Safety
-/// See `smolpbd_world_end`; `config` is NULL or readable.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_world_reset(world: *mut SmolpbdWorld, config: *const Config) -> Status {
-    world_mut!(world, |w| {
-        let cfg = if config.is_null() {
-            WorldConfig::default()
-        } else {
-            // SAFETY: non-null; readable by the contract.
-            unsafe { read(config) }?.to_core()?
-        };
-        w.reset(cfg)?;
-        Ok(())
-    })
-}
-
-/// Replaces the configuration (validated; `World::set_config`).
-///
-/// # Safety
-/// See `smolpbd_world_end`; `config` is NULL or readable.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_world_set_config(world: *mut SmolpbdWorld, config: *const Config) -> Status {
-    world_mut!(world, |w| {
-        // SAFETY: NULL or readable by the contract.
-        let cfg = unsafe { read(config) }?.to_core()?;
-        w.set_config(cfg)?;
-        Ok(())
-    })
-}
-
-/// Stores the configuration.
-///
-/// # Safety
-/// See `smolpbd_world_end`; `out_config` is NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_world_config(world: *const SmolpbdWorld, out_config: *mut Config) -> Status {
-    world_ref!(world, |w| {
-        out(out_config)?.put((*w.config()).into());
-        Ok(())
-    })
-}
-
-/// Sets the rigid-mode damping of particle group `group` (`1..=16`) to `k`
-/// (`[0, 1]`, the fraction of non-rigid motion removed per step).
-///
-/// # Safety
-/// See `smolpbd_world_end`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_world_set_group_damping(world: *mut SmolpbdWorld, group: u8, k: f32) -> Status {
-    world_mut!(world, |w| {
-        w.set_group_damping(group, k)?;
         Ok(())
     })
 }
@@ -449,6 +289,22 @@ pub unsafe extern "C" fn smolpbd_snapshot_check(class: u32, buf: *const u8, len:
             SMOLPBD_CLASS_RIGID => RigidWorld::check_snapshot(b)?,
             #[cfg(feature = "class-mixed")]
             SMOLPBD_CLASS_MIXED => MixedWorld::check_snapshot(b)?,
+            #[cfg(all(feature = "q16", feature = "class-small"))]
+            SMOLPBD_CLASS_SMALL_Q16 => SmallQ16World::check_snapshot(b)?,
+            #[cfg(all(feature = "q16", feature = "class-medium"))]
+            SMOLPBD_CLASS_MEDIUM_Q16 => MediumQ16World::check_snapshot(b)?,
+            #[cfg(all(feature = "q16", feature = "class-rigid"))]
+            SMOLPBD_CLASS_RIGID_Q16 => RigidQ16World::check_snapshot(b)?,
+            #[cfg(all(feature = "q16", feature = "class-mixed"))]
+            SMOLPBD_CLASS_MIXED_Q16 => MixedQ16World::check_snapshot(b)?,
+            #[cfg(all(feature = "q32", feature = "class-small"))]
+            SMOLPBD_CLASS_SMALL_Q32 => SmallQ32World::check_snapshot(b)?,
+            #[cfg(all(feature = "q32", feature = "class-medium"))]
+            SMOLPBD_CLASS_MEDIUM_Q32 => MediumQ32World::check_snapshot(b)?,
+            #[cfg(all(feature = "q32", feature = "class-rigid"))]
+            SMOLPBD_CLASS_RIGID_Q32 => RigidQ32World::check_snapshot(b)?,
+            #[cfg(all(feature = "q32", feature = "class-mixed"))]
+            SMOLPBD_CLASS_MIXED_Q32 => MixedQ32World::check_snapshot(b)?,
             _ => return Err(Status::UnknownClass),
         }
         Ok(())

@@ -1,10 +1,12 @@
 //! Particles, particle constraints and static colliders.
 
-use crate::class::{world_mut, world_ref, SmolpbdWorld};
-use crate::desc::ColliderDesc;
-use crate::ptr::{out, out_opt, read};
+use crate::api_f32::desc::ColliderDesc;
+use crate::api_f32::values::{stiffness, ParticleDesc, Vec3};
+use crate::class::{world_mut_f32, world_ref_f32, SmolpbdWorld};
+use crate::ptr::{out, read};
+use crate::scalar::f32 as sc;
 use crate::status::Status;
-use crate::types::{distance_kind, stiffness, ColliderHandle, ConstraintHandle, ParticleDesc, ParticleHandle, Vec3};
+use crate::types::{distance_kind, ColliderHandle, ConstraintHandle, ParticleHandle};
 
 /// Fills `*out_desc` with a particle of mass 1 kg and radius 0 at rest at
 /// `position`, in no damping group (`ParticleDesc::new`).
@@ -14,7 +16,7 @@ use crate::types::{distance_kind, stiffness, ColliderHandle, ConstraintHandle, P
 #[no_mangle]
 pub unsafe extern "C" fn smolpbd_particle_desc_default(position: Vec3, out_desc: *mut ParticleDesc) -> Status {
     Status::of((|| {
-        out(out_desc)?.put(ParticleDesc { position, velocity: Vec3::default(), inv_mass: 1.0, radius: 0.0, group: 0 });
+        out(out_desc)?.put(smolpbd::ParticleDesc::<sc::R>::new(position.into()).into());
         Ok(())
     })())
 }
@@ -24,7 +26,7 @@ pub unsafe extern "C" fn smolpbd_particle_desc_default(position: Vec3, out_desc:
 /// every target, so C set-up code can build a scene exactly as Rust does.
 #[no_mangle]
 pub extern "C" fn smolpbd_vec3_normalize(v: Vec3) -> Vec3 {
-    smolpbd::Vec3::<f32>::from(v).normalize().into()
+    smolpbd::Vec3::<sc::R>::from(v).normalize().into()
 }
 
 /// Adds a particle (validated: finite, `inv_mass ≥ 0`, `radius ≥ 0`,
@@ -40,32 +42,11 @@ pub unsafe extern "C" fn smolpbd_particle_add(
     desc: *const ParticleDesc,
     out_handle: *mut ParticleHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         // SAFETY: NULL or readable by the contract.
         let d = unsafe { read(desc) }?;
         o.put(w.add_particle(d.into())?.into());
-        Ok(())
-    })
-}
-
-/// Removes a particle and every constraint and attachment that uses it;
-/// stores how many went with it in `*out_removed` (may be NULL).
-///
-/// # Safety
-/// See `smolpbd_particle_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_particle_remove(
-    world: *mut SmolpbdWorld,
-    particle: ParticleHandle,
-    out_removed: *mut u32,
-) -> Status {
-    world_mut!(world, |w| {
-        let o = out_opt(out_removed)?;
-        let n = w.remove_particle(particle.into())?;
-        if let Some(o) = o {
-            o.put(n);
-        }
         Ok(())
     })
 }
@@ -80,7 +61,7 @@ pub unsafe extern "C" fn smolpbd_particle_position(
     particle: ParticleHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.position(particle.into())?.into());
         Ok(())
@@ -96,7 +77,7 @@ pub unsafe extern "C" fn smolpbd_particle_velocity(
     particle: ParticleHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.velocity(particle.into())?.into());
         Ok(())
@@ -112,9 +93,9 @@ pub unsafe extern "C" fn smolpbd_particle_inv_mass(
     particle: ParticleHandle,
     out_value: *mut f32,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
-        o.put(w.inv_mass(particle.into())?);
+        o.put(sc::c(w.inv_mass(particle.into())?));
         Ok(())
     })
 }
@@ -128,9 +109,9 @@ pub unsafe extern "C" fn smolpbd_particle_radius(
     particle: ParticleHandle,
     out_value: *mut f32,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
-        o.put(w.radius(particle.into())?);
+        o.put(sc::c(w.radius(particle.into())?));
         Ok(())
     })
 }
@@ -144,7 +125,7 @@ pub unsafe extern "C" fn smolpbd_particle_set_position(
     particle: ParticleHandle,
     value: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_position(particle.into(), value.into())?;
         Ok(())
     })
@@ -159,7 +140,7 @@ pub unsafe extern "C" fn smolpbd_particle_set_velocity(
     particle: ParticleHandle,
     value: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_velocity(particle.into(), value.into())?;
         Ok(())
     })
@@ -174,8 +155,8 @@ pub unsafe extern "C" fn smolpbd_particle_set_inv_mass(
     particle: ParticleHandle,
     value: f32,
 ) -> Status {
-    world_mut!(world, |w| {
-        w.set_inv_mass(particle.into(), value)?;
+    world_mut_f32!(world, |w| {
+        w.set_inv_mass(particle.into(), sc::r(value))?;
         Ok(())
     })
 }
@@ -189,7 +170,7 @@ pub unsafe extern "C" fn smolpbd_particle_apply_force(
     particle: ParticleHandle,
     value: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.apply_force(particle.into(), value.into())?;
         Ok(())
     })
@@ -204,7 +185,7 @@ pub unsafe extern "C" fn smolpbd_particle_apply_impulse(
     particle: ParticleHandle,
     value: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.apply_impulse(particle.into(), value.into())?;
         Ok(())
     })
@@ -220,7 +201,7 @@ pub unsafe extern "C" fn smolpbd_particle_set_kinematic_target(
     particle: ParticleHandle,
     value: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_kinematic_target(particle.into(), value.into())?;
         Ok(())
     })
@@ -243,7 +224,7 @@ pub unsafe extern "C" fn smolpbd_distance_add(
     k: f32,
     out_handle: *mut ConstraintHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         let kind = distance_kind(kind)?;
         o.put(w.add_distance(a.into(), b.into(), kind, stiffness(k))?.into());
@@ -265,10 +246,10 @@ pub unsafe extern "C" fn smolpbd_distance_add_with_rest(
     k: f32,
     out_handle: *mut ConstraintHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         let kind = distance_kind(kind)?;
-        o.put(w.add_distance_with_rest(a.into(), b.into(), rest, kind, stiffness(k))?.into());
+        o.put(w.add_distance_with_rest(a.into(), b.into(), sc::r(rest), kind, stiffness(k))?.into());
         Ok(())
     })
 }
@@ -286,7 +267,7 @@ pub unsafe extern "C" fn smolpbd_attachment_add(
     k: f32,
     out_handle: *mut ConstraintHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         o.put(w.add_attachment(a.into(), target.into(), stiffness(k))?.into());
         Ok(())
@@ -303,7 +284,7 @@ pub unsafe extern "C" fn smolpbd_attachment_set_target(
     attachment: ConstraintHandle,
     target: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_attachment_target(attachment.into(), target.into())?;
         Ok(())
     })
@@ -324,7 +305,7 @@ pub unsafe extern "C" fn smolpbd_bending_add(
     k: f32,
     out_handle: *mut ConstraintHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         o.put(w.add_bending(e0.into(), e1.into(), o0.into(), o1.into(), stiffness(k))?.into());
         Ok(())
@@ -345,21 +326,9 @@ pub unsafe extern "C" fn smolpbd_volume_add(
     k: f32,
     out_handle: *mut ConstraintHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         o.put(w.add_volume(a.into(), b.into(), c.into(), d.into(), stiffness(k))?.into());
-        Ok(())
-    })
-}
-
-/// Removes a constraint.
-///
-/// # Safety
-/// See `smolpbd_particle_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_constraint_remove(world: *mut SmolpbdWorld, constraint: ConstraintHandle) -> Status {
-    world_mut!(world, |w| {
-        w.remove_constraint(constraint.into())?;
         Ok(())
     })
 }
@@ -377,23 +346,11 @@ pub unsafe extern "C" fn smolpbd_collider_add(
     desc: *const ColliderDesc,
     out_handle: *mut ColliderHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         // SAFETY: NULL or readable by the contract.
         let d = unsafe { read(desc) }?.to_core()?;
         o.put(w.add_collider(d)?.into());
-        Ok(())
-    })
-}
-
-/// Removes a static collider (and wakes every sleeping body).
-///
-/// # Safety
-/// See `smolpbd_particle_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_collider_remove(world: *mut SmolpbdWorld, collider: ColliderHandle) -> Status {
-    world_mut!(world, |w| {
-        w.remove_collider(collider.into())?;
         Ok(())
     })
 }

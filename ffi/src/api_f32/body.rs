@@ -1,16 +1,19 @@
 //! Rigid bodies and joints.
 
-use crate::class::{world_mut, world_ref, SmolpbdWorld};
-use crate::desc::{BodyDesc, FrameDesc, JointDesc, MotorDesc, SMOLPBD_MOTOR_OFF};
-use crate::ptr::{out, out_opt, read};
+use crate::api_f32::desc::{BodyDesc, FrameDesc, JointDesc, MotorDesc};
+use crate::api_f32::values::{stiffness, Quat, Vec3};
+use crate::class::{world_mut_f32, world_ref_f32, SmolpbdWorld};
+use crate::ptr::{out, read};
+use crate::scalar::f32 as sc;
 use crate::status::Status;
-use crate::types::{stiffness, BodyHandle, JointHandle, ParticleHandle, Quat, Vec3, SMOLPBD_DISTANCE_EQUAL};
+use crate::types::{BodyHandle, JointHandle, ParticleHandle, SMOLPBD_DISTANCE_EQUAL, SMOLPBD_MOTOR_OFF};
 use smolpbd as core_;
+use smolpbd::Real;
 use smolpbd::{Frame, MassProperties};
 
 // ----- body descriptions -------------------------------------------------
 
-fn put_desc(out_desc: *mut BodyDesc, d: Result<core_::BodyDesc<f32>, smolpbd::Error>) -> Status {
+fn put_desc(out_desc: *mut BodyDesc, d: Result<core_::BodyDesc<sc::R>, smolpbd::Error>) -> Status {
     Status::of((|| {
         let o = out(out_desc)?;
         o.put(d?.into());
@@ -40,7 +43,10 @@ pub unsafe extern "C" fn smolpbd_body_desc_dynamic(
     inertia: Vec3,
     out_desc: *mut BodyDesc,
 ) -> Status {
-    put_desc(out_desc, MassProperties::new(mass, inertia.into()).map(|p| core_::BodyDesc::dynamic(position.into(), p)))
+    put_desc(
+        out_desc,
+        MassProperties::new(sc::r(mass), inertia.into()).map(|p| core_::BodyDesc::dynamic(position.into(), p)),
+    )
 }
 
 /// Fills `*out_desc` with a dynamic solid sphere of `radius` (m) and
@@ -55,7 +61,7 @@ pub unsafe extern "C" fn smolpbd_body_desc_sphere(
     density: f32,
     out_desc: *mut BodyDesc,
 ) -> Status {
-    put_desc(out_desc, core_::BodyDesc::sphere(position.into(), radius, density))
+    put_desc(out_desc, core_::BodyDesc::sphere(position.into(), sc::r(radius), sc::r(density)))
 }
 
 /// Fills `*out_desc` with a dynamic solid box of `half_extents` (m) and
@@ -70,7 +76,7 @@ pub unsafe extern "C" fn smolpbd_body_desc_cuboid(
     density: f32,
     out_desc: *mut BodyDesc,
 ) -> Status {
-    put_desc(out_desc, core_::BodyDesc::cuboid(position.into(), half_extents.into(), density))
+    put_desc(out_desc, core_::BodyDesc::cuboid(position.into(), half_extents.into(), sc::r(density)))
 }
 
 /// Fills `*out_desc` with a dynamic capsule (axis along body y) with its
@@ -86,7 +92,7 @@ pub unsafe extern "C" fn smolpbd_body_desc_capsule(
     density: f32,
     out_desc: *mut BodyDesc,
 ) -> Status {
-    put_desc(out_desc, core_::BodyDesc::capsule(position.into(), radius, half_height, density))
+    put_desc(out_desc, core_::BodyDesc::capsule(position.into(), sc::r(radius), sc::r(half_height), sc::r(density)))
 }
 
 // ----- bodies ------------------------------------------------------------
@@ -104,32 +110,11 @@ pub unsafe extern "C" fn smolpbd_body_add(
     desc: *const BodyDesc,
     out_handle: *mut BodyHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         // SAFETY: NULL or readable by the contract.
         let d = unsafe { read(desc) }?.to_core()?;
         o.put(w.add_body(d)?.into());
-        Ok(())
-    })
-}
-
-/// Removes a body and every joint that uses it; stores how many joints
-/// went with it in `*out_removed` (may be NULL).
-///
-/// # Safety
-/// See `smolpbd_body_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_body_remove(
-    world: *mut SmolpbdWorld,
-    body: BodyHandle,
-    out_removed: *mut u32,
-) -> Status {
-    world_mut!(world, |w| {
-        let o = out_opt(out_removed)?;
-        let n = w.remove_body(body.into())?;
-        if let Some(o) = o {
-            o.put(n);
-        }
         Ok(())
     })
 }
@@ -144,7 +129,7 @@ pub unsafe extern "C" fn smolpbd_body_position(
     body: BodyHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.body_position(body.into())?.into());
         Ok(())
@@ -160,7 +145,7 @@ pub unsafe extern "C" fn smolpbd_body_orientation(
     body: BodyHandle,
     out_value: *mut Quat,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.body_orientation(body.into())?.into());
         Ok(())
@@ -176,7 +161,7 @@ pub unsafe extern "C" fn smolpbd_body_velocity(
     body: BodyHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.body_velocity(body.into())?.into());
         Ok(())
@@ -192,7 +177,7 @@ pub unsafe extern "C" fn smolpbd_body_angular_velocity(
     body: BodyHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.body_angular_velocity(body.into())?.into());
         Ok(())
@@ -208,9 +193,9 @@ pub unsafe extern "C" fn smolpbd_body_inv_mass(
     body: BodyHandle,
     out_value: *mut f32,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
-        o.put(w.body_inv_mass(body.into())?);
+        o.put(sc::c(w.body_inv_mass(body.into())?));
         Ok(())
     })
 }
@@ -225,7 +210,7 @@ pub unsafe extern "C" fn smolpbd_body_inv_inertia(
     body: BodyHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.body_inv_inertia(body.into())?.into());
         Ok(())
@@ -243,7 +228,7 @@ pub unsafe extern "C" fn smolpbd_body_angular_momentum(
     body: BodyHandle,
     out_value: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_value)?;
         o.put(w.body_angular_momentum(body.into())?.into());
         Ok(())
@@ -262,7 +247,7 @@ pub unsafe extern "C" fn smolpbd_body_set_pose(
     position: Vec3,
     orientation: Quat,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_body_pose(body.into(), position.into(), orientation.into())?;
         Ok(())
     })
@@ -278,7 +263,7 @@ pub unsafe extern "C" fn smolpbd_body_set_velocity(
     velocity: Vec3,
     angular_velocity: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_body_velocity(body.into(), velocity.into(), angular_velocity.into())?;
         Ok(())
     })
@@ -289,7 +274,7 @@ pub unsafe extern "C" fn smolpbd_body_set_velocity(
 /// See `smolpbd_body_add`.
 #[no_mangle]
 pub unsafe extern "C" fn smolpbd_body_apply_force(world: *mut SmolpbdWorld, body: BodyHandle, force: Vec3) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.apply_body_force(body.into(), force.into())?;
         Ok(())
     })
@@ -300,7 +285,7 @@ pub unsafe extern "C" fn smolpbd_body_apply_force(world: *mut SmolpbdWorld, body
 /// See `smolpbd_body_add`.
 #[no_mangle]
 pub unsafe extern "C" fn smolpbd_body_apply_torque(world: *mut SmolpbdWorld, body: BodyHandle, torque: Vec3) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.apply_body_torque(body.into(), torque.into())?;
         Ok(())
     })
@@ -316,7 +301,7 @@ pub unsafe extern "C" fn smolpbd_body_apply_force_at(
     force: Vec3,
     point: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.apply_body_force_at(body.into(), force.into(), point.into())?;
         Ok(())
     })
@@ -332,7 +317,7 @@ pub unsafe extern "C" fn smolpbd_body_apply_impulse(
     impulse: Vec3,
     point: Vec3,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.apply_body_impulse(body.into(), impulse.into(), point.into())?;
         Ok(())
     })
@@ -349,75 +334,8 @@ pub unsafe extern "C" fn smolpbd_body_set_kinematic_target(
     position: Vec3,
     orientation: Quat,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         w.set_body_kinematic_target(body.into(), position.into(), orientation.into())?;
-        Ok(())
-    })
-}
-
-/// Stores 1 if the body sleeps, else 0.
-///
-/// # Safety
-/// See `smolpbd_body_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_body_is_sleeping(
-    world: *const SmolpbdWorld,
-    body: BodyHandle,
-    out_sleeping: *mut u8,
-) -> Status {
-    world_ref!(world, |w| {
-        let o = out(out_sleeping)?;
-        o.put(w.is_body_sleeping(body.into())? as u8);
-        Ok(())
-    })
-}
-
-/// Wakes a body and its island.
-///
-/// # Safety
-/// See `smolpbd_body_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_body_wake(world: *mut SmolpbdWorld, body: BodyHandle) -> Status {
-    world_mut!(world, |w| {
-        w.wake_body(body.into())?;
-        Ok(())
-    })
-}
-
-/// Stores 1 if the body may sleep (the default), 0 if it never does.
-///
-/// # Safety
-/// See `smolpbd_body_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_body_can_sleep(
-    world: *const SmolpbdWorld,
-    body: BodyHandle,
-    out_can_sleep: *mut u8,
-) -> Status {
-    world_ref!(world, |w| {
-        let o = out(out_can_sleep)?;
-        o.put(w.body_can_sleep(body.into())? as u8);
-        Ok(())
-    })
-}
-
-/// Whether a body may sleep (`1`, the default) or never (`0`; wakes it).
-///
-/// # Safety
-/// See `smolpbd_body_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_body_set_can_sleep(
-    world: *mut SmolpbdWorld,
-    body: BodyHandle,
-    can_sleep: u8,
-) -> Status {
-    world_mut!(world, |w| {
-        let can = match can_sleep {
-            0 => false,
-            1 => true,
-            _ => return Err(Status::InvalidArgument),
-        };
-        w.set_body_can_sleep(body.into(), can)?;
         Ok(())
     })
 }
@@ -448,10 +366,11 @@ pub unsafe extern "C" fn smolpbd_frame_with_axis(anchor: Vec3, axis: Vec3, out_f
 pub unsafe extern "C" fn smolpbd_joint_desc_default(kind: u32, out_desc: *mut JointDesc) -> Status {
     Status::of((|| {
         let o = out(out_desc)?;
-        if kind > crate::desc::SMOLPBD_JOINT_DISTANCE {
+        if kind > crate::types::SMOLPBD_JOINT_DISTANCE {
             return Err(Status::InvalidArgument);
         }
         let frame: FrameDesc = Frame::at(core_::Vec3::ZERO).into();
+        let zero = sc::c(sc::R::ZERO);
         o.put(JointDesc {
             kind,
             has_body1: 0,
@@ -460,16 +379,16 @@ pub unsafe extern "C" fn smolpbd_joint_desc_default(kind: u32, out_desc: *mut Jo
             body2: BodyHandle::default(),
             frame1: frame,
             frame2: frame,
-            stiffness: 1.0,
-            linear_damping: 0.0,
-            angular_damping: 0.0,
+            stiffness: sc::c(sc::R::ONE),
+            linear_damping: zero,
+            angular_damping: zero,
             has_swing: 0,
-            swing: 0.0,
+            swing: zero,
             has_limits: 0,
-            lo: 0.0,
-            hi: 0.0,
-            motor: MotorDesc { kind: SMOLPBD_MOTOR_OFF, ..MotorDesc::default() },
-            rest: 0.0,
+            lo: zero,
+            hi: zero,
+            motor: MotorDesc { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero },
+            rest: zero,
             distance_kind: SMOLPBD_DISTANCE_EQUAL,
         });
         Ok(())
@@ -488,7 +407,7 @@ pub unsafe extern "C" fn smolpbd_joint_add(
     desc: *const JointDesc,
     out_handle: *mut JointHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         // SAFETY: NULL or readable by the contract.
         let d = unsafe { read(desc) }?.to_core()?;
@@ -511,21 +430,9 @@ pub unsafe extern "C" fn smolpbd_particle_attachment_add(
     k: f32,
     out_handle: *mut JointHandle,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         let o = out(out_handle)?;
         o.put(w.add_particle_attachment(particle.into(), body.into(), anchor.into(), stiffness(k))?.into());
-        Ok(())
-    })
-}
-
-/// Removes a joint.
-///
-/// # Safety
-/// See `smolpbd_body_add`.
-#[no_mangle]
-pub unsafe extern "C" fn smolpbd_joint_remove(world: *mut SmolpbdWorld, joint: JointHandle) -> Status {
-    world_mut!(world, |w| {
-        w.remove_joint(joint.into())?;
         Ok(())
     })
 }
@@ -541,7 +448,7 @@ pub unsafe extern "C" fn smolpbd_hinge_set_motor(
     joint: JointHandle,
     motor: *const MotorDesc,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         // SAFETY: NULL or readable by the contract.
         let m = unsafe { read(motor) }?.hinge()?;
         w.set_hinge_motor(joint.into(), m)?;
@@ -560,7 +467,7 @@ pub unsafe extern "C" fn smolpbd_slider_set_motor(
     joint: JointHandle,
     motor: *const MotorDesc,
 ) -> Status {
-    world_mut!(world, |w| {
+    world_mut_f32!(world, |w| {
         // SAFETY: NULL or readable by the contract.
         let m = unsafe { read(motor) }?.slider()?;
         w.set_slider_motor(joint.into(), m)?;
@@ -578,9 +485,9 @@ pub unsafe extern "C" fn smolpbd_hinge_angle(
     joint: JointHandle,
     out_angle: *mut f32,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_angle)?;
-        o.put(w.hinge_angle(joint.into())?);
+        o.put(sc::c(w.hinge_angle(joint.into())?));
         Ok(())
     })
 }
@@ -595,9 +502,9 @@ pub unsafe extern "C" fn smolpbd_slider_position(
     joint: JointHandle,
     out_position: *mut f32,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let o = out(out_position)?;
-        o.put(w.slider_position(joint.into())?);
+        o.put(sc::c(w.slider_position(joint.into())?));
         Ok(())
     })
 }
@@ -614,7 +521,7 @@ pub unsafe extern "C" fn smolpbd_joint_anchors(
     out_anchor1: *mut Vec3,
     out_anchor2: *mut Vec3,
 ) -> Status {
-    world_ref!(world, |w| {
+    world_ref_f32!(world, |w| {
         let (o1, o2) = (out(out_anchor1)?, out(out_anchor2)?);
         let (a, b) = w.joint_anchors(joint.into())?;
         o1.put(a.into());
