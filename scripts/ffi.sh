@@ -10,7 +10,8 @@
 #   3. the host: libsmolpbd.a and libsmolpbd.so (release), ffi/examples/host.c compiled with
 #      cc -Wall -Wextra -Werror against each, run: the chain and door scenes' final hashes must equal
 #      their goldens; ffi/examples/fixed.c (the chain and door in Q16.16 and Q32.32 worlds) against
-#      each: their goldens too; the example of ffi/README.md compiles and runs;
+#      each: their goldens too; ffi/examples/lockstep.c (two peers over input bytes stay equal; the
+#      read-back calls); the example of ffi/README.md compiles and runs;
 #   4. the Cortex-M4F: libsmolpbd.a for thumbv7em-none-eabihf (class-small only, what the example
 #      uses), ffi/examples/cortex-m4f/ compiled with arm-none-eabi-gcc (freestanding, -nostdlib), run
 #      under qemu-system-arm -machine mps2-an386 with semihosting: the same hash lines as the host;
@@ -47,7 +48,7 @@ for a in "$@"; do
                 cargo install cbindgen --locked --debug --version "$CBINDGEN_VERSION"
             fi
             exit 0 ;;
-        -h|--help) sed -n '2,32p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "ffi.sh: unknown option $a" >&2; exit 2 ;;
     esac
 done
@@ -132,6 +133,12 @@ for kind in static shared; do
             die "fixed.c ($kind): no 'result chain/door $s ok' with the goldens"
     done
 done
+# lockstep over input bytes and the read-back calls (ffi/examples/lockstep.c)
+cc "${CFLAGS[@]}" examples/lockstep.c target/release/libsmolpbd.a -o "$out/lockstep"
+rc=0; "$out/lockstep" >"$out/lockstep.txt" || rc=$?
+cat "$out/lockstep.txt"
+((rc == 0)) && grep -q '^lockstep ok ' "$out/lockstep.txt" && grep -qx 'done 0' "$out/lockstep.txt" ||
+    die "lockstep.c: the peers desynchronised or a check failed"
 # the example of ffi/README.md compiles and runs (exit 0)
 python3 -c 'import re, sys; print(re.search(r"## A short example\n\n```c\n(.*?)```", open(sys.argv[1]).read(), re.S).group(1))' \
     README.md >"$out/readme-example.c"

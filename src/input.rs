@@ -685,6 +685,16 @@ impl<
             Input::RemoveJoint(h) => self.remove_joint(h).map(|()| Applied::Done),
         }
     }
+    /// Decodes one input from the start of `buf` ([`Input::decode`]) and
+    /// applies it ([`World::apply`]): the bytes it took and what it did.
+    /// Malformed bytes are the decode's error; an input the world rejects is
+    /// [`RestoreError::Invalid`] with the API's error. Either way the world
+    /// is unchanged.
+    pub fn apply_encoded(&mut self, buf: &[u8]) -> core::result::Result<(usize, Applied), RestoreError> {
+        let (input, n) = Input::<R>::decode(buf)?;
+        let applied = self.apply(&input).map_err(RestoreError::Invalid)?;
+        Ok((n, applied))
+    }
 }
 
 #[cfg(test)]

@@ -86,9 +86,9 @@ mod store;
 pub mod world;
 
 pub use body::api::{JointDesc, JointKind};
-pub use body::{BodyDesc, BodyShape, MassProperties, Material};
+pub use body::{BodyContactInfo, BodyContactTarget, BodyDesc, BodyShape, MassProperties, Material};
 pub use capacities::Capacities;
-pub use collision::{Collider, Shape};
+pub use collision::{Collider, ContactInfo, ContactTarget, Shape};
 pub use config::WorldConfig;
 pub use constraint::{Constraint, DistanceKind, Stiffness};
 pub use error::{Error, Result};

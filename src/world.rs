@@ -376,6 +376,18 @@ impl<
             .filter(move |&i| ps.flags[i] & ALIVE != 0)
             .map(move |i| (ParticleHandle { index: i as u32, generation: ps.generation[i] }, ps.x[i], ps.radius[i]))
     }
+    /// The handle of the live particle in slot `index` (`None` for a free
+    /// or missing slot), e.g. of a slot that [`Constraint::particle_indices`]
+    /// or a contact names.
+    #[must_use]
+    pub fn particle_handle(&self, index: u32) -> Option<ParticleHandle> {
+        let ps = &self.particles;
+        let i = index as usize;
+        match (ps.flags.get(i), ps.generation.get(i)) {
+            (Some(&f), Some(&generation)) if f & ALIVE != 0 => Some(ParticleHandle { index, generation }),
+            _ => None,
+        }
+    }
     /// The position of the live particle in slot `index` (for drawing
     /// constraints from [`Constraint::particle_indices`]).
     #[must_use]

@@ -264,6 +264,106 @@
 // most `max_effort` (N m or N).
 #define SMOLPBD_MOTOR_VELOCITY 2
 
+// Contact `other_kind`: a static collider (`other`: its slot; for a body
+// contact `SMOLPBD_NO_INDEX`, which collider is not recorded).
+#define SMOLPBD_CONTACT_COLLIDER 0
+
+// Contact `other_kind`: a particle (`other`: its slot).
+#define SMOLPBD_CONTACT_PARTICLE 1
+
+// Contact `other_kind`: a body (`other`: its slot).
+#define SMOLPBD_CONTACT_BODY 2
+
+// A slot index that names nothing.
+#define SMOLPBD_NO_INDEX UINT32_MAX
+
+// Constraint kind (`smolpbd_constraint_info.kind`): distance.
+#define SMOLPBD_CONSTRAINT_DISTANCE 0
+
+// Constraint kind: attachment of a particle to a world point.
+#define SMOLPBD_CONSTRAINT_ATTACHMENT 1
+
+// Constraint kind: isometric bending.
+#define SMOLPBD_CONSTRAINT_BENDING 2
+
+// Constraint kind: tetrahedral volume.
+#define SMOLPBD_CONSTRAINT_VOLUME 3
+
+// Joint kind of `smolpbd_joint_info.kind` (beside `SMOLPBD_JOINT_*`): a
+// particle–body attachment (`smolpbd_particle_attachment_add`).
+#define SMOLPBD_JOINT_PARTICLE 5
+
+// Input kind (`smolpbd_input.kind`, the tag of its encoding):
+// `smolpbd_particle_apply_impulse` (`particle`, `vector`).
+#define SMOLPBD_INPUT_IMPULSE 1
+
+// Input kind: `smolpbd_particle_apply_force` (`particle`, `vector`).
+#define SMOLPBD_INPUT_FORCE 2
+
+// Input kind: `smolpbd_attachment_set_target` (`constraint`, `vector`).
+#define SMOLPBD_INPUT_ATTACHMENT_TARGET 3
+
+// Input kind: `smolpbd_particle_set_kinematic_target` (`particle`, `vector`).
+#define SMOLPBD_INPUT_KINEMATIC_TARGET 4
+
+// Input kind: `smolpbd_particle_add` (`particle_desc`).
+#define SMOLPBD_INPUT_ADD_PARTICLE 5
+
+// Input kind: `smolpbd_particle_remove` (`particle`).
+#define SMOLPBD_INPUT_REMOVE_PARTICLE 6
+
+// Input kind: `smolpbd_body_apply_impulse` (`body`, `vector` the impulse, `vector2` the point).
+#define SMOLPBD_INPUT_BODY_IMPULSE 7
+
+// Input kind: `smolpbd_body_set_kinematic_target` (`body`, `vector`, `orientation`).
+#define SMOLPBD_INPUT_BODY_KINEMATIC_TARGET 8
+
+// Input kind: `smolpbd_hinge_set_motor` (`joint`, `motor`).
+#define SMOLPBD_INPUT_HINGE_MOTOR 9
+
+// Input kind: `smolpbd_slider_set_motor` (`joint`, `motor`).
+#define SMOLPBD_INPUT_SLIDER_MOTOR 10
+
+// Input kind: `smolpbd_body_add` (`body_desc`).
+#define SMOLPBD_INPUT_ADD_BODY 11
+
+// Input kind: `smolpbd_body_remove` (`body`).
+#define SMOLPBD_INPUT_REMOVE_BODY 12
+
+// Input kind: `smolpbd_body_set_pose` (`body`, `vector`, `orientation`).
+#define SMOLPBD_INPUT_BODY_POSE 13
+
+// Input kind: `smolpbd_body_set_velocity` (`body`, `vector`, `vector2` the angular velocity).
+#define SMOLPBD_INPUT_BODY_VELOCITY 14
+
+// Input kind: `smolpbd_joint_add` (`joint_desc`).
+#define SMOLPBD_INPUT_ADD_JOINT 15
+
+// Input kind: `smolpbd_joint_remove` (`joint`).
+#define SMOLPBD_INPUT_REMOVE_JOINT 16
+
+// Bytes an encoded input takes at most, in every scalar (`Input::MAX_ENCODED_BYTES`:
+// 108 for f32 and Q16.16, 192 for Q32.32).
+#define SMOLPBD_INPUT_MAX_BYTES 192
+
+// What an applied input did (`smolpbd_applied.kind`): it took effect.
+#define SMOLPBD_APPLIED_DONE 0
+
+// A particle was added (`handle`: its handle).
+#define SMOLPBD_APPLIED_ADDED_PARTICLE 1
+
+// A particle was removed (`removed`: the constraints removed with it).
+#define SMOLPBD_APPLIED_REMOVED_PARTICLE 2
+
+// A body was added (`handle`).
+#define SMOLPBD_APPLIED_ADDED_BODY 3
+
+// A body was removed (`removed`: the joints removed with it).
+#define SMOLPBD_APPLIED_REMOVED_BODY 4
+
+// A joint was added (`handle`).
+#define SMOLPBD_APPLIED_ADDED_JOINT 5
+
 // What a call did: `SMOLPBD_STATUS_OK`, or why it changed nothing.
 //
 // Codes 1–31 mirror `smolpbd::Error` (an invalid argument), 32–63
@@ -534,6 +634,18 @@ typedef struct {
     uint32_t generation;
 } smolpbd_particle;
 
+// A particle constraint (distance, attachment, bending, volume).
+//
+// A slot index and the slot's generation when the item was added: a
+// handle of a removed item is `SMOLPBD_STATUS_STALE_HANDLE`, never
+// another item. Plain data: copy it, store it, compare both fields.
+typedef struct {
+    // Slot index (also the position in solve order).
+    uint32_t index;
+    // Slot generation.
+    uint32_t generation;
+} smolpbd_constraint;
+
 // A new particle. `smolpbd_particle_desc_default` fills mass 1 kg,
 // radius 0, at rest, no damping group.
 typedef struct {
@@ -550,17 +662,48 @@ typedef struct {
     uint8_t group;
 } smolpbd_particle_desc;
 
-// A particle constraint (distance, attachment, bending, volume).
-//
-// A slot index and the slot's generation when the item was added: a
-// handle of a removed item is `SMOLPBD_STATUS_STALE_HANDLE`, never
-// another item. Plain data: copy it, store it, compare both fields.
+// One input: `kind` (`SMOLPBD_INPUT_*`) says which fields count (each
+// constant's documentation names them); the others are ignored on encode
+// and apply, and zero after a decode.
 typedef struct {
-    // Slot index (also the position in solve order).
+    // `SMOLPBD_INPUT_*`.
+    uint32_t kind;
+    // The particle.
+    smolpbd_particle particle;
+    // The constraint (an attachment).
+    smolpbd_constraint constraint;
+    // The body.
+    smolpbd_body body;
+    // The joint.
+    smolpbd_joint joint;
+    // Impulse, N s; force, N; target or position, m; velocity, m/s.
+    smolpbd_vec3 vector;
+    // A body impulse's point, m; a body's angular velocity, rad/s.
+    smolpbd_vec3 vector2;
+    // A body's orientation.
+    smolpbd_quat orientation;
+    // A hinge or slider motor.
+    smolpbd_motor motor;
+    // A particle to add.
+    smolpbd_particle_desc particle_desc;
+    // A body to add.
+    smolpbd_body_desc body_desc;
+    // A joint to add.
+    smolpbd_joint_desc joint_desc;
+} smolpbd_input;
+
+// What `smolpbd_world_apply_input` / `smolpbd_world_apply` did.
+typedef struct {
+    // `SMOLPBD_APPLIED_*`.
+    uint32_t kind;
+    // The handle of the item added (index, generation; a particle, body or
+    // joint handle by `kind`), else zero.
     uint32_t index;
-    // Slot generation.
+    // See `index`.
     uint32_t generation;
-} smolpbd_constraint;
+    // Items removed with the one removed, else 0.
+    uint32_t removed;
+} smolpbd_applied;
 
 // A plane: `normal·x ≥ offset` is free (normal normalised on insertion).
 typedef struct {
@@ -631,6 +774,74 @@ typedef struct {
     // Slot generation.
     uint32_t generation;
 } smolpbd_collider;
+
+// One particle contact of the last substep (`smolpbd_world_contacts`).
+typedef struct {
+    // The particle's slot (the `index` of its handle).
+    uint32_t particle;
+    // `SMOLPBD_CONTACT_COLLIDER` or `SMOLPBD_CONTACT_PARTICLE`.
+    uint32_t other_kind;
+    // The collider's or the other particle's slot (a higher slot than `particle`).
+    uint32_t other;
+    // Unit normal, from the other side toward the particle.
+    smolpbd_vec3 normal;
+    // Accumulated normal correction of the substep, m (0: speculative, did not act).
+    float normal_correction;
+} smolpbd_contact;
+
+// One body contact of the last detection (`smolpbd_world_body_contacts`).
+typedef struct {
+    // The body's slot (the `index` of its handle).
+    uint32_t body;
+    // `SMOLPBD_CONTACT_COLLIDER` (`other` = `SMOLPBD_NO_INDEX`),
+    // `SMOLPBD_CONTACT_BODY` or `SMOLPBD_CONTACT_PARTICLE`.
+    uint32_t other_kind;
+    // The other body's or particle's slot.
+    uint32_t other;
+    // Unit normal, from the other side toward the body.
+    smolpbd_vec3 normal;
+    // Accumulated normal multiplier of the last substep, m (0: did not act).
+    float normal_correction;
+} smolpbd_body_contact;
+
+// A constraint's settings (`smolpbd_constraint_get`).
+typedef struct {
+    // `SMOLPBD_CONSTRAINT_*`.
+    uint32_t kind;
+    // How many of `particles` count: 2 (distance), 1 (attachment), 4
+    // (bending: `e0, e1, o0, o1`; volume: `a, b, c, d`).
+    uint32_t count;
+    // The particles, in the order they were given.
+    smolpbd_particle particles[4];
+    // Distance: `SMOLPBD_DISTANCE_*` (0 for the other kinds).
+    uint32_t distance_kind;
+    // Distance: the rest length, m; volume: the signed rest volume, m³; 0
+    // for the other kinds.
+    float rest;
+    // Attachment: the target point, m (0 for the other kinds).
+    smolpbd_vec3 target;
+    // PBD stiffness `[0, 1]`.
+    float stiffness;
+} smolpbd_constraint_info;
+
+// A joint's settings and readings (`smolpbd_joint_get`).
+typedef struct {
+    // `SMOLPBD_JOINT_*` (`desc.kind`), or `SMOLPBD_JOINT_PARTICLE`.
+    uint32_t kind;
+    // A body joint: the description it was added with, as stored (frame
+    // rotations normalised). A particle attachment: `smolpbd_joint_desc_default`'s
+    // fixed joint with `body2` = the body and `frame2.anchor` = the anchor.
+    smolpbd_joint_desc desc;
+    // A particle attachment: the particle (else zero).
+    smolpbd_particle particle;
+    // The world positions of the two anchors, m (`smolpbd_joint_anchors`).
+    smolpbd_vec3 anchor1;
+    // See `anchor1`.
+    smolpbd_vec3 anchor2;
+    // The joint's reading: a hinge's angle, rad; a slider's position, m; 0
+    // for the other kinds.
+    float reading;
+} smolpbd_joint_info;
 
 // How a world steps: `smolpbd_config_default` fills the documented
 // defaults (README "The step"; every field's unit and range as in
@@ -739,7 +950,7 @@ typedef struct {
     smolpbd_vec3_q16 inv_inertia;
     // Collision shape.
     smolpbd_body_shape_q16 shape;
-    // Contact coefficients (mask 0: the world defaults).
+    // ContactQ16 coefficients (mask 0: the world defaults).
     smolpbd_material_q16 material;
 } smolpbd_body_desc_q16;
 
@@ -828,6 +1039,36 @@ typedef struct {
     uint8_t group;
 } smolpbd_particle_desc_q16;
 
+// One input: `kind` (`SMOLPBD_INPUT_*`) says which fields count (each
+// constant's documentation names them); the others are ignored on encode
+// and apply, and zero after a decode.
+typedef struct {
+    // `SMOLPBD_INPUT_*`.
+    uint32_t kind;
+    // The particle.
+    smolpbd_particle particle;
+    // The constraint (an attachment).
+    smolpbd_constraint constraint;
+    // The body.
+    smolpbd_body body;
+    // The joint.
+    smolpbd_joint joint;
+    // Impulse, N s; force, N; target or position, m; velocity, m/s.
+    smolpbd_vec3_q16 vector;
+    // A body impulse's point, m; a body's angular velocity, rad/s.
+    smolpbd_vec3_q16 vector2;
+    // A body's orientation.
+    smolpbd_quat_q16 orientation;
+    // A hinge or slider motor.
+    smolpbd_motor_q16 motor;
+    // A particle to add.
+    smolpbd_particle_desc_q16 particle_desc;
+    // A body to add.
+    smolpbd_body_desc_q16 body_desc;
+    // A joint to add.
+    smolpbd_joint_desc_q16 joint_desc;
+} smolpbd_input_q16;
+
 // A plane: `normal·x ≥ offset` is free (normal normalised on insertion).
 typedef struct {
     // Outward normal (non-zero).
@@ -882,9 +1123,77 @@ typedef struct {
     uint32_t shape;
     // The shape's parameters.
     smolpbd_collider_shape_q16 data;
-    // Contact coefficients (mask 0: the world defaults).
+    // ContactQ16 coefficients (mask 0: the world defaults).
     smolpbd_material_q16 material;
 } smolpbd_collider_desc_q16;
+
+// One particle contact of the last substep (`smolpbd_world_contacts_q16`).
+typedef struct {
+    // The particle's slot (the `index` of its handle).
+    uint32_t particle;
+    // `SMOLPBD_CONTACT_COLLIDER` or `SMOLPBD_CONTACT_PARTICLE`.
+    uint32_t other_kind;
+    // The collider's or the other particle's slot (a higher slot than `particle`).
+    uint32_t other;
+    // Unit normal, from the other side toward the particle.
+    smolpbd_vec3_q16 normal;
+    // Accumulated normal correction of the substep, m (0: speculative, did not act).
+    smolpbd_q16 normal_correction;
+} smolpbd_contact_q16;
+
+// One body contact of the last detection (`smolpbd_world_body_contacts_q16`).
+typedef struct {
+    // The body's slot (the `index` of its handle).
+    uint32_t body;
+    // `SMOLPBD_CONTACT_COLLIDER` (`other` = `SMOLPBD_NO_INDEX`),
+    // `SMOLPBD_CONTACT_BODY` or `SMOLPBD_CONTACT_PARTICLE`.
+    uint32_t other_kind;
+    // The other body's or particle's slot.
+    uint32_t other;
+    // Unit normal, from the other side toward the body.
+    smolpbd_vec3_q16 normal;
+    // Accumulated normal multiplier of the last substep, m (0: did not act).
+    smolpbd_q16 normal_correction;
+} smolpbd_body_contact_q16;
+
+// A constraint's settings (`smolpbd_constraint_get_q16`).
+typedef struct {
+    // `SMOLPBD_CONSTRAINT_*`.
+    uint32_t kind;
+    // How many of `particles` count: 2 (distance), 1 (attachment), 4
+    // (bending: `e0, e1, o0, o1`; volume: `a, b, c, d`).
+    uint32_t count;
+    // The particles, in the order they were given.
+    smolpbd_particle particles[4];
+    // Distance: `SMOLPBD_DISTANCE_*` (0 for the other kinds).
+    uint32_t distance_kind;
+    // Distance: the rest length, m; volume: the signed rest volume, m³; 0
+    // for the other kinds.
+    smolpbd_q16 rest;
+    // Attachment: the target point, m (0 for the other kinds).
+    smolpbd_vec3_q16 target;
+    // PBD stiffness `[0, 1]`.
+    smolpbd_q16 stiffness;
+} smolpbd_constraint_info_q16;
+
+// A joint's settings and readings (`smolpbd_joint_get_q16`).
+typedef struct {
+    // `SMOLPBD_JOINT_*` (`desc.kind`), or `SMOLPBD_JOINT_PARTICLE`.
+    uint32_t kind;
+    // A body joint: the description it was added with, as stored (frame
+    // rotations normalised). A particle attachment: `smolpbd_joint_desc_default_q16`'s
+    // fixed joint with `body2` = the body and `frame2.anchor` = the anchor.
+    smolpbd_joint_desc_q16 desc;
+    // A particle attachment: the particle (else zero).
+    smolpbd_particle particle;
+    // The world positions of the two anchors, m (`smolpbd_joint_anchors_q16`).
+    smolpbd_vec3_q16 anchor1;
+    // See `anchor1`.
+    smolpbd_vec3_q16 anchor2;
+    // The joint's reading: a hinge's angle, rad; a slider's position, m; 0
+    // for the other kinds.
+    smolpbd_q16 reading;
+} smolpbd_joint_info_q16;
 
 // How a world steps: `smolpbd_config_default_q16` fills the documented
 // defaults (README "The step"; every field's unit and range as in
@@ -993,7 +1302,7 @@ typedef struct {
     smolpbd_vec3_q32 inv_inertia;
     // Collision shape.
     smolpbd_body_shape_q32 shape;
-    // Contact coefficients (mask 0: the world defaults).
+    // ContactQ32 coefficients (mask 0: the world defaults).
     smolpbd_material_q32 material;
 } smolpbd_body_desc_q32;
 
@@ -1082,6 +1391,36 @@ typedef struct {
     uint8_t group;
 } smolpbd_particle_desc_q32;
 
+// One input: `kind` (`SMOLPBD_INPUT_*`) says which fields count (each
+// constant's documentation names them); the others are ignored on encode
+// and apply, and zero after a decode.
+typedef struct {
+    // `SMOLPBD_INPUT_*`.
+    uint32_t kind;
+    // The particle.
+    smolpbd_particle particle;
+    // The constraint (an attachment).
+    smolpbd_constraint constraint;
+    // The body.
+    smolpbd_body body;
+    // The joint.
+    smolpbd_joint joint;
+    // Impulse, N s; force, N; target or position, m; velocity, m/s.
+    smolpbd_vec3_q32 vector;
+    // A body impulse's point, m; a body's angular velocity, rad/s.
+    smolpbd_vec3_q32 vector2;
+    // A body's orientation.
+    smolpbd_quat_q32 orientation;
+    // A hinge or slider motor.
+    smolpbd_motor_q32 motor;
+    // A particle to add.
+    smolpbd_particle_desc_q32 particle_desc;
+    // A body to add.
+    smolpbd_body_desc_q32 body_desc;
+    // A joint to add.
+    smolpbd_joint_desc_q32 joint_desc;
+} smolpbd_input_q32;
+
 // A plane: `normal·x ≥ offset` is free (normal normalised on insertion).
 typedef struct {
     // Outward normal (non-zero).
@@ -1136,9 +1475,77 @@ typedef struct {
     uint32_t shape;
     // The shape's parameters.
     smolpbd_collider_shape_q32 data;
-    // Contact coefficients (mask 0: the world defaults).
+    // ContactQ32 coefficients (mask 0: the world defaults).
     smolpbd_material_q32 material;
 } smolpbd_collider_desc_q32;
+
+// One particle contact of the last substep (`smolpbd_world_contacts_q32`).
+typedef struct {
+    // The particle's slot (the `index` of its handle).
+    uint32_t particle;
+    // `SMOLPBD_CONTACT_COLLIDER` or `SMOLPBD_CONTACT_PARTICLE`.
+    uint32_t other_kind;
+    // The collider's or the other particle's slot (a higher slot than `particle`).
+    uint32_t other;
+    // Unit normal, from the other side toward the particle.
+    smolpbd_vec3_q32 normal;
+    // Accumulated normal correction of the substep, m (0: speculative, did not act).
+    smolpbd_q32 normal_correction;
+} smolpbd_contact_q32;
+
+// One body contact of the last detection (`smolpbd_world_body_contacts_q32`).
+typedef struct {
+    // The body's slot (the `index` of its handle).
+    uint32_t body;
+    // `SMOLPBD_CONTACT_COLLIDER` (`other` = `SMOLPBD_NO_INDEX`),
+    // `SMOLPBD_CONTACT_BODY` or `SMOLPBD_CONTACT_PARTICLE`.
+    uint32_t other_kind;
+    // The other body's or particle's slot.
+    uint32_t other;
+    // Unit normal, from the other side toward the body.
+    smolpbd_vec3_q32 normal;
+    // Accumulated normal multiplier of the last substep, m (0: did not act).
+    smolpbd_q32 normal_correction;
+} smolpbd_body_contact_q32;
+
+// A constraint's settings (`smolpbd_constraint_get_q32`).
+typedef struct {
+    // `SMOLPBD_CONSTRAINT_*`.
+    uint32_t kind;
+    // How many of `particles` count: 2 (distance), 1 (attachment), 4
+    // (bending: `e0, e1, o0, o1`; volume: `a, b, c, d`).
+    uint32_t count;
+    // The particles, in the order they were given.
+    smolpbd_particle particles[4];
+    // Distance: `SMOLPBD_DISTANCE_*` (0 for the other kinds).
+    uint32_t distance_kind;
+    // Distance: the rest length, m; volume: the signed rest volume, m³; 0
+    // for the other kinds.
+    smolpbd_q32 rest;
+    // Attachment: the target point, m (0 for the other kinds).
+    smolpbd_vec3_q32 target;
+    // PBD stiffness `[0, 1]`.
+    smolpbd_q32 stiffness;
+} smolpbd_constraint_info_q32;
+
+// A joint's settings and readings (`smolpbd_joint_get_q32`).
+typedef struct {
+    // `SMOLPBD_JOINT_*` (`desc.kind`), or `SMOLPBD_JOINT_PARTICLE`.
+    uint32_t kind;
+    // A body joint: the description it was added with, as stored (frame
+    // rotations normalised). A particle attachment: `smolpbd_joint_desc_default_q32`'s
+    // fixed joint with `body2` = the body and `frame2.anchor` = the anchor.
+    smolpbd_joint_desc_q32 desc;
+    // A particle attachment: the particle (else zero).
+    smolpbd_particle particle;
+    // The world positions of the two anchors, m (`smolpbd_joint_anchors_q32`).
+    smolpbd_vec3_q32 anchor1;
+    // See `anchor1`.
+    smolpbd_vec3_q32 anchor2;
+    // The joint's reading: a hinge's angle, rad; a slider's position, m; 0
+    // for the other kinds.
+    smolpbd_q32 reading;
+} smolpbd_joint_info_q32;
 
 // How a world steps: `smolpbd_config_default_q32` fills the documented
 // defaults (README "The step"; every field's unit and range as in
@@ -1506,6 +1913,45 @@ smolpbd_status smolpbd_joint_anchors(const smolpbd_world *world,
                                      smolpbd_vec3 *out_anchor1,
                                      smolpbd_vec3 *out_anchor2);
 
+// Encodes `*input` (the fixed-width little-endian bytes of
+// `smolpbd::Input::encode`, at most `SMOLPBD_INPUT_MAX_BYTES`) into `buf`
+// (`cap` bytes) and stores the length in `*out_len`.
+// `BUFFER_TOO_SMALL`: `*out_len` is the length needed, `buf` unspecified.
+// `INVALID_ARGUMENT` for an unknown kind, motor or shape. Values are not
+// checked here (the receiving world's apply checks them; a non-finite
+// value makes the bytes fail to decode).
+//
+// # Safety
+// `input` is NULL or readable; `buf` NULL or `cap` writable bytes;
+// `out_len` NULL or writable.
+smolpbd_status smolpbd_input_encode(const smolpbd_input *input,
+                                    uint8_t *buf,
+                                    size_t cap,
+                                    size_t *out_len);
+
+// Decodes one input from the start of `buf` (`len` bytes, e.g. a peer's
+// message holding several back to back) into `*out_input` and stores the
+// bytes it took in `*out_used`. `TRUNCATED`, `INVALID_TAG`, `NON_FINITE`
+// for bytes that are not an input of this scalar (nothing written).
+//
+// # Safety
+// `buf` NULL or `len` readable bytes; the outputs NULL or writable.
+smolpbd_status smolpbd_input_decode(const uint8_t *buf,
+                                    size_t len,
+                                    smolpbd_input *out_input,
+                                    size_t *out_used);
+
+// Applies `*input` to the world (`World::apply`: the API call the kind
+// names, validated there; on error the world is unchanged) and stores what
+// it did in `*out_applied` (may be NULL).
+//
+// # Safety
+// See `smolpbd_world_end`; `input` NULL or readable; `out_applied` NULL or
+// writable.
+smolpbd_status smolpbd_world_apply(smolpbd_world *world,
+                                   const smolpbd_input *input,
+                                   smolpbd_applied *out_applied);
+
 // Fills `*out_desc` with a particle of mass 1 kg and radius 0 at rest at
 // `position`, in no damping group (`ParticleDesc::new`).
 //
@@ -1688,6 +2134,50 @@ smolpbd_status smolpbd_volume_add(smolpbd_world *world,
 smolpbd_status smolpbd_collider_add(smolpbd_world *world,
                                     const smolpbd_collider_desc *desc,
                                     smolpbd_collider *out_handle);
+
+// Copies the particle contacts of the last substep, in canonical order
+// (collider contacts by (particle, collider) slot, then particle pairs by
+// (lower, higher) slot), into `buf` (`cap` entries) and stores their
+// number in `*out_len`. `BUFFER_TOO_SMALL`: `*out_len` is the number
+// needed and nothing is copied; `buf` may be NULL when `cap` is 0 (to ask
+// for the number). At most the class's `contacts`.
+//
+// # Safety
+// See `smolpbd_world_end`; `buf` is NULL or `cap` writable
+// `smolpbd_contact`s outside the world; `out_len` is NULL or writable.
+smolpbd_status smolpbd_world_contacts(const smolpbd_world *world,
+                                      smolpbd_contact *buf,
+                                      size_t cap,
+                                      size_t *out_len);
+
+// Copies the body contacts of the last step (static contacts by (body,
+// sample, collider), then body–body and particle–body pairs) into `buf`
+// (`cap` entries) and stores their number in `*out_len`; as
+// `smolpbd_world_contacts`. At most the class's `body_contacts`.
+//
+// # Safety
+// As `smolpbd_world_contacts`, with `smolpbd_body_contact`s.
+smolpbd_status smolpbd_world_body_contacts(const smolpbd_world *world,
+                                           smolpbd_body_contact *buf,
+                                           size_t cap,
+                                           size_t *out_len);
+
+// Stores a constraint's kind, particles, rest value, target and stiffness.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_info` is NULL or writable.
+smolpbd_status smolpbd_constraint_get(const smolpbd_world *world,
+                                      smolpbd_constraint constraint,
+                                      smolpbd_constraint_info *out_info);
+
+// Stores a joint's kind, description (bodies, frames, limits, motor,
+// stiffness, damping), anchors and reading.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_info` is NULL or writable.
+smolpbd_status smolpbd_joint_get(const smolpbd_world *world,
+                                 smolpbd_joint joint,
+                                 smolpbd_joint_info *out_info);
 
 // Writes the default configuration (README "The step") into `*out`.
 //
@@ -2017,6 +2507,45 @@ smolpbd_status smolpbd_joint_anchors_q16(const smolpbd_world *world,
                                          smolpbd_vec3_q16 *out_anchor1,
                                          smolpbd_vec3_q16 *out_anchor2);
 
+// Encodes `*input` (the fixed-width little-endian bytes of
+// `smolpbd::Input::encode`, at most `SMOLPBD_INPUT_MAX_BYTES`) into `buf`
+// (`cap` bytes) and stores the length in `*out_len`.
+// `BUFFER_TOO_SMALL`: `*out_len` is the length needed, `buf` unspecified.
+// `INVALID_ARGUMENT` for an unknown kind, motor or shape. Values are not
+// checked here (the receiving world's apply checks them; a non-finite
+// value makes the bytes fail to decode).
+//
+// # Safety
+// `input` is NULL or readable; `buf` NULL or `cap` writable bytes;
+// `out_len` NULL or writable.
+smolpbd_status smolpbd_input_encode_q16(const smolpbd_input_q16 *input,
+                                        uint8_t *buf,
+                                        size_t cap,
+                                        size_t *out_len);
+
+// Decodes one input from the start of `buf` (`len` bytes, e.g. a peer's
+// message holding several back to back) into `*out_input` and stores the
+// bytes it took in `*out_used`. `TRUNCATED`, `INVALID_TAG`, `NON_FINITE`
+// for bytes that are not an input of this scalar (nothing written).
+//
+// # Safety
+// `buf` NULL or `len` readable bytes; the outputs NULL or writable.
+smolpbd_status smolpbd_input_decode_q16(const uint8_t *buf,
+                                        size_t len,
+                                        smolpbd_input_q16 *out_input,
+                                        size_t *out_used);
+
+// Applies `*input` to the world (`World::apply`: the API call the kind
+// names, validated there; on error the world is unchanged) and stores what
+// it did in `*out_applied` (may be NULL).
+//
+// # Safety
+// See `smolpbd_world_end`; `input` NULL or readable; `out_applied` NULL or
+// writable.
+smolpbd_status smolpbd_world_apply_q16(smolpbd_world *world,
+                                       const smolpbd_input_q16 *input,
+                                       smolpbd_applied *out_applied);
+
 // Fills `*out_desc` with a particle of mass 1 kg and radius 0 at rest at
 // `position`, in no damping group (`ParticleDescQ16::new`).
 //
@@ -2199,6 +2728,50 @@ smolpbd_status smolpbd_volume_add_q16(smolpbd_world *world,
 smolpbd_status smolpbd_collider_add_q16(smolpbd_world *world,
                                         const smolpbd_collider_desc_q16 *desc,
                                         smolpbd_collider *out_handle);
+
+// Copies the particle contacts of the last substep, in canonical order
+// (collider contacts by (particle, collider) slot, then particle pairs by
+// (lower, higher) slot), into `buf` (`cap` entries) and stores their
+// number in `*out_len`. `BUFFER_TOO_SMALL`: `*out_len` is the number
+// needed and nothing is copied; `buf` may be NULL when `cap` is 0 (to ask
+// for the number). At most the class's `contacts`.
+//
+// # Safety
+// See `smolpbd_world_end`; `buf` is NULL or `cap` writable
+// `smolpbd_contact`s outside the world; `out_len` is NULL or writable.
+smolpbd_status smolpbd_world_contacts_q16(const smolpbd_world *world,
+                                          smolpbd_contact_q16 *buf,
+                                          size_t cap,
+                                          size_t *out_len);
+
+// Copies the body contacts of the last step (static contacts by (body,
+// sample, collider), then body–body and particle–body pairs) into `buf`
+// (`cap` entries) and stores their number in `*out_len`; as
+// `smolpbd_world_contacts_q16`. At most the class's `body_contacts`.
+//
+// # Safety
+// As `smolpbd_world_contacts_q16`, with `smolpbd_body_contact`s.
+smolpbd_status smolpbd_world_body_contacts_q16(const smolpbd_world *world,
+                                               smolpbd_body_contact_q16 *buf,
+                                               size_t cap,
+                                               size_t *out_len);
+
+// Stores a constraint's kind, particles, rest value, target and stiffness.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_info` is NULL or writable.
+smolpbd_status smolpbd_constraint_get_q16(const smolpbd_world *world,
+                                          smolpbd_constraint constraint,
+                                          smolpbd_constraint_info_q16 *out_info);
+
+// Stores a joint's kind, description (bodies, frames, limits, motor,
+// stiffness, damping), anchors and reading.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_info` is NULL or writable.
+smolpbd_status smolpbd_joint_get_q16(const smolpbd_world *world,
+                                     smolpbd_joint joint,
+                                     smolpbd_joint_info_q16 *out_info);
 
 // Writes the default configuration (README "The step") into `*out`.
 //
@@ -2528,6 +3101,45 @@ smolpbd_status smolpbd_joint_anchors_q32(const smolpbd_world *world,
                                          smolpbd_vec3_q32 *out_anchor1,
                                          smolpbd_vec3_q32 *out_anchor2);
 
+// Encodes `*input` (the fixed-width little-endian bytes of
+// `smolpbd::Input::encode`, at most `SMOLPBD_INPUT_MAX_BYTES`) into `buf`
+// (`cap` bytes) and stores the length in `*out_len`.
+// `BUFFER_TOO_SMALL`: `*out_len` is the length needed, `buf` unspecified.
+// `INVALID_ARGUMENT` for an unknown kind, motor or shape. Values are not
+// checked here (the receiving world's apply checks them; a non-finite
+// value makes the bytes fail to decode).
+//
+// # Safety
+// `input` is NULL or readable; `buf` NULL or `cap` writable bytes;
+// `out_len` NULL or writable.
+smolpbd_status smolpbd_input_encode_q32(const smolpbd_input_q32 *input,
+                                        uint8_t *buf,
+                                        size_t cap,
+                                        size_t *out_len);
+
+// Decodes one input from the start of `buf` (`len` bytes, e.g. a peer's
+// message holding several back to back) into `*out_input` and stores the
+// bytes it took in `*out_used`. `TRUNCATED`, `INVALID_TAG`, `NON_FINITE`
+// for bytes that are not an input of this scalar (nothing written).
+//
+// # Safety
+// `buf` NULL or `len` readable bytes; the outputs NULL or writable.
+smolpbd_status smolpbd_input_decode_q32(const uint8_t *buf,
+                                        size_t len,
+                                        smolpbd_input_q32 *out_input,
+                                        size_t *out_used);
+
+// Applies `*input` to the world (`World::apply`: the API call the kind
+// names, validated there; on error the world is unchanged) and stores what
+// it did in `*out_applied` (may be NULL).
+//
+// # Safety
+// See `smolpbd_world_end`; `input` NULL or readable; `out_applied` NULL or
+// writable.
+smolpbd_status smolpbd_world_apply_q32(smolpbd_world *world,
+                                       const smolpbd_input_q32 *input,
+                                       smolpbd_applied *out_applied);
+
 // Fills `*out_desc` with a particle of mass 1 kg and radius 0 at rest at
 // `position`, in no damping group (`ParticleDescQ32::new`).
 //
@@ -2710,6 +3322,50 @@ smolpbd_status smolpbd_volume_add_q32(smolpbd_world *world,
 smolpbd_status smolpbd_collider_add_q32(smolpbd_world *world,
                                         const smolpbd_collider_desc_q32 *desc,
                                         smolpbd_collider *out_handle);
+
+// Copies the particle contacts of the last substep, in canonical order
+// (collider contacts by (particle, collider) slot, then particle pairs by
+// (lower, higher) slot), into `buf` (`cap` entries) and stores their
+// number in `*out_len`. `BUFFER_TOO_SMALL`: `*out_len` is the number
+// needed and nothing is copied; `buf` may be NULL when `cap` is 0 (to ask
+// for the number). At most the class's `contacts`.
+//
+// # Safety
+// See `smolpbd_world_end`; `buf` is NULL or `cap` writable
+// `smolpbd_contact`s outside the world; `out_len` is NULL or writable.
+smolpbd_status smolpbd_world_contacts_q32(const smolpbd_world *world,
+                                          smolpbd_contact_q32 *buf,
+                                          size_t cap,
+                                          size_t *out_len);
+
+// Copies the body contacts of the last step (static contacts by (body,
+// sample, collider), then body–body and particle–body pairs) into `buf`
+// (`cap` entries) and stores their number in `*out_len`; as
+// `smolpbd_world_contacts_q32`. At most the class's `body_contacts`.
+//
+// # Safety
+// As `smolpbd_world_contacts_q32`, with `smolpbd_body_contact`s.
+smolpbd_status smolpbd_world_body_contacts_q32(const smolpbd_world *world,
+                                               smolpbd_body_contact_q32 *buf,
+                                               size_t cap,
+                                               size_t *out_len);
+
+// Stores a constraint's kind, particles, rest value, target and stiffness.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_info` is NULL or writable.
+smolpbd_status smolpbd_constraint_get_q32(const smolpbd_world *world,
+                                          smolpbd_constraint constraint,
+                                          smolpbd_constraint_info_q32 *out_info);
+
+// Stores a joint's kind, description (bodies, frames, limits, motor,
+// stiffness, damping), anchors and reading.
+//
+// # Safety
+// See `smolpbd_world_end`; `out_info` is NULL or writable.
+smolpbd_status smolpbd_joint_get_q32(const smolpbd_world *world,
+                                     smolpbd_joint joint,
+                                     smolpbd_joint_info_q32 *out_info);
 
 // Writes the default configuration (README "The step") into `*out`.
 //
@@ -2908,6 +3564,23 @@ smolpbd_status smolpbd_body_set_can_sleep(smolpbd_world *world,
 // See `smolpbd_body_add`.
 smolpbd_status smolpbd_joint_remove(smolpbd_world *world,
                                     smolpbd_joint joint);
+
+// Decodes one input from the start of `buf` (`len` bytes: what a peer's
+// `smolpbd_input_encode*` wrote, in the world's scalar) and applies it
+// (`World::apply`); stores the bytes it took in `*out_used` (so a message
+// of several inputs is applied by repeated calls) and what it did in
+// `*out_applied` (either may be NULL). Malformed bytes (`TRUNCATED`,
+// `INVALID_TAG`, `NON_FINITE`) or an input the world rejects (a stale
+// handle, a bad value) change nothing. Works on worlds of every class.
+//
+// # Safety
+// See `smolpbd_world_end`; `buf` NULL or `len` readable bytes; the outputs
+// NULL or writable.
+smolpbd_status smolpbd_world_apply_input(smolpbd_world *world,
+                                         const uint8_t *buf,
+                                         size_t len,
+                                         size_t *out_used,
+                                         smolpbd_applied *out_applied);
 
 // Writes the facts of `class` (`SMOLPBD_CLASS_*`): storage size and
 // alignment, largest snapshot and save state, capacities.

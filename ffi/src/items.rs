@@ -4,7 +4,7 @@
 use crate::class::{world_mut, world_ref, SmolpbdWorld};
 use crate::ptr::{out, out_opt};
 use crate::status::Status;
-use crate::types::{BodyHandle, ColliderHandle, ConstraintHandle, JointHandle, ParticleHandle};
+use crate::types::{Applied, BodyHandle, ColliderHandle, ConstraintHandle, JointHandle, ParticleHandle};
 
 /// Removes a particle and every constraint and attachment that uses it;
 /// stores how many went with it in `*out_removed` (may be NULL).
@@ -147,6 +147,43 @@ pub unsafe extern "C" fn smolpbd_body_set_can_sleep(
 pub unsafe extern "C" fn smolpbd_joint_remove(world: *mut SmolpbdWorld, joint: JointHandle) -> Status {
     world_mut!(world, |w| {
         w.remove_joint(joint.into())?;
+        Ok(())
+    })
+}
+
+/// Decodes one input from the start of `buf` (`len` bytes: what a peer's
+/// `smolpbd_input_encode*` wrote, in the world's scalar) and applies it
+/// (`World::apply`); stores the bytes it took in `*out_used` (so a message
+/// of several inputs is applied by repeated calls) and what it did in
+/// `*out_applied` (either may be NULL). Malformed bytes (`TRUNCATED`,
+/// `INVALID_TAG`, `NON_FINITE`) or an input the world rejects (a stale
+/// handle, a bad value) change nothing. Works on worlds of every class.
+///
+/// # Safety
+/// See `smolpbd_world_end`; `buf` NULL or `len` readable bytes; the outputs
+/// NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn smolpbd_world_apply_input(
+    world: *mut SmolpbdWorld,
+    buf: *const u8,
+    len: usize,
+    out_used: *mut usize,
+    out_applied: *mut Applied,
+) -> Status {
+    world_mut!(world, |w| {
+        let (ou, oa) = (out_opt(out_used)?, out_opt(out_applied)?);
+        // SAFETY: NULL or `len` readable bytes by the contract.
+        let b = unsafe { crate::ptr::bytes(buf, len) }?;
+        if b.is_empty() && buf.is_null() {
+            return Err(Status::NullPointer);
+        }
+        let (n, a) = w.apply_encoded(b)?;
+        if let Some(o) = ou {
+            o.put(n);
+        }
+        if let Some(o) = oa {
+            o.put(Applied::of(a));
+        }
         Ok(())
     })
 }

@@ -4,6 +4,7 @@
 use crate::api_f32::body::*;
 use crate::api_f32::desc::*;
 use crate::api_f32::particle::*;
+use crate::api_f32::readback::*;
 use crate::api_f32::values::*;
 use crate::api_f32::world::*;
 use crate::class::*;
@@ -669,5 +670,290 @@ fn mixed_class_hangs_a_particle_from_a_body_and_counts_items() {
         assert_eq!(smolpbd_world_reset(w, null()), Status::Ok);
         assert_eq!(smolpbd_world_counts(w, &mut counts), Status::Ok);
         assert_eq!(counts, Counts::default());
+    }
+}
+
+#[test]
+fn contacts_of_a_particle_on_a_plane_and_of_a_pair_are_read_back() {
+    let (_s, w) = make(SMOLPBD_CLASS_SMALL, None);
+    let plane = ColliderDesc {
+        shape: SMOLPBD_SHAPE_PLANE,
+        data: ColliderShapeData { plane: PlaneShape { normal: v(0.0, 1.0, 0.0), offset: 0.0 } },
+        material: MaterialDesc::default(),
+    };
+    let mut col = ColliderHandle::default();
+    let d = |x: f32, y: f32| ParticleDesc {
+        position: v(x, y, 0.0),
+        velocity: Vec3::default(),
+        inv_mass: 1.0,
+        radius: 0.1,
+        group: 0,
+    };
+    let (mut a, mut b) = (ParticleHandle::default(), ParticleHandle::default());
+    // SAFETY: a world and valid pointers (the whole test).
+    unsafe {
+        assert_eq!(smolpbd_collider_add(w, &plane, &mut col), Status::Ok);
+        // a rests on the plane, b on a
+        assert_eq!(smolpbd_particle_add(w, &d(0.0, 0.1), &mut a), Status::Ok);
+        assert_eq!(smolpbd_particle_add(w, &d(0.0, 0.3), &mut b), Status::Ok);
+        step(w, 30);
+        let mut st = StepStats::default();
+        assert_eq!(smolpbd_world_step(w, &mut st), Status::Ok);
+        let (mut xa, mut xb) = (Vec3::default(), Vec3::default());
+        assert_eq!(smolpbd_particle_position(w, a, &mut xa), Status::Ok);
+        assert_eq!(smolpbd_particle_position(w, b, &mut xb), Status::Ok);
+        assert!((xa.y - 0.1).abs() < 0.01 && (xb.y - 0.3).abs() < 0.01, "at rest: {xa:?} {xb:?}");
+        let mut n = 99usize;
+        assert_eq!(smolpbd_world_contacts(w, null_mut(), 0, &mut n), Status::BufferTooSmall);
+        assert!(n >= 2, "a–plane and a–b: {n}");
+        assert_eq!(n, st.contacts_found as usize / 4, "the last of the 4 substeps' contacts");
+        let mut buf = vec![Contact::default(); n + 2];
+        let mut short = vec![Contact { particle: 77, ..Contact::default() }; n - 1];
+        let mut m = 0usize;
+        assert_eq!(smolpbd_world_contacts(w, short.as_mut_ptr(), short.len(), &mut m), Status::BufferTooSmall);
+        assert_eq!(m, n, "the number needed");
+        assert!(short.iter().all(|c| c.particle == 77), "nothing copied on error");
+        assert_eq!(smolpbd_world_contacts(w, buf.as_mut_ptr(), buf.len(), null_mut()), Status::NullPointer);
+        assert_eq!(smolpbd_world_contacts(w, null_mut(), 5, &mut m), Status::NullPointer);
+        assert_eq!(smolpbd_world_contacts(w, buf.as_mut_ptr(), buf.len(), &mut m), Status::Ok);
+        assert_eq!(m, n);
+        // Canonical order: the collider contacts first, then the pair.
+        let c0 = buf[0];
+        assert_eq!((c0.particle, c0.other_kind, c0.other), (a.index, SMOLPBD_CONTACT_COLLIDER, col.index));
+        assert!((c0.normal.y - 1.0).abs() < 1e-6 && c0.normal.x.abs() < 1e-6, "plane normal {:?}", c0.normal);
+        let pair = buf[..n].iter().find(|c| c.other_kind == SMOLPBD_CONTACT_PARTICLE).expect("the pair");
+        assert_eq!((pair.particle, pair.other), (a.index, b.index), "(lower, higher) slot");
+        // from b toward a: down
+        assert!((pair.normal.y + 1.0).abs() < 1e-3, "pair normal {:?}", pair.normal);
+        assert!(buf[..n].iter().all(|c| c.normal_correction >= 0.0 && c.normal_correction.is_finite()));
+        // A Q16 call on this f32 world is the wrong scalar.
+        let mut q = crate::api_q16::readback::ContactQ16::default();
+        assert_eq!(crate::api_q16::readback::smolpbd_world_contacts_q16(w, &mut q, 1, &mut m), Status::WrongScalar);
+    }
+}
+
+#[test]
+fn body_contacts_of_a_box_on_the_ground_push_it_up() {
+    let (_s, w) = make(SMOLPBD_CLASS_RIGID, None);
+    let plane = ColliderDesc {
+        shape: SMOLPBD_SHAPE_PLANE,
+        data: ColliderShapeData { plane: PlaneShape { normal: v(0.0, 1.0, 0.0), offset: 0.0 } },
+        material: MaterialDesc::default(),
+    };
+    let mut col = ColliderHandle::default();
+    let mut d = BodyDesc::from(smolpbd::BodyDesc::fixed(smolpbd::Vec3::ZERO));
+    let mut bh = BodyHandle::default();
+    // SAFETY: a world and valid pointers.
+    unsafe {
+        assert_eq!(smolpbd_collider_add(w, &plane, &mut col), Status::Ok);
+        assert_eq!(smolpbd_body_desc_cuboid(v(0.0, 0.5, 0.0), v(0.5, 0.5, 0.5), 100.0, &mut d), Status::Ok);
+        assert_eq!(smolpbd_body_add(w, &d, &mut bh), Status::Ok);
+        step(w, 30);
+        let mut n = 0usize;
+        assert_eq!(smolpbd_world_body_contacts(w, null_mut(), 0, &mut n), Status::BufferTooSmall);
+        assert!(n >= 4, "a resting box touches with its bottom corners: {n}");
+        let mut buf = vec![BodyContact::default(); n];
+        assert_eq!(smolpbd_world_body_contacts(w, buf.as_mut_ptr(), n, &mut n), Status::Ok);
+        for c in &buf {
+            assert_eq!((c.body, c.other_kind, c.other), (bh.index, SMOLPBD_CONTACT_COLLIDER, SMOLPBD_NO_INDEX));
+            assert!((c.normal.y - 1.0).abs() < 1e-6, "{c:?}");
+        }
+        assert!(buf.iter().any(|c| c.normal_correction > 0.0), "gravity presses the box on the ground");
+        // A particle-only class has none.
+        let (_t, small) = make(SMOLPBD_CLASS_SMALL, None);
+        assert_eq!(smolpbd_world_body_contacts(small, null_mut(), 0, &mut n), Status::Ok);
+        assert_eq!(n, 0);
+    }
+}
+
+#[test]
+fn constraints_read_back_their_kind_particles_and_rest_values() {
+    let (_s, w) = make(SMOLPBD_CLASS_SMALL, None);
+    let p: Vec<ParticleHandle> = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0), v(0.0, 0.0, 1.0)]
+        .iter()
+        .map(|&x| particle(w, x, 1.0))
+        .collect();
+    let (mut dist, mut att, mut vol, mut bend) = Default::default();
+    let mut info = ConstraintInfo::default();
+    // SAFETY: a world and valid pointers.
+    unsafe {
+        assert_eq!(
+            smolpbd_distance_add_with_rest(w, p[0], p[1], 0.75, SMOLPBD_DISTANCE_MAX, 0.5, &mut dist),
+            Status::Ok
+        );
+        assert_eq!(smolpbd_attachment_add(w, p[2], v(0.0, 2.0, 0.0), 1.0, &mut att), Status::Ok);
+        assert_eq!(smolpbd_volume_add(w, p[0], p[1], p[2], p[3], 1.0, &mut vol), Status::Ok);
+        assert_eq!(smolpbd_bending_add(w, p[0], p[3], p[1], p[2], 0.25, &mut bend), Status::Ok);
+        assert_eq!(smolpbd_constraint_get(w, dist, &mut info), Status::Ok);
+        assert_eq!((info.kind, info.count, info.distance_kind), (SMOLPBD_CONSTRAINT_DISTANCE, 2, SMOLPBD_DISTANCE_MAX));
+        assert_eq!((info.particles[0], info.particles[1], info.rest, info.stiffness), (p[0], p[1], 0.75, 0.5));
+        assert_eq!(smolpbd_constraint_get(w, att, &mut info), Status::Ok);
+        assert_eq!(
+            (info.kind, info.count, info.particles[0], info.target),
+            (SMOLPBD_CONSTRAINT_ATTACHMENT, 1, p[2], v(0.0, 2.0, 0.0))
+        );
+        assert_eq!(smolpbd_constraint_get(w, vol, &mut info), Status::Ok);
+        assert_eq!((info.kind, info.count), (SMOLPBD_CONSTRAINT_VOLUME, 4));
+        assert_eq!(info.particles, [p[0], p[1], p[2], p[3]]);
+        // The corner tetrahedron of unit edges holds 1/6 m³ (within f32 rounding).
+        assert!((info.rest - 1.0 / 6.0).abs() < 1e-6, "rest volume {}", info.rest);
+        assert_eq!(smolpbd_constraint_get(w, bend, &mut info), Status::Ok);
+        assert_eq!((info.kind, info.count, info.stiffness), (SMOLPBD_CONSTRAINT_BENDING, 4, 0.25));
+        assert_eq!(info.particles, [p[0], p[3], p[1], p[2]]);
+        // A removed constraint is a stale handle, the output unchanged.
+        assert_eq!(smolpbd_constraint_remove(w, dist), Status::Ok);
+        let before = info;
+        assert_eq!(smolpbd_constraint_get(w, dist, &mut info), Status::StaleHandle);
+        assert_eq!(smolpbd_constraint_get(w, dist, null_mut()), Status::NullPointer);
+        assert_eq!(info, before);
+    }
+}
+
+#[test]
+fn joints_read_back_their_description_anchors_and_reading() {
+    let (_s, w) = make(SMOLPBD_CLASS_MIXED, None);
+    let mut d = BodyDesc::from(smolpbd::BodyDesc::fixed(smolpbd::Vec3::ZERO));
+    let (mut door, mut hinge, mut att) = Default::default();
+    let mut j = core::mem::MaybeUninit::<JointDesc>::uninit();
+    let mut info = core::mem::MaybeUninit::<JointInfo>::uninit();
+    // SAFETY: a world and valid pointers.
+    unsafe {
+        assert_eq!(smolpbd_body_desc_cuboid(v(0.5, 1.0, 0.0), v(0.5, 1.0, 0.025), 250.0, &mut d), Status::Ok);
+        assert_eq!(smolpbd_body_add(w, &d, &mut door), Status::Ok);
+        assert_eq!(smolpbd_joint_desc_default(SMOLPBD_JOINT_HINGE, j.as_mut_ptr()), Status::Ok);
+        let mut jd = j.assume_init();
+        assert_eq!(smolpbd_frame_with_axis(v(0.0, 1.0, 0.0), v(0.0, 1.0, 0.0), &mut jd.frame1), Status::Ok);
+        assert_eq!(smolpbd_frame_with_axis(v(-0.5, 0.0, 0.0), v(0.0, 1.0, 0.0), &mut jd.frame2), Status::Ok);
+        jd.has_body2 = 1;
+        jd.body2 = door;
+        jd.has_limits = 1;
+        jd.lo = -0.1;
+        jd.hi = 1.2;
+        jd.angular_damping = 0.5;
+        jd.motor = MotorDesc { kind: SMOLPBD_MOTOR_VELOCITY, speed: 1.5, max_effort: 40.0, ..MotorDesc::default() };
+        assert_eq!(smolpbd_joint_add(w, &jd, &mut hinge), Status::Ok);
+        step(w, 30);
+        assert_eq!(smolpbd_joint_get(w, hinge, info.as_mut_ptr()), Status::Ok);
+        let i = info.assume_init();
+        assert_eq!(i.kind, SMOLPBD_JOINT_HINGE);
+        // The description as given, but for the frame rotations, normalised on insertion (1 ulp here).
+        let mut desc = i.desc;
+        for (got, want) in
+            [(&mut desc.frame1.rotation, jd.frame1.rotation), (&mut desc.frame2.rotation, jd.frame2.rotation)]
+        {
+            let d = [got.x - want.x, got.y - want.y, got.z - want.z, got.w - want.w];
+            assert!(d.iter().all(|e| e.abs() < 1e-6), "{got:?} vs {want:?}");
+            *got = want;
+        }
+        assert_eq!(desc, jd);
+        let mut angle = 0.0;
+        assert_eq!(smolpbd_hinge_angle(w, hinge, &mut angle), Status::Ok);
+        assert_eq!(i.reading, angle);
+        assert!(angle > 0.2, "the motor opened the door: {angle}");
+        let (mut a1, mut a2) = (Vec3::default(), Vec3::default());
+        assert_eq!(smolpbd_joint_anchors(w, hinge, &mut a1, &mut a2), Status::Ok);
+        assert_eq!((i.anchor1, i.anchor2), (a1, a2));
+        // A particle attachment.
+        let p = particle(w, v(1.0, 0.0, 0.0), 1.0);
+        assert_eq!(smolpbd_particle_attachment_add(w, p, door, v(0.5, -1.0, 0.0), 0.5, &mut att), Status::Ok);
+        assert_eq!(smolpbd_joint_get(w, att, info.as_mut_ptr()), Status::Ok);
+        let i = info.assume_init();
+        assert_eq!(
+            (i.kind, i.particle, i.desc.body2, i.desc.frame2.anchor),
+            (SMOLPBD_JOINT_PARTICLE, p, door, v(0.5, -1.0, 0.0))
+        );
+        assert_eq!((i.desc.has_body2, i.desc.stiffness, i.reading), (1, 0.5, 0.0));
+        // Stale: removed with its body; the output unchanged.
+        assert_eq!(smolpbd_body_remove(w, door, null_mut()), Status::Ok);
+        assert_eq!(smolpbd_joint_get(w, hinge, info.as_mut_ptr()), Status::StaleHandle);
+        assert_eq!(info.assume_init().kind, SMOLPBD_JOINT_PARTICLE);
+    }
+}
+
+/// `Input` of `kind` with the other fields from `smolpbd_input_decode` of
+/// nothing useful: zero.
+fn input(kind: u32) -> crate::api_f32::input::Input {
+    // SAFETY: every field of the struct is a plain number: all-zero bytes are a value.
+    let mut i: crate::api_f32::input::Input = unsafe { core::mem::zeroed() };
+    i.kind = kind;
+    i
+}
+
+#[test]
+fn inputs_encode_decode_and_apply_as_the_api_calls_do() {
+    use crate::api_f32::input::*;
+    let (_s, w) = chain(SMOLPBD_CLASS_SMALL);
+    let (_t, peer) = chain(SMOLPBD_CLASS_SMALL);
+    let (_u, direct) = chain(SMOLPBD_CLASS_SMALL);
+    let end = ParticleHandle { index: 31, generation: 0 };
+    let mut kick = input(SMOLPBD_INPUT_IMPULSE);
+    kick.particle = end;
+    kick.vector = v(0.5, 0.25, -0.125);
+    let mut add = input(SMOLPBD_INPUT_ADD_PARTICLE);
+    add.particle_desc =
+        ParticleDesc { position: v(2.0, 1.0, 0.0), velocity: v(0.0, 3.0, 0.0), inv_mass: 2.0, radius: 0.05, group: 0 };
+    let mut buf = [0u8; SMOLPBD_INPUT_MAX_BYTES];
+    let mut n = 0usize;
+    // SAFETY: worlds and valid pointers (the whole test).
+    unsafe {
+        for (f, i) in [(10, kick), (20, add)] {
+            step(w, f);
+            step(peer, f);
+            step(direct, f);
+            // local: apply the C struct; peer: decode + apply the bytes; direct: the API call
+            let mut a = Applied { kind: 99, ..Applied::default() };
+            assert_eq!(smolpbd_world_apply(w, &i, &mut a), Status::Ok);
+            assert_eq!(smolpbd_input_encode(&i, buf.as_mut_ptr(), buf.len(), &mut n), Status::Ok);
+            let mut used = 0usize;
+            let mut b = Applied::default();
+            assert_eq!(smolpbd_world_apply_input(peer, buf.as_ptr(), n, &mut used, &mut b), Status::Ok);
+            assert_eq!((used, a), (n, b), "the same effect from the bytes");
+            match i.kind {
+                SMOLPBD_INPUT_IMPULSE => {
+                    assert_eq!(a.kind, SMOLPBD_APPLIED_DONE);
+                    assert_eq!(smolpbd_particle_apply_impulse(direct, end, i.vector), Status::Ok);
+                }
+                _ => {
+                    let mut h = ParticleHandle::default();
+                    assert_eq!(smolpbd_particle_add(direct, &i.particle_desc, &mut h), Status::Ok);
+                    assert_eq!(
+                        (a.kind, a.index, a.generation),
+                        (SMOLPBD_APPLIED_ADDED_PARTICLE, h.index, h.generation)
+                    );
+                }
+            }
+            // decode gives the input back
+            let mut back = input(0);
+            assert_eq!(smolpbd_input_decode(buf.as_ptr(), n, &mut back, &mut used), Status::Ok);
+            assert_eq!((back, used), (i, n));
+            assert_eq!(hash(w), hash(peer));
+            assert_eq!(hash(w), hash(direct), "apply = the API call");
+        }
+        step(w, 30);
+        step(peer, 30);
+        assert_eq!(hash(w), hash(peer), "lockstep peers stay identical");
+        // Malformed or rejected bytes change nothing.
+        let before = hash(peer);
+        assert_eq!(smolpbd_input_encode(&kick, buf.as_mut_ptr(), buf.len(), &mut n), Status::Ok);
+        let mut used = 7usize;
+        assert_eq!(smolpbd_world_apply_input(peer, buf.as_ptr(), n - 1, &mut used, null_mut()), Status::Truncated);
+        let bad_tag = [200u8; 32];
+        assert_eq!(smolpbd_world_apply_input(peer, bad_tag.as_ptr(), 32, &mut used, null_mut()), Status::InvalidTag);
+        assert_eq!(smolpbd_world_apply_input(peer, null(), 0, &mut used, null_mut()), Status::NullPointer);
+        let mut nan = kick;
+        nan.vector.y = f32::NAN;
+        assert_eq!(smolpbd_input_encode(&nan, buf.as_mut_ptr(), buf.len(), &mut n), Status::Ok);
+        assert_eq!(smolpbd_world_apply_input(peer, buf.as_ptr(), n, &mut used, null_mut()), Status::NonFinite);
+        let mut stale = kick;
+        stale.particle.generation = 5;
+        assert_eq!(smolpbd_input_encode(&stale, buf.as_mut_ptr(), buf.len(), &mut n), Status::Ok);
+        assert_eq!(smolpbd_world_apply_input(peer, buf.as_ptr(), n, &mut used, null_mut()), Status::StaleHandle);
+        assert_eq!(smolpbd_world_apply(peer, &stale, null_mut()), Status::StaleHandle);
+        assert_eq!(smolpbd_world_apply(peer, &input(99), null_mut()), Status::InvalidArgument);
+        assert_eq!(smolpbd_input_encode(&input(0), buf.as_mut_ptr(), buf.len(), &mut n), Status::InvalidArgument);
+        assert_eq!(smolpbd_input_encode(&kick, buf.as_mut_ptr(), 3, &mut n), Status::BufferTooSmall);
+        assert_eq!(n, 21, "the length needed: tag, handle, vector");
+        assert_eq!(used, 7, "no output on error");
+        assert_eq!(hash(peer), before, "the world unchanged by every error");
     }
 }

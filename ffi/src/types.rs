@@ -210,3 +210,114 @@ pub(crate) fn flag(b: u8) -> Result<bool, Status> {
         _ => Err(Status::InvalidArgument),
     }
 }
+
+/// Contact `other_kind`: a static collider (`other`: its slot; for a body
+/// contact `SMOLPBD_NO_INDEX`, which collider is not recorded).
+pub const SMOLPBD_CONTACT_COLLIDER: u32 = 0;
+/// Contact `other_kind`: a particle (`other`: its slot).
+pub const SMOLPBD_CONTACT_PARTICLE: u32 = 1;
+/// Contact `other_kind`: a body (`other`: its slot).
+pub const SMOLPBD_CONTACT_BODY: u32 = 2;
+/// A slot index that names nothing.
+pub const SMOLPBD_NO_INDEX: u32 = u32::MAX;
+
+/// Constraint kind (`smolpbd_constraint_info.kind`): distance.
+pub const SMOLPBD_CONSTRAINT_DISTANCE: u32 = 0;
+/// Constraint kind: attachment of a particle to a world point.
+pub const SMOLPBD_CONSTRAINT_ATTACHMENT: u32 = 1;
+/// Constraint kind: isometric bending.
+pub const SMOLPBD_CONSTRAINT_BENDING: u32 = 2;
+/// Constraint kind: tetrahedral volume.
+pub const SMOLPBD_CONSTRAINT_VOLUME: u32 = 3;
+
+/// Joint kind of `smolpbd_joint_info.kind` (beside `SMOLPBD_JOINT_*`): a
+/// particle–body attachment (`smolpbd_particle_attachment_add`).
+pub const SMOLPBD_JOINT_PARTICLE: u32 = 5;
+
+/// Input kind (`smolpbd_input.kind`, the tag of its encoding):
+/// `smolpbd_particle_apply_impulse` (`particle`, `vector`).
+pub const SMOLPBD_INPUT_IMPULSE: u32 = 1;
+/// Input kind: `smolpbd_particle_apply_force` (`particle`, `vector`).
+pub const SMOLPBD_INPUT_FORCE: u32 = 2;
+/// Input kind: `smolpbd_attachment_set_target` (`constraint`, `vector`).
+pub const SMOLPBD_INPUT_ATTACHMENT_TARGET: u32 = 3;
+/// Input kind: `smolpbd_particle_set_kinematic_target` (`particle`, `vector`).
+pub const SMOLPBD_INPUT_KINEMATIC_TARGET: u32 = 4;
+/// Input kind: `smolpbd_particle_add` (`particle_desc`).
+pub const SMOLPBD_INPUT_ADD_PARTICLE: u32 = 5;
+/// Input kind: `smolpbd_particle_remove` (`particle`).
+pub const SMOLPBD_INPUT_REMOVE_PARTICLE: u32 = 6;
+/// Input kind: `smolpbd_body_apply_impulse` (`body`, `vector` the impulse, `vector2` the point).
+pub const SMOLPBD_INPUT_BODY_IMPULSE: u32 = 7;
+/// Input kind: `smolpbd_body_set_kinematic_target` (`body`, `vector`, `orientation`).
+pub const SMOLPBD_INPUT_BODY_KINEMATIC_TARGET: u32 = 8;
+/// Input kind: `smolpbd_hinge_set_motor` (`joint`, `motor`).
+pub const SMOLPBD_INPUT_HINGE_MOTOR: u32 = 9;
+/// Input kind: `smolpbd_slider_set_motor` (`joint`, `motor`).
+pub const SMOLPBD_INPUT_SLIDER_MOTOR: u32 = 10;
+/// Input kind: `smolpbd_body_add` (`body_desc`).
+pub const SMOLPBD_INPUT_ADD_BODY: u32 = 11;
+/// Input kind: `smolpbd_body_remove` (`body`).
+pub const SMOLPBD_INPUT_REMOVE_BODY: u32 = 12;
+/// Input kind: `smolpbd_body_set_pose` (`body`, `vector`, `orientation`).
+pub const SMOLPBD_INPUT_BODY_POSE: u32 = 13;
+/// Input kind: `smolpbd_body_set_velocity` (`body`, `vector`, `vector2` the angular velocity).
+pub const SMOLPBD_INPUT_BODY_VELOCITY: u32 = 14;
+/// Input kind: `smolpbd_joint_add` (`joint_desc`).
+pub const SMOLPBD_INPUT_ADD_JOINT: u32 = 15;
+/// Input kind: `smolpbd_joint_remove` (`joint`).
+pub const SMOLPBD_INPUT_REMOVE_JOINT: u32 = 16;
+/// Bytes an encoded input takes at most, in every scalar (`Input::MAX_ENCODED_BYTES`:
+/// 108 for f32 and Q16.16, 192 for Q32.32).
+pub const SMOLPBD_INPUT_MAX_BYTES: usize = 192;
+const _: () = assert!(smolpbd::Input::<f32>::MAX_ENCODED_BYTES <= SMOLPBD_INPUT_MAX_BYTES);
+const _: () = assert!(smolpbd::Input::<smolpbd::Q16>::MAX_ENCODED_BYTES <= SMOLPBD_INPUT_MAX_BYTES);
+const _: () = assert!(smolpbd::Input::<smolpbd::Q32>::MAX_ENCODED_BYTES == SMOLPBD_INPUT_MAX_BYTES);
+
+/// What an applied input did (`smolpbd_applied.kind`): it took effect.
+pub const SMOLPBD_APPLIED_DONE: u32 = 0;
+/// A particle was added (`handle`: its handle).
+pub const SMOLPBD_APPLIED_ADDED_PARTICLE: u32 = 1;
+/// A particle was removed (`removed`: the constraints removed with it).
+pub const SMOLPBD_APPLIED_REMOVED_PARTICLE: u32 = 2;
+/// A body was added (`handle`).
+pub const SMOLPBD_APPLIED_ADDED_BODY: u32 = 3;
+/// A body was removed (`removed`: the joints removed with it).
+pub const SMOLPBD_APPLIED_REMOVED_BODY: u32 = 4;
+/// A joint was added (`handle`).
+pub const SMOLPBD_APPLIED_ADDED_JOINT: u32 = 5;
+
+/// What `smolpbd_world_apply_input` / `smolpbd_world_apply` did.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Applied {
+    /// `SMOLPBD_APPLIED_*`.
+    pub kind: u32,
+    /// The handle of the item added (index, generation; a particle, body or
+    /// joint handle by `kind`), else zero.
+    pub index: u32,
+    /// See `index`.
+    pub generation: u32,
+    /// Items removed with the one removed, else 0.
+    pub removed: u32,
+}
+
+impl Applied {
+    /// (An `Applied` of a newer core reads as `DONE`: the input took effect.)
+    pub(crate) fn of(a: smolpbd::Applied) -> Self {
+        let h = |kind, index, generation| Applied { kind, index, generation, removed: 0 };
+        match a {
+            smolpbd::Applied::Done => Applied::default(),
+            smolpbd::Applied::Added(p) => h(SMOLPBD_APPLIED_ADDED_PARTICLE, p.index(), p.generation()),
+            smolpbd::Applied::Removed { constraints } => {
+                Applied { kind: SMOLPBD_APPLIED_REMOVED_PARTICLE, removed: constraints, ..Applied::default() }
+            }
+            smolpbd::Applied::AddedBody(b) => h(SMOLPBD_APPLIED_ADDED_BODY, b.index(), b.generation()),
+            smolpbd::Applied::RemovedBody { joints } => {
+                Applied { kind: SMOLPBD_APPLIED_REMOVED_BODY, removed: joints, ..Applied::default() }
+            }
+            smolpbd::Applied::AddedJoint(j) => h(SMOLPBD_APPLIED_ADDED_JOINT, j.index(), j.generation()),
+            _ => Applied::default(),
+        }
+    }
+}

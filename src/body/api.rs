@@ -489,6 +489,63 @@ impl<
     pub fn joints(&self) -> impl Iterator<Item = (JointHandle, &Joint<R>)> + '_ {
         self.joints.iter().map(|(index, generation, j)| (JointHandle { index, generation }, j))
     }
+    /// The description a body–body (or body–world) joint was added with,
+    /// as stored: its kind and settings (limits, motor, rest length), the
+    /// bodies, the frames (rotations normalised on insertion), stiffness
+    /// and damping. [`Error::WrongKind`] for a particle attachment (see
+    /// [`World::particle_attachment`]).
+    pub fn joint_desc(&self, h: JointHandle) -> Result<JointDesc<R>> {
+        let j = self.joints.get(h.index, h.generation)?;
+        let kind = match j {
+            Joint::Ball(b) => JointKind::Ball { swing: b.swing, twist: b.twist },
+            Joint::Hinge(b) => JointKind::Hinge { limits: b.limits, motor: b.motor },
+            Joint::Fixed(_) => JointKind::Fixed,
+            Joint::Prismatic(b) => JointKind::Prismatic { limits: b.limits, motor: b.motor },
+            Joint::Distance(b) => JointKind::Distance { rest: b.rest, kind: b.kind },
+            Joint::Particle(_) => return Err(Error::WrongKind),
+        };
+        let base = j.base().ok_or(Error::WrongKind)?;
+        let side = |b: u32| if b == WORLD { None } else { self.body_handle(b) };
+        Ok(JointDesc {
+            kind,
+            body1: side(base.b1),
+            body2: side(base.b2),
+            frame1: base.f1,
+            frame2: base.f2,
+            stiffness: base.pos.model,
+            damping: base.damping,
+        })
+    }
+    /// A particle attachment's particle, body, anchor (body coordinates)
+    /// and stiffness; [`Error::WrongKind`] for another joint.
+    pub fn particle_attachment(&self, h: JointHandle) -> Result<(ParticleHandle, BodyHandle, Vec3<R>, Stiffness<R>)> {
+        match self.joints.get(h.index, h.generation)? {
+            Joint::Particle(a) => {
+                let p = self.particle_handle(a.particle).ok_or(Error::InvalidHandle)?;
+                let b = self.body_handle(a.body).ok_or(Error::InvalidHandle)?;
+                Ok((p, b, a.anchor, a.solve.model))
+            }
+            _ => Err(Error::WrongKind),
+        }
+    }
+    /// The handle of the live body in slot `index` (`None` for a free or
+    /// missing slot).
+    #[must_use]
+    pub fn body_handle(&self, index: u32) -> Option<BodyHandle> {
+        let b = &self.bodies;
+        let i = index as usize;
+        match (b.flags.get(i), b.generation.get(i)) {
+            (Some(&f), Some(&generation)) if f & ALIVE != 0 => Some(BodyHandle { index, generation }),
+            _ => None,
+        }
+    }
+    /// The body contacts of the last step, in the order they were generated
+    /// (the static contacts by (body slot, sample, collider slot), then the
+    /// body–body and particle–body pairs). Not part of the state: rebuilt
+    /// at every detection.
+    pub fn body_contacts(&self) -> impl Iterator<Item = super::BodyContactInfo<R>> + '_ {
+        self.body_contacts.list.iter().map(|c| c.info())
+    }
     /// Replaces a hinge's motor.
     pub fn set_hinge_motor(&mut self, h: JointHandle, motor: Motor<R>) -> Result<()> {
         let passes = self.config.passes();

@@ -94,6 +94,47 @@ pub(crate) struct BodyContact<R> {
     pub(crate) floor: R,
 }
 
+/// What a body contact's second side is, read back ([`BodyContactInfo`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyContactTarget {
+    /// A static collider.
+    Static,
+    /// Another body (slot index).
+    Body(u32),
+    /// A particle (slot index).
+    Particle(u32),
+}
+
+/// A read-only view of one body contact of the last detection (for
+/// debugging, drawing and tests), see [`crate::World::body_contacts`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyContactInfo<R> {
+    /// Body slot index.
+    pub body: u32,
+    /// What it touches.
+    pub other: BodyContactTarget,
+    /// Unit normal, pointing from the other side toward the body.
+    pub normal: Vec3<R>,
+    /// Accumulated normal multiplier `λ_n` of the last substep, m (`0`: the
+    /// contact was speculative and did not act).
+    pub normal_correction: R,
+}
+
+impl<R: Real> BodyContact<R> {
+    pub(crate) fn info(&self) -> BodyContactInfo<R> {
+        BodyContactInfo {
+            body: self.body,
+            other: match self.other {
+                Other::Static => BodyContactTarget::Static,
+                Other::Body(b) => BodyContactTarget::Body(b),
+                Other::Particle(p) => BodyContactTarget::Particle(p),
+            },
+            normal: self.normal,
+            normal_correction: self.lambda_n,
+        }
+    }
+}
+
 /// The body contacts of the current substep (`BodyContacts<R>`: the view
 /// the solver works on; a world owns a [`BodyContactStore<R, K>`]).
 #[derive(Clone, Debug)]

@@ -14,6 +14,7 @@ pub(crate) mod pair;
 pub mod shape;
 pub(crate) mod sleep;
 
+pub use contact::{BodyContactInfo, BodyContactTarget};
 pub use mass::{principal_axes, MassProperties};
 pub use shape::BodyShape;
 

@@ -283,6 +283,16 @@ impl<R: Real> Constraint<R> {
             Constraint::Volume(c) => (c.idx, 4),
         }
     }
+    /// The stiffness the constraint was added with.
+    #[must_use]
+    pub fn stiffness(&self) -> Stiffness<R> {
+        match self {
+            Constraint::Distance(c) => c.solve.model,
+            Constraint::Attachment(c) => c.solve.model,
+            Constraint::Bending(c) => c.solve.model,
+            Constraint::Volume(c) => c.solve.model,
+        }
+    }
     pub(crate) fn solve_mut(&mut self) -> &mut Solve<R> {
         match self {
             Constraint::Distance(c) => &mut c.solve,

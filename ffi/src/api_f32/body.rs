@@ -369,28 +369,7 @@ pub unsafe extern "C" fn smolpbd_joint_desc_default(kind: u32, out_desc: *mut Jo
         if kind > crate::types::SMOLPBD_JOINT_DISTANCE {
             return Err(Status::InvalidArgument);
         }
-        let frame: FrameDesc = Frame::at(core_::Vec3::ZERO).into();
-        let zero = sc::c(sc::R::ZERO);
-        o.put(JointDesc {
-            kind,
-            has_body1: 0,
-            has_body2: 0,
-            body1: BodyHandle::default(),
-            body2: BodyHandle::default(),
-            frame1: frame,
-            frame2: frame,
-            stiffness: sc::c(sc::R::ONE),
-            linear_damping: zero,
-            angular_damping: zero,
-            has_swing: 0,
-            swing: zero,
-            has_limits: 0,
-            lo: zero,
-            hi: zero,
-            motor: MotorDesc { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero },
-            rest: zero,
-            distance_kind: SMOLPBD_DISTANCE_EQUAL,
-        });
+        o.put(default_joint_desc(kind));
         Ok(())
     })())
 }
@@ -528,4 +507,30 @@ pub unsafe extern "C" fn smolpbd_joint_anchors(
         o2.put(b.into());
         Ok(())
     })
+}
+
+/// What `smolpbd_joint_desc_default` writes (`kind` unchecked).
+pub(crate) fn default_joint_desc(kind: u32) -> JointDesc {
+    let frame: FrameDesc = Frame::at(core_::Vec3::ZERO).into();
+    let zero = sc::c(sc::R::ZERO);
+    JointDesc {
+        kind,
+        has_body1: 0,
+        has_body2: 0,
+        body1: BodyHandle::default(),
+        body2: BodyHandle::default(),
+        frame1: frame,
+        frame2: frame,
+        stiffness: sc::c(sc::R::ONE),
+        linear_damping: zero,
+        angular_damping: zero,
+        has_swing: 0,
+        swing: zero,
+        has_limits: 0,
+        lo: zero,
+        hi: zero,
+        motor: MotorDesc { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero },
+        rest: zero,
+        distance_kind: SMOLPBD_DISTANCE_EQUAL,
+    }
 }

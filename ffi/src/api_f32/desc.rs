@@ -377,3 +377,116 @@ impl JointDesc {
         })
     }
 }
+
+impl MotorDesc {
+    fn off() -> Self {
+        let zero = sc::c(smolpbd::Real::from_int(0));
+        MotorDesc { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero }
+    }
+}
+
+/// The PBD stiffness `k` of a stiffness read back (0 for an XPBD compliance).
+pub(crate) fn pbd(k: smolpbd::Stiffness<sc::R>) -> f32 {
+    match k {
+        smolpbd::Stiffness::Pbd(k) => sc::c(k),
+        #[allow(unreachable_patterns)]
+        _ => sc::c(smolpbd::Real::from_int(0)),
+    }
+}
+
+impl From<Motor<sc::R>> for MotorDesc {
+    fn from(m: Motor<sc::R>) -> Self {
+        match m {
+            Motor::Off => MotorDesc::off(),
+            Motor::Angle { target, stiffness } => MotorDesc {
+                kind: SMOLPBD_MOTOR_POSITION,
+                target: sc::c(target),
+                stiffness: pbd(stiffness),
+                ..MotorDesc::off()
+            },
+            Motor::Velocity { speed, max_torque } => MotorDesc {
+                kind: SMOLPBD_MOTOR_VELOCITY,
+                speed: sc::c(speed),
+                max_effort: sc::c(max_torque),
+                ..MotorDesc::off()
+            },
+        }
+    }
+}
+
+impl From<SliderMotor<sc::R>> for MotorDesc {
+    fn from(m: SliderMotor<sc::R>) -> Self {
+        match m {
+            SliderMotor::Off => MotorDesc::off(),
+            SliderMotor::Position { target, stiffness } => MotorDesc {
+                kind: SMOLPBD_MOTOR_POSITION,
+                target: sc::c(target),
+                stiffness: pbd(stiffness),
+                ..MotorDesc::off()
+            },
+            SliderMotor::Velocity { speed, max_force } => MotorDesc {
+                kind: SMOLPBD_MOTOR_VELOCITY,
+                speed: sc::c(speed),
+                max_effort: sc::c(max_force),
+                ..MotorDesc::off()
+            },
+        }
+    }
+}
+
+impl From<core_::JointDesc<sc::R>> for JointDesc {
+    fn from(d: core_::JointDesc<sc::R>) -> Self {
+        let mut j = crate::api_f32::body::default_joint_desc(SMOLPBD_JOINT_FIXED);
+        let limits = |l: Option<(sc::R, sc::R)>, j: &mut JointDesc| {
+            if let Some((lo, hi)) = l {
+                j.has_limits = 1;
+                j.lo = sc::c(lo);
+                j.hi = sc::c(hi);
+            }
+        };
+        match d.kind {
+            JointKind::Ball { swing, twist } => {
+                j.kind = SMOLPBD_JOINT_BALL;
+                if let Some(s) = swing {
+                    j.has_swing = 1;
+                    j.swing = sc::c(s);
+                }
+                limits(twist, &mut j);
+            }
+            JointKind::Hinge { limits: l, motor } => {
+                j.kind = SMOLPBD_JOINT_HINGE;
+                limits(l, &mut j);
+                j.motor = motor.into();
+            }
+            JointKind::Fixed => j.kind = SMOLPBD_JOINT_FIXED,
+            JointKind::Prismatic { limits: l, motor } => {
+                j.kind = SMOLPBD_JOINT_PRISMATIC;
+                limits(l, &mut j);
+                j.motor = motor.into();
+            }
+            JointKind::Distance { rest, kind } => {
+                j.kind = SMOLPBD_JOINT_DISTANCE;
+                j.rest = sc::c(rest);
+                j.distance_kind = match kind {
+                    smolpbd::DistanceKind::Equal => SMOLPBD_DISTANCE_EQUAL,
+                    smolpbd::DistanceKind::MaxLength => SMOLPBD_DISTANCE_MAX,
+                    smolpbd::DistanceKind::MinLength => SMOLPBD_DISTANCE_MIN,
+                };
+            }
+        }
+        if let Some(b) = d.body1 {
+            j.has_body1 = 1;
+            j.body1 = b.into();
+        }
+        if let Some(b) = d.body2 {
+            j.has_body2 = 1;
+            j.body2 = b.into();
+        }
+        j.frame1 = d.frame1.into();
+        j.frame2 = d.frame2.into();
+        j.stiffness = pbd(d.stiffness);
+        j.linear_damping = sc::c(d.damping.0);
+        j.angular_damping = sc::c(d.damping.1);
+        j
+    }
+}

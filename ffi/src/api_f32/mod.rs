@@ -8,6 +8,8 @@
 
 pub mod body;
 pub mod desc;
+pub mod input;
 pub mod particle;
+pub mod readback;
 pub mod values;
 pub mod world;

@@ -382,34 +382,7 @@ pub unsafe extern "C" fn smolpbd_joint_desc_default_q16(kind: u32, out_desc: *mu
         if kind > crate::types::SMOLPBD_JOINT_DISTANCE {
             return Err(Status::InvalidArgument);
         }
-        let frame: FrameDescQ16 = Frame::at(core_::Vec3::ZERO).into();
-        let zero = sc::c(sc::R::ZERO);
-        o.put(JointDescQ16 {
-            kind,
-            has_body1: 0,
-            has_body2: 0,
-            body1: BodyHandle::default(),
-            body2: BodyHandle::default(),
-            frame1: frame,
-            frame2: frame,
-            stiffness: sc::c(sc::R::ONE),
-            linear_damping: zero,
-            angular_damping: zero,
-            has_swing: 0,
-            swing: zero,
-            has_limits: 0,
-            lo: zero,
-            hi: zero,
-            motor: MotorDescQ16 {
-                kind: SMOLPBD_MOTOR_OFF,
-                target: zero,
-                stiffness: zero,
-                speed: zero,
-                max_effort: zero,
-            },
-            rest: zero,
-            distance_kind: SMOLPBD_DISTANCE_EQUAL,
-        });
+        o.put(default_joint_desc(kind));
         Ok(())
     })())
 }
@@ -547,4 +520,30 @@ pub unsafe extern "C" fn smolpbd_joint_anchors_q16(
         o2.put(b.into());
         Ok(())
     })
+}
+
+/// What `smolpbd_joint_desc_default_q16` writes (`kind` unchecked).
+pub(crate) fn default_joint_desc(kind: u32) -> JointDescQ16 {
+    let frame: FrameDescQ16 = Frame::at(core_::Vec3::ZERO).into();
+    let zero = sc::c(sc::R::ZERO);
+    JointDescQ16 {
+        kind,
+        has_body1: 0,
+        has_body2: 0,
+        body1: BodyHandle::default(),
+        body2: BodyHandle::default(),
+        frame1: frame,
+        frame2: frame,
+        stiffness: sc::c(sc::R::ONE),
+        linear_damping: zero,
+        angular_damping: zero,
+        has_swing: 0,
+        swing: zero,
+        has_limits: 0,
+        lo: zero,
+        hi: zero,
+        motor: MotorDescQ16 { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero },
+        rest: zero,
+        distance_kind: SMOLPBD_DISTANCE_EQUAL,
+    }
 }

@@ -80,7 +80,7 @@ pub struct ColliderDescQ16 {
     pub shape: u32,
     /// The shape's parameters.
     pub data: ColliderShapeDataQ16,
-    /// Contact coefficients (mask 0: the world defaults).
+    /// ContactQ16 coefficients (mask 0: the world defaults).
     pub material: MaterialDescQ16,
 }
 
@@ -162,7 +162,7 @@ pub struct BodyDescQ16 {
     pub inv_inertia: Vec3Q16,
     /// Collision shape.
     pub shape: BodyShapeDescQ16,
-    /// Contact coefficients (mask 0: the world defaults).
+    /// ContactQ16 coefficients (mask 0: the world defaults).
     pub material: MaterialDescQ16,
 }
 
@@ -376,5 +376,118 @@ impl JointDescQ16 {
             stiffness: stiffness(self.stiffness),
             damping: (sc::r(self.linear_damping), sc::r(self.angular_damping)),
         })
+    }
+}
+
+impl MotorDescQ16 {
+    fn off() -> Self {
+        let zero = sc::c(smolpbd::Real::from_int(0));
+        MotorDescQ16 { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero }
+    }
+}
+
+/// The PBD stiffness `k` of a stiffness read back (0 for an XPBD compliance).
+pub(crate) fn pbd(k: smolpbd::Stiffness<sc::R>) -> Q16Bits {
+    match k {
+        smolpbd::Stiffness::Pbd(k) => sc::c(k),
+        #[allow(unreachable_patterns)]
+        _ => sc::c(smolpbd::Real::from_int(0)),
+    }
+}
+
+impl From<Motor<sc::R>> for MotorDescQ16 {
+    fn from(m: Motor<sc::R>) -> Self {
+        match m {
+            Motor::Off => MotorDescQ16::off(),
+            Motor::Angle { target, stiffness } => MotorDescQ16 {
+                kind: SMOLPBD_MOTOR_POSITION,
+                target: sc::c(target),
+                stiffness: pbd(stiffness),
+                ..MotorDescQ16::off()
+            },
+            Motor::Velocity { speed, max_torque } => MotorDescQ16 {
+                kind: SMOLPBD_MOTOR_VELOCITY,
+                speed: sc::c(speed),
+                max_effort: sc::c(max_torque),
+                ..MotorDescQ16::off()
+            },
+        }
+    }
+}
+
+impl From<SliderMotor<sc::R>> for MotorDescQ16 {
+    fn from(m: SliderMotor<sc::R>) -> Self {
+        match m {
+            SliderMotor::Off => MotorDescQ16::off(),
+            SliderMotor::Position { target, stiffness } => MotorDescQ16 {
+                kind: SMOLPBD_MOTOR_POSITION,
+                target: sc::c(target),
+                stiffness: pbd(stiffness),
+                ..MotorDescQ16::off()
+            },
+            SliderMotor::Velocity { speed, max_force } => MotorDescQ16 {
+                kind: SMOLPBD_MOTOR_VELOCITY,
+                speed: sc::c(speed),
+                max_effort: sc::c(max_force),
+                ..MotorDescQ16::off()
+            },
+        }
+    }
+}
+
+impl From<core_::JointDesc<sc::R>> for JointDescQ16 {
+    fn from(d: core_::JointDesc<sc::R>) -> Self {
+        let mut j = crate::api_q16::body::default_joint_desc(SMOLPBD_JOINT_FIXED);
+        let limits = |l: Option<(sc::R, sc::R)>, j: &mut JointDescQ16| {
+            if let Some((lo, hi)) = l {
+                j.has_limits = 1;
+                j.lo = sc::c(lo);
+                j.hi = sc::c(hi);
+            }
+        };
+        match d.kind {
+            JointKind::Ball { swing, twist } => {
+                j.kind = SMOLPBD_JOINT_BALL;
+                if let Some(s) = swing {
+                    j.has_swing = 1;
+                    j.swing = sc::c(s);
+                }
+                limits(twist, &mut j);
+            }
+            JointKind::Hinge { limits: l, motor } => {
+                j.kind = SMOLPBD_JOINT_HINGE;
+                limits(l, &mut j);
+                j.motor = motor.into();
+            }
+            JointKind::Fixed => j.kind = SMOLPBD_JOINT_FIXED,
+            JointKind::Prismatic { limits: l, motor } => {
+                j.kind = SMOLPBD_JOINT_PRISMATIC;
+                limits(l, &mut j);
+                j.motor = motor.into();
+            }
+            JointKind::Distance { rest, kind } => {
+                j.kind = SMOLPBD_JOINT_DISTANCE;
+                j.rest = sc::c(rest);
+                j.distance_kind = match kind {
+                    smolpbd::DistanceKind::Equal => SMOLPBD_DISTANCE_EQUAL,
+                    smolpbd::DistanceKind::MaxLength => SMOLPBD_DISTANCE_MAX,
+                    smolpbd::DistanceKind::MinLength => SMOLPBD_DISTANCE_MIN,
+                };
+            }
+        }
+        if let Some(b) = d.body1 {
+            j.has_body1 = 1;
+            j.body1 = b.into();
+        }
+        if let Some(b) = d.body2 {
+            j.has_body2 = 1;
+            j.body2 = b.into();
+        }
+        j.frame1 = d.frame1.into();
+        j.frame2 = d.frame2.into();
+        j.stiffness = pbd(d.stiffness);
+        j.linear_damping = sc::c(d.damping.0);
+        j.angular_damping = sc::c(d.damping.1);
+        j
     }
 }
