@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Link-time proof that World::step, World::restore, World::snapshot,
-# World::load_state, World::save_state and Input::decode cannot panic: builds panic-never/
+# World::load_state, World::save_state, Input::decode, World::apply and World::apply_encoded
+# (decode + apply) cannot panic: builds panic-never/
 # for thumbv7em-none-eabihf in release with LTO at opt-level 3, "s" and "z"
 # (each in its own target dir, panic-never/target/opt-*);
 # its panic handler references an undefined symbol, so the link fails if any
@@ -49,7 +50,7 @@ failed=0
 for level in $levels; do
   log=target/panic-never-opt-$level.log
   if wait "$(cat "target/panic-never-opt-$level.pid")"; then
-    echo "panic-never: opt-level $level OK, no panic path in the linked step/restore/snapshot/load_state/save_state/Input::decode"
+    echo "panic-never: opt-level $level OK, no panic path in the linked step/restore/snapshot/load_state/save_state/Input::decode/apply/apply_encoded"
   else
     grep -m3 'undefined symbol\|referenced by' "$log" || tail -20 "$log"
     echo "panic-never: opt-level $level FAILED, a panic path remains (run with --locate $level to list them)"

@@ -189,10 +189,10 @@ impl<R: Real> Core<'_, R, Unique> {
         let i = self.particles.check(h.index, h.generation)?;
         let mut removed = 0;
         for slot in 0..self.constraints.slots().len() {
-            let uses = match &self.constraints.slots()[slot].item {
+            let uses = match self.constraints.slots().get(slot).and_then(|s| s.item.as_ref()) {
                 Some(c) => {
                     let (idx, n) = c.particle_indices();
-                    idx[..n].contains(&(i as u32))
+                    idx.get(..n).is_some_and(|idx| idx.contains(&(i as u32)))
                 }
                 None => false,
             };
@@ -201,7 +201,12 @@ impl<R: Real> Core<'_, R, Unique> {
             }
         }
         for slot in 0..self.joints.slots().len() {
-            let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| j.particle() == Some(i as u32));
+            let uses = self
+                .joints
+                .slots()
+                .get(slot)
+                .and_then(|s| s.item.as_ref())
+                .is_some_and(|j| j.particle() == Some(i as u32));
             if uses && self.joints.remove_at(slot).is_some() {
                 removed += 1;
             }
@@ -283,7 +288,7 @@ impl<R: Real> Core<'_, R, Grow> {
             } else {
                 let c = Constraint::read_state(r, &mut ctx)?;
                 let (idx, k) = c.particle_indices();
-                for &i in &idx[..k] {
+                for &i in idx.get(..k).unwrap_or(&[]) {
                     if i >= n {
                         return Err(RestoreError::IndexOutOfRange);
                     }

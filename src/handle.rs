@@ -147,13 +147,16 @@ impl<T> Slots<T> {
     /// Inserts into the lowest free slot; returns (index, generation).
     pub(crate) fn insert(&mut self, item: T) -> Result<(u32, u32)> {
         let i = self.next_free().ok_or(Error::CapacityFull)?;
+        // (`get_mut`/`get`, not indexing: `i` is a slot, but at opt-level
+        // "z" the optimiser does not see it; scripts/panic-never.sh)
         if i == self.slots.len() {
             self.slots.push(Slot { generation: 0, item: Some(item) }).map_err(|_| Error::CapacityFull)?;
         } else {
-            self.slots[i].item = Some(item);
+            self.slots.get_mut(i).ok_or(Error::CapacityFull)?.item = Some(item);
         }
+        let generation = self.slots.get(i).map(|s| s.generation).ok_or(Error::CapacityFull)?;
         self.live += 1;
-        Ok((i as u32, self.slots[i].generation))
+        Ok((i as u32, generation))
     }
     /// Checks that (index, generation) names a live item.
     pub(crate) fn check(&self, index: u32, generation: u32) -> Result<usize> {
@@ -165,16 +168,16 @@ impl<T> Slots<T> {
     }
     pub(crate) fn get(&self, index: u32, generation: u32) -> Result<&T> {
         let i = self.check(index, generation)?;
-        self.slots[i].item.as_ref().ok_or(Error::StaleHandle)
+        self.slots.get(i).and_then(|s| s.item.as_ref()).ok_or(Error::StaleHandle)
     }
     pub(crate) fn get_mut(&mut self, index: u32, generation: u32) -> Result<&mut T> {
         let i = self.check(index, generation)?;
-        self.slots[i].item.as_mut().ok_or(Error::StaleHandle)
+        self.slots.get_mut(i).and_then(|s| s.item.as_mut()).ok_or(Error::StaleHandle)
     }
     /// Removes the item; its slot's generation is bumped (wrapping).
     pub(crate) fn remove(&mut self, index: u32, generation: u32) -> Result<T> {
         let i = self.check(index, generation)?;
-        let s = &mut self.slots[i];
+        let s = self.slots.get_mut(i).ok_or(Error::InvalidHandle)?;
         let item = s.item.take().ok_or(Error::StaleHandle)?;
         s.generation = s.generation.wrapping_add(1);
         self.live -= 1;

@@ -175,18 +175,25 @@ impl<R: Real, A: Access> Particles<'_, R, A> {
 
 impl<R: Real> Particles<'_, R, Unique> {
     /// Kills slot `i`: zeroes its state so dead slots hash canonically.
+    /// (`get_mut` per array: `i` was checked against the generations, and
+    /// every array has the same length, but the optimiser cannot see that;
+    /// a missing slot changes nothing. No panic path: `scripts/panic-never.sh`.)
     pub(crate) fn kill(&mut self, i: usize) {
-        self.x[i] = Vec3::ZERO;
-        self.p[i] = Vec3::ZERO;
-        self.v[i] = Vec3::ZERO;
-        self.w[i] = R::ZERO;
-        self.radius[i] = R::ZERO;
-        self.force[i] = Vec3::ZERO;
-        self.target[i] = Vec3::ZERO;
-        self.flags[i] = 0;
-        self.group[i] = 0;
-        self.generation[i] = self.generation[i].wrapping_add(1);
-        *self.live -= 1;
+        crate::slice::set_at!(self, i, {
+            x = Vec3::ZERO,
+            p = Vec3::ZERO,
+            v = Vec3::ZERO,
+            w = R::ZERO,
+            radius = R::ZERO,
+            force = Vec3::ZERO,
+            target = Vec3::ZERO,
+            flags = 0,
+            group = 0,
+        });
+        if let Some(g) = self.generation.get_mut(i) {
+            *g = g.wrapping_add(1);
+            *self.live -= 1;
+        }
     }
     /// Bytes [`Particles::write_state`] writes per slot (keep in sync with it).
     pub(crate) const SLOT_BYTES: usize = 6 + 14 * R::BYTES;

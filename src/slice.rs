@@ -21,6 +21,17 @@ pub(crate) fn pair_mut<T>(s: &mut [T], a: usize, b: usize) -> Option<(&mut T, &m
     }
 }
 
+/// `$v.$f[$i] = $e` for each field, through `get_mut` (a missing slot is
+/// skipped): the setters' writes to one slot of a structure-of-arrays store
+/// without an index panic path.
+macro_rules! set_at {
+    ($v:expr, $i:expr, { $($f:ident = $e:expr),* $(,)? }) => {{
+        let i: usize = $i;
+        $( if let Some(s) = $v.$f.get_mut(i) { *s = $e; } )*
+    }};
+}
+pub(crate) use set_at;
+
 #[cfg(test)]
 mod tests {
     use super::pair_mut;

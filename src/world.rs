@@ -300,8 +300,8 @@ impl<
         if !x.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.particles.x[i] = x;
-        self.particles.p[i] = x;
+        let ps = &mut self.particles;
+        crate::slice::set_at!(ps, i, { x = x, p = x });
         Ok(())
     }
     /// Sets a particle's velocity, m/s.
@@ -310,7 +310,8 @@ impl<
         if !v.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.particles.v[i] = v;
+        let ps = &mut self.particles;
+        crate::slice::set_at!(ps, i, { v = v });
         Ok(())
     }
     /// Sets a particle's inverse mass, 1/kg (`0` makes it static/kinematic).
@@ -322,7 +323,8 @@ impl<
         if w < R::ZERO {
             return Err(Error::InvalidMass);
         }
-        self.particles.w[i] = w;
+        let ps = &mut self.particles;
+        crate::slice::set_at!(ps, i, { w = w });
         Ok(())
     }
     /// Adds a force, N, applied during the next step (then cleared).
@@ -331,11 +333,12 @@ impl<
         if !f.is_finite() {
             return Err(Error::NonFinite);
         }
-        let sum = self.particles.force[i] + f;
+        let Some(force) = self.particles.force.get_mut(i) else { return Err(Error::InvalidHandle) };
+        let sum = *force + f;
         if !sum.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.particles.force[i] = sum;
+        *force = sum;
         Ok(())
     }
     /// Applies an impulse, N·s, now: `v += w j`. No effect on an
@@ -345,11 +348,13 @@ impl<
         if !j.is_finite() {
             return Err(Error::NonFinite);
         }
-        let v = self.particles.v[i] + j * self.particles.w[i];
+        let ps = &mut self.particles;
+        let (Some(v0), Some(&w)) = (ps.v.get_mut(i), ps.w.get(i)) else { return Err(Error::InvalidHandle) };
+        let v = *v0 + j * w;
         if !v.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.particles.v[i] = v;
+        *v0 = v;
         Ok(())
     }
     /// Moves a kinematic (infinite-mass) particle to `x` over the next step:
@@ -362,11 +367,12 @@ impl<
         if !x.is_finite() {
             return Err(Error::NonFinite);
         }
-        if self.particles.w[i] != R::ZERO {
+        let ps = &mut self.particles;
+        let (Some(&w), Some(&flags)) = (ps.w.get(i), ps.flags.get(i)) else { return Err(Error::InvalidHandle) };
+        if w != R::ZERO {
             return Err(Error::WrongKind);
         }
-        self.particles.target[i] = x;
-        self.particles.flags[i] |= HAS_TARGET;
+        crate::slice::set_at!(ps, i, { target = x, flags = flags | HAS_TARGET });
         Ok(())
     }
     /// Live particles in slot order: handle, position, radius.

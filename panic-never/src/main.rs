@@ -85,9 +85,13 @@ pub extern "C" fn _start() -> ! {
     // malformed bytes and inputs that do not fit the world are errors.
     let mut frame: &[u8] = black_box(&SNAPSHOT);
     while let Ok((input, n)) = smolpbd::Input::<f32>::decode(frame) {
-        let _ = black_box(input);
+        let _ = black_box(w.apply(black_box(&input)));
+        let _ = black_box(f.apply(black_box(&input)));
         frame = frame.get(n..).unwrap_or(&[]);
     }
+    // Decode and apply in one call (what the C ABI's smolpbd_world_apply_input does).
+    let _ = black_box(w.apply_encoded(black_box(&SNAPSHOT)));
+    let _ = black_box(f.apply_encoded(black_box(&SNAPSHOT)));
     loop {
         core::hint::spin_loop();
     }

@@ -254,7 +254,7 @@ impl<
         self.wake_slot(i);
         let mut removed = 0;
         for slot in 0..self.joints.slots().len() {
-            let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| {
+            let uses = self.joints.slots().get(slot).and_then(|s| s.item.as_ref()).is_some_and(|j| {
                 let (a, b) = j.bodies();
                 a == i || b == i
             });
@@ -320,10 +320,13 @@ impl<
     pub fn set_body_pose(&mut self, h: BodyHandle, x: Vec3<R>, q: Quat<R>) -> Result<()> {
         let i = self.bidx(h)?;
         let d = BodyDesc { position: x, orientation: q, ..BodyDesc::fixed(x) }.validated()?;
-        self.bodies.x[i] = d.position;
-        self.bodies.q[i] = d.orientation;
-        self.bodies.x_prev[i] = d.position;
-        self.bodies.q_prev[i] = d.orientation;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, {
+            x = d.position,
+            q = d.orientation,
+            x_prev = d.position,
+            q_prev = d.orientation,
+        });
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -333,8 +336,8 @@ impl<
         if !v.is_finite() || !omega.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.bodies.v[i] = v;
-        self.bodies.omega[i] = omega;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, { v = v, omega = omega });
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -353,17 +356,22 @@ impl<
         if !f.is_finite() || !point.is_finite() {
             return Err(Error::NonFinite);
         }
-        let t = (point - self.bodies.x[i]).cross(f);
+        let Some(&x) = self.bodies.x.get(i) else { return Err(Error::InvalidHandle) };
+        let t = (point - x).cross(f);
         self.apply_body_force_torque(h, f, t)
     }
     fn apply_body_force_torque(&mut self, h: BodyHandle, f: Vec3<R>, t: Vec3<R>) -> Result<()> {
         let i = self.bidx(h)?;
-        let (nf, nt) = (self.bodies.force[i] + f, self.bodies.torque[i] + t);
+        let b = &mut self.bodies;
+        let (Some(force), Some(torque)) = (b.force.get_mut(i), b.torque.get_mut(i)) else {
+            return Err(Error::InvalidHandle);
+        };
+        let (nf, nt) = (*force + f, *torque + t);
         if !nf.is_finite() || !nt.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.bodies.force[i] = nf;
-        self.bodies.torque[i] = nt;
+        *force = nf;
+        *torque = nt;
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -374,14 +382,20 @@ impl<
         if !j.is_finite() || !point.is_finite() {
             return Err(Error::NonFinite);
         }
-        let dv = j * self.bodies.inv_mass[i];
-        let dw = self.bodies.view().inv_inertia_mul(i, (point - self.bodies.x[i]).cross(j));
-        let (v, w) = (self.bodies.v[i] + dv, self.bodies.omega[i] + dw);
+        let b = &self.bodies;
+        let (Some(&inv_mass), Some(&x), Some(&v0), Some(&omega0)) =
+            (b.inv_mass.get(i), b.x.get(i), b.v.get(i), b.omega.get(i))
+        else {
+            return Err(Error::InvalidHandle);
+        };
+        let dv = j * inv_mass;
+        let dw = b.view().inv_inertia_mul(i, (point - x).cross(j));
+        let (v, w) = (v0 + dv, omega0 + dw);
         if !v.is_finite() || !w.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.bodies.v[i] = v;
-        self.bodies.omega[i] = w;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, { v = v, omega = w });
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -390,13 +404,18 @@ impl<
     /// is jointed to it. A dynamic body is rejected with [`Error::WrongKind`].
     pub fn set_body_kinematic_target(&mut self, h: BodyHandle, x: Vec3<R>, q: Quat<R>) -> Result<()> {
         let i = self.bidx(h)?;
-        if self.bodies.inv_mass[i] != R::ZERO || self.bodies.inv_inertia[i] != Vec3::ZERO {
+        let b = &self.bodies;
+        let (Some(&inv_mass), Some(&inv_inertia), Some(&flags)) =
+            (b.inv_mass.get(i), b.inv_inertia.get(i), b.flags.get(i))
+        else {
+            return Err(Error::InvalidHandle);
+        };
+        if inv_mass != R::ZERO || inv_inertia != Vec3::ZERO {
             return Err(Error::WrongKind);
         }
         let d = BodyDesc { position: x, orientation: q, ..BodyDesc::fixed(x) }.validated()?;
-        self.bodies.target_x[i] = d.position;
-        self.bodies.target_q[i] = d.orientation;
-        self.bodies.flags[i] |= HAS_TARGET;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, { target_x = d.position, target_q = d.orientation, flags = flags | HAS_TARGET });
         Ok(())
     }
 

@@ -412,27 +412,32 @@ impl<R: Real, A: Access> Bodies<'_, R, A> {
 
 impl<R: Real> Bodies<'_, R, Unique> {
     /// Kills slot `i`: zeroes its state so dead slots hash canonically.
+    /// (`get_mut` per array, as `Particles::kill`.)
     pub(crate) fn kill(&mut self, i: usize) {
-        self.x[i] = Vec3::ZERO;
-        self.q[i] = Quat::IDENTITY;
-        self.v[i] = Vec3::ZERO;
-        self.omega[i] = Vec3::ZERO;
-        self.x_prev[i] = Vec3::ZERO;
-        self.q_prev[i] = Quat::IDENTITY;
-        self.inv_mass[i] = R::ZERO;
-        self.inv_inertia[i] = Vec3::ZERO;
-        self.force[i] = Vec3::ZERO;
-        self.torque[i] = Vec3::ZERO;
-        self.shape[i] = None;
-        self.mat_mask[i] = 0;
-        self.mat[i] = [R::ZERO; 3];
-        self.target_x[i] = Vec3::ZERO;
-        self.target_q[i] = Quat::IDENTITY;
-        self.flags[i] = 0;
-        self.sleep_timer[i] = 0;
-        self.island[i] = 0;
-        self.generation[i] = self.generation[i].wrapping_add(1);
-        *self.live -= 1;
+        crate::slice::set_at!(self, i, {
+            x = Vec3::ZERO,
+            q = Quat::IDENTITY,
+            v = Vec3::ZERO,
+            omega = Vec3::ZERO,
+            x_prev = Vec3::ZERO,
+            q_prev = Quat::IDENTITY,
+            inv_mass = R::ZERO,
+            inv_inertia = Vec3::ZERO,
+            force = Vec3::ZERO,
+            torque = Vec3::ZERO,
+            shape = None,
+            mat_mask = 0,
+            mat = [R::ZERO; 3],
+            target_x = Vec3::ZERO,
+            target_q = Quat::IDENTITY,
+            flags = 0,
+            sleep_timer = 0,
+            island = 0,
+        });
+        if let Some(g) = self.generation.get_mut(i) {
+            *g = g.wrapping_add(1);
+            *self.live -= 1;
+        }
     }
     /// Calls `f` with the rest of the bodies shared and the three scratch
     /// lanes (`lane_a`, `lane_b`, `lane_c`) exclusive: contact generation
@@ -813,27 +818,31 @@ impl<R: Real> Bodies<'_, R, Grow> {
             self.sleep_timer.push(0).map_err(|_| Error::CapacityFull)?;
             self.island.push(0).map_err(|_| Error::CapacityFull)?;
         } else {
-            self.x[i] = d.position;
-            self.q[i] = d.orientation;
-            self.v[i] = d.velocity;
-            self.omega[i] = d.angular_velocity;
-            self.x_prev[i] = d.position;
-            self.q_prev[i] = d.orientation;
-            self.inv_mass[i] = d.inv_mass;
-            self.inv_inertia[i] = d.inv_inertia;
-            self.force[i] = Vec3::ZERO;
-            self.torque[i] = Vec3::ZERO;
-            self.shape[i] = d.shape;
-            self.mat_mask[i] = material_mask(&d.material);
-            self.mat[i] = material_values(&d.material);
-            self.target_x[i] = d.position;
-            self.target_q[i] = d.orientation;
-            self.flags[i] = ALIVE;
-            self.sleep_timer[i] = 0;
-            self.island[i] = 0;
+            crate::slice::set_at!(self, i, {
+                x = d.position,
+                q = d.orientation,
+                v = d.velocity,
+                omega = d.angular_velocity,
+                x_prev = d.position,
+                q_prev = d.orientation,
+                inv_mass = d.inv_mass,
+                inv_inertia = d.inv_inertia,
+                force = Vec3::ZERO,
+                torque = Vec3::ZERO,
+                shape = d.shape,
+                mat_mask = material_mask(&d.material),
+                mat = material_values(&d.material),
+                target_x = d.position,
+                target_q = d.orientation,
+                flags = ALIVE,
+                sleep_timer = 0,
+                island = 0,
+            });
         }
+        // (`i` is a slot of every array now: the lowest free one, or the one just pushed)
+        let generation = self.generation.get(i).copied().ok_or(Error::CapacityFull)?;
         *self.live += 1;
-        Ok((i as u32, self.generation[i]))
+        Ok((i as u32, generation))
     }
 
     /// Reads what [`Bodies::write_state`] wrote, validating every slot the
