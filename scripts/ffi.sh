@@ -167,9 +167,9 @@ diff <(grep '^hash chain ' "$out/host-static.txt") <(grep '^hash ' "$out/cortex-
 note "Cortex-M4F C firmware under qemu (mps2-an386): the host's hash sequence, final = golden $golden"
 
 # Every function of the header, kept by the linker (-u) in a freestanding image of the library with
-# all four classes: the whole ABI links without a C library, and how many panic call sites it can
-# reach (index checks in the core's accessors after the handle was validated: unreachable, and they
-# would trap through `udf`, never unwind; counted so that a change shows). The image runs the chain
+# all twelve classes: the whole ABI links without a C library, and no call site of the panic
+# machinery is left in it (fails on any: a new index check after a validated handle, say; it would
+# trap through `udf`, never unwind, but the ABI promises no panic path). The image runs the chain
 # and the door (a RIGID world) under qemu: the host's hash lines.
 CARGO_TARGET_DIR="$FFI/target/m4-all" cargo rustc -q --release --target thumbv7em-none-eabihf --crate-type staticlib
 mapfile -t abi < <(python3 -c 'import re, sys; print("\n".join(re.findall(r"^\w[\w ]*?\**\b(smolpbd_\w+)\(", open(sys.argv[1]).read(), re.M)))' include/smolpbd.h)
@@ -185,6 +185,7 @@ check_run "cortex-m4f image of the whole ABI" "$out/cortex-m4f-abi.txt" "$rc" ch
 diff <(grep '^hash ' "$out/host-static.txt") <(grep '^hash ' "$out/cortex-m4f-abi.txt") ||
     die "the Cortex-M4F hash sequence (whole ABI) differs from the host's"
 sites="$(arm-none-eabi-objdump -d "$out/cortex-m4f-abi.elf" | grep -cE '\bbl?\.?w?\s+[0-9a-f]+ <[^>]*panic' || true)"
+((sites == 0)) || die "$sites call sites of the panic machinery in the whole-ABI image (there were none: see panic-never/README.md for how the core avoids them)"
 note "chain and door on the Cortex-M4F = the host's hashes; all ${#abi[@]} ABI functions link freestanding for thumbv7em (all classes: text $(arm-none-eabi-size "$out/cortex-m4f-abi.elf" | awk 'NR==2{print $1}') B); panic call sites reachable: $sites"
 
 # --- 5. footprint -----------------------------------------------------------------------------------

@@ -280,19 +280,19 @@ impl<
     }
     /// Position, m.
     pub fn position(&self, h: ParticleHandle) -> Result<Vec3<R>> {
-        Ok(self.particles.x[self.pidx(h)?])
+        self.particles.x.get(self.pidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Velocity, m/s.
     pub fn velocity(&self, h: ParticleHandle) -> Result<Vec3<R>> {
-        Ok(self.particles.v[self.pidx(h)?])
+        self.particles.v.get(self.pidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Inverse mass, 1/kg.
     pub fn inv_mass(&self, h: ParticleHandle) -> Result<R> {
-        Ok(self.particles.w[self.pidx(h)?])
+        self.particles.w.get(self.pidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Collision radius, m.
     pub fn radius(&self, h: ParticleHandle) -> Result<R> {
-        Ok(self.particles.radius[self.pidx(h)?])
+        self.particles.radius.get(self.pidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Teleports a particle (no velocity change).
     pub fn set_position(&mut self, h: ParticleHandle, x: Vec3<R>) -> Result<()> {

@@ -254,3 +254,48 @@ fixed_tests!(q32, api_q32, ScalarKind::Q32_32, i64,
     joint_desc_default: smolpbd_joint_desc_default_q32, frame_with_axis: smolpbd_frame_with_axis_q32,
     joint_add: smolpbd_joint_add_q32, hinge_angle: smolpbd_hinge_angle_q32,
     f32_position: smolpbd_particle_position, goldens: crate::SMOLPBD_CHAIN_GOLDEN_Q32, crate::SMOLPBD_DOOR_GOLDEN_Q32, types: ConfigQ32 ParticleDescQ32 BodyDescQ32 JointDescQ32);
+
+/// The fixed-point helpers compute as the core's scalars do: a table of
+/// (call, expected raw bits), exact.
+#[test]
+#[cfg(all(feature = "q16", feature = "q32"))]
+fn fixed_point_helpers_round_and_saturate_as_the_core() {
+    use crate::fixed::*;
+    let one16 = 1 << 16;
+    let one32 = 1i64 << 32;
+    let q16: [(i32, i32, &str); 12] = [
+        (smolpbd_q16_from_int(3), 3 * one16, "from_int"),
+        (smolpbd_q16_from_int(40_000), i32::MAX, "from_int saturates"),
+        (smolpbd_q16_from_ratio(1, 10), 6554, "0.1 rounds to nearest"),
+        (smolpbd_q16_from_ratio(-1, 10), -6554, "half away from zero: symmetric"),
+        (smolpbd_q16_from_ratio(1, 0), 0, "den 0"),
+        (smolpbd_q16_from_double(0.1), 6554, "from_double, nearest"),
+        (smolpbd_q16_from_double(f64::NAN), 0, "NaN"),
+        (smolpbd_q16_from_double(1e9), i32::MAX, "saturates"),
+        (smolpbd_q16_mul(3 * one16, one16 / 2), 3 * one16 / 2, "1.5"),
+        (smolpbd_q16_div(one16, 0), i32::MAX, "x / 0 = MAX"),
+        (smolpbd_q16_sqrt(4 * one16), 2 * one16, "sqrt 4"),
+        (smolpbd_q16_add(i32::MAX, one16), i32::MAX, "add saturates"),
+    ];
+    for (got, want, what) in q16 {
+        assert_eq!(got, want, "q16 {what}");
+    }
+    assert_eq!(smolpbd_q16_sub(0, i32::MIN), i32::MAX, "q16 sub saturates");
+    assert_eq!(smolpbd_q16_to_double(-3 * one16 / 4), -0.75, "exact");
+    let q32: [(i64, i64, &str); 8] = [
+        (smolpbd_q32_from_int(-2), -2 * one32, "from_int"),
+        (smolpbd_q32_from_ratio(1, 3), 1_431_655_765, "1/3 nearest"),
+        (smolpbd_q32_from_double(0.5), one32 / 2, "from_double"),
+        (smolpbd_q32_mul(one32 / 2, one32 / 2), one32 / 4, "0.25"),
+        (smolpbd_q32_div(-one32, 0), -i64::MAX, "-x / 0 = -MAX"),
+        (smolpbd_q32_sqrt(-one32), 0, "sqrt of a negative"),
+        (smolpbd_q32_add(3, 4), 7, "add"),
+        (smolpbd_q32_sub(3, 4), -1, "sub"),
+    ];
+    for (got, want, what) in q32 {
+        assert_eq!(got, want, "q32 {what}");
+    }
+    assert_eq!(smolpbd_q32_to_double(3 * one32 / 2), 1.5, "exact");
+    // exact within ±2^21 m, nearest beyond
+    assert_eq!(smolpbd_q32_to_double((1 << 20) * one32 + 1), (1u64 << 20) as f64 + 1.0 / 4_294_967_296.0);
+}

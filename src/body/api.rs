@@ -213,7 +213,7 @@ impl<
     /// Whether a body may sleep ([`World::set_body_can_sleep`]).
     pub fn body_can_sleep(&self, h: BodyHandle) -> Result<bool> {
         let i = self.bidx(h)?;
-        Ok(self.bodies.flags[i] & NO_SLEEP == 0)
+        self.bodies.flags.get(i).map(|f| f & NO_SLEEP == 0).ok_or(Error::InvalidHandle)
     }
 
     /// Adds a rigid body (validated: finite values, non-negative inverse
@@ -285,27 +285,27 @@ impl<
     }
     /// Position of the centre of mass, m.
     pub fn body_position(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.x[self.bidx(h)?])
+        self.bodies.x.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Orientation (body → world).
     pub fn body_orientation(&self, h: BodyHandle) -> Result<Quat<R>> {
-        Ok(self.bodies.q[self.bidx(h)?])
+        self.bodies.q.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Linear velocity, m/s.
     pub fn body_velocity(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.v[self.bidx(h)?])
+        self.bodies.v.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Angular velocity (world axes), rad/s.
     pub fn body_angular_velocity(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.omega[self.bidx(h)?])
+        self.bodies.omega.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Inverse mass, 1/kg.
     pub fn body_inv_mass(&self, h: BodyHandle) -> Result<R> {
-        Ok(self.bodies.inv_mass[self.bidx(h)?])
+        self.bodies.inv_mass.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Inverse principal moments of inertia (body axes).
     pub fn body_inv_inertia(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.inv_inertia[self.bidx(h)?])
+        self.bodies.inv_inertia.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// World angular momentum about the centre of mass, `L = R I_b Rᵀ ω`
     /// (zero for an axis with infinite inertia). Always finite: where `I ω`
@@ -313,7 +313,11 @@ impl<
     /// a subnormal one in f32) it saturates at `±R::MAX`.
     pub fn body_angular_momentum(&self, h: BodyHandle) -> Result<Vec3<R>> {
         let i = self.bidx(h)?;
-        Ok(angular_momentum(self.bodies.q[i], self.bodies.omega[i], self.bodies.inv_inertia[i]))
+        let b = &self.bodies;
+        let (Some(&q), Some(&omega), Some(&inv_inertia)) = (b.q.get(i), b.omega.get(i), b.inv_inertia.get(i)) else {
+            return Err(Error::InvalidHandle);
+        };
+        Ok(angular_momentum(q, omega, inv_inertia))
     }
     /// Teleports a body (velocities unchanged). The orientation must be a
     /// unit quaternion within 1e-3 (it is normalised).
@@ -627,9 +631,17 @@ impl<
     /// the body point.
     pub fn joint_anchors(&self, h: JointHandle) -> Result<(Vec3<R>, Vec3<R>)> {
         let j = self.joints.get(h.index, h.generation)?;
-        let at = |b: usize, anchor: Vec3<R>| anchor_point(self.bodies.x[b], self.bodies.q[b], anchor);
+        // (a joint's slots are live: checked at insertion and by a restore; `get`, so that a
+        // missing one, which cannot happen, reads as the static world instead of a panic path)
+        let at = |b: usize, anchor: Vec3<R>| match (self.bodies.x.get(b), self.bodies.q.get(b)) {
+            (Some(&x), Some(&q)) => anchor_point(x, q, anchor),
+            _ => anchor,
+        };
         Ok(match j {
-            Joint::Particle(a) => (self.particles.x[a.particle as usize], at(a.body as usize, a.anchor)),
+            Joint::Particle(a) => (
+                self.particles.x.get(a.particle as usize).copied().unwrap_or(Vec3::ZERO),
+                at(a.body as usize, a.anchor),
+            ),
             _ => match j.base() {
                 Some(base) => {
                     let end = |b: u32, f: &Frame<R>, p: Vec3<R>| {
