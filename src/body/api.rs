@@ -213,7 +213,7 @@ impl<
     /// Whether a body may sleep ([`World::set_body_can_sleep`]).
     pub fn body_can_sleep(&self, h: BodyHandle) -> Result<bool> {
         let i = self.bidx(h)?;
-        Ok(self.bodies.flags[i] & NO_SLEEP == 0)
+        self.bodies.flags.get(i).map(|f| f & NO_SLEEP == 0).ok_or(Error::InvalidHandle)
     }
 
     /// Adds a rigid body (validated: finite values, non-negative inverse
@@ -254,7 +254,7 @@ impl<
         self.wake_slot(i);
         let mut removed = 0;
         for slot in 0..self.joints.slots().len() {
-            let uses = self.joints.slots()[slot].item.as_ref().is_some_and(|j| {
+            let uses = self.joints.slots().get(slot).and_then(|s| s.item.as_ref()).is_some_and(|j| {
                 let (a, b) = j.bodies();
                 a == i || b == i
             });
@@ -285,27 +285,27 @@ impl<
     }
     /// Position of the centre of mass, m.
     pub fn body_position(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.x[self.bidx(h)?])
+        self.bodies.x.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Orientation (body → world).
     pub fn body_orientation(&self, h: BodyHandle) -> Result<Quat<R>> {
-        Ok(self.bodies.q[self.bidx(h)?])
+        self.bodies.q.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Linear velocity, m/s.
     pub fn body_velocity(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.v[self.bidx(h)?])
+        self.bodies.v.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Angular velocity (world axes), rad/s.
     pub fn body_angular_velocity(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.omega[self.bidx(h)?])
+        self.bodies.omega.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Inverse mass, 1/kg.
     pub fn body_inv_mass(&self, h: BodyHandle) -> Result<R> {
-        Ok(self.bodies.inv_mass[self.bidx(h)?])
+        self.bodies.inv_mass.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// Inverse principal moments of inertia (body axes).
     pub fn body_inv_inertia(&self, h: BodyHandle) -> Result<Vec3<R>> {
-        Ok(self.bodies.inv_inertia[self.bidx(h)?])
+        self.bodies.inv_inertia.get(self.bidx(h)?).copied().ok_or(Error::InvalidHandle)
     }
     /// World angular momentum about the centre of mass, `L = R I_b Rᵀ ω`
     /// (zero for an axis with infinite inertia). Always finite: where `I ω`
@@ -313,17 +313,24 @@ impl<
     /// a subnormal one in f32) it saturates at `±R::MAX`.
     pub fn body_angular_momentum(&self, h: BodyHandle) -> Result<Vec3<R>> {
         let i = self.bidx(h)?;
-        Ok(angular_momentum(self.bodies.q[i], self.bodies.omega[i], self.bodies.inv_inertia[i]))
+        let b = &self.bodies;
+        let (Some(&q), Some(&omega), Some(&inv_inertia)) = (b.q.get(i), b.omega.get(i), b.inv_inertia.get(i)) else {
+            return Err(Error::InvalidHandle);
+        };
+        Ok(angular_momentum(q, omega, inv_inertia))
     }
     /// Teleports a body (velocities unchanged). The orientation must be a
     /// unit quaternion within 1e-3 (it is normalised).
     pub fn set_body_pose(&mut self, h: BodyHandle, x: Vec3<R>, q: Quat<R>) -> Result<()> {
         let i = self.bidx(h)?;
         let d = BodyDesc { position: x, orientation: q, ..BodyDesc::fixed(x) }.validated()?;
-        self.bodies.x[i] = d.position;
-        self.bodies.q[i] = d.orientation;
-        self.bodies.x_prev[i] = d.position;
-        self.bodies.q_prev[i] = d.orientation;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, {
+            x = d.position,
+            q = d.orientation,
+            x_prev = d.position,
+            q_prev = d.orientation,
+        });
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -333,8 +340,8 @@ impl<
         if !v.is_finite() || !omega.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.bodies.v[i] = v;
-        self.bodies.omega[i] = omega;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, { v = v, omega = omega });
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -353,17 +360,22 @@ impl<
         if !f.is_finite() || !point.is_finite() {
             return Err(Error::NonFinite);
         }
-        let t = (point - self.bodies.x[i]).cross(f);
+        let Some(&x) = self.bodies.x.get(i) else { return Err(Error::InvalidHandle) };
+        let t = (point - x).cross(f);
         self.apply_body_force_torque(h, f, t)
     }
     fn apply_body_force_torque(&mut self, h: BodyHandle, f: Vec3<R>, t: Vec3<R>) -> Result<()> {
         let i = self.bidx(h)?;
-        let (nf, nt) = (self.bodies.force[i] + f, self.bodies.torque[i] + t);
+        let b = &mut self.bodies;
+        let (Some(force), Some(torque)) = (b.force.get_mut(i), b.torque.get_mut(i)) else {
+            return Err(Error::InvalidHandle);
+        };
+        let (nf, nt) = (*force + f, *torque + t);
         if !nf.is_finite() || !nt.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.bodies.force[i] = nf;
-        self.bodies.torque[i] = nt;
+        *force = nf;
+        *torque = nt;
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -374,14 +386,20 @@ impl<
         if !j.is_finite() || !point.is_finite() {
             return Err(Error::NonFinite);
         }
-        let dv = j * self.bodies.inv_mass[i];
-        let dw = self.bodies.view().inv_inertia_mul(i, (point - self.bodies.x[i]).cross(j));
-        let (v, w) = (self.bodies.v[i] + dv, self.bodies.omega[i] + dw);
+        let b = &self.bodies;
+        let (Some(&inv_mass), Some(&x), Some(&v0), Some(&omega0)) =
+            (b.inv_mass.get(i), b.x.get(i), b.v.get(i), b.omega.get(i))
+        else {
+            return Err(Error::InvalidHandle);
+        };
+        let dv = j * inv_mass;
+        let dw = b.view().inv_inertia_mul(i, (point - x).cross(j));
+        let (v, w) = (v0 + dv, omega0 + dw);
         if !v.is_finite() || !w.is_finite() {
             return Err(Error::NonFinite);
         }
-        self.bodies.v[i] = v;
-        self.bodies.omega[i] = w;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, { v = v, omega = w });
         self.wake_slot(i as u32);
         Ok(())
     }
@@ -390,13 +408,18 @@ impl<
     /// is jointed to it. A dynamic body is rejected with [`Error::WrongKind`].
     pub fn set_body_kinematic_target(&mut self, h: BodyHandle, x: Vec3<R>, q: Quat<R>) -> Result<()> {
         let i = self.bidx(h)?;
-        if self.bodies.inv_mass[i] != R::ZERO || self.bodies.inv_inertia[i] != Vec3::ZERO {
+        let b = &self.bodies;
+        let (Some(&inv_mass), Some(&inv_inertia), Some(&flags)) =
+            (b.inv_mass.get(i), b.inv_inertia.get(i), b.flags.get(i))
+        else {
+            return Err(Error::InvalidHandle);
+        };
+        if inv_mass != R::ZERO || inv_inertia != Vec3::ZERO {
             return Err(Error::WrongKind);
         }
         let d = BodyDesc { position: x, orientation: q, ..BodyDesc::fixed(x) }.validated()?;
-        self.bodies.target_x[i] = d.position;
-        self.bodies.target_q[i] = d.orientation;
-        self.bodies.flags[i] |= HAS_TARGET;
+        let b = &mut self.bodies;
+        crate::slice::set_at!(b, i, { target_x = d.position, target_q = d.orientation, flags = flags | HAS_TARGET });
         Ok(())
     }
 
@@ -489,6 +512,63 @@ impl<
     pub fn joints(&self) -> impl Iterator<Item = (JointHandle, &Joint<R>)> + '_ {
         self.joints.iter().map(|(index, generation, j)| (JointHandle { index, generation }, j))
     }
+    /// The description a body–body (or body–world) joint was added with,
+    /// as stored: its kind and settings (limits, motor, rest length), the
+    /// bodies, the frames (rotations normalised on insertion), stiffness
+    /// and damping. [`Error::WrongKind`] for a particle attachment (see
+    /// [`World::particle_attachment`]).
+    pub fn joint_desc(&self, h: JointHandle) -> Result<JointDesc<R>> {
+        let j = self.joints.get(h.index, h.generation)?;
+        let kind = match j {
+            Joint::Ball(b) => JointKind::Ball { swing: b.swing, twist: b.twist },
+            Joint::Hinge(b) => JointKind::Hinge { limits: b.limits, motor: b.motor },
+            Joint::Fixed(_) => JointKind::Fixed,
+            Joint::Prismatic(b) => JointKind::Prismatic { limits: b.limits, motor: b.motor },
+            Joint::Distance(b) => JointKind::Distance { rest: b.rest, kind: b.kind },
+            Joint::Particle(_) => return Err(Error::WrongKind),
+        };
+        let base = j.base().ok_or(Error::WrongKind)?;
+        let side = |b: u32| if b == WORLD { None } else { self.body_handle(b) };
+        Ok(JointDesc {
+            kind,
+            body1: side(base.b1),
+            body2: side(base.b2),
+            frame1: base.f1,
+            frame2: base.f2,
+            stiffness: base.pos.model,
+            damping: base.damping,
+        })
+    }
+    /// A particle attachment's particle, body, anchor (body coordinates)
+    /// and stiffness; [`Error::WrongKind`] for another joint.
+    pub fn particle_attachment(&self, h: JointHandle) -> Result<(ParticleHandle, BodyHandle, Vec3<R>, Stiffness<R>)> {
+        match self.joints.get(h.index, h.generation)? {
+            Joint::Particle(a) => {
+                let p = self.particle_handle(a.particle).ok_or(Error::InvalidHandle)?;
+                let b = self.body_handle(a.body).ok_or(Error::InvalidHandle)?;
+                Ok((p, b, a.anchor, a.solve.model))
+            }
+            _ => Err(Error::WrongKind),
+        }
+    }
+    /// The handle of the live body in slot `index` (`None` for a free or
+    /// missing slot).
+    #[must_use]
+    pub fn body_handle(&self, index: u32) -> Option<BodyHandle> {
+        let b = &self.bodies;
+        let i = index as usize;
+        match (b.flags.get(i), b.generation.get(i)) {
+            (Some(&f), Some(&generation)) if f & ALIVE != 0 => Some(BodyHandle { index, generation }),
+            _ => None,
+        }
+    }
+    /// The body contacts of the last step, in the order they were generated
+    /// (the static contacts by (body slot, sample, collider slot), then the
+    /// body–body and particle–body pairs). Not part of the state: rebuilt
+    /// at every detection.
+    pub fn body_contacts(&self) -> impl Iterator<Item = super::BodyContactInfo<R>> + '_ {
+        self.body_contacts.list.iter().map(|c| c.info())
+    }
     /// Replaces a hinge's motor.
     pub fn set_hinge_motor(&mut self, h: JointHandle, motor: Motor<R>) -> Result<()> {
         let passes = self.config.passes();
@@ -551,9 +631,17 @@ impl<
     /// the body point.
     pub fn joint_anchors(&self, h: JointHandle) -> Result<(Vec3<R>, Vec3<R>)> {
         let j = self.joints.get(h.index, h.generation)?;
-        let at = |b: usize, anchor: Vec3<R>| anchor_point(self.bodies.x[b], self.bodies.q[b], anchor);
+        // (a joint's slots are live: checked at insertion and by a restore; `get`, so that a
+        // missing one, which cannot happen, reads as the static world instead of a panic path)
+        let at = |b: usize, anchor: Vec3<R>| match (self.bodies.x.get(b), self.bodies.q.get(b)) {
+            (Some(&x), Some(&q)) => anchor_point(x, q, anchor),
+            _ => anchor,
+        };
         Ok(match j {
-            Joint::Particle(a) => (self.particles.x[a.particle as usize], at(a.body as usize, a.anchor)),
+            Joint::Particle(a) => (
+                self.particles.x.get(a.particle as usize).copied().unwrap_or(Vec3::ZERO),
+                at(a.body as usize, a.anchor),
+            ),
             _ => match j.base() {
                 Some(base) => {
                     let end = |b: u32, f: &Frame<R>, p: Vec3<R>| {

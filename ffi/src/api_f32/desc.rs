@@ -4,21 +4,14 @@
 //! tag is [`Status::InvalidArgument`]. Every member is a struct of floats,
 //! so reading any member of any bytes is defined.
 
+use crate::api_f32::values::{stiffness, MaterialDesc, Quat, Vec3};
+use crate::scalar::f32 as sc;
 use crate::status::Status;
-use crate::types::{distance_kind, stiffness, BodyHandle, MaterialDesc, Quat, Vec3};
+use crate::types::*;
 use smolpbd as core_;
 use smolpbd::{BodyShape, Collider, Frame, JointKind, Motor, Shape, SliderMotor};
 
 // ----- colliders ---------------------------------------------------------
-
-/// Collider shape: the half-space `normal·x ≥ offset` is free.
-pub const SMOLPBD_SHAPE_PLANE: u32 = 0;
-/// Collider shape: a solid sphere.
-pub const SMOLPBD_SHAPE_SPHERE: u32 = 1;
-/// Collider shape: a solid oriented box.
-pub const SMOLPBD_SHAPE_BOX: u32 = 2;
-/// Collider shape: a solid capsule around the segment `a–b`.
-pub const SMOLPBD_SHAPE_CAPSULE: u32 = 3;
 
 /// A plane: `normal·x ≥ offset` is free (normal normalised on insertion).
 #[repr(C)]
@@ -91,7 +84,7 @@ pub struct ColliderDesc {
 }
 
 impl ColliderDesc {
-    pub(crate) fn to_core(self) -> Result<Collider<f32>, Status> {
+    pub(crate) fn to_core(self) -> Result<Collider<sc::R>, Status> {
         // SAFETY: every member of the union is a struct of `f32`s, for which
         // every bit pattern is valid, and the union is as large as its
         // largest member, so reading any member of any initialised value is
@@ -100,11 +93,11 @@ impl ColliderDesc {
             match self.shape {
                 SMOLPBD_SHAPE_PLANE => {
                     let p = self.data.plane;
-                    Shape::Plane { normal: p.normal.into(), offset: p.offset }
+                    Shape::Plane { normal: p.normal.into(), offset: sc::r(p.offset) }
                 }
                 SMOLPBD_SHAPE_SPHERE => {
                     let s = self.data.sphere;
-                    Shape::Sphere { center: s.center.into(), radius: s.radius }
+                    Shape::Sphere { center: s.center.into(), radius: sc::r(s.radius) }
                 }
                 SMOLPBD_SHAPE_BOX => {
                     let b = self.data.box_;
@@ -116,7 +109,7 @@ impl ColliderDesc {
                 }
                 SMOLPBD_SHAPE_CAPSULE => {
                     let c = self.data.capsule;
-                    Shape::Capsule { a: c.a.into(), b: c.b.into(), radius: c.radius }
+                    Shape::Capsule { a: c.a.into(), b: c.b.into(), radius: sc::r(c.radius) }
                 }
                 _ => return Err(Status::InvalidArgument),
             }
@@ -132,15 +125,6 @@ impl ColliderDesc {
 }
 
 // ----- bodies ------------------------------------------------------------
-
-/// Body shape: none (the body does not collide).
-pub const SMOLPBD_BODY_SHAPE_NONE: u32 = 0;
-/// Body shape: a sphere of `radius`.
-pub const SMOLPBD_BODY_SHAPE_SPHERE: u32 = 1;
-/// Body shape: a box of `half_extents` along the body axes.
-pub const SMOLPBD_BODY_SHAPE_CUBOID: u32 = 2;
-/// Body shape: a capsule of `radius` around body y, `±half_height`.
-pub const SMOLPBD_BODY_SHAPE_CAPSULE: u32 = 3;
 
 /// A body's collision shape, in body coordinates (centred on the centre of
 /// mass). Which fields count depends on `kind`.
@@ -181,42 +165,45 @@ pub struct BodyDesc {
     pub material: MaterialDesc,
 }
 
-impl From<core_::BodyDesc<f32>> for BodyDesc {
-    fn from(d: core_::BodyDesc<f32>) -> Self {
+impl From<core_::BodyDesc<sc::R>> for BodyDesc {
+    fn from(d: core_::BodyDesc<sc::R>) -> Self {
         let shape = match d.shape {
             None => BodyShapeDesc::default(),
             Some(BodyShape::Sphere { radius }) => {
-                BodyShapeDesc { kind: SMOLPBD_BODY_SHAPE_SPHERE, radius, ..Default::default() }
+                BodyShapeDesc { kind: SMOLPBD_BODY_SHAPE_SPHERE, radius: sc::c(radius), ..Default::default() }
             }
             Some(BodyShape::Cuboid { half_extents }) => BodyShapeDesc {
                 kind: SMOLPBD_BODY_SHAPE_CUBOID,
                 half_extents: half_extents.into(),
                 ..Default::default()
             },
-            Some(BodyShape::Capsule { radius, half_height }) => {
-                BodyShapeDesc { kind: SMOLPBD_BODY_SHAPE_CAPSULE, radius, half_height, ..Default::default() }
-            }
+            Some(BodyShape::Capsule { radius, half_height }) => BodyShapeDesc {
+                kind: SMOLPBD_BODY_SHAPE_CAPSULE,
+                radius: sc::c(radius),
+                half_height: sc::c(half_height),
+                ..Default::default()
+            },
         };
         let m = d.material;
         let mut material = MaterialDesc::default();
         if let Some(v) = m.static_friction {
-            material.mask |= crate::types::SMOLPBD_MATERIAL_STATIC_FRICTION;
-            material.static_friction = v;
+            material.mask |= SMOLPBD_MATERIAL_STATIC_FRICTION;
+            material.static_friction = sc::c(v);
         }
         if let Some(v) = m.dynamic_friction {
-            material.mask |= crate::types::SMOLPBD_MATERIAL_DYNAMIC_FRICTION;
-            material.dynamic_friction = v;
+            material.mask |= SMOLPBD_MATERIAL_DYNAMIC_FRICTION;
+            material.dynamic_friction = sc::c(v);
         }
         if let Some(v) = m.restitution {
-            material.mask |= crate::types::SMOLPBD_MATERIAL_RESTITUTION;
-            material.restitution = v;
+            material.mask |= SMOLPBD_MATERIAL_RESTITUTION;
+            material.restitution = sc::c(v);
         }
         BodyDesc {
             position: d.position.into(),
             orientation: d.orientation.into(),
             velocity: d.velocity.into(),
             angular_velocity: d.angular_velocity.into(),
-            inv_mass: d.inv_mass,
+            inv_mass: sc::c(d.inv_mass),
             inv_inertia: d.inv_inertia.into(),
             shape,
             material,
@@ -225,13 +212,15 @@ impl From<core_::BodyDesc<f32>> for BodyDesc {
 }
 
 impl BodyDesc {
-    pub(crate) fn to_core(self) -> Result<core_::BodyDesc<f32>, Status> {
+    pub(crate) fn to_core(self) -> Result<core_::BodyDesc<sc::R>, Status> {
         let s = self.shape;
         let shape = match s.kind {
             SMOLPBD_BODY_SHAPE_NONE => None,
-            SMOLPBD_BODY_SHAPE_SPHERE => Some(BodyShape::Sphere { radius: s.radius }),
+            SMOLPBD_BODY_SHAPE_SPHERE => Some(BodyShape::Sphere { radius: sc::r(s.radius) }),
             SMOLPBD_BODY_SHAPE_CUBOID => Some(BodyShape::Cuboid { half_extents: s.half_extents.into() }),
-            SMOLPBD_BODY_SHAPE_CAPSULE => Some(BodyShape::Capsule { radius: s.radius, half_height: s.half_height }),
+            SMOLPBD_BODY_SHAPE_CAPSULE => {
+                Some(BodyShape::Capsule { radius: sc::r(s.radius), half_height: sc::r(s.half_height) })
+            }
             _ => return Err(Status::InvalidArgument),
         };
         Ok(core_::BodyDesc {
@@ -239,7 +228,7 @@ impl BodyDesc {
             orientation: self.orientation.into(),
             velocity: self.velocity.into(),
             angular_velocity: self.angular_velocity.into(),
-            inv_mass: self.inv_mass,
+            inv_mass: sc::r(self.inv_mass),
             inv_inertia: self.inv_inertia.into(),
             shape,
             material: self.material.to_core()?,
@@ -248,26 +237,6 @@ impl BodyDesc {
 }
 
 // ----- joints ------------------------------------------------------------
-
-/// Joint kind: spherical (optional swing cone and twist range).
-pub const SMOLPBD_JOINT_BALL: u32 = 0;
-/// Joint kind: revolute about the frames' x axis (limits, motor).
-pub const SMOLPBD_JOINT_HINGE: u32 = 1;
-/// Joint kind: weld.
-pub const SMOLPBD_JOINT_FIXED: u32 = 2;
-/// Joint kind: slider along frame 1's x axis (limits, motor).
-pub const SMOLPBD_JOINT_PRISMATIC: u32 = 3;
-/// Joint kind: distance between the anchors (rope, strut, stick).
-pub const SMOLPBD_JOINT_DISTANCE: u32 = 4;
-
-/// Motor kind: not driven.
-pub const SMOLPBD_MOTOR_OFF: u32 = 0;
-/// Motor kind: drive the hinge angle (rad) or slider position (m) to
-/// `target` with PBD stiffness `stiffness`.
-pub const SMOLPBD_MOTOR_POSITION: u32 = 1;
-/// Motor kind: drive the relative speed (rad/s or m/s) to `speed` with at
-/// most `max_effort` (N m or N).
-pub const SMOLPBD_MOTOR_VELOCITY: u32 = 2;
 
 /// A hinge or slider drive.
 #[repr(C)]
@@ -286,21 +255,23 @@ pub struct MotorDesc {
 }
 
 impl MotorDesc {
-    pub(crate) fn hinge(self) -> Result<Motor<f32>, Status> {
+    pub(crate) fn hinge(self) -> Result<Motor<sc::R>, Status> {
         Ok(match self.kind {
             SMOLPBD_MOTOR_OFF => Motor::Off,
-            SMOLPBD_MOTOR_POSITION => Motor::Angle { target: self.target, stiffness: stiffness(self.stiffness) },
-            SMOLPBD_MOTOR_VELOCITY => Motor::Velocity { speed: self.speed, max_torque: self.max_effort },
+            SMOLPBD_MOTOR_POSITION => Motor::Angle { target: sc::r(self.target), stiffness: stiffness(self.stiffness) },
+            SMOLPBD_MOTOR_VELOCITY => Motor::Velocity { speed: sc::r(self.speed), max_torque: sc::r(self.max_effort) },
             _ => return Err(Status::InvalidArgument),
         })
     }
-    pub(crate) fn slider(self) -> Result<SliderMotor<f32>, Status> {
+    pub(crate) fn slider(self) -> Result<SliderMotor<sc::R>, Status> {
         Ok(match self.kind {
             SMOLPBD_MOTOR_OFF => SliderMotor::Off,
             SMOLPBD_MOTOR_POSITION => {
-                SliderMotor::Position { target: self.target, stiffness: stiffness(self.stiffness) }
+                SliderMotor::Position { target: sc::r(self.target), stiffness: stiffness(self.stiffness) }
             }
-            SMOLPBD_MOTOR_VELOCITY => SliderMotor::Velocity { speed: self.speed, max_force: self.max_effort },
+            SMOLPBD_MOTOR_VELOCITY => {
+                SliderMotor::Velocity { speed: sc::r(self.speed), max_force: sc::r(self.max_effort) }
+            }
             _ => return Err(Status::InvalidArgument),
         })
     }
@@ -318,13 +289,13 @@ pub struct FrameDesc {
     pub rotation: Quat,
 }
 
-impl From<FrameDesc> for Frame<f32> {
+impl From<FrameDesc> for Frame<sc::R> {
     fn from(f: FrameDesc) -> Self {
         Frame { anchor: f.anchor.into(), rotation: f.rotation.into() }
     }
 }
-impl From<Frame<f32>> for FrameDesc {
-    fn from(f: Frame<f32>) -> Self {
+impl From<Frame<sc::R>> for FrameDesc {
+    fn from(f: Frame<sc::R>) -> Self {
         FrameDesc { anchor: f.anchor.into(), rotation: f.rotation.into() }
     }
 }
@@ -376,25 +347,20 @@ pub struct JointDesc {
     pub distance_kind: u32,
 }
 
-fn flag(b: u8) -> Result<bool, Status> {
-    match b {
-        0 => Ok(false),
-        1 => Ok(true),
-        _ => Err(Status::InvalidArgument),
-    }
-}
-
 impl JointDesc {
-    pub(crate) fn to_core(self) -> Result<core_::JointDesc<f32>, Status> {
-        let limits = if flag(self.has_limits)? { Some((self.lo, self.hi)) } else { None };
+    pub(crate) fn to_core(self) -> Result<core_::JointDesc<sc::R>, Status> {
+        let limits = if flag(self.has_limits)? { Some((sc::r(self.lo), sc::r(self.hi))) } else { None };
         let kind = match self.kind {
-            SMOLPBD_JOINT_BALL => {
-                JointKind::Ball { swing: if flag(self.has_swing)? { Some(self.swing) } else { None }, twist: limits }
-            }
+            SMOLPBD_JOINT_BALL => JointKind::Ball {
+                swing: if flag(self.has_swing)? { Some(sc::r(self.swing)) } else { None },
+                twist: limits,
+            },
             SMOLPBD_JOINT_HINGE => JointKind::Hinge { limits, motor: self.motor.hinge()? },
             SMOLPBD_JOINT_FIXED => JointKind::Fixed,
             SMOLPBD_JOINT_PRISMATIC => JointKind::Prismatic { limits, motor: self.motor.slider()? },
-            SMOLPBD_JOINT_DISTANCE => JointKind::Distance { rest: self.rest, kind: distance_kind(self.distance_kind)? },
+            SMOLPBD_JOINT_DISTANCE => {
+                JointKind::Distance { rest: sc::r(self.rest), kind: distance_kind(self.distance_kind)? }
+            }
             _ => return Err(Status::InvalidArgument),
         };
         let side = |has: u8, h: BodyHandle| -> Result<Option<core_::BodyHandle>, Status> {
@@ -407,7 +373,120 @@ impl JointDesc {
             frame1: self.frame1.into(),
             frame2: self.frame2.into(),
             stiffness: stiffness(self.stiffness),
-            damping: (self.linear_damping, self.angular_damping),
+            damping: (sc::r(self.linear_damping), sc::r(self.angular_damping)),
         })
+    }
+}
+
+impl MotorDesc {
+    fn off() -> Self {
+        let zero = sc::c(smolpbd::Real::from_int(0));
+        MotorDesc { kind: SMOLPBD_MOTOR_OFF, target: zero, stiffness: zero, speed: zero, max_effort: zero }
+    }
+}
+
+/// The PBD stiffness `k` of a stiffness read back (0 for an XPBD compliance).
+pub(crate) fn pbd(k: smolpbd::Stiffness<sc::R>) -> f32 {
+    match k {
+        smolpbd::Stiffness::Pbd(k) => sc::c(k),
+        #[allow(unreachable_patterns)]
+        _ => sc::c(smolpbd::Real::from_int(0)),
+    }
+}
+
+impl From<Motor<sc::R>> for MotorDesc {
+    fn from(m: Motor<sc::R>) -> Self {
+        match m {
+            Motor::Off => MotorDesc::off(),
+            Motor::Angle { target, stiffness } => MotorDesc {
+                kind: SMOLPBD_MOTOR_POSITION,
+                target: sc::c(target),
+                stiffness: pbd(stiffness),
+                ..MotorDesc::off()
+            },
+            Motor::Velocity { speed, max_torque } => MotorDesc {
+                kind: SMOLPBD_MOTOR_VELOCITY,
+                speed: sc::c(speed),
+                max_effort: sc::c(max_torque),
+                ..MotorDesc::off()
+            },
+        }
+    }
+}
+
+impl From<SliderMotor<sc::R>> for MotorDesc {
+    fn from(m: SliderMotor<sc::R>) -> Self {
+        match m {
+            SliderMotor::Off => MotorDesc::off(),
+            SliderMotor::Position { target, stiffness } => MotorDesc {
+                kind: SMOLPBD_MOTOR_POSITION,
+                target: sc::c(target),
+                stiffness: pbd(stiffness),
+                ..MotorDesc::off()
+            },
+            SliderMotor::Velocity { speed, max_force } => MotorDesc {
+                kind: SMOLPBD_MOTOR_VELOCITY,
+                speed: sc::c(speed),
+                max_effort: sc::c(max_force),
+                ..MotorDesc::off()
+            },
+        }
+    }
+}
+
+impl From<core_::JointDesc<sc::R>> for JointDesc {
+    fn from(d: core_::JointDesc<sc::R>) -> Self {
+        let mut j = crate::api_f32::body::default_joint_desc(SMOLPBD_JOINT_FIXED);
+        let limits = |l: Option<(sc::R, sc::R)>, j: &mut JointDesc| {
+            if let Some((lo, hi)) = l {
+                j.has_limits = 1;
+                j.lo = sc::c(lo);
+                j.hi = sc::c(hi);
+            }
+        };
+        match d.kind {
+            JointKind::Ball { swing, twist } => {
+                j.kind = SMOLPBD_JOINT_BALL;
+                if let Some(s) = swing {
+                    j.has_swing = 1;
+                    j.swing = sc::c(s);
+                }
+                limits(twist, &mut j);
+            }
+            JointKind::Hinge { limits: l, motor } => {
+                j.kind = SMOLPBD_JOINT_HINGE;
+                limits(l, &mut j);
+                j.motor = motor.into();
+            }
+            JointKind::Fixed => j.kind = SMOLPBD_JOINT_FIXED,
+            JointKind::Prismatic { limits: l, motor } => {
+                j.kind = SMOLPBD_JOINT_PRISMATIC;
+                limits(l, &mut j);
+                j.motor = motor.into();
+            }
+            JointKind::Distance { rest, kind } => {
+                j.kind = SMOLPBD_JOINT_DISTANCE;
+                j.rest = sc::c(rest);
+                j.distance_kind = match kind {
+                    smolpbd::DistanceKind::Equal => SMOLPBD_DISTANCE_EQUAL,
+                    smolpbd::DistanceKind::MaxLength => SMOLPBD_DISTANCE_MAX,
+                    smolpbd::DistanceKind::MinLength => SMOLPBD_DISTANCE_MIN,
+                };
+            }
+        }
+        if let Some(b) = d.body1 {
+            j.has_body1 = 1;
+            j.body1 = b.into();
+        }
+        if let Some(b) = d.body2 {
+            j.has_body2 = 1;
+            j.body2 = b.into();
+        }
+        j.frame1 = d.frame1.into();
+        j.frame2 = d.frame2.into();
+        j.stiffness = pbd(d.stiffness);
+        j.linear_damping = sc::c(d.damping.0);
+        j.angular_damping = sc::c(d.damping.1);
+        j
     }
 }
