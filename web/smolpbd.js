@@ -133,6 +133,15 @@ export class Smolpbd {
     if (s !== 0) throw new SmolpbdError(s, op);
   }
 
+  /** `v / |v|` rounded exactly as the Rust API's `Vec3::normalize` (`smolpbd_vec3_normalize`), for
+   *  set-up arithmetic that must match a Rust-built world bit for bit. */
+  normalize(v) {
+    const s = this.scratch;
+    putF(this.dv(), s + 16, vec(v, 'normalize'));
+    this.exports.smolpbd_vec3_normalize(s, s + 16);
+    return getV(this.dv(), s);
+  }
+
   /** The default world configuration (`smolpbd_config_default`). */
   defaultConfig() {
     this.call('smolpbd_config_default', this.scratch);
