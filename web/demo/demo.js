@@ -157,10 +157,10 @@ function boxPrims(B, prims, c, q, e, color, sat) {
     } });
   }
 }
-function ballPrim(B, prims, c, r, fill) {
+function ballPrim(B, prims, c, r, fill, minPx = 1.2) {
   const p = project(B, c);
   if (p[2] < 0.05) return;
-  const pr = Math.max(1.2, B.focal * r / p[2]);
+  const pr = Math.max(minPx, B.focal * r / p[2]);
   prims.push({ z: p[2], draw() { ctx.beginPath(); ctx.arc(p[0], p[1], pr, 0, 2 * Math.PI); ctx.fillStyle = fill; ctx.fill(); } });
 }
 function capsulePrim(B, prims, a, b, r, fill) {
@@ -207,8 +207,8 @@ function render(sim) {
     else if (k === 3) capsulePrim(B, prims, [C[i + 1], C[i + 2], C[i + 3]], [C[i + 4], C[i + 5], C[i + 6]], C[i + 7], '#3a4452');
   }
   for (let i = 0, j = 0; i < P.length; i += 4, j++) {
-    const r = P[i + 3] > 0 ? P[i + 3] : 0.015;
-    ballPrim(B, prims, [P[i], P[i + 1], P[i + 2]], r, `hsl(${190 + (j % 32) * 2} 70% 60%)`);
+    // A particle without a collision radius is a point mass: drawn as a 4 px dot.
+    ballPrim(B, prims, [P[i], P[i + 1], P[i + 2]], P[i + 3], `hsl(${190 + (j % 32) * 2} 70% 60%)`, P[i + 3] > 0 ? 1.2 : 4);
   }
   for (let i = 0, b = 0; i < Q.length; i += 8, b++) {
     const c = [Q[i], Q[i + 1], Q[i + 2]], q = [Q[i + 3], Q[i + 4], Q[i + 5], Q[i + 6]];
@@ -340,6 +340,7 @@ canvas.addEventListener('pointerdown', (ev) => {
   try {
     if (best?.kind === 'particle') {
       drag = { index: best.i, z: best.z, point: [0, 1, 2].map((k) => B.eye[k] + ray[k] * best.z / dot(ray, B.f)) };
+      sim.drag(drag.index, drag.point);
       canvas.setPointerCapture(ev.pointerId);
     } else if (best?.kind === 'body') sim.clickBody(best.i, ray, B.eye);
     else sim.clickEmpty(ray, B.eye);
@@ -394,8 +395,17 @@ async function run(name, scalar = 'f32', frames) {
     golden: sim.golden == null ? null : hex(sim.golden), shownGolden: document.getElementById('golden')?.textContent ?? null,
     shownAtGolden: at?.textContent ?? null, msPerFrameBoth: ms };
 }
-window.smolpbdDemo = { pbd, run, SmolpbdError, Status, click: (sx, sy) => canvas.dispatchEvent(new PointerEvent('pointerdown', { clientX: canvas.getBoundingClientRect().left + sx, clientY: canvas.getBoundingClientRect().top + sy, button: 0 })), state: () => ({ frame: sim.frame, name: sim.name, interacted: sim.interacted, hashA: hex(sim.hashA), hashB: hex(sim.hashB) }), pause: () => { playing = false; } };
-
+window.smolpbdDemo = {
+  pbd, run, SmolpbdError, Status,
+  state: () => ({ frame: sim.frame, name: sim.name, interacted: sim.interacted, hashA: hex(sim.hashA), hashB: hex(sim.hashB),
+    bodies: sim.draw().bodies.length / 8, particles: sim.draw().particles.length / 4, compared, mismatches }),
+  /** Where the last particle is drawn, in CSS pixels from the canvas's top left. */
+  lastParticleOnScreen() {
+    const P = sim.draw().particles, B = basis(), rect = canvas.getBoundingClientRect();
+    const p = project(B, [P[P.length - 4], P[P.length - 3], P[P.length - 2]]);
+    return [p[0] * rect.width / canvas.width, p[1] * rect.height / canvas.height];
+  },
+};
 start();
 requestAnimationFrame(loop);
 document.body.dataset.ready = '1';
