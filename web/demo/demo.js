@@ -1,11 +1,11 @@
 // The smolpbd demo page: the canonical scenes (and a sandbox world built with the JS API) drawn by a
 // small canvas renderer, with a determinism panel. No bundler, no dependencies: serve web/ and open
-// /demo/. `?module=smolpbd.wasm` loads the full module (Q16.16 and Q32.32 scenes too) instead of
-// the size-optimised f32 one.
+// /demo/. It loads smolpbd-demo.wasm (f32 scenes and the RIGID class: the sandbox); `?module=smolpbd.wasm`
+// loads the full module (Q16.16 and Q32.32 scenes, every class) instead.
 import { load, SmolpbdError, Status } from '../smolpbd.js';
 
 const params = new URLSearchParams(location.search);
-const moduleFile = params.get('module') ?? 'smolpbd-f32.wasm';
+const moduleFile = params.get('module') ?? 'smolpbd-demo.wasm';
 const pbd = await load(new URL(`../${moduleFile}`, import.meta.url));
 const $ = (id) => document.getElementById(id);
 const hex = (h) => h.toString(16).padStart(16, '0');
@@ -395,8 +395,23 @@ async function run(name, scalar = 'f32', frames) {
     golden: sim.golden == null ? null : hex(sim.golden), shownGolden: document.getElementById('golden')?.textContent ?? null,
     shownAtGolden: at?.textContent ?? null, msPerFrameBoth: ms };
 }
+/** Best ms per frame of `reps` canonical runs of `name` in one slot (no drawing): web/bench.mjs. */
+async function bench(name, reps = 3) {
+  playing = false;
+  let best = Infinity;
+  for (let i = 0; i < reps; i++) {
+    const r = pbd.createScene(name, { slot: 0 });
+    const t = performance.now();
+    r.step(r.info.frames);
+    best = Math.min(best, (performance.now() - t) / r.info.frames);
+    if (r.hash !== r.golden) throw new Error(`${name}: hash ${hex(r.hash)} is not the golden`);
+    await new Promise((res) => setTimeout(res, 0));
+  }
+  start();
+  return best;
+}
 window.smolpbdDemo = {
-  pbd, run, SmolpbdError, Status,
+  pbd, run, bench, SmolpbdError, Status,
   state: () => ({ frame: sim.frame, name: sim.name, interacted: sim.interacted, hashA: hex(sim.hashA), hashB: hex(sim.hashB),
     bodies: sim.draw().bodies.length / 8, particles: sim.draw().particles.length / 4, compared, mismatches }),
   /** Where the last particle is drawn, in CSS pixels from the canvas's top left. */

@@ -4,7 +4,7 @@
 // unhandled rejection, a screenshot per scene checked not blank by its pixel statistics, the page's
 // click input, and the JS API from the page. Exit status 0 when every check passed.
 //
-//   node web/test/browser.mjs [--scenes a,b] [--scalar f32] [--module smolpbd-f32.wasm] [--out DIR] [--bench]
+//   node web/test/browser.mjs [--scenes a,b] [--scalar f32] [--module smolpbd-demo.wasm] [--out DIR] [--bench]
 // CHROMIUM=/path/to/chromium overrides /usr/bin/chromium. Screenshots go to out/web/ (git-ignored).
 import puppeteer from 'puppeteer-core';
 import { mkdir, writeFile } from 'node:fs/promises';
@@ -17,7 +17,7 @@ const here = dirname(fileURLToPath(import.meta.url));
 const arg = (name, dflt) => { const i = process.argv.indexOf(name); return i > 0 ? process.argv[i + 1] : dflt; };
 const outDir = arg('--out', join(here, '../../out/web'));
 const scalar = arg('--scalar', 'f32');
-const moduleFile = arg('--module', 'smolpbd-f32.wasm');
+const moduleFile = arg('--module', 'smolpbd-demo.wasm');
 const bench = process.argv.includes('--bench');
 await mkdir(outDir, { recursive: true });
 
@@ -49,7 +49,13 @@ try {
   const info = await page.evaluate(() => ({ scenes: smolpbdDemo.pbd.scenes.map((s) => s.name), scalars: smolpbdDemo.pbd.sceneScalars,
     ua: navigator.userAgent }));
   console.log(`browser: ${info.ua}`);
-  const wanted = arg('--scenes', bench ? 'pyramid,cloth' : info.scenes.join(',')).split(',');
+  if (bench) {
+    // best of 3 canonical runs in one scene slot, no drawing (web/bench.mjs reads this line)
+    const ms = {};
+    for (const n of arg('--scenes', 'pyramid,cloth').split(',')) ms[n] = await page.evaluate((x) => smolpbdDemo.bench(x, 3), n);
+    console.log(`bench chromium ${JSON.stringify(ms)}`);
+  }
+  const wanted = bench ? [] : arg('--scenes', info.scenes.join(',')).split(',');
   check(info.scalars.includes(scalar), `scalar ${scalar} in the module (${info.scalars})`);
 
   // ---- every scene to its golden ------------------------------------------------------------
@@ -70,9 +76,7 @@ try {
     console.log(`${ok ? 'ok  ' : 'FAIL'} ${name.padEnd(14)} ${scalar} frame ${r.frame} hash ${r.hashA} golden ${r.golden} twin equal ${r.compared - r.mismatches}/${r.compared}` +
       ` | ${(r.msPerFrameBoth / 2).toFixed(2)} ms/frame/world | screenshot drawn ${(100 * st.drawn).toFixed(1)} %, ${st.colours} colours | ${Date.now() - t} ms`);
   }
-  if (bench) {
-    console.log(`bench chromium ${JSON.stringify(timing)}`);
-  } else {
+  if (!bench) {
     // ---- the page's input: a click throws a box into the sandbox, both worlds -------------------
     await page.evaluate(() => { document.getElementById('scene').value = 'sandbox (built from JS)'; document.getElementById('scene').dispatchEvent(new Event('change')); });
     // run() paused the page: play it (the button), so that frames pass between the clicks

@@ -172,7 +172,16 @@ impl<R: Real> Live<R> {
 }
 
 /// Puts the `index`-th live particle at `x`, at rest (position first: on error nothing changed).
-fn drag<R: Real, const P: usize, const C: usize, const K: usize, const S: usize, const B: usize, const J: usize, const BK: usize>(
+fn drag<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
     w: &mut World<R, P, C, K, S, B, J, BK>,
     index: u32,
     x: Vec3<R>,
@@ -189,7 +198,16 @@ fn drag<R: Real, const P: usize, const C: usize, const K: usize, const S: usize,
 }
 
 /// Sets the `index`-th live body's linear velocity to `v` (its spin kept) and wakes it.
-fn launch<R: Real, const P: usize, const C: usize, const K: usize, const S: usize, const B: usize, const J: usize, const BK: usize>(
+fn launch<
+    R: Real,
+    const P: usize,
+    const C: usize,
+    const K: usize,
+    const S: usize,
+    const B: usize,
+    const J: usize,
+    const BK: usize,
+>(
     w: &mut World<R, P, C, K, S, B, J, BK>,
     index: u32,
     v: Vec3<R>,
@@ -205,6 +223,8 @@ fn code(e: smolpbd::Error) -> i32 {
 }
 
 /// A slot's world, in its scalar.
+// One static slot sized for the largest world (the Q32.32 large pyramid, ~1.5 MB), no allocator.
+#[allow(clippy::large_enum_variant)]
 enum AnyLive {
     None,
     F32(Live<f32>),
