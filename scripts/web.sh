@@ -87,8 +87,8 @@ test)
     (cd web/rust && cargo fmt --check && cargo clippy --release --locked -q -- -D warnings)
     say "type check of smolpbd.d.ts (tsc --strict on web/test/types.ts)"
     (cd web && node_modules/.bin/tsc --noEmit --strict --target es2022 --module nodenext --moduleResolution nodenext test/types.ts)
-    say "node tests (node --test web/test/)"
-    node --test web/test/
+    say "node tests (node --test web/test/api.test.mjs)"
+    node --test web/test/api.test.mjs
     say "browser test (headless Chromium)"
     node web/test/browser.mjs --out "$OUT"
     say "npm pack"

@@ -16,7 +16,7 @@ export type StatusName =
   | 'TRUNCATED' | 'TRAILING_BYTES' | 'BAD_MAGIC' | 'UNSUPPORTED_VERSION' | 'LAYOUT_MISMATCH' | 'CHECKSUM_MISMATCH'
   | 'INVALID_TAG' | 'CAPACITY_EXCEEDED' | 'INDEX_OUT_OF_RANGE' | 'DEAD_PARTICLE' | 'DEAD_BODY' | 'DEAD_SLOT_NOT_EMPTY'
   | 'TOPOLOGY_CHANGED' | 'NULL_POINTER' | 'BUFFER_TOO_SMALL' | 'MISALIGNED' | 'NOT_A_WORLD' | 'UNKNOWN_CLASS'
-  | 'INVALID_ARGUMENT' | 'UNKNOWN' | 'UNKNOWN_SCENE' | 'UNKNOWN_SCALAR' | 'SCALAR_UNAVAILABLE' | 'INVALID_SLOT'
+  | 'INVALID_ARGUMENT' | 'WRONG_SCALAR' | 'UNKNOWN' | 'UNKNOWN_SCENE' | 'UNKNOWN_SCALAR' | 'SCALAR_UNAVAILABLE' | 'INVALID_SLOT'
   | 'NO_SUCH_ITEM' | 'EMPTY_SLOT' | 'PANIC';
 
 /** Code of each status name: 1–11 `smolpbd::Error`, 32–44 `smolpbd::RestoreError`, 64–69 the C
@@ -39,7 +39,7 @@ export declare class SmolpbdError extends Error {
 
 /** Capacity classes of the C ABI (ffi/README.md "Capacity classes"); a build may leave some out. */
 export type ClassName = 'small' | 'medium' | 'rigid' | 'mixed';
-/** `f32` (worlds and scenes), `q16` (Q16.16) and `q32` (Q32.32): scenes only, in the full module. */
+/** `f32`, `q16` (Q16.16 on int32) and `q32` (Q32.32 on int64): worlds and scenes (the full module; the demo module is f32). */
 export type ScalarName = 'f32' | 'q16' | 'q32';
 export declare const CLASSES: Readonly<Record<ClassName, number>>;
 export declare const SCALARS: Readonly<Record<ScalarName, number>>;
@@ -150,18 +150,33 @@ export declare class Smolpbd {
   readonly scenes: readonly SceneInfo[];
   /** Scalars the scenes run in with this module. */
   readonly sceneScalars: readonly ScalarName[];
-  /** The capacity classes built into this module. */
+  /** Scalars worlds can be built in with this module. */
+  readonly worldScalars: readonly ScalarName[];
+  /** The f32 capacity classes built into this module. */
   readonly classes: Readonly<Partial<Record<ClassName, ClassInfo>>>;
-  /** The default configuration. */
-  defaultConfig(): Config;
-  /** `v / |v|` rounded as the Rust API's `Vec3::normalize` (for set-up that must match a Rust-built world bit for bit). */
-  normalize(v: Vec3): [number, number, number];
+  /** Facts of a class in a scalar (a Q32.32 world is larger); undefined if not built in. */
+  classInfo(cls: ClassName, scalar?: ScalarName): ClassInfo | undefined;
+  /** The default configuration of a scalar (default f32). */
+  defaultConfig(scalar?: ScalarName): Config;
+  /** `v / |v|` rounded as the Rust API's `Vec3::normalize` in `scalar` (for set-up that must match a Rust-built world bit for bit). */
+  normalize(v: Vec3, scalar?: ScalarName): [number, number, number];
   /**
-   * A new empty world (`smolpbd_world_init`) of a capacity class (default `'mixed'`), with the
-   * default configuration changed by `config`. Throws `UNKNOWN_CLASS`, `INVALID_CONFIG`,
-   * `SCALAR_UNAVAILABLE` (worlds are f32). Call `free()` when done: the memory is the module's.
+   * Set-up arithmetic rounded as `scalar` rounds it (JavaScript numbers are f64): f32 rounds after
+   * every operation, Q16.16 / Q32.32 use the library's saturating operations. Values are numbers
+   * (exact for every Q16.16 value, and for Q32.32 below 2^21 in magnitude).
    */
-  createWorld(options?: { class?: ClassName; scalar?: 'f32'; config?: Partial<Config> }): World;
+  arith(scalar?: ScalarName): {
+    from(a: number): number; ratio(num: number, den: number): number;
+    add(a: number, b: number): number; sub(a: number, b: number): number; mul(a: number, b: number): number; div(a: number, b: number): number;
+  };
+  /**
+   * A new empty world (`smolpbd_world_init`, `_q16`, `_q32`) of a capacity class (default
+   * `'mixed'`) and scalar (default `'f32'`), with the default configuration changed by `config`.
+   * Throws `UNKNOWN_CLASS`, `INVALID_CONFIG`, `SCALAR_UNAVAILABLE`. Call `free()` when done: the
+   * memory is the module's. In a Q16.16 / Q32.32 world every number is converted to the nearest
+   * fixed-point value (ties to even, saturating); a non-finite one is `NON_FINITE`.
+   */
+  createWorld(options?: { class?: ClassName; scalar?: ScalarName; config?: Partial<Config> }): World;
   /** Builds a canonical scene in scene slot `slot` (0 or 1; default 0), at frame 0. An earlier `SceneRun` of that slot stops working (`EMPTY_SLOT`). */
   createScene(scene: string | number, options?: { scalar?: ScalarName; slot?: number }): SceneRun;
 }
@@ -172,7 +187,7 @@ export declare class Smolpbd {
  */
 export declare class World {
   readonly className: ClassName;
-  readonly scalar: 'f32';
+  readonly scalar: ScalarName;
   readonly info: ClassInfo;
   /** The world's address in module memory (`smolpbd_world *`), 0 once freed. */
   readonly ptr: number;
@@ -255,7 +270,8 @@ export declare class World {
    * `[x, y, z]` of each particle, in one `Float32Array` that is a **view of module memory**, filled
    * by the module with no JS object per item. Valid until the next `readParticlePositions` /
    * `readBodyPoses` on this world, `free()`, or anything that may grow the memory (creating a world,
-   * `snapshot`, `saveState`, `restore`, `loadState`); `.slice()` it to keep it.
+   * `snapshot`, `saveState`, `restore`, `loadState`); `.slice()` it to keep it. A fixed-point world's
+   * values are converted to f32 here (for drawing): `particlePosition` gives one exactly.
    */
   readParticlePositions(handles: readonly ParticleHandle[]): Float32Array;
   /** Like `readParticlePositions`: `[x, y, z, qx, qy, qz, qw]` per body. */

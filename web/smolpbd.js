@@ -13,7 +13,7 @@ export const Status = Object.freeze({
   CHECKSUM_MISMATCH: 37, INVALID_TAG: 38, CAPACITY_EXCEEDED: 39, INDEX_OUT_OF_RANGE: 40,
   DEAD_PARTICLE: 41, DEAD_BODY: 42, DEAD_SLOT_NOT_EMPTY: 43, TOPOLOGY_CHANGED: 44,
   NULL_POINTER: 64, BUFFER_TOO_SMALL: 65, MISALIGNED: 66, NOT_A_WORLD: 67, UNKNOWN_CLASS: 68,
-  INVALID_ARGUMENT: 69, UNKNOWN: 127,
+  INVALID_ARGUMENT: 69, WRONG_SCALAR: 70, UNKNOWN: 127,
   UNKNOWN_SCENE: -1, UNKNOWN_SCALAR: -2, SCALAR_UNAVAILABLE: -3, INVALID_SLOT: -6,
   NO_SUCH_ITEM: -7, EMPTY_SLOT: -8,
   /** The module aborted (a bug: no input can cause it); the instance is unusable afterwards. */
@@ -45,9 +45,92 @@ const DISTANCES = { equal: 0, max: 1, min: 2 };
 const BAD_ENUM = 0xffffffff;
 const enumOf = (table, v, dflt) => (v === undefined ? dflt : (table[v] ?? BAD_ENUM));
 
-// Struct layouts of ffi/include/smolpbd.h on wasm32 (C layout: 4-byte floats, size_t and pointers).
-const SZ = { vec3: 12, quat: 16, handle: 8, particleDesc: 36, bodyDesc: 108, jointDesc: 140,
-  colliderDesc: 60, config: 68, classInfo: 44, stats: 20, counts: 20, motor: 20, frame: 28 };
+// Struct layouts of ffi/include/smolpbd.h on wasm32 (C layout: size_t and pointers are 4 bytes), for
+// each scalar: a value is an f32 (4 bytes), a smolpbd_q16 (int32_t) or a smolpbd_q32 (int64_t, 8-byte
+// aligned), in the same field order for every scalar. 's' is a scalar field.
+const SPECS = {
+  vec3: [['x', 's'], ['y', 's'], ['z', 's']],
+  quat: [['x', 's'], ['y', 's'], ['z', 's'], ['w', 's']],
+  handle: [['index', 'u32'], ['generation', 'u32']],
+  particleDesc: [['position', 'vec3'], ['velocity', 'vec3'], ['inv_mass', 's'], ['radius', 's'], ['group', 'u8']],
+  bodyShape: [['kind', 'u32'], ['radius', 's'], ['half_height', 's'], ['half_extents', 'vec3']],
+  material: [['mask', 'u32'], ['static_friction', 's'], ['dynamic_friction', 's'], ['restitution', 's']],
+  bodyDesc: [['position', 'vec3'], ['orientation', 'quat'], ['velocity', 'vec3'], ['angular_velocity', 'vec3'], ['inv_mass', 's'],
+    ['inv_inertia', 'vec3'], ['shape', 'bodyShape'], ['material', 'material']],
+  frame: [['anchor', 'vec3'], ['rotation', 'quat']],
+  motor: [['kind', 'u32'], ['target', 's'], ['stiffness', 's'], ['speed', 's'], ['max_effort', 's']],
+  jointDesc: [['kind', 'u32'], ['has_body1', 'u8'], ['has_body2', 'u8'], ['body1', 'handle'], ['body2', 'handle'], ['frame1', 'frame'],
+    ['frame2', 'frame'], ['stiffness', 's'], ['linear_damping', 's'], ['angular_damping', 's'], ['has_swing', 'u8'], ['swing', 's'],
+    ['has_limits', 'u8'], ['lo', 's'], ['hi', 's'], ['motor', 'motor'], ['rest', 's'], ['distance_kind', 'u32']],
+  plane: [['normal', 'vec3'], ['offset', 's']],
+  sphere: [['center', 'vec3'], ['radius', 's']],
+  box: [['center', 'vec3'], ['rotation', 'quat'], ['half_extents', 'vec3']],
+  capsule: [['a', 'vec3'], ['b', 'vec3'], ['radius', 's']],
+  colliderDesc: [['shape', 'u32'], ['data', ['plane', 'sphere', 'box', 'capsule']], ['material', 'material']],
+  config: [['gravity', 'vec3'], ['dt', 's'], ['substeps', 'u32'], ['iterations', 'u32'], ['damping', 's'], ['static_friction', 's'],
+    ['dynamic_friction', 's'], ['restitution', 's'], ['particle_collisions', 'u8'], ['max_speed', 's'], ['bounds', 's'],
+    ['contact_push_speed', 's'], ['sleep_frames', 'u32'], ['sleep_linear_speed', 's'], ['sleep_angular_speed', 's']],
+};
+/** `{size, align, <field>: offset}` of struct `name` with scalars of `ss` bytes (C rules). */
+function layoutOf(name, ss, memo) {
+  if (memo[name]) return memo[name];
+  const L = { size: 0, align: 1 };
+  let off = 0;
+  const place = (size, align) => { off = Math.ceil(off / align) * align; const at = off; off += size; L.align = Math.max(L.align, align); return at; };
+  for (const [field, type] of SPECS[name]) {
+    if (type === 's') L[field] = place(ss, ss);
+    else if (type === 'u32') L[field] = place(4, 4);
+    else if (type === 'u8') L[field] = place(1, 1);
+    else if (Array.isArray(type)) { // a union
+      const ms = type.map((t) => layoutOf(t, ss, memo));
+      L[field] = place(Math.max(...ms.map((m) => Math.ceil(m.size / m.align) * m.align)), Math.max(...ms.map((m) => m.align)));
+    } else { const m = layoutOf(type, ss, memo); L[field] = place(Math.ceil(m.size / m.align) * m.align, m.align); L[`${field}$`] = m; }
+  }
+  L.size = Math.ceil(off / L.align) * L.align;
+  return (memo[name] = L);
+}
+
+/**
+ * One scalar's view of the C ABI: function names (`_q16` / `_q32` twins), class numbers, struct
+ * layouts, and the conversion of JavaScript numbers to the ABI's values. f32: the ABI rounds and
+ * checks (NaN is NON_FINITE there). Q16.16 / Q32.32: the ABI takes raw bits, so a non-finite
+ * number is refused here (NON_FINITE, as the f32 calls do) and a finite one becomes the nearest
+ * fixed-point value (the library's `smolpbd_qN_from_double`: ties to even, saturating).
+ */
+class Scalar {
+  constructor(x, name) {
+    this.name = name;
+    this.suffix = name === 'f32' ? '' : `_${name}`;
+    this.bytes = name === 'q32' ? 8 : 4;
+    this.classBase = { f32: 0, q16: 16, q32: 32 }[name];
+    this.x = x;
+    this.available = name === 'f32' || typeof x[`smolpbd_${name}_from_double`] === 'function';
+    const memo = {};
+    this.L = {};
+    for (const k of Object.keys(SPECS)) this.L[k] = layoutOf(k, this.bytes, memo);
+  }
+  fn(name) { return `${name}${this.suffix}`; }
+  /** A JS number as the ABI's by-value argument. */
+  arg(v, op) {
+    const n = Number(v);
+    if (this.name === 'f32') return n;
+    if (!Number.isFinite(n)) throw new SmolpbdError(Status.NON_FINITE, op);
+    return this.x[`smolpbd_${this.name}_from_double`](n);
+  }
+  put(dv, p, v, op) {
+    const a = this.arg(v, op);
+    if (this.name === 'f32') dv.setFloat32(p, a, true);
+    else if (this.name === 'q16') dv.setInt32(p, a, true);
+    else dv.setBigInt64(p, a, true);
+  }
+  get(dv, p) {
+    if (this.name === 'f32') return dv.getFloat32(p, true);
+    if (this.name === 'q16') return this.x.smolpbd_q16_to_double(dv.getInt32(p, true));
+    return this.x.smolpbd_q32_to_double(dv.getBigInt64(p, true));
+  }
+  putN(dv, p, xs, op) { xs.forEach((v, i) => this.put(dv, p + this.bytes * i, v, op)); }
+  getN(dv, p, n) { return Array.from({ length: n }, (_, i) => this.get(dv, p + this.bytes * i)); }
+}
 
 const SCRATCH = 4096;
 
@@ -108,17 +191,26 @@ export class Smolpbd {
     }
     /** Scalars the scene exports run in this build (`f32` always). */
     this.sceneScalars = Object.keys(SCALARS).filter((k) => x.smolpbd_web_scalar_available(SCALARS[k]) === 1);
-    /** Capacity classes built in, with their facts. */
-    this.classes = {};
-    for (const [name, id] of Object.entries(CLASSES)) {
-      const p = this.scratch;
-      if (x.smolpbd_class_get_info(id, p) !== 0) continue;
-      const v = this.dv();
-      const u = (o) => v.getUint32(p + o, true);
-      this.classes[name] = Object.freeze({ worldBytes: u(0), worldAlign: u(4), snapshotMaxBytes: u(8), saveStateMaxBytes: u(12),
-        particles: u(16), constraints: u(20), contacts: u(24), colliders: u(28), bodies: u(32), joints: u(36), bodyContacts: u(40) });
+    /** The scalars of the C ABI in this module, and their layouts. */
+    this.scalars = {};
+    for (const k of Object.keys(SCALARS)) this.scalars[k] = new Scalar(x, k);
+    /** Scalars worlds can be built in with this module (`f32` always). */
+    this.worldScalars = Object.keys(SCALARS).filter((k) => this.scalars[k].available);
+    this.infos = {};
+    for (const k of this.worldScalars) {
+      this.infos[k] = {};
+      for (const [name, id] of Object.entries(CLASSES)) {
+        const p = this.scratch;
+        if (x.smolpbd_class_get_info(id + this.scalars[k].classBase, p) !== 0) continue;
+        const v = this.dv();
+        const u = (o) => v.getUint32(p + o, true);
+        this.infos[k][name] = Object.freeze({ worldBytes: u(0), worldAlign: u(4), snapshotMaxBytes: u(8), saveStateMaxBytes: u(12),
+          particles: u(16), constraints: u(20), contacts: u(24), colliders: u(28), bodies: u(32), joints: u(36), bodyContacts: u(40) });
+      }
+      Object.freeze(this.infos[k]);
     }
-    Object.freeze(this.classes);
+    /** The f32 capacity classes built in, with their facts (`classInfo` for the other scalars). */
+    this.classes = this.infos.f32;
     this.slotRuns = [];
   }
 
@@ -133,19 +225,47 @@ export class Smolpbd {
     if (s !== 0) throw new SmolpbdError(s, op);
   }
 
-  /** `v / |v|` rounded exactly as the Rust API's `Vec3::normalize` (`smolpbd_vec3_normalize`), for
-   *  set-up arithmetic that must match a Rust-built world bit for bit. */
-  normalize(v) {
-    const s = this.scratch;
-    putF(this.dv(), s + 16, vec(v, 'normalize'));
-    this.exports.smolpbd_vec3_normalize(s, s + 16);
-    return getV(this.dv(), s);
+  /** Facts of capacity class `cls` in `scalar` (undefined: not built in). */
+  classInfo(cls, scalar = 'f32') { return this.infos[scalar]?.[cls]; }
+
+  /** `v / |v|` rounded exactly as the Rust API's `Vec3::normalize` in `scalar`
+   *  (`smolpbd_vec3_normalize`), for set-up arithmetic that must match a Rust-built world bit for bit. */
+  normalize(v, scalar = 'f32') {
+    const S = this.scalar(scalar, 'normalize'), s = this.scratch;
+    S.putN(this.dv(), s + 64, vec(v, 'normalize'), 'normalize');
+    this.exports[S.fn('smolpbd_vec3_normalize')](s, s + 64);
+    return S.getN(this.dv(), s, 3);
   }
 
-  /** The default world configuration (`smolpbd_config_default`). */
-  defaultConfig() {
-    this.call('smolpbd_config_default', this.scratch);
-    return readConfig(this.dv(), this.scratch);
+  /**
+   * Set-up arithmetic rounded as the world's scalar rounds it (JavaScript numbers are f64): f32
+   * `Math.fround` after each operation; Q16.16 / Q32.32 the library's saturating operations.
+   * Values are JavaScript numbers (exact for every Q16.16 value and for Q32.32 below 2^21).
+   */
+  arith(scalar = 'f32') {
+    const S = this.scalar(scalar, 'arith');
+    if (S.name === 'f32') {
+      const f = Math.fround;
+      return { from: (a) => f(a), ratio: (n, d) => f(f(n) / f(d)), add: (a, b) => f(f(a) + f(b)), sub: (a, b) => f(f(a) - f(b)),
+        mul: (a, b) => f(f(a) * f(b)), div: (a, b) => f(f(a) / f(b)) };
+    }
+    const x = this.exports, q = S.name, to = (r) => x[`smolpbd_${q}_to_double`](r), raw = (a) => S.arg(a, 'arith');
+    const op2 = (name) => (a, b) => to(x[`smolpbd_${q}_${name}`](raw(a), raw(b)));
+    return { from: (a) => to(raw(a)), ratio: (n, d) => to(x[`smolpbd_${q}_from_ratio`](n, d)), add: op2('add'), sub: op2('sub'), mul: op2('mul'), div: op2('div') };
+  }
+
+  scalar(name, op) {
+    const S = this.scalars[name];
+    if (!S) throw new SmolpbdError(Status.UNKNOWN_SCALAR, op);
+    if (!S.available) throw new SmolpbdError(Status.SCALAR_UNAVAILABLE, op);
+    return S;
+  }
+
+  /** The default world configuration (`smolpbd_config_default`) of `scalar`. */
+  defaultConfig(scalar = 'f32') {
+    const S = this.scalar(scalar, 'defaultConfig');
+    this.call(S.fn('smolpbd_config_default'), this.scratch);
+    return readConfig(S, this.dv(), this.scratch);
   }
 
   /**
@@ -222,8 +342,6 @@ function quat(q, op) {
   if (q && typeof q === 'object') return [Number(q.x), Number(q.y), Number(q.z), Number(q.w)];
   throw new SmolpbdError(Status.NON_FINITE, op);
 }
-const putF = (dv, p, xs) => xs.forEach((x, i) => dv.setFloat32(p + 4 * i, x, true));
-const getV = (dv, p, n = 3) => Array.from({ length: n }, (_, i) => dv.getFloat32(p + 4 * i, true));
 const isU32 = (x) => Number.isInteger(x) && x >= 0 && x <= 0xffffffff;
 function putHandle(dv, p, h, op) {
   // A handle is two u32; anything else would convert to some other slot, so it is refused here.
@@ -233,46 +351,47 @@ function putHandle(dv, p, h, op) {
 }
 const handleAt = (dv, p, kind) => Object.freeze({ kind, index: dv.getUint32(p, true), generation: dv.getUint32(p + 4, true) });
 const flag = (b) => (b === undefined || b === false || b === 0 ? 0 : b === true || b === 1 ? 1 : 2 /* rejected */);
+const CONFIG_SCALARS = [['dt', 'dt'], ['damping', 'damping'], ['staticFriction', 'static_friction'], ['dynamicFriction', 'dynamic_friction'],
+  ['restitution', 'restitution'], ['maxSpeed', 'max_speed'], ['bounds', 'bounds'], ['contactPushSpeed', 'contact_push_speed'],
+  ['sleepLinearSpeed', 'sleep_linear_speed'], ['sleepAngularSpeed', 'sleep_angular_speed']];
+const CONFIG_U32 = [['substeps', 'substeps'], ['iterations', 'iterations'], ['sleepFrames', 'sleep_frames']];
 
-function readConfig(dv, p) {
-  return { gravity: getV(dv, p), dt: dv.getFloat32(p + 12, true), substeps: dv.getUint32(p + 16, true),
-    iterations: dv.getUint32(p + 20, true), damping: dv.getFloat32(p + 24, true),
-    staticFriction: dv.getFloat32(p + 28, true), dynamicFriction: dv.getFloat32(p + 32, true),
-    restitution: dv.getFloat32(p + 36, true), particleCollisions: dv.getUint8(p + 40) === 1,
-    maxSpeed: dv.getFloat32(p + 44, true), bounds: dv.getFloat32(p + 48, true),
-    contactPushSpeed: dv.getFloat32(p + 52, true), sleepFrames: dv.getUint32(p + 56, true),
-    sleepLinearSpeed: dv.getFloat32(p + 60, true), sleepAngularSpeed: dv.getFloat32(p + 64, true) };
+function readConfig(S, dv, p) {
+  const L = S.L.config;
+  const c = { gravity: S.getN(dv, p + L.gravity, 3) };
+  for (const [k, f] of CONFIG_SCALARS) c[k] = S.get(dv, p + L[f]);
+  for (const [k, f] of CONFIG_U32) c[k] = dv.getUint32(p + L[f], true);
+  c.particleCollisions = dv.getUint8(p + L.particle_collisions) === 1;
+  return c;
 }
-function writeConfig(dv, p, c, op) {
-  const u32 = (x) => (isU32(x) ? x : 0xffffffff); // out of range for every u32 field: INVALID_CONFIG
-  if (c.gravity !== undefined) putF(dv, p, vec(c.gravity, op));
-  const f = [['dt', 12], ['damping', 24], ['staticFriction', 28], ['dynamicFriction', 32], ['restitution', 36],
-    ['maxSpeed', 44], ['bounds', 48], ['contactPushSpeed', 52], ['sleepLinearSpeed', 60], ['sleepAngularSpeed', 64]];
-  for (const [k, o] of f) if (c[k] !== undefined) dv.setFloat32(p + o, Number(c[k]), true);
-  for (const [k, o] of [['substeps', 16], ['iterations', 20], ['sleepFrames', 56]]) if (c[k] !== undefined) dv.setUint32(p + o, u32(c[k]), true);
-  if (c.particleCollisions !== undefined) dv.setUint8(p + 40, flag(c.particleCollisions));
+function writeConfig(S, dv, p, c, op) {
+  const L = S.L.config;
+  if (c.gravity !== undefined) S.putN(dv, p + L.gravity, vec(c.gravity, op), op);
+  for (const [k, f] of CONFIG_SCALARS) if (c[k] !== undefined) S.put(dv, p + L[f], c[k], op);
+  // out of range for every u32 field: INVALID_CONFIG from the ABI
+  for (const [k, f] of CONFIG_U32) if (c[k] !== undefined) dv.setUint32(p + L[f], isU32(c[k]) ? c[k] : 0xffffffff, true);
+  if (c.particleCollisions !== undefined) dv.setUint8(p + L.particle_collisions, flag(c.particleCollisions));
 }
-function writeMaterial(dv, p, m) {
-  dv.setUint32(p, 0, true);
-  if (!m) return;
+function writeMaterial(S, dv, p, m, op) {
+  const L = S.L.material;
   let mask = 0;
-  if (m.staticFriction !== undefined) { mask |= 1; dv.setFloat32(p + 4, Number(m.staticFriction), true); }
-  if (m.dynamicFriction !== undefined) { mask |= 2; dv.setFloat32(p + 8, Number(m.dynamicFriction), true); }
-  if (m.restitution !== undefined) { mask |= 4; dv.setFloat32(p + 12, Number(m.restitution), true); }
-  dv.setUint32(p, mask, true);
+  if (m?.staticFriction !== undefined) { mask |= 1; S.put(dv, p + L.static_friction, m.staticFriction, op); }
+  if (m?.dynamicFriction !== undefined) { mask |= 2; S.put(dv, p + L.dynamic_friction, m.dynamicFriction, op); }
+  if (m?.restitution !== undefined) { mask |= 4; S.put(dv, p + L.restitution, m.restitution, op); }
+  dv.setUint32(p + L.mask, mask, true);
 }
-function writeFrame(dv, p, fr, op) {
-  if (!fr) return;
-  if (fr.anchor !== undefined) putF(dv, p, vec(fr.anchor, op));
-  if (fr.rotation !== undefined) putF(dv, p + 12, quat(fr.rotation, op));
-}
-function writeMotor(dv, p, m) {
+function writeMotor(S, dv, p, m, op) {
   if (!m) return;
-  dv.setUint32(p, enumOf(MOTORS, m.kind, 0), true);
-  for (const [k, o] of [['target', 4], ['stiffness', 8], ['speed', 12], ['maxEffort', 16]]) if (m[k] !== undefined) dv.setFloat32(p + o, Number(m[k]), true);
+  const L = S.L.motor;
+  dv.setUint32(p + L.kind, enumOf(MOTORS, m.kind, 0), true);
+  for (const [k, f] of [['target', 'target'], ['stiffness', 'stiffness'], ['speed', 'speed'], ['maxEffort', 'max_effort']]) if (m[k] !== undefined) S.put(dv, p + L[f], m[k], op);
 }
 const readStats = (dv, p) => ({ contactsFound: dv.getUint32(p, true), contactsDropped: dv.getUint32(p + 4, true),
   degenerateSkipped: dv.getUint32(p + 8, true), speedClamped: dv.getUint32(p + 12, true), boundsClamped: dv.getUint32(p + 16, true) });
+
+// Scratch layout of a call: s + 0.. handles (up to 4 × 8 B), s + 64.. the main struct (< 448 B), s + 512..
+// vectors passed by reference (3 × 64 B), s + 1024 outputs.
+const H = 0, ST = 64, V = 512, OUT = 1024;
 
 /**
  * A world in this instance's memory (`smolpbd_world_init`). Every method throws SmolpbdError on
@@ -281,26 +400,27 @@ const readStats = (dv, p) => ({ contactsFound: dv.getUint32(p, true), contactsDr
 export class World {
   constructor(pbd, { class: cls = 'mixed', scalar = 'f32', config } = {}) {
     this.pbd = pbd;
-    const op = 'smolpbd_world_init';
-    if (scalar !== 'f32') throw new SmolpbdError(Status.SCALAR_UNAVAILABLE, op); // the C ABI is f32
-    const id = CLASSES[cls];
-    const info = pbd.classes[cls];
-    if (id === undefined || !info) throw new SmolpbdError(Status.UNKNOWN_CLASS, op);
+    const S = pbd.scalars[scalar];
+    const op = S ? S.fn('smolpbd_world_init') : 'smolpbd_world_init';
+    if (!S || !S.available) throw new SmolpbdError(Status.SCALAR_UNAVAILABLE, op);
+    const info = pbd.classInfo(cls, scalar);
+    if (!info) throw new SmolpbdError(Status.UNKNOWN_CLASS, op);
+    this.S = S;
     const s = pbd.scratch;
-    pbd.call('smolpbd_config_default', s);
-    if (config) writeConfig(pbd.dv(), s, config, op);
+    pbd.call(S.fn('smolpbd_config_default'), s + ST);
+    if (config) writeConfig(S, pbd.dv(), s + ST, config, op);
     const mem = pbd.heap.alloc(info.worldBytes, info.worldAlign);
     try {
-      pbd.call(op, mem, info.worldBytes, id, s, s + 128);
+      pbd.call(op, mem, info.worldBytes, CLASSES[cls] + S.classBase, s + ST, s + OUT);
     } catch (e) {
       pbd.heap.release(mem, info.worldBytes);
       throw e;
     }
     /** The world's address in module memory (the C ABI's `smolpbd_world *`). */
-    this.ptr = pbd.dv().getUint32(s + 128, true);
+    this.ptr = pbd.dv().getUint32(s + OUT, true);
     this.mem = mem;
     this.className = cls;
-    this.scalar = 'f32';
+    this.scalar = scalar;
     this.info = info;
     this.readBuf = 0;
     this.readCap = 0;
@@ -319,116 +439,120 @@ export class World {
     if (!this.ptr) throw new SmolpbdError(Status.NOT_A_WORLD, op);
     return this.ptr;
   }
-  // call(op, fill(dv, scratch) -> args): writes arguments into the scratch area, calls, returns scratch.
-  c(op, fill) {
+  // c(op, fill(dv, scratch) -> args): writes arguments into the scratch area, calls op (this
+  // scalar's twin when `scalar` is set) on the world, returns the scratch address.
+  c(name, fill, scalar = true) {
+    const op = scalar ? this.S.fn(name) : name;
     const w = this.w(op);
     const s = this.pbd.scratch;
-    const args = fill(this.pbd.dv(), s);
+    const args = fill(this.pbd.dv(), s, op);
     this.pbd.call(op, w, ...args);
     return s;
   }
-  get1(op, h, kind, n) { // a getter taking one handle, writing n floats at s+64
-    const s = this.c(op, (dv, s) => { putHandle(dv, s, h, op); return [s, s + 64]; });
-    return n === 1 ? this.pbd.dv().getFloat32(s + 64, true) : getV(this.pbd.dv(), s + 64, n);
+  vecAt(dv, p, v, op) { this.S.putN(dv, p, vec(v, op), op); return p; }
+  quatAt(dv, p, q, op) { this.S.putN(dv, p, quat(q, op), op); return p; }
+  get1(name, h, n) { // a getter taking one handle, writing n values at OUT
+    const s = this.c(name, (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, s + OUT]; });
+    const dv = this.pbd.dv();
+    return n === 1 ? this.S.get(dv, s + OUT) : this.S.getN(dv, s + OUT, n);
   }
-  set1(op, h, v, n) { // a setter taking one handle and one vector (n = 3) / quaternion
-    this.c(op, (dv, s) => { putHandle(dv, s, h, op); putF(dv, s + 16, n === 4 ? quat(v, op) : vec(v, op)); return [s, s + 16]; });
+  set1(name, h, v, n) { // a setter taking one handle and one vector (n = 3) or quaternion (4)
+    this.c(name, (dv, s, op) => { putHandle(dv, s + H, h, op); n === 4 ? this.quatAt(dv, s + V, v, op) : this.vecAt(dv, s + V, v, op); return [s + H, s + V]; });
   }
-  add(op, kind, fill) { // an insertion whose last argument is the output handle at s+256
-    const s = this.c(op, (dv, s) => [...fill(dv, s), s + 256]);
-    return handleAt(this.pbd.dv(), s + 256, kind);
+  add(name, kind, fill, scalar = true) { // an insertion whose last argument is the output handle
+    const s = this.c(name, (dv, s, op) => [...fill(dv, s, op), s + OUT], scalar);
+    return handleAt(this.pbd.dv(), s + OUT, kind);
   }
 
   // ---- particles -----------------------------------------------------------------------------
   /** Adds a particle; `mass` (kg) or `invMass` (1/kg, 0 = fixed), `radius` (m), `group`. */
   addParticle(d = {}) {
-    const op = 'smolpbd_particle_add';
-    return this.add(op, 'particle', (dv, s) => {
-      putF(dv, s + 512, vec(d.position ?? [0, 0, 0], op));
-      this.pbd.call('smolpbd_particle_desc_default', s + 512, s + 64);
-      if (d.velocity !== undefined) putF(dv, s + 64 + 12, vec(d.velocity, op));
-      if (d.invMass !== undefined) dv.setFloat32(s + 64 + 24, Number(d.invMass), true);
-      else if (d.mass !== undefined) dv.setFloat32(s + 64 + 24, Math.fround(1 / Math.fround(Number(d.mass))), true);
-      if (d.fixed) dv.setFloat32(s + 64 + 24, 0, true);
-      if (d.radius !== undefined) dv.setFloat32(s + 64 + 28, Number(d.radius), true);
-      if (d.group !== undefined) dv.setUint8(s + 64 + 32, Number.isInteger(d.group) && d.group >= 0 && d.group < 256 ? d.group : 255);
-      return [s + 64];
+    const { S, pbd } = this, L = S.L.particleDesc;
+    return this.add('smolpbd_particle_add', 'particle', (dv, s, op) => {
+      const p = s + ST;
+      pbd.call(S.fn('smolpbd_particle_desc_default'), this.vecAt(dv, s + V, d.position ?? [0, 0, 0], op), p);
+      if (d.velocity !== undefined) this.vecAt(dv, p + L.velocity, d.velocity, op);
+      if (d.invMass !== undefined) S.put(dv, p + L.inv_mass, d.invMass, op);
+      else if (d.mass !== undefined) this.putInvMass(dv, p + L.inv_mass, d.mass, op);
+      if (d.fixed) S.put(dv, p + L.inv_mass, 0, op);
+      if (d.radius !== undefined) S.put(dv, p + L.radius, d.radius, op);
+      if (d.group !== undefined) dv.setUint8(p + L.group, Number.isInteger(d.group) && d.group >= 0 && d.group < 256 ? d.group : 255);
+      return [p];
     });
+  }
+  // `with_mass(m)` stores the reciprocal, rounded in the world's scalar.
+  putInvMass(dv, p, m, op) {
+    const { S } = this;
+    const n = Number(m);
+    if (S.name === 'f32') { dv.setFloat32(p, Math.fround(1 / Math.fround(n)), true); return; }
+    const raw = S.arg(n, op);
+    const inv = raw === 0 || raw === 0n ? raw : S.x[`smolpbd_${S.name}_div`](S.x[`smolpbd_${S.name}_from_int`](1), raw);
+    if (S.name === 'q16') dv.setInt32(p, inv, true); else dv.setBigInt64(p, inv, true);
   }
   /** Removes a particle and the constraints on it; returns how many constraints went with it. */
   removeParticle(h) {
-    const op = 'smolpbd_particle_remove';
-    const s = this.c(op, (dv, s) => { putHandle(dv, s, h, op); return [s, s + 64]; });
-    return this.pbd.dv().getUint32(s + 64, true);
+    const s = this.c('smolpbd_particle_remove', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, s + OUT]; }, false);
+    return this.pbd.dv().getUint32(s + OUT, true);
   }
-  particlePosition(h) { return this.get1('smolpbd_particle_position', h, 'particle', 3); }
-  particleVelocity(h) { return this.get1('smolpbd_particle_velocity', h, 'particle', 3); }
-  particleInvMass(h) { return this.get1('smolpbd_particle_inv_mass', h, 'particle', 1); }
-  particleRadius(h) { return this.get1('smolpbd_particle_radius', h, 'particle', 1); }
+  particlePosition(h) { return this.get1('smolpbd_particle_position', h, 3); }
+  particleVelocity(h) { return this.get1('smolpbd_particle_velocity', h, 3); }
+  particleInvMass(h) { return this.get1('smolpbd_particle_inv_mass', h, 1); }
+  particleRadius(h) { return this.get1('smolpbd_particle_radius', h, 1); }
   setParticlePosition(h, x) { this.set1('smolpbd_particle_set_position', h, x, 3); }
   setParticleVelocity(h, v) { this.set1('smolpbd_particle_set_velocity', h, v, 3); }
   applyParticleForce(h, f) { this.set1('smolpbd_particle_apply_force', h, f, 3); }
   applyParticleImpulse(h, j) { this.set1('smolpbd_particle_apply_impulse', h, j, 3); }
   setParticleKinematicTarget(h, x) { this.set1('smolpbd_particle_set_kinematic_target', h, x, 3); }
   setParticleInvMass(h, w) {
-    const op = 'smolpbd_particle_set_inv_mass';
-    this.c(op, (dv, s) => { putHandle(dv, s, h, op); return [s, Number(w)]; });
+    this.c('smolpbd_particle_set_inv_mass', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, this.S.arg(w, op)]; });
   }
 
   // ---- particle constraints ------------------------------------------------------------------
   /** A distance constraint; `rest` defaults to the current distance; `kind` equal | max | min. */
   addDistance(a, b, { rest, kind, stiffness = 1 } = {}) {
-    const op = rest === undefined ? 'smolpbd_distance_add' : 'smolpbd_distance_add_with_rest';
     const k = enumOf(DISTANCES, kind, 0);
-    return this.add(op, 'constraint', (dv, s) => {
+    return this.add(rest === undefined ? 'smolpbd_distance_add' : 'smolpbd_distance_add_with_rest', 'constraint', (dv, s, op) => {
       putHandle(dv, s, a, op); putHandle(dv, s + 8, b, op);
-      return rest === undefined ? [s, s + 8, k, Number(stiffness)] : [s, s + 8, Number(rest), k, Number(stiffness)];
+      const kk = this.S.arg(stiffness, op);
+      return rest === undefined ? [s, s + 8, k, kk] : [s, s + 8, this.S.arg(rest, op), k, kk];
     });
   }
   /** Pins a particle to a world point with stiffness `stiffness`. */
   addAttachment(p, target, stiffness = 1) {
-    const op = 'smolpbd_attachment_add';
-    return this.add(op, 'constraint', (dv, s) => { putHandle(dv, s, p, op); putF(dv, s + 16, vec(target, op)); return [s, s + 16, Number(stiffness)]; });
+    return this.add('smolpbd_attachment_add', 'constraint', (dv, s, op) => {
+      putHandle(dv, s, p, op); return [s, this.vecAt(dv, s + V, target, op), this.S.arg(stiffness, op)];
+    });
   }
   setAttachmentTarget(c, target) { this.set1('smolpbd_attachment_set_target', c, target, 3); }
   /** Isometric bending over the edge `e0–e1` between the triangles' opposite vertices `o0`, `o1`. */
-  addBending(e0, e1, o0, o1, stiffness = 1) {
-    const op = 'smolpbd_bending_add';
-    return this.add(op, 'constraint', (dv, s) => { [e0, e1, o0, o1].forEach((h, i) => putHandle(dv, s + 8 * i, h, op)); return [s, s + 8, s + 16, s + 24, Number(stiffness)]; });
-  }
+  addBending(e0, e1, o0, o1, stiffness = 1) { return this.add4('smolpbd_bending_add', [e0, e1, o0, o1], stiffness); }
   /** Keeps the volume of tetrahedron `a b c d`. */
-  addVolume(a, b, c, d, stiffness = 1) {
-    const op = 'smolpbd_volume_add';
-    return this.add(op, 'constraint', (dv, s) => { [a, b, c, d].forEach((h, i) => putHandle(dv, s + 8 * i, h, op)); return [s, s + 8, s + 16, s + 24, Number(stiffness)]; });
+  addVolume(a, b, c, d, stiffness = 1) { return this.add4('smolpbd_volume_add', [a, b, c, d], stiffness); }
+  add4(name, hs, k) {
+    return this.add(name, 'constraint', (dv, s, op) => { hs.forEach((h, i) => putHandle(dv, s + 8 * i, h, op)); return [s, s + 8, s + 16, s + 24, this.S.arg(k, op)]; });
   }
-  removeConstraint(c) {
-    const op = 'smolpbd_constraint_remove';
-    this.c(op, (dv, s) => { putHandle(dv, s, c, op); return [s]; });
-  }
+  removeConstraint(c) { this.c('smolpbd_constraint_remove', (dv, s, op) => { putHandle(dv, s, c, op); return [s]; }, false); }
 
   // ---- static colliders ----------------------------------------------------------------------
   /** A static collider: `{shape: 'plane', normal, offset}`, `{shape: 'sphere', center, radius}`,
    *  `{shape: 'box', center, rotation, halfExtents}`, `{shape: 'capsule', a, b, radius}`; `material`. */
   addCollider(d) {
-    const op = 'smolpbd_collider_add';
-    return this.add(op, 'collider', (dv, s) => {
-      const p = s + 64;
-      new Uint8Array(dv.buffer, p, SZ.colliderDesc).fill(0);
+    const { S } = this, L = S.L.colliderDesc;
+    return this.add('smolpbd_collider_add', 'collider', (dv, s, op) => {
+      const p = s + ST;
+      new Uint8Array(dv.buffer, p, L.size).fill(0);
       const kind = enumOf(SHAPES, d?.shape, BAD_ENUM);
-      dv.setUint32(p, kind, true);
-      const q = p + 4;
-      if (kind === 0) { putF(dv, q, vec(d.normal, op)); dv.setFloat32(q + 12, Number(d.offset ?? 0), true); }
-      if (kind === 1) { putF(dv, q, vec(d.center, op)); dv.setFloat32(q + 12, Number(d.radius), true); }
-      if (kind === 2) { putF(dv, q, vec(d.center, op)); putF(dv, q + 12, quat(d.rotation, op)); putF(dv, q + 28, vec(d.halfExtents, op)); }
-      if (kind === 3) { putF(dv, q, vec(d.a, op)); putF(dv, q + 12, vec(d.b, op)); dv.setFloat32(q + 24, Number(d.radius), true); }
-      writeMaterial(dv, p + 44, d?.material);
+      dv.setUint32(p + L.shape, kind, true);
+      const q = p + L.data;
+      if (kind === 0) { const U = S.L.plane; this.vecAt(dv, q + U.normal, d.normal, op); S.put(dv, q + U.offset, d.offset ?? 0, op); }
+      if (kind === 1) { const U = S.L.sphere; this.vecAt(dv, q + U.center, d.center, op); S.put(dv, q + U.radius, d.radius, op); }
+      if (kind === 2) { const U = S.L.box; this.vecAt(dv, q + U.center, d.center, op); this.quatAt(dv, q + U.rotation, d.rotation, op); this.vecAt(dv, q + U.half_extents, d.halfExtents, op); }
+      if (kind === 3) { const U = S.L.capsule; this.vecAt(dv, q + U.a, d.a, op); this.vecAt(dv, q + U.b, d.b, op); S.put(dv, q + U.radius, d.radius, op); }
+      writeMaterial(S, dv, p + L.material, d?.material, op);
       return [p];
     });
   }
-  removeCollider(c) {
-    const op = 'smolpbd_collider_remove';
-    this.c(op, (dv, s) => { putHandle(dv, s, c, op); return [s]; });
-  }
+  removeCollider(c) { this.c('smolpbd_collider_remove', (dv, s, op) => { putHandle(dv, s, c, op); return [s]; }, false); }
 
   // ---- rigid bodies --------------------------------------------------------------------------
   /**
@@ -439,68 +563,60 @@ export class World {
    * `angularVelocity`, `material`.
    */
   addBody(d = {}) {
-    const op = 'smolpbd_body_add';
-    return this.add(op, 'body', (dv, s) => {
-      const p = s + 64, t = s + 512;
-      putF(dv, t, vec(d.position ?? [0, 0, 0], op));
-      const density = Number(d.density ?? 1000);
+    const { S, pbd } = this, L = S.L.bodyDesc;
+    return this.add('smolpbd_body_add', 'body', (dv, s, op) => {
+      const p = s + ST, t = s + V, u = s + V + 64;
+      this.vecAt(dv, t, d.position ?? [0, 0, 0], op);
+      const density = () => S.arg(d.density ?? 1000, op);
       switch (d.shape) {
-        case 'box': putF(dv, t + 16, vec(d.halfExtents, op)); this.pbd.call('smolpbd_body_desc_cuboid', t, t + 16, density, p); break;
-        case 'sphere': this.pbd.call('smolpbd_body_desc_sphere', t, Number(d.radius), density, p); break;
-        case 'capsule': this.pbd.call('smolpbd_body_desc_capsule', t, Number(d.radius), Number(d.halfHeight), density, p); break;
-        case 'fixed': this.pbd.call('smolpbd_body_desc_fixed', t, p); break;
-        case undefined: putF(dv, t + 16, vec(d.inertia, op)); this.pbd.call('smolpbd_body_desc_dynamic', t, Number(d.mass), t + 16, p); break;
+        case 'box': pbd.call(S.fn('smolpbd_body_desc_cuboid'), t, this.vecAt(dv, u, d.halfExtents, op), density(), p); break;
+        case 'sphere': pbd.call(S.fn('smolpbd_body_desc_sphere'), t, S.arg(d.radius, op), density(), p); break;
+        case 'capsule': pbd.call(S.fn('smolpbd_body_desc_capsule'), t, S.arg(d.radius, op), S.arg(d.halfHeight, op), density(), p); break;
+        case 'fixed': pbd.call(S.fn('smolpbd_body_desc_fixed'), t, p); break;
+        case undefined: pbd.call(S.fn('smolpbd_body_desc_dynamic'), t, S.arg(d.mass, op), this.vecAt(dv, u, d.inertia, op), p); break;
         default: throw new SmolpbdError(Status.INVALID_ARGUMENT, op);
       }
       if (d.collision) { // a shape for a fixed or mass/inertia body
-        const c = d.collision;
-        dv.setUint32(p + 68, enumOf(BODY_SHAPES, c.shape, BAD_ENUM), true);
-        if (c.radius !== undefined) dv.setFloat32(p + 72, Number(c.radius), true);
-        if (c.halfHeight !== undefined) dv.setFloat32(p + 76, Number(c.halfHeight), true);
-        if (c.halfExtents !== undefined) putF(dv, p + 80, vec(c.halfExtents, op));
+        const c = d.collision, q = p + L.shape, B = S.L.bodyShape;
+        dv.setUint32(q + B.kind, enumOf(BODY_SHAPES, c.shape, BAD_ENUM), true);
+        if (c.radius !== undefined) S.put(dv, q + B.radius, c.radius, op);
+        if (c.halfHeight !== undefined) S.put(dv, q + B.half_height, c.halfHeight, op);
+        if (c.halfExtents !== undefined) this.vecAt(dv, q + B.half_extents, c.halfExtents, op);
       }
-      if (d.orientation !== undefined) putF(dv, p + 12, quat(d.orientation, op));
-      if (d.velocity !== undefined) putF(dv, p + 28, vec(d.velocity, op));
-      if (d.angularVelocity !== undefined) putF(dv, p + 40, vec(d.angularVelocity, op));
-      if (d.material !== undefined) writeMaterial(dv, p + 92, d.material);
+      if (d.orientation !== undefined) this.quatAt(dv, p + L.orientation, d.orientation, op);
+      if (d.velocity !== undefined) this.vecAt(dv, p + L.velocity, d.velocity, op);
+      if (d.angularVelocity !== undefined) this.vecAt(dv, p + L.angular_velocity, d.angularVelocity, op);
+      if (d.material !== undefined) writeMaterial(S, dv, p + L.material, d.material, op);
       return [p];
     });
   }
   /** Removes a body and its joints; returns how many joints went with it. */
   removeBody(h) {
-    const op = 'smolpbd_body_remove';
-    const s = this.c(op, (dv, s) => { putHandle(dv, s, h, op); return [s, s + 64]; });
-    return this.pbd.dv().getUint32(s + 64, true);
+    const s = this.c('smolpbd_body_remove', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, s + OUT]; }, false);
+    return this.pbd.dv().getUint32(s + OUT, true);
   }
-  bodyPosition(h) { return this.get1('smolpbd_body_position', h, 'body', 3); }
-  bodyOrientation(h) { return this.get1('smolpbd_body_orientation', h, 'body', 4); }
-  bodyVelocity(h) { return this.get1('smolpbd_body_velocity', h, 'body', 3); }
-  bodyAngularVelocity(h) { return this.get1('smolpbd_body_angular_velocity', h, 'body', 3); }
-  bodyInvMass(h) { return this.get1('smolpbd_body_inv_mass', h, 'body', 1); }
+  bodyPosition(h) { return this.get1('smolpbd_body_position', h, 3); }
+  bodyOrientation(h) { return this.get1('smolpbd_body_orientation', h, 4); }
+  bodyVelocity(h) { return this.get1('smolpbd_body_velocity', h, 3); }
+  bodyAngularVelocity(h) { return this.get1('smolpbd_body_angular_velocity', h, 3); }
+  bodyInvMass(h) { return this.get1('smolpbd_body_inv_mass', h, 1); }
   applyBodyForce(h, f) { this.set1('smolpbd_body_apply_force', h, f, 3); }
   applyBodyTorque(h, t) { this.set1('smolpbd_body_apply_torque', h, t, 3); }
   setBodyPose(h, position, orientation) {
-    const op = 'smolpbd_body_set_pose';
-    this.c(op, (dv, s) => { putHandle(dv, s, h, op); putF(dv, s + 16, vec(position, op)); putF(dv, s + 32, quat(orientation, op)); return [s, s + 16, s + 32]; });
+    this.c('smolpbd_body_set_pose', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, this.vecAt(dv, s + V, position, op), this.quatAt(dv, s + V + 64, orientation, op)]; });
   }
   setBodyVelocity(h, velocity, angularVelocity = [0, 0, 0]) {
-    const op = 'smolpbd_body_set_velocity';
-    this.c(op, (dv, s) => { putHandle(dv, s, h, op); putF(dv, s + 16, vec(velocity, op)); putF(dv, s + 32, vec(angularVelocity, op)); return [s, s + 16, s + 32]; });
+    this.c('smolpbd_body_set_velocity', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, this.vecAt(dv, s + V, velocity, op), this.vecAt(dv, s + V + 64, angularVelocity, op)]; });
   }
   /** An impulse `j` (N s) at world point `point` (default: the centre of mass). */
   applyBodyImpulse(h, j, point) {
-    const op = 'smolpbd_body_apply_impulse';
     const at = point ?? this.bodyPosition(h);
-    this.c(op, (dv, s) => { putHandle(dv, s, h, op); putF(dv, s + 16, vec(j, op)); putF(dv, s + 32, vec(at, op)); return [s, s + 16, s + 32]; });
+    this.c('smolpbd_body_apply_impulse', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, this.vecAt(dv, s + V, j, op), this.vecAt(dv, s + V + 64, at, op)]; });
   }
-  wakeBody(h) {
-    const op = 'smolpbd_body_wake';
-    this.c(op, (dv, s) => { putHandle(dv, s, h, op); return [s]; });
-  }
+  wakeBody(h) { this.c('smolpbd_body_wake', (dv, s, op) => { putHandle(dv, s, h, op); return [s]; }, false); }
   isBodySleeping(h) {
-    const op = 'smolpbd_body_is_sleeping';
-    const s = this.c(op, (dv, s) => { putHandle(dv, s, h, op); return [s, s + 64]; });
-    return this.pbd.dv().getUint8(s + 64) === 1;
+    const s = this.c('smolpbd_body_is_sleeping', (dv, s, op) => { putHandle(dv, s + H, h, op); return [s + H, s + OUT]; }, false);
+    return this.pbd.dv().getUint8(s + OUT) === 1;
   }
 
   // ---- joints --------------------------------------------------------------------------------
@@ -511,41 +627,49 @@ export class World {
    * `rest`, `distanceKind`.
    */
   addJoint(d = {}) {
-    const op = 'smolpbd_joint_add';
-    return this.add(op, 'joint', (dv, s) => {
-      const p = s + 64;
-      this.pbd.call('smolpbd_joint_desc_default', enumOf(JOINTS, d.kind, BAD_ENUM), p);
-      if (d.body1) { dv.setUint8(p + 4, 1); putHandle(dv, p + 8, d.body1, op); }
-      if (d.body2) { dv.setUint8(p + 5, 1); putHandle(dv, p + 16, d.body2, op); }
-      for (const [fr, o] of [[d.frame1, 24], [d.frame2, 52]]) {
-        if (fr?.axis !== undefined) {
-          putF(dv, s + 512, vec(fr.anchor ?? [0, 0, 0], op)); putF(dv, s + 528, vec(fr.axis, op));
-          this.pbd.call('smolpbd_frame_with_axis', s + 512, s + 528, p + o);
-        } else writeFrame(dv, p + o, fr, op);
+    const { S, pbd } = this, L = S.L.jointDesc, F = S.L.frame;
+    return this.add('smolpbd_joint_add', 'joint', (dv, s, op) => {
+      const p = s + ST;
+      pbd.call(S.fn('smolpbd_joint_desc_default'), enumOf(JOINTS, d.kind, BAD_ENUM), p);
+      if (d.body1) { dv.setUint8(p + L.has_body1, 1); putHandle(dv, p + L.body1, d.body1, op); }
+      if (d.body2) { dv.setUint8(p + L.has_body2, 1); putHandle(dv, p + L.body2, d.body2, op); }
+      for (const [fr, o] of [[d.frame1, L.frame1], [d.frame2, L.frame2]]) {
+        if (!fr) continue;
+        if (fr.axis !== undefined) {
+          pbd.call(S.fn('smolpbd_frame_with_axis'), this.vecAt(dv, s + V, fr.anchor ?? [0, 0, 0], op), this.vecAt(dv, s + V + 64, fr.axis, op), p + o);
+        } else {
+          if (fr.anchor !== undefined) this.vecAt(dv, p + o + F.anchor, fr.anchor, op);
+          if (fr.rotation !== undefined) this.quatAt(dv, p + o + F.rotation, fr.rotation, op);
+        }
       }
-      for (const [k, o] of [['stiffness', 80], ['linearDamping', 84], ['angularDamping', 88], ['rest', 132]]) if (d[k] !== undefined) dv.setFloat32(p + o, Number(d[k]), true);
-      if (d.swing !== undefined) { dv.setUint8(p + 92, 1); dv.setFloat32(p + 96, Number(d.swing), true); }
-      if (d.limits !== undefined) { dv.setUint8(p + 100, 1); dv.setFloat32(p + 104, Number(d.limits[0]), true); dv.setFloat32(p + 108, Number(d.limits[1]), true); }
-      writeMotor(dv, p + 112, d.motor);
-      if (d.distanceKind !== undefined) dv.setUint32(p + 136, enumOf(DISTANCES, d.distanceKind, BAD_ENUM), true);
+      for (const [k, f] of [['stiffness', 'stiffness'], ['linearDamping', 'linear_damping'], ['angularDamping', 'angular_damping'], ['rest', 'rest']]) {
+        if (d[k] !== undefined) S.put(dv, p + L[f], d[k], op);
+      }
+      if (d.swing !== undefined) { dv.setUint8(p + L.has_swing, 1); S.put(dv, p + L.swing, d.swing, op); }
+      if (d.limits !== undefined) { dv.setUint8(p + L.has_limits, 1); S.put(dv, p + L.lo, d.limits[0], op); S.put(dv, p + L.hi, d.limits[1], op); }
+      writeMotor(S, dv, p + L.motor, d.motor, op);
+      if (d.distanceKind !== undefined) dv.setUint32(p + L.distance_kind, enumOf(DISTANCES, d.distanceKind, BAD_ENUM), true);
       return [p];
     });
   }
   /** Attaches particle `p` to body `b` at body-space `anchor` with stiffness `k`. */
   addParticleAttachment(p, b, anchor, k = 1) {
-    const op = 'smolpbd_particle_attachment_add';
-    return this.add(op, 'joint', (dv, s) => { putHandle(dv, s, p, op); putHandle(dv, s + 8, b, op); putF(dv, s + 16, vec(anchor, op)); return [s, s + 8, s + 16, Number(k)]; });
+    return this.add('smolpbd_particle_attachment_add', 'joint', (dv, s, op) => {
+      putHandle(dv, s, p, op); putHandle(dv, s + 8, b, op); return [s, s + 8, this.vecAt(dv, s + V, anchor, op), this.S.arg(k, op)];
+    });
   }
-  removeJoint(j) {
-    const op = 'smolpbd_joint_remove';
-    this.c(op, (dv, s) => { putHandle(dv, s, j, op); return [s]; });
-  }
-  hingeAngle(j) { return this.get1('smolpbd_hinge_angle', j, 'joint', 1); }
-  sliderPosition(j) { return this.get1('smolpbd_slider_position', j, 'joint', 1); }
+  removeJoint(j) { this.c('smolpbd_joint_remove', (dv, s, op) => { putHandle(dv, s, j, op); return [s]; }, false); }
+  hingeAngle(j) { return this.get1('smolpbd_hinge_angle', j, 1); }
+  sliderPosition(j) { return this.get1('smolpbd_slider_position', j, 1); }
   setHingeMotor(j, m) { this.motor('smolpbd_hinge_set_motor', j, m); }
   setSliderMotor(j, m) { this.motor('smolpbd_slider_set_motor', j, m); }
-  motor(op, j, m) {
-    this.c(op, (dv, s) => { putHandle(dv, s, j, op); new Uint8Array(dv.buffer, s + 16, SZ.motor).fill(0); writeMotor(dv, s + 16, m ?? { kind: 'off' }); return [s, s + 16]; });
+  motor(name, j, m) {
+    this.c(name, (dv, s, op) => {
+      putHandle(dv, s + H, j, op);
+      new Uint8Array(dv.buffer, s + ST, this.S.L.motor.size).fill(0);
+      writeMotor(this.S, dv, s + ST, m ?? { kind: 'off' }, op);
+      return [s + H, s + ST];
+    });
   }
 
   // ---- the world -----------------------------------------------------------------------------
@@ -553,34 +677,33 @@ export class World {
   step(n = 1) {
     const op = 'smolpbd_world_step';
     const w = this.w(op);
-    const s = this.pbd.scratch;
+    const s = this.pbd.scratch + OUT;
     for (let i = 0; i < n; i++) this.pbd.call(op, w, s);
     return readStats(this.pbd.dv(), s);
   }
   /** The state hash (covers everything that influences the future), as an unsigned 64-bit bigint. */
   stateHash() {
-    const s = this.c('smolpbd_world_state_hash', (dv, s) => [s]);
-    return this.pbd.dv().getBigUint64(s, true);
+    const s = this.c('smolpbd_world_state_hash', (dv, s) => [s + OUT], false);
+    return this.pbd.dv().getBigUint64(s + OUT, true);
   }
   /** Frames stepped since the world was made (or reset). */
   get frame() {
-    const s = this.c('smolpbd_world_frame', (dv, s) => [s]);
-    return Number(this.pbd.dv().getBigUint64(s, true));
+    const s = this.c('smolpbd_world_frame', (dv, s) => [s + OUT], false);
+    return Number(this.pbd.dv().getBigUint64(s + OUT, true));
   }
   /** Live items. */
   counts() {
-    const s = this.c('smolpbd_world_counts', (dv, s) => [s]);
+    const s = this.c('smolpbd_world_counts', (dv, s) => [s + OUT], false) + OUT;
     const dv = this.pbd.dv();
     return { particles: dv.getUint32(s, true), constraints: dv.getUint32(s + 4, true), colliders: dv.getUint32(s + 8, true),
       bodies: dv.getUint32(s + 12, true), joints: dv.getUint32(s + 16, true) };
   }
   /** The configuration. */
-  get config() { return readConfig(this.pbd.dv(), this.c('smolpbd_world_config', (dv, s) => [s])); }
+  get config() { return readConfig(this.S, this.pbd.dv(), this.c('smolpbd_world_config', (dv, s) => [s + ST]) + ST); }
   /** Changes configuration fields (the others are kept). */
   setConfig(c) {
-    const op = 'smolpbd_world_set_config';
-    const cur = this.c('smolpbd_world_config', (dv, s) => [s]);
-    this.c(op, (dv, s) => { writeConfig(dv, cur, c, op); return [cur]; });
+    this.c('smolpbd_world_config', (dv, s) => [s + ST]);
+    this.c('smolpbd_world_set_config', (dv, s, op) => { writeConfig(this.S, dv, s + ST, c, op); return [s + ST]; });
   }
   /** A self-contained snapshot (a copy, independent of module memory). */
   snapshot() { return this.bytesOut('smolpbd_world_snapshot', this.info.snapshotMaxBytes); }
@@ -594,8 +717,8 @@ export class World {
     const w = this.w(op);
     const buf = this.pbd.heap.alloc(cap, 8);
     try {
-      this.pbd.call(op, w, buf, cap, this.pbd.scratch);
-      const len = this.pbd.dv().getUint32(this.pbd.scratch, true);
+      this.pbd.call(op, w, buf, cap, this.pbd.scratch + OUT);
+      const len = this.pbd.dv().getUint32(this.pbd.scratch + OUT, true);
       return this.pbd.u8(buf, len).slice();
     } finally { this.pbd.heap.release(buf, cap); }
   }
@@ -613,31 +736,37 @@ export class World {
    * Positions of `handles` (particles: `[x, y, z]` each; bodies: `[x, y, z, qx, qy, qz, qw]`
    * each) into one Float32Array that is a view of module memory: valid until the next read*
    * call on this world, `free()`, or anything that grows the memory (making a world or a
-   * snapshot); copy it (`.slice()`) to keep it.
+   * snapshot); copy it (`.slice()`) to keep it. In a Q16.16 / Q32.32 world the values are
+   * converted to f32 (for drawing); read one item with particlePosition for its exact value.
    */
-  readParticlePositions(handles) {
-    const n = handles.length, op = 'smolpbd_particle_position';
-    const out = this.readArea(12 * n);
-    const w = this.w(op), s = this.pbd.scratch, f = this.pbd.exports[op];
-    for (let i = 0; i < n; i++) {
-      putHandle(this.pbd.dv(), s, handles[i], op);
-      const st = f(w, s, out + 12 * i);
-      if (st !== 0) throw new SmolpbdError(st, op);
-    }
-    return this.pbd.f32(out, 3 * n);
-  }
+  readParticlePositions(handles) { return this.readInto(handles, 'smolpbd_particle_position', null, 3); }
   /** See readParticlePositions: 7 floats per body, position then orientation. */
-  readBodyPoses(handles) {
-    const n = handles.length, op = 'smolpbd_body_position';
-    const out = this.readArea(28 * n);
-    const w = this.w(op), s = this.pbd.scratch, x = this.pbd.exports;
-    for (let i = 0; i < n; i++) {
-      putHandle(this.pbd.dv(), s, handles[i], op);
-      let st = x.smolpbd_body_position(w, s, out + 28 * i);
-      if (st === 0) st = x.smolpbd_body_orientation(w, s, out + 28 * i + 12);
-      if (st !== 0) throw new SmolpbdError(st, op);
+  readBodyPoses(handles) { return this.readInto(handles, 'smolpbd_body_position', 'smolpbd_body_orientation', 7); }
+  readInto(handles, posFn, rotFn, per) {
+    const { S } = this, n = handles.length, op = S.fn(posFn), x = this.pbd.exports;
+    const w = this.w(op), s = this.pbd.scratch;
+    const fp = x[op], fq = rotFn && x[S.fn(rotFn)];
+    if (S.name === 'f32') { // the module writes straight into the view
+      const out = this.readArea(4 * per * n);
+      for (let i = 0; i < n; i++) {
+        putHandle(this.pbd.dv(), s + H, handles[i], op);
+        let st = fp(w, s + H, out + 4 * per * i);
+        if (st === 0 && fq) st = fq(w, s + H, out + 4 * per * i + 12);
+        if (st !== 0) throw new SmolpbdError(st, op);
+      }
+      return this.pbd.f32(out, per * n);
     }
-    return this.pbd.f32(out, 7 * n);
+    const out = this.readArea(4 * per * n);
+    for (let i = 0; i < n; i++) {
+      const dv = this.pbd.dv();
+      putHandle(dv, s + H, handles[i], op);
+      let st = fp(w, s + H, s + OUT);
+      if (st === 0 && fq) st = fq(w, s + H, s + OUT + 3 * S.bytes);
+      if (st !== 0) throw new SmolpbdError(st, op);
+      const vals = S.getN(dv, s + OUT, per);
+      for (let k = 0; k < per; k++) dv.setFloat32(out + 4 * (per * i + k), vals[k], true);
+    }
+    return this.pbd.f32(out, per * n);
   }
   readArea(bytes) {
     if (bytes > this.readCap) {

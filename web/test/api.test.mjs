@@ -9,17 +9,18 @@ const f = Math.fround;
 // Scenes that take over ~1 s in Q32.32 under node.
 const HEAVY = new Set(['cloth', 'pour', 'soft_block', 'capsule_chain', 'stack', 'pyramid', 'bin', 'dominoes', 'cloth_box', 'pyramid_large']);
 
-/** The canonical chain scene (smolpbd::scenes::chain::populate), built call for call from JS. */
-function chainFromJs() {
-  const w = pbd.createWorld({ class: 'small', config: { substeps: 8, iterations: 1, particleCollisions: false } });
+/** The canonical chain scene (smolpbd::scenes::chain::populate), built call for call from JS in
+ *  `scalar`, its set-up arithmetic rounded as the core rounds it (`pbd.arith`, `pbd.normalize`). */
+function chainFromJs(scalar = 'f32') {
+  const w = pbd.createWorld({ class: 'small', scalar, config: { substeps: 8, iterations: 1, particleCollisions: false } });
+  const A = pbd.arith(scalar);
   const top = [0, 4, 0];
-  const n = pbd.normalize([1, -1, 0]);
-  const tenth = f(0.1);
-  const step = n.map((c) => f(c * tenth));
+  const tenth = A.ratio(1, 10);
+  const step = pbd.normalize([1, -1, 0], scalar).map((c) => A.mul(c, tenth));
   let prev = w.addParticle({ position: top, invMass: 0 });
   const first = prev;
   for (let i = 1; i < 32; i++) {
-    const x = top.map((t, k) => f(t + f(step[k] * i)));
+    const x = top.map((t, k) => A.add(t, A.mul(step[k], i)));
     const p = w.addParticle({ position: x, mass: tenth });
     w.addDistance(prev, p, { kind: 'equal', stiffness: 1 });
     prev = p;
@@ -29,14 +30,43 @@ function chainFromJs() {
 
 const expectError = (fn, status) => assert.throws(fn, (e) => e instanceof SmolpbdError && e.status === status && e.code === Status[status]);
 
-test('a chain built from JS reaches the Rust scene golden hash', () => {
-  const { w } = chainFromJs();
-  const chain = pbd.scenes.find((s) => s.name === 'chain');
-  w.step(chain.frames);
-  assert.equal(typeof w.stateHash(), 'bigint');
-  assert.equal(w.stateHash(), chain.golden.f32);
-  assert.equal(w.frame, chain.frames);
-  w.free();
+for (const scalar of ['f32', 'q16', 'q32']) {
+  test(`a chain built from JS in ${scalar} reaches the Rust scene golden hash`, { skip: !pbd.worldScalars.includes(scalar) && 'not in this build' }, () => {
+    const { w } = chainFromJs(scalar);
+    const chain = pbd.scenes.find((s) => s.name === 'chain');
+    w.step(chain.frames);
+    assert.equal(typeof w.stateHash(), 'bigint');
+    assert.equal(w.stateHash(), chain.golden[scalar]);
+    assert.equal(w.frame, chain.frames);
+    assert.equal(w.scalar, scalar);
+    w.free();
+  });
+}
+
+test('fixed-point worlds: values convert to the nearest fixed-point number, non-finite ones are refused', { skip: !pbd.worldScalars.includes('q32') && 'not in this build' }, () => {
+  for (const scalar of ['q16', 'q32']) {
+    const w = pbd.createWorld({ class: 'rigid', scalar });
+    assert.equal(w.info.bodies, pbd.classes.rigid.bodies);
+    const b = w.addBody({ shape: 'sphere', radius: 0.25, position: [0.1, 2, 0] });
+    w.addCollider({ shape: 'plane', normal: [0, 1, 0], offset: 0 });
+    const q = 2 ** (scalar === 'q16' ? 16 : 32);
+    assert.equal(w.bodyPosition(b)[0], Math.round(0.1 * q) / q, 'the nearest fixed-point value');
+    const h = w.stateHash();
+    expectError(() => w.addBody({ shape: 'sphere', radius: NaN, position: [0, 1, 0] }), 'NON_FINITE');
+    expectError(() => w.setBodyVelocity(b, [Infinity, 0, 0]), 'NON_FINITE');
+    expectError(() => w.addBody({ shape: 'sphere', radius: -1, position: [0, 1, 0] }), 'INVALID_SIZE');
+    assert.equal(w.stateHash(), h);
+    w.step(120);
+    const y = w.bodyPosition(b)[1];
+    assert.ok(Math.abs(y - 0.25) < 0.02, `${scalar}: the ball rests on the ground, y = ${y}`);
+    const poses = w.readBodyPoses([b]);
+    assert.ok(Math.abs(poses[1] - y) < 1e-6 && poses.buffer === pbd.memory.buffer);
+    const snap = w.snapshot();
+    const f32 = pbd.createWorld({ class: 'rigid' });
+    expectError(() => f32.restore(snap), 'LAYOUT_MISMATCH'); // a snapshot restores into its own class and scalar only
+    f32.free();
+    w.free();
+  }
 });
 
 test('snapshot and save state round trips reproduce the hash sequence', () => {
@@ -87,12 +117,13 @@ test('bad input raises the documented SmolpbdError and changes nothing', () => {
   w.free();
   expectError(() => w.step(), 'NOT_A_WORLD');
   expectError(() => pbd.createWorld({ class: 'huge' }), 'UNKNOWN_CLASS');
-  expectError(() => pbd.createWorld({ scalar: 'q16' }), 'SCALAR_UNAVAILABLE');
+  expectError(() => pbd.createWorld({ scalar: 'q64' }), 'SCALAR_UNAVAILABLE');
   expectError(() => pbd.createScene('nope'), 'UNKNOWN_SCENE');
 });
 
-test('rigid bodies, joints and colliders from JS: boxes settle on the ground, a hinge turns', () => {
-  const w = pbd.createWorld({ class: 'rigid' });
+for (const scalar of pbd.worldScalars) {
+test(`rigid bodies, joints and colliders from JS in ${scalar}: boxes settle on the ground, a hinge turns`, () => {
+  const w = pbd.createWorld({ class: 'rigid', scalar });
   w.addCollider({ shape: 'plane', normal: [0, 1, 0], offset: 0, material: { restitution: 0 } });
   const boxes = [];
   for (let i = 0; i < 4; i++) boxes.push(w.addBody({ shape: 'box', halfExtents: [0.25, 0.25, 0.25], position: [0, 0.3 + 0.55 * i, 0] }));
@@ -124,8 +155,8 @@ test('rigid bodies, joints and colliders from JS: boxes settle on the ground, a 
   w.free();
 });
 
-test('a mixed world: cloth-like particles attached to a body, positions read into one view', () => {
-  const w = pbd.createWorld({ class: 'mixed' });
+test(`a mixed world in ${scalar}: particles attached to a body, positions read into one view`, () => {
+  const w = pbd.createWorld({ class: 'mixed', scalar });
   const bar = w.addBody({ shape: 'box', halfExtents: [1, 0.05, 0.05], position: [0, 2, 0], density: 200 });
   w.addJoint({ kind: 'ball', body2: bar, frame1: { anchor: [0, 2, 0] }, frame2: { anchor: [0, 0, 0] } });
   const ps = [];
@@ -143,6 +174,7 @@ test('a mixed world: cloth-like particles attached to a body, positions read int
   assert.ok(xyz[3 * 4 + 1] < 1.9, 'the middle sagged');
   w.free();
 });
+}
 
 test('worlds are freed and their memory reused', () => {
   const before = pbd.memory.buffer.byteLength;

@@ -130,9 +130,9 @@ try {
     check(Math.abs(api.y - 0.5) < 0.05 && api.hashType === 'bigint' && api.snapType === '[object Uint8Array]' && api.errs.length === 0 && api.unchanged && api.restored,
       `JS API in the page: ${JSON.stringify(api)}`);
     if (!api.errs.length) console.log(`ok   JS API in the page: a box settled at y = ${api.y.toFixed(3)}, hash ${api.hashType}, snapshot ${api.snapType}, errors as documented`);
-    // the README's picture
-    await page.evaluate((n) => smolpbdDemo.run(n, 'f32', 150), 'pyramid');
-    await writeFile(join(outDir, 'demo-page.png'), await page.screenshot({ type: 'png' }));
+    // the README's picture (docs/web-demo.png is a copy of it)
+    await page.evaluate((n) => smolpbdDemo.run(n, 'f32'), 'bin');
+    await writeFile(join(outDir, 'demo-page.png'), await page.screenshot({ type: 'png', clip: { x: 0, y: 0, width: 1280, height: 630 } }));
   }
   const rejections = await page.evaluate(() => window.__rejections);
   errors.push(...rejections.map((r) => `unhandled rejection: ${r}`));

@@ -34,8 +34,11 @@ async function example(): Promise<bigint> {
   pbd.createWorld({ class: 'huge' });
   // @ts-expect-error a collider needs its shape's fields
   w.addCollider({ shape: 'sphere', center: [0, 0, 0] });
-  // @ts-expect-error worlds are f32
-  pbd.createWorld({ scalar: 'q16' });
+  const q = pbd.createWorld({ class: 'small', scalar: 'q32' });
+  const A = pbd.arith('q32');
+  q.addParticle({ position: pbd.normalize([1, 1, 0], 'q32').map((c) => A.mul(c, A.ratio(1, 10))) });
+  // @ts-expect-error no such scalar
+  pbd.createWorld({ scalar: 'q64' });
   void n; void xyz; void g;
   return w.stateHash();
 }
