@@ -65,7 +65,7 @@ case $mode in
     echo "| scene scalars | C ABI classes | .wasm bytes | gzip -9 bytes |"
     echo "|---|---|---:|---:|"
     for scalars in "" q16 q16,q32; do
-        for classes in class-rigid class-rigid,class-small class-small,class-medium,class-rigid,class-mixed; do
+        for classes in class-rigid class-small,class-medium,class-rigid,class-mixed; do
             (cd web/rust && CARGO_TARGET_DIR=target/sizes cargo build --release --locked -q --no-default-features \
                 --features "${scalars:+$scalars,}$classes")
             m=web/rust/target/sizes/wasm32-unknown-unknown/release/smolpbd_web.wasm

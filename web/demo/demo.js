@@ -130,9 +130,9 @@ function rayAt(B, sx, sy) {
 const LIGHT = norm([0.4, 1, 0.6]);
 const BOX_FACES = [[[1, 0, 0], [1, 3, 7, 5]], [[-1, 0, 0], [0, 4, 6, 2]], [[0, 1, 0], [2, 6, 7, 3]], [[0, -1, 0], [0, 1, 5, 4]], [[0, 0, 1], [4, 5, 7, 6]], [[0, 0, -1], [0, 2, 3, 1]]];
 const hue = (i) => `${(i * 47) % 360}`;
-const shade = (h, n, sat = 60) => `hsl(${h} ${sat}% ${Math.round(28 + 42 * Math.max(0, dot(n, LIGHT)))}%)`;
+const shade = (h, n, sat = 60, alpha = 1) => `hsl(${h} ${sat}% ${Math.round(28 + 42 * Math.max(0, dot(n, LIGHT)))}% / ${alpha})`;
 
-function boxPrims(B, prims, c, q, e, color, sat) {
+function boxPrims(B, prims, c, q, e, color, sat, alpha = 1) {
   const corners = [];
   for (let i = 0; i < 8; i++) {
     const l = [(i & 1 ? 1 : -1) * e[0], (i & 2 ? 1 : -1) * e[1], (i & 4 ? 1 : -1) * e[2]];
@@ -150,7 +150,7 @@ function boxPrims(B, prims, c, q, e, color, sat) {
       ctx.beginPath();
       idx.forEach((k, j) => (j ? ctx.lineTo(corners[k][0], corners[k][1]) : ctx.moveTo(corners[k][0], corners[k][1])));
       ctx.closePath();
-      ctx.fillStyle = shade(color, wn, sat);
+      ctx.fillStyle = shade(color, wn, sat, alpha);
       ctx.fill();
       ctx.strokeStyle = 'rgba(0,0,0,0.35)';
       ctx.stroke();
@@ -203,7 +203,7 @@ function render(sim) {
     const k = C[i];
     if (k === 0) drawPlane(B, [C[i + 1], C[i + 2], C[i + 3]], C[i + 4]);
     else if (k === 1) ballPrim(B, prims, [C[i + 1], C[i + 2], C[i + 3]], C[i + 4], '#3a4452');
-    else if (k === 2) boxPrims(B, prims, [C[i + 1], C[i + 2], C[i + 3]], [C[i + 4], C[i + 5], C[i + 6], C[i + 7]], [C[i + 8], C[i + 9], C[i + 10]], 210, 10);
+    else if (k === 2) boxPrims(B, prims, [C[i + 1], C[i + 2], C[i + 3]], [C[i + 4], C[i + 5], C[i + 6], C[i + 7]], [C[i + 8], C[i + 9], C[i + 10]], 210, 10, 0.3);
     else if (k === 3) capsulePrim(B, prims, [C[i + 1], C[i + 2], C[i + 3]], [C[i + 4], C[i + 5], C[i + 6]], C[i + 7], '#3a4452');
   }
   for (let i = 0, j = 0; i < P.length; i += 4, j++) {
@@ -215,7 +215,8 @@ function render(sim) {
     const fixed = Q[i + 7] === 0;
     const s = 4 * b, kind = S[s];
     const h = fixed ? 210 : hue(b), sat = fixed ? 8 : 60;
-    if (kind === 2 || kind === 0) boxPrims(B, prims, c, q, kind === 2 ? [S[s + 1], S[s + 2], S[s + 3]] : [0.05, 0.05, 0.05], h, sat);
+    // static bodies (walls, floors) see-through, so that what they hold shows
+    if (kind === 2 || kind === 0) boxPrims(B, prims, c, q, kind === 2 ? [S[s + 1], S[s + 2], S[s + 3]] : [0.05, 0.05, 0.05], h, sat, fixed ? 0.3 : 1);
     else if (kind === 1) ballPrim(B, prims, c, S[s + 1], shade(h, [0, 1, 0], sat));
     else if (kind === 3) {
       const ax = rot(q, [0, S[s + 2], 0]);
