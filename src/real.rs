@@ -359,7 +359,18 @@ impl Real for f32 {
     #[inline]
     fn sqrt(self) -> Self {
         if self > 0.0 {
-            #[cfg(not(feature = "micromath"))]
+            // wasm32 with simd128 (the web/ build): the `f32x4.sqrt` instruction on one lane.
+            // It is IEEE-754 correctly rounded, as libm's sqrtf is, so the bits are the same
+            // (the goldens check it); libm itself uses wasm's scalar `f32.sqrt` only behind
+            // its unstable-intrinsics feature (`core::arch::wasm32::f32_sqrt` is unstable too)
+            // and otherwise computes the root in software, which made the cloth (a square root
+            // per distance constraint) 3x slower per frame in the browser than natively.
+            #[cfg(all(not(feature = "micromath"), target_arch = "wasm32", target_feature = "simd128"))]
+            {
+                use core::arch::wasm32::{f32x4_extract_lane, f32x4_splat, f32x4_sqrt};
+                f32x4_extract_lane::<0>(f32x4_sqrt(f32x4_splat(self)))
+            }
+            #[cfg(all(not(feature = "micromath"), not(all(target_arch = "wasm32", target_feature = "simd128"))))]
             {
                 libm::sqrtf(self)
             }
