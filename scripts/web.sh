@@ -9,12 +9,12 @@
 #   scripts/web.sh             build, sizes, fmt/clippy of web/rust, type check of the .d.ts, node
 #                              tests, browser test, npm pack
 #   scripts/web.sh --bench     pyramid and cloth ms/frame: native x86_64 (the harness), node, Chromium
-#   scripts/web.sh --sizes     the module's size for each set of scene scalars and C ABI classes
+#   scripts/web.sh --sizes     the module's size for each set of scalars and C ABI classes
 #
 # Modules (web/rust, features in its Cargo.toml):
-#   smolpbd.wasm       the package's: scenes in f32, Q16.16 and Q32.32; C ABI classes small, medium,
-#                      rigid, mixed
-#   smolpbd-demo.wasm  the demo page's: scenes in f32; the rigid class (the sandbox); within the
+#   smolpbd.wasm       the package's: scenes and C ABI worlds in f32, Q16.16 and Q32.32; C ABI classes
+#                      small, medium, rigid, mixed
+#   smolpbd-demo.wasm  the demo page's: f32; the rigid class (the sandbox); within the
 #                      page's budget of 400 000 B, 150 000 B gzip (checked here)
 # Screenshots and the packed tarball go to out/web/ (git-ignored).
 set -euo pipefail
@@ -62,7 +62,7 @@ case $mode in
 --build) build ;;
 --sizes)
     # (built into their own target dir, so that the modules of --build stay as they are)
-    echo "| scene scalars | C ABI classes | .wasm bytes | gzip -9 bytes |"
+    echo "| scalars (scenes and C ABI worlds) | C ABI classes | .wasm bytes | gzip -9 bytes |"
     echo "|---|---|---:|---:|"
     for scalars in "" q16 q16,q32; do
         for classes in class-rigid class-small,class-medium,class-rigid,class-mixed; do
