@@ -228,3 +228,21 @@ test('scene interactions: a dragged particle moves, a launched body flies, stale
   assert.ok(d.bodies()[1] > y0 + 1, 'launched upwards');
   expectError(() => r.step(), 'EMPTY_SLOT'); // slot 0 now holds the drop
 });
+
+test('every scene with particles can drag one, every scene with dynamic bodies can launch one', () => {
+  for (const s of pbd.scenes) {
+    const r = pbd.createScene(s.name);
+    const np = r.particles().length / 4;
+    if (np > 0) {
+      r.drag(np - 1, [0, 1, 0]);
+      assert.deepEqual([...r.particles().subarray(4 * (np - 1), 4 * np - 1)], [0, 1, 0], s.name);
+    } else expectError(() => r.drag(0, [0, 1, 0]), 'NO_SUCH_ITEM');
+    const b = r.bodies();
+    const dynamic = [...Array(b.length / 8).keys()].find((i) => b[8 * i + 7] > 0);
+    if (dynamic !== undefined) {
+      const h = r.hash;
+      r.launch(dynamic, [0, 5, 0]);
+      assert.notEqual(r.hash, h, `${s.name}: the launch changed the state`);
+    } else expectError(() => r.launch(0, [0, 5, 0]), b.length ? 'WRONG_KIND' : 'NO_SUCH_ITEM');
+  }
+});

@@ -162,12 +162,37 @@ impl<R: Real> Live<R> {
         each!(self, w => w)
     }
 
+    // Drag and launch only for the scenes that hold particles / bodies: the others have no item of
+    // that number either (`ERR_INDEX` all the same), and each arm is a copy of the code for its
+    // world shape (~1.2 KB of the .wasm each).
     fn drag(&mut self, index: u32, x: Vec3<R>) -> Result<(), i32> {
-        each!(self, w => drag(w, index, x))
+        match self {
+            Live::Chain(w) => drag(w, index, x),
+            Live::Cloth(w) => drag(w, index, x),
+            Live::Pour(w) => drag(w, index, x),
+            Live::SoftBlock(w) => drag(w, index, x),
+            Live::Cradle(w) => drag(w, index, x),
+            Live::ClothBar(w) => drag(w, index, x),
+            Live::ClothBox(w) => drag(w, index, x),
+            _ => Err(ERR_INDEX),
+        }
     }
 
     fn launch(&mut self, index: u32, v: Vec3<R>) -> Result<(), i32> {
-        each!(self, w => launch(w, index, v))
+        match self {
+            Live::Spin(w) => launch(w, index, v),
+            Live::CapsuleChain(w) => launch(w, index, v),
+            Live::Door(w) => launch(w, index, v),
+            Live::Drop(w) => launch(w, index, v),
+            Live::ClothBar(w) => launch(w, index, v),
+            Live::Stack(w) => launch(w, index, v),
+            Live::Pyramid(w) => launch(w, index, v),
+            Live::Bin(w) => launch(w, index, v),
+            Live::Dominoes(w) => launch(w, index, v),
+            Live::ClothBox(w) => launch(w, index, v),
+            Live::PyramidLarge(w) => launch(w, index, v),
+            _ => Err(ERR_INDEX),
+        }
     }
 }
 
