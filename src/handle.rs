@@ -73,6 +73,18 @@ handle_type!(
 /// Flag bit of a live slot in the particle and body stores.
 pub(crate) const ALIVE: u8 = 1;
 
+/// The generation of slot `index` of a structure-of-arrays store if the
+/// slot is live ([`check_soa`]'s store layout), `None` for a free or missing
+/// slot: the handle of a slot named by index (a constraint's particles, a
+/// contact's body).
+pub(crate) fn live_generation(generations: &[u32], flags: &[u8], index: u32) -> Option<u32> {
+    let i = index as usize;
+    match (flags.get(i), generations.get(i)) {
+        (Some(&f), Some(&generation)) if f & ALIVE != 0 => Some(generation),
+        _ => None,
+    }
+}
+
 /// Checks a handle's (`index`, `generation`) against a structure-of-arrays
 /// store's per-slot `generations` and `flags` ([`ALIVE`]: the slot is live;
 /// the particle and the body stores), which have one entry per slot. Not

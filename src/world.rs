@@ -15,7 +15,7 @@ use crate::constants::{DAMPING_GROUPS, MAX_ITERATIONS, MAX_SUBSTEPS};
 use crate::constraint::{Constraint, DistanceKind, Stiffness, TetherLength};
 use crate::engine::{Caps, Core, Scratch};
 use crate::error::{Error, Result};
-use crate::handle::{ColliderHandle, ConstraintHandle, ParticleHandle, SlotStore};
+use crate::handle::{live_generation, ColliderHandle, ConstraintHandle, ParticleHandle, SlotStore};
 use crate::insert::Links;
 use crate::joint::Joint;
 use crate::math::Vec3;
@@ -387,12 +387,8 @@ impl<
     /// or a contact names.
     #[must_use]
     pub fn particle_handle(&self, index: u32) -> Option<ParticleHandle> {
-        let ps = &self.particles;
-        let i = index as usize;
-        match (ps.flags.get(i), ps.generation.get(i)) {
-            (Some(&f), Some(&generation)) if f & ALIVE != 0 => Some(ParticleHandle { index, generation }),
-            _ => None,
-        }
+        let generation = live_generation(&self.particles.generation, &self.particles.flags, index)?;
+        Some(ParticleHandle { index, generation })
     }
     /// The position of the live particle in slot `index` (for drawing
     /// constraints from [`Constraint::particle_indices`]).
@@ -411,15 +407,11 @@ impl<
     /// The particles, configuration and constraint slots, borrowed for
     /// the capacity-free `add_*` code ([`crate::insert`]).
     fn links(&mut self) -> Links<'_, R> {
-        self.links_and(|_, _| ()).0
+        self.links_and_scratch().0
     }
-    /// [`World::links`], and beside it what `other` borrows of the particle
-    /// broadphase's scratch and the particles' inverse masses.
-    #[inline(always)]
-    fn links_and<'a, T>(
-        &'a mut self,
-        other: impl FnOnce(&'a mut BroadphaseStore<P>, &'a [R]) -> T,
-    ) -> (Links<'a, R>, T) {
+    /// [`World::links`], and beside it the particle broadphase's scratch and
+    /// the particles' inverse masses (what [`World::add_tethers`] needs).
+    fn links_and_scratch(&mut self) -> (Links<'_, R>, &mut BroadphaseStore<P>, &[R]) {
         let links = Links {
             x: &self.particles.x,
             generation: &self.particles.generation,
@@ -428,7 +420,7 @@ impl<
             constraints: &mut self.constraints,
             topology: &mut self.topology,
         };
-        (links, other(&mut self.broadphase, &self.particles.w))
+        (links, &mut self.broadphase, &self.particles.w)
     }
     /// A distance constraint whose rest length is the particles' current
     /// distance.
@@ -479,7 +471,8 @@ impl<
         // The search's scratch: the particle broadphase's arrays (rebuilt by
         // every substep, not state), one entry per particle slot.
         let n = self.particles.x.len();
-        let (mut links, (mut bp, w)) = self.links_and(|b, w| (b.grow(), w));
+        let (mut links, bp, w) = self.links_and_scratch();
+        let mut bp = bp.grow();
         bp.cell.clear();
         bp.cand.clear();
         for _ in 0..n {

@@ -555,12 +555,8 @@ impl<
     /// missing slot).
     #[must_use]
     pub fn body_handle(&self, index: u32) -> Option<BodyHandle> {
-        let b = &self.bodies;
-        let i = index as usize;
-        match (b.flags.get(i), b.generation.get(i)) {
-            (Some(&f), Some(&generation)) if f & ALIVE != 0 => Some(BodyHandle { index, generation }),
-            _ => None,
-        }
+        let generation = crate::handle::live_generation(&self.bodies.generation, &self.bodies.flags, index)?;
+        Some(BodyHandle { index, generation })
     }
     /// The body contacts of the last step, in the order they were generated
     /// (the static contacts by (body slot, sample, collider slot), then the
